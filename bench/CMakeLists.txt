@@ -1,0 +1,7 @@
+# Google Benchmark programs; see bench/README.md for the measured tables.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE dircon_all benchmark::benchmark)
+endforeach()

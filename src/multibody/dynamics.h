@@ -1,0 +1,176 @@
+#pragma once
+// Rigid-body dynamics, templated on the scalar:
+//   H(q) v̇ + C(q, v) = B u + Jᵀ λ          (paper §II-A)
+// with C = Coriolis/centrifugal + gravity - passive spring/damper torques.
+//
+// Algorithms: composite-rigid-body (H), recursive Newton-Euler (inverse
+// dynamics and C), all in world-frame spatial algebra.
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+
+#include "multibody/constraints.h"
+#include "multibody/scalar.h"
+
+namespace dircon::multibody {
+
+/// H(q), nv x nv, into data.H. Needs forwardKinematics(q).
+template <class S>
+const MatX<S>& massMatrix(const Model& model, Data<S>& data) {
+  const int nb = static_cast<int>(model.bodies.size());
+  for (int b = 1; b < nb; ++b) data.Ic_W[b] = data.I_W[b];
+  for (int b = nb - 1; b >= 1; --b) {
+    const int p = model.bodies[b].parent;
+    if (p > 0) data.Ic_W[p] += data.Ic_W[b];
+  }
+  data.H.setZero(model.nv(), model.nv());
+  for (int b = 1; b < nb; ++b) {
+    const Vec6<S> F = data.Ic_W[b] * data.S_W[b];
+    for (int j = b; j > 0; j = model.bodies[j].parent) {
+      const S Hij = data.S_W[j].dot(F);
+      data.H(b - 1, j - 1) = Hij;
+      data.H(j - 1, b - 1) = Hij;
+    }
+  }
+  return data.H;
+}
+
+/// Recursive Newton-Euler: τ = H(q) a + c(q, v) + g(q), the generalized force
+/// for acceleration a, without passive joint forces. Needs
+/// forwardKinematics(q, v). Result in data.tau.
+template <class S, class DerivedA>
+const VecX<S>& inverseDynamics(const Model& model, Data<S>& data, const Eigen::MatrixBase<DerivedA>& a) {
+  checkSize("inverseDynamics", "a", a.size(), model.nv());
+  const int nb = static_cast<int>(model.bodies.size());
+  data.A_W[0].setZero();
+  data.A_W[0].template tail<3>() = -model.gravity_W.template cast<S>();  // gravity as base acceleration
+  for (int b = 1; b < nb; ++b) {
+    data.A_W[b] = data.A_W[model.bodies[b].parent] + data.S_W[b] * a(b - 1) + data.cbias_W[b];
+    data.F_W[b] = data.I_W[b] * data.A_W[b] + crossForce<S>(data.V_W[b], data.I_W[b] * data.V_W[b]);
+  }
+  data.tau.resize(model.nv());
+  for (int b = nb - 1; b >= 1; --b) {
+    data.tau(b - 1) = data.S_W[b].dot(data.F_W[b]);
+    const int p = model.bodies[b].parent;
+    if (p > 0) data.F_W[p] += data.F_W[b];
+  }
+  return data.tau;
+}
+
+/// Passive joint forces τ_p = -K (q - q_rest) - D v (nv).
+template <class S, class DerivedQ, class DerivedV>
+VecX<S> passiveForces(const Model& model, const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& v) {
+  VecX<S> tau(model.nv());
+  for (int i = 0; i < model.nv(); ++i)
+    tau(i) = -model.stiffness(i) * (q(i) - model.q_rest(i)) - model.damping(i) * v(i);
+  return tau;
+}
+
+/// C(q, v) = c(q, v) + g(q) - τ_passive(q, v), so that H v̇ + C = B u + Jᵀλ.
+/// Needs forwardKinematics(q, v).
+template <class S, class DerivedQ, class DerivedV>
+VecX<S> biasForces(const Model& model, Data<S>& data, const Eigen::MatrixBase<DerivedQ>& q,
+                   const Eigen::MatrixBase<DerivedV>& v) {
+  const VecX<S> zero = VecX<S>::Zero(model.nv());
+  VecX<S> C = inverseDynamics(model, data, zero);
+  C -= passiveForces<S>(model, q, v);
+  return C;
+}
+
+/// Checks the common arguments of the dynamics entry points.
+inline void checkDynamicsArgs(const char* where, const Model& model, Eigen::Index nq, Eigen::Index nv,
+                              Eigen::Index nu) {
+  checkSize(where, "q", nq, model.nq());
+  checkSize(where, "v", nv, model.nv());
+  checkSize(where, "u", nu, model.nu());
+}
+
+/// Explicit dynamics with given constraint forces (paper eq. 2):
+///   f̄(q, v, u, λ) = H⁻¹ (B u + Jᵀ λ - C),   λ has constraintRows(set) rows.
+template <class S, class DQ, class DV, class DU, class DL>
+VecX<S> forwardDynamics(const Model& model, Data<S>& data, const ConstraintSet& set, const Eigen::MatrixBase<DQ>& q,
+                        const Eigen::MatrixBase<DV>& v, const Eigen::MatrixBase<DU>& u,
+                        const Eigen::MatrixBase<DL>& lambda) {
+  checkDynamicsArgs("forwardDynamics", model, q.size(), v.size(), u.size());
+  checkSize("forwardDynamics", "lambda", lambda.size(), constraintRows(model, set));
+  forwardKinematics(model, data, q, v);
+  VecX<S> rhs = model.B.template cast<S>() * u - biasForces(model, data, q, v);
+  if (lambda.size() > 0) {
+    MatX<S> J;
+    constraintKinematics<S>(model, data, set, nullptr, &J, nullptr);
+    rhs += J.transpose() * lambda;
+  }
+  massMatrix(model, data);
+  return data.H.llt().solve(rhs);
+}
+
+/// Result of the constrained forward dynamics.
+template <class S>
+struct ConstrainedAccel {
+  VecX<S> vdot;    ///< nv
+  VecX<S> lambda;  ///< d, the least-norm constraint force
+  int rank = 0;    ///< numerical rank of J
+};
+
+/// Relative tolerance used to decide the rank of J.
+constexpr double kRankTolerance = 1e-9;
+
+/// Constrained forward dynamics for the active set (paper eqs. 2, 5):
+/// solves  H v̇ + C = B u + Jᵀλ,  J v̇ + J̇v = 0.
+/// When J is rank-deficient (toe and heel of one foot both held in 3D, or a
+/// redundant loop), λ is not unique; this returns the least-norm λ and the
+/// rank. Derivation: pick r = rank(J) independent rows J_r (pivoted QR on the
+/// double values); J = T J_r with T = J J_rᵀ(J_r J_rᵀ)⁻¹. Solve the full-rank
+/// problem for μ (J_rᵀμ = Jᵀλ), then λ = T (TᵀT)⁻¹ μ is the least-norm force
+/// with Jᵀλ = J_rᵀμ. Every step is smooth at constant rank, so autodiff
+/// through it gives the exact derivative.
+template <class S, class DQ, class DV, class DU>
+ConstrainedAccel<S> constrainedForwardDynamics(const Model& model, Data<S>& data, const ConstraintSet& set,
+                                               const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DV>& v,
+                                               const Eigen::MatrixBase<DU>& u) {
+  checkDynamicsArgs("constrainedForwardDynamics", model, q.size(), v.size(), u.size());
+  forwardKinematics(model, data, q, v);
+  const VecX<S> tau = model.B.template cast<S>() * u - biasForces(model, data, q, v);
+  massMatrix(model, data);
+  const Eigen::LLT<MatX<S>> Hllt(data.H);
+  ConstrainedAccel<S> out;
+  const int d = constraintRows(model, set);
+  if (d == 0) {
+    out.vdot = Hllt.solve(tau);
+    out.lambda.resize(0);
+    return out;
+  }
+  MatX<S> J;
+  VecX<S> Jdotv;
+  constraintKinematics<S>(model, data, set, nullptr, &J, &Jdotv);
+  // Rank and independent rows from the double values.
+  const Eigen::MatrixXd Jd = valuesOf(J);
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Jd.transpose());
+  qr.setThreshold(kRankTolerance);
+  const int r = static_cast<int>(qr.rank());
+  out.rank = r;
+  std::vector<int> rows(qr.colsPermutation().indices().data(), qr.colsPermutation().indices().data() + r);
+  std::sort(rows.begin(), rows.end());
+  MatX<S> Jr(r, model.nv());
+  VecX<S> br(r);
+  for (int i = 0; i < r; ++i) {
+    Jr.row(i) = J.row(rows[i]);
+    br(i) = Jdotv(rows[i]);
+  }
+  const VecX<S> a0 = Hllt.solve(tau);
+  const MatX<S> Y = Hllt.solve(Jr.transpose());  // H⁻¹ J_rᵀ
+  const MatX<S> Lambda_inv = Jr * Y;              // J_r H⁻¹ J_rᵀ, r x r, SPD
+  const VecX<S> mu = Lambda_inv.llt().solve(-br - Jr * a0);
+  out.vdot = a0 + Y * mu;
+  if (r == d) {
+    // Full rank: λ = μ up to the row order (rows is then 0..d-1).
+    out.lambda = mu;
+  } else {
+    const MatX<S> JrJrT = Jr * Jr.transpose();
+    const MatX<S> T = JrJrT.llt().solve(Jr * J.transpose()).transpose();  // d x r
+    const MatX<S> TtT = T.transpose() * T;
+    out.lambda = T * TtT.llt().solve(mu);
+  }
+  return out;
+}
+
+}  // namespace dircon::multibody

@@ -1,0 +1,1 @@
+dircon_add_test(test_multibody_known_answers test_known_answers.cpp LIBS dircon_multibody)
