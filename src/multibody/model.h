@@ -78,6 +78,9 @@ struct Model {
   Eigen::VectorXd torque_limit;        ///< nu, symmetric |u_i| <= limit_i
   Eigen::VectorXd q_lower, q_upper;    ///< nq joint position limits (+-inf if none)
   Eigen::VectorXd stiffness, damping, q_rest;  ///< nv passive joint springs/dampers
+  /// nq nominal configuration from the model file's `home:` map (a standing
+  /// pose, a closed loop configuration, ...); unlisted coordinates are 0.
+  Eigen::VectorXd q_home;
 
   std::vector<PointOnBody> contacts;   ///< named contact points
   std::vector<LoopConstraint> loops;   ///< always-active constraints
@@ -125,6 +128,7 @@ struct ModelOptions {
   };
   std::vector<LoopSpec> loops;
   std::optional<Eigen::Vector3d> gravity_W;
+  std::map<std::string, double> home;  ///< joint (or base_*) name -> q_home value
 };
 Model buildModel(const std::string& urdf_xml, const ModelOptions& options,
                  const std::string& source_name);

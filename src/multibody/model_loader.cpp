@@ -292,6 +292,19 @@ class Builder {
       model_.damping(i) = s.damping;
       model_.q_rest(i) = s.rest;
     }
+    // Home configuration: zeros unless the model file lists a value.
+    model_.q_home = Eigen::VectorXd::Zero(n);
+    for (const auto& [j, value] : opt_.home) {
+      const int i = jointIndexOrFail(j, "home");
+      if (!std::isfinite(value)) fail(source_, "home: joint '" + j + "' needs a finite value");
+      if (value < model_.q_lower(i) || value > model_.q_upper(i)) {
+        std::ostringstream os;
+        os << "home: joint '" << j << "' value " << value << " is outside its limits [" << model_.q_lower(i)
+           << ", " << model_.q_upper(i) << "]";
+        fail(source_, os.str());
+      }
+      model_.q_home(i) = value;
+    }
     // Points and loop constraints.
     std::set<std::string> names;
     for (const auto& c : opt_.contacts) {
@@ -404,7 +417,7 @@ Model loadModel(const std::string& model_file) {
   }
   checkKeys(root,
             {"name", "urdf", "floating_base", "planar", "gravity", "actuated", "torque_limits", "springs",
-             "contacts", "loops", "description"},
+             "contacts", "loops", "home", "description"},
             model_file, "");
   if (!root["urdf"]) fail(model_file, "missing key 'urdf'");
   ModelOptions opt;
@@ -465,12 +478,22 @@ Model loadModel(const std::string& model_file) {
       opt.loops.push_back(l);
     }
   }
+  if (root["home"]) {
+    if (!root["home"].IsMap()) fail(model_file, "home: expected a mapping joint -> value");
+    for (const auto& kv : root["home"])
+      opt.home[kv.first.as<std::string>()] = getFinite(root["home"], kv.first.as<std::string>(), model_file, "home.");
+  }
   const fs::path urdf_path = fs::path(model_file).parent_path() / get<std::string>(root, "urdf", model_file, "");
   std::ifstream in(urdf_path);
   if (!in) fail(model_file, "urdf: cannot open '" + urdf_path.string() + "'");
   std::stringstream ss;
   ss << in.rdbuf();
-  Model m = buildModel(ss.str(), opt, urdf_path.string());
+  Model m;
+  try {
+    m = buildModel(ss.str(), opt, urdf_path.string());
+  } catch (const InputError& e) {  // keys such as home/springs come from the model file: name it too
+    fail(model_file, e.what());
+  }
   if (root["name"]) m.name = get<std::string>(root, "name", model_file, "");
   m.source = model_file;
   return m;
