@@ -1,0 +1,54 @@
+#pragma once
+// Central finite differences and a tolerance-stated matrix comparison for
+// checking exact (autodiff / implicit) derivatives.
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
+namespace dircon::multibody::testing {
+
+/// Default relative step: h_j = kFdStep · max(1, |z_j|). The central
+/// difference has truncation error O(h²) and round-off O(ε|g|/h) ≈ 1e-10|g|.
+constexpr double kFdStep = 1e-6;
+/// Default tolerance: |A_ij − F_ij| ≤ kFdTolerance · max(1, max|F|).
+constexpr double kFdTolerance = 1e-6;
+
+/// ∂g/∂z by central differences, column j = (g(z + h_j e_j) − g(z − h_j e_j)) / 2h_j.
+/// g: Eigen::VectorXd -> Eigen::VectorXd.
+template <class G>
+Eigen::MatrixXd centralDifference(const G& g, const Eigen::VectorXd& z, double rel_step = kFdStep) {
+  const Eigen::VectorXd g0 = g(z);
+  Eigen::MatrixXd D(g0.size(), z.size());
+  for (Eigen::Index j = 0; j < z.size(); ++j) {
+    const double h = rel_step * std::max(1.0, std::abs(z(j)));
+    Eigen::VectorXd zp = z, zm = z;
+    zp(j) += h;
+    zm(j) -= h;
+    D.col(j) = (g(zp) - g(zm)) / (2.0 * h);
+  }
+  return D;
+}
+
+/// Success iff `analytic` and `fd` have the same shape and
+/// max_ij |A_ij − F_ij| ≤ tol · max(1, max_ij |F_ij|). On failure the message
+/// names `what`, the worst entry and both values.
+inline ::testing::AssertionResult matricesAgree(const std::string& what, const Eigen::MatrixXd& analytic,
+                                                const Eigen::MatrixXd& fd, double tol = kFdTolerance) {
+  if (analytic.rows() != fd.rows() || analytic.cols() != fd.cols())
+    return ::testing::AssertionFailure() << what << ": shape " << analytic.rows() << "x" << analytic.cols()
+                                         << " vs finite-difference " << fd.rows() << "x" << fd.cols();
+  if (fd.size() == 0) return ::testing::AssertionSuccess();
+  if (!analytic.allFinite()) return ::testing::AssertionFailure() << what << ": non-finite analytic entry";
+  const double scale = std::max(1.0, fd.cwiseAbs().maxCoeff());
+  Eigen::Index i, j;
+  const double err = (analytic - fd).cwiseAbs().maxCoeff(&i, &j);
+  if (err <= tol * scale) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << what << ": entry (" << i << ", " << j << ") analytic " << analytic(i, j)
+                                       << " vs finite difference " << fd(i, j) << ", |error| " << err
+                                       << " > tol " << tol << " * scale " << scale;
+}
+
+}  // namespace dircon::multibody::testing
