@@ -40,13 +40,13 @@ struct NamedSet {
   ConstraintSet set;
 };
 
-/// Contact sets exercised per robot: loops only; the first contact; the first
+/// Contact sets exercised per robot: no contacts (loops only); the first contact; the first
 /// half of the contacts (one foot of a biped, when contacts are listed foot by
 /// foot); and all contacts (both feet toe+heel on a planar biped, the 8 sole
 /// corners of the 3D biped: rank-deficient J).
 inline std::vector<NamedSet> contactSets(const Model& model) {
   std::vector<NamedSet> sets;
-  sets.push_back({"loops_only", ConstraintSet{}});
+  sets.push_back({"no_contacts", ConstraintSet{}});  // loops stay active
   const int nc = static_cast<int>(model.contacts.size());
   auto firstK = [&](int k) {
     NamedSet s;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <map>
 
 #include "derivative_check.h"
 #include "multibody/derivatives.h"
@@ -110,6 +111,25 @@ TEST(Derivatives, ConstrainedDynamicsMatchesFiniteDifferences) {
     EXPECT_TRUE(matricesAgree("dlambda/dv", out.dlambda_dv, D.block(n, n, dl, n)));
     EXPECT_TRUE(matricesAgree("dlambda/du", out.dlambda_du, D.block(n, 2 * n, dl, m)));
   });
+}
+
+// The rank-deficient sets named in contactSets() really are rank-deficient,
+// so the least-norm λ path is what the comparison above exercised.
+TEST(Derivatives, RankDeficientSetsAreExercised) {
+  const std::map<std::string, std::pair<int, int>> expected = {  // robot -> (rows, rank) with all contacts
+      {"planar_biped", {8, 6}}, {"biped3d", {24, 12}}};
+  for (const auto& file : robotModelFiles()) {
+    const auto it = expected.find(robotName(file));
+    if (it == expected.end()) continue;
+    const Model model = loadModel(file);
+    const NamedSet all = contactSets(model).back();
+    std::mt19937 rng(caseSeed(it->first + "/rank"));
+    const SampleState s = sampleState(model, all.set, rng);
+    Data<double> d(model);
+    const auto r = constrainedForwardDynamics(model, d, all.set, s.q, s.v, s.u);
+    EXPECT_EQ(r.lambda.size(), it->second.first) << it->first;
+    EXPECT_EQ(r.rank, it->second.second) << it->first;
+  }
 }
 
 // The comparison must be able to fail: a derivative with one perturbed
