@@ -1,0 +1,1 @@
+dircon_add_test(test_robot_models test_robot_models.cpp LIBS dircon_multibody)
