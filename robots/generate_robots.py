@@ -410,7 +410,6 @@ def legs(robot, spatial, pelvis="pelvis", relaxed=False):
 
 
 ARM_CHAIN = ["clav", "scap", "uarm", "larm", "ufarm", "lfarm", "hand"]
-LEG_CHAIN = ["uglut", "lglut", "uleg", "lleg", "talus", "foot"]
 TORSO = ["mtorso", "utorso", "head"]
 PELVIS_LOCKED = ["pelvis", "ltorso", "l_uglut", "l_lglut", "r_uglut", "r_lglut"]
 
@@ -443,7 +442,7 @@ def stand(robot, leg_joints, knee=0.6):
     lo, hi = -0.8, 0.4
     if com_error(lo) * com_error(hi) > 0:
         raise RuntimeError(robot.name + ": cannot balance the standing pose")
-    for _ in range(200):
+    for _ in range(60):  # 1.2 rad / 2^60: converged to rounding
         mid = 0.5 * (lo + hi)
         if com_error(lo) * com_error(mid) <= 0:
             hi = mid
