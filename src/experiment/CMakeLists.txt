@@ -1,0 +1,39 @@
+# Experiment-matrix framework (config, registry, runner, provenance,
+# baselines) and the `dircon` command-line program.
+
+add_library(dircon_experiment
+  config.cpp run_context.cpp registry.cpp files.cpp provenance.cpp runner.cpp baseline.cpp cli.cpp)
+target_include_directories(dircon_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dircon_experiment PUBLIC dircon_multibody yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen)
+
+# Versions for provenance.json that no header states (see provenance.cpp).
+pkg_check_modules(DIRCON_URDFDOM_PC QUIET urdfdom)
+find_package(urdfdom_headers QUIET)
+target_compile_definitions(dircon_experiment PRIVATE
+  DIRCON_SOURCE_DIR="${DIRCON_SOURCE_DIR}"
+  DIRCON_SIMBODY_VERSION="${Simbody_VERSION}"
+  DIRCON_URDFDOM_VERSION="${DIRCON_URDFDOM_PC_VERSION}"
+  DIRCON_URDFDOM_HEADERS_VERSION="${urdfdom_headers_VERSION}"
+  DIRCON_YAMLCPP_VERSION="${yaml-cpp_VERSION}"
+  DIRCON_IPOPT_PKG_VERSION="${IPOPT_VERSION}"
+  DIRCON_COMPILER_ID="${CMAKE_CXX_COMPILER_ID}"
+  DIRCON_COMPILER_VERSION="${CMAKE_CXX_COMPILER_VERSION}"
+  DIRCON_BUILD_TYPE="$<CONFIG>")
+# Header-only version macros of Ipopt (coin/IpoptConfig.h) and SUNDIALS
+# (sundials/sundials_config.h): include paths only, no linking.
+target_include_directories(dircon_experiment PRIVATE
+  $<TARGET_PROPERTY:PkgConfig::IPOPT,INTERFACE_INCLUDE_DIRECTORIES>)
+
+# The CLI. Experiments plug in by adding src/experiment/<x>_experiment.cpp or
+# convergence_*.cpp; they are compiled into the executable itself (not a
+# static library) so their static registration objects are always linked.
+file(GLOB dircon_experiment_sources CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/*_experiment.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/convergence_*.cpp)
+add_executable(dircon main.cpp ${dircon_experiment_sources})
+target_link_libraries(dircon PRIVATE dircon_experiment)
+foreach(lib dircon_transcription dircon_reference)
+  if(TARGET ${lib})
+    target_link_libraries(dircon PRIVATE ${lib})
+  endif()
+endforeach()

@@ -1,0 +1,188 @@
+#include "experiment/baseline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "experiment/files.h"
+
+namespace dircon::experiment {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+double BaselineMetric::tolerance() const { return abs_tol + rel_tol * std::abs(value); }
+
+namespace {
+[[noreturn]] void fail(const fs::path& file, const std::string& path, const std::string& what) {
+  throw InputError(file.string() + ": " + path + ": " + what);
+}
+
+const json& member(const json& obj, const std::string& key, const fs::path& file, const std::string& path) {
+  if (!obj.contains(key)) fail(file, path + key, "missing required key");
+  return obj.at(key);
+}
+
+std::string stringAt(const json& obj, const std::string& key, const fs::path& file) {
+  const json& v = member(obj, key, file, "");
+  if (!v.is_string()) fail(file, key, "expected a string");
+  return v.get<std::string>();
+}
+
+double finiteNumber(const json& v, const fs::path& file, const std::string& path, bool non_negative) {
+  if (!v.is_number()) fail(file, path, std::string("expected a finite ") + (non_negative ? "non-negative " : "") + "number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x) || (non_negative && x < 0))
+    fail(file, path, std::string("expected a finite ") + (non_negative ? "non-negative " : "") + "number");
+  return x;
+}
+
+void checkKeys(const json& obj, const std::vector<std::string>& allowed, const fs::path& file, const std::string& path) {
+  if (!obj.is_object()) fail(file, path.empty() ? "(top level)" : path, "expected an object");
+  for (const auto& [k, v] : obj.items())
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      fail(file, path.empty() ? k : path + "." + k, "unknown key");
+}
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+}  // namespace
+
+Baseline readBaseline(const fs::path& file) {
+  const json j = readJsonFile(file, "the baseline file");
+  checkKeys(j, {"experiment", "tier", "metrics"}, file, "");
+  Baseline b;
+  b.experiment = stringAt(j, "experiment", file);
+  b.tier = stringAt(j, "tier", file);
+  const json& metrics = member(j, "metrics", file, "");
+  if (!metrics.is_object()) fail(file, "metrics", "expected an object of name -> {value, abs_tol, rel_tol}");
+  for (const auto& [name, m] : metrics.items()) {
+    const std::string path = "metrics." + name;
+    checkKeys(m, {"value", "abs_tol", "rel_tol"}, file, path);
+    BaselineMetric bm;
+    bm.value = finiteNumber(member(m, "value", file, path + "."), file, path + ".value", false);
+    bm.abs_tol = finiteNumber(member(m, "abs_tol", file, path + "."), file, path + ".abs_tol", true);
+    bm.rel_tol = finiteNumber(member(m, "rel_tol", file, path + "."), file, path + ".rel_tol", true);
+    b.metrics[name] = bm;
+  }
+  return b;
+}
+
+RunResults readResults(const fs::path& dir) {
+  RunResults r;
+  const fs::path mfile = dir / "metrics.json";
+  const json m = readJsonFile(mfile, "the metrics of a results directory");
+  if (!m.is_object()) fail(mfile, "(top level)", "expected an object of name -> number");
+  for (const auto& [name, v] : m.items()) r.metrics[name] = finiteNumber(v, mfile, name, false);
+  const fs::path pfile = dir / "provenance.json";
+  const json p = readJsonFile(pfile, "the provenance of a results directory");
+  r.experiment = stringAt(p, "experiment", pfile);
+  r.tier = stringAt(p, "tier", pfile);
+  const fs::path ffile = dir / "failures.json";
+  if (fs::exists(ffile)) {
+    const json f = readJsonFile(ffile, "the failures of a results directory");
+    if (!f.is_array()) fail(ffile, "(top level)", "expected a list");
+    for (size_t i = 0; i < f.size(); ++i) {
+      const std::string path = "[" + std::to_string(i) + "]";
+      if (!f[i].is_object() || !f[i].contains("name") || !f[i].contains("reason") || !f[i]["name"].is_string() ||
+          !f[i]["reason"].is_string())
+        fail(ffile, path, "expected {\"name\": string, \"reason\": string}");
+      r.failures[f[i]["name"].get<std::string>()] = f[i]["reason"].get<std::string>();
+    }
+  }
+  return r;
+}
+
+void writeBaseline(const Baseline& b, const fs::path& file) {
+  json metrics = json::object();
+  for (const auto& [name, m] : b.metrics)
+    metrics[name] = {{"value", m.value}, {"abs_tol", m.abs_tol}, {"rel_tol", m.rel_tol}};
+  const json j = {{"experiment", b.experiment}, {"tier", b.tier}, {"metrics", metrics}};
+  if (file.has_parent_path()) fs::create_directories(file.parent_path());
+  writeTextFileAtomic(file, j.dump(2) + "\n");
+}
+
+CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& b) {
+  CheckReport rep;
+  if (run.experiment != b.experiment)
+    rep.errors.push_back("baseline is for experiment '" + b.experiment + "', the run is '" + run.experiment + "'");
+  if (run.tier != b.tier)
+    rep.errors.push_back("baseline is for tier '" + b.tier + "', the run is tier '" + run.tier + "'");
+  for (const auto& [name, m] : b.metrics) {
+    CheckRow row;
+    row.name = name;
+    row.baseline = m.value;
+    row.tolerance = m.tolerance();
+    const auto it = run.metrics.find(name);
+    if (it != run.metrics.end()) {
+      row.got = it->second;
+      row.pass = std::abs(it->second - m.value) <= row.tolerance;
+    } else {
+      const auto f = run.failures.find(name);
+      row.note = f != run.failures.end() ? "sub-run failed: " + f->second : "missing from the run";
+    }
+    rep.rows.push_back(row);
+  }
+  for (const auto& [name, v] : run.metrics)
+    if (!b.metrics.count(name)) rep.warnings.push_back("metric '" + name + "' = " + num(v) + " is not in the baseline");
+  for (const auto& [name, reason] : run.failures)
+    if (!b.metrics.count(name)) rep.warnings.push_back("sub-run '" + name + "' failed: " + reason);
+  return rep;
+}
+
+bool CheckReport::passed() const {
+  if (!errors.empty()) return false;
+  return std::all_of(rows.begin(), rows.end(), [](const CheckRow& r) { return r.pass; });
+}
+
+std::string CheckReport::text() const {
+  size_t w = 6;
+  for (const auto& r : rows) w = std::max(w, r.name.size());
+  std::ostringstream os;
+  char line[512];
+  const auto emit = [&](const std::string& name, const std::string& a, const std::string& b, const std::string& d,
+                        const std::string& t, const std::string& s) {
+    std::snprintf(line, sizeof line, "%-*s  %17s  %17s  %12s  %12s  %s", static_cast<int>(w), name.c_str(), a.c_str(),
+                  b.c_str(), d.c_str(), t.c_str(), s.c_str());
+    os << line;
+  };
+  emit("metric", "baseline", "got", "|got-base|", "tolerance", "status");
+  os << "\n";
+  size_t failed = 0;
+  for (const auto& r : rows) {
+    failed += !r.pass;
+    emit(r.name, r.baseline ? num(*r.baseline) : "-", r.got ? num(*r.got) : "-",
+         r.got && r.baseline ? num(std::abs(*r.got - *r.baseline)) : "-", num(r.tolerance), r.pass ? "PASS" : "FAIL");
+    if (!r.note.empty()) os << "  (" << r.note << ")";
+    os << "\n";
+  }
+  for (const auto& e : errors) os << "ERROR: " << e << "\n";
+  for (const auto& wmsg : warnings) os << "warning: " << wmsg << "\n";
+  os << (passed() ? "PASS" : "FAIL") << ": " << rows.size() - failed << "/" << rows.size() << " metrics within tolerance";
+  if (!errors.empty()) os << ", " << errors.size() << " error(s)";
+  os << "\n";
+  return os.str();
+}
+
+Baseline makeBaseline(const RunResults& run, const std::optional<Baseline>& existing, double abs_tol, double rel_tol) {
+  Baseline b;
+  b.experiment = run.experiment;
+  b.tier = run.tier;
+  for (const auto& [name, v] : run.metrics) {
+    BaselineMetric m{v, abs_tol, rel_tol};
+    if (existing) {
+      const auto it = existing->metrics.find(name);
+      if (it != existing->metrics.end()) m.abs_tol = it->second.abs_tol, m.rel_tol = it->second.rel_tol;
+    }
+    b.metrics[name] = m;
+  }
+  return b;
+}
+
+}  // namespace dircon::experiment

@@ -1,0 +1,67 @@
+#pragma once
+// Regression baselines: a results directory's metrics.json compared, metric
+// by metric, with results/baselines/<name>.json:
+//   {"experiment": <kind>, "tier": <tier>,
+//    "metrics": {"<name>": {"value": v, "abs_tol": a, "rel_tol": r}, ...}}
+// A metric passes if |x - v| <= abs_tol + rel_tol * |v|. A baseline metric
+// missing from the run fails (with the failure reason if the run recorded
+// that sub-run as failed); metrics the baseline does not know are warnings.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dircon::experiment {
+
+struct BaselineMetric {
+  double value = 0;
+  double abs_tol = 0;
+  double rel_tol = 0;
+  double tolerance() const;  ///< abs_tol + rel_tol * |value|
+};
+
+struct Baseline {
+  std::string experiment;
+  std::string tier;
+  std::map<std::string, BaselineMetric> metrics;
+};
+
+/// What `dircon check` needs from a results directory.
+struct RunResults {
+  std::string experiment, tier;
+  std::map<std::string, double> metrics;
+  std::map<std::string, std::string> failures;  ///< sub-run name -> reason
+};
+
+/// Strict readers: InputError naming the file and key path.
+Baseline readBaseline(const std::filesystem::path& file);
+RunResults readResults(const std::filesystem::path& results_dir);
+/// Writes the baseline JSON atomically (temp file + rename).
+void writeBaseline(const Baseline& baseline, const std::filesystem::path& file);
+
+struct CheckRow {
+  std::string name;
+  std::optional<double> baseline, got;
+  double tolerance = 0;
+  bool pass = false;
+  std::string note;  ///< e.g. "missing from the run", "sub-run failed: ..."
+};
+
+struct CheckReport {
+  std::vector<CheckRow> rows;         ///< one per baseline metric, sorted by name
+  std::vector<std::string> errors;    ///< experiment/tier mismatches (failures)
+  std::vector<std::string> warnings;  ///< extra metrics, failed sub-runs without baseline
+  bool passed() const;
+  /// Aligned table: metric, baseline, got, |got-baseline|, tolerance, PASS/FAIL.
+  std::string text() const;
+};
+
+CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& baseline);
+
+/// A baseline from a run: value = the run's metric; tolerances from
+/// `existing` for metrics it has, else (abs_tol, rel_tol).
+Baseline makeBaseline(const RunResults& run, const std::optional<Baseline>& existing, double abs_tol,
+                      double rel_tol);
+
+}  // namespace dircon::experiment

@@ -1,0 +1,400 @@
+#include "experiment/config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace dircon::experiment {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string join(const std::vector<std::string>& items, const char* sep = ", ") {
+  std::string s;
+  for (const auto& i : items) s += (s.empty() ? "" : sep) + i;
+  return s;
+}
+
+/// Levenshtein distance, for "did you mean" hints on misspelt keys.
+size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string suggestion(const std::string& key, const std::vector<std::string>& allowed) {
+  std::string best;
+  size_t best_d = 3;  // suggest only close matches
+  for (const auto& a : allowed) {
+    const size_t d = editDistance(key, a);
+    if (d < best_d) best_d = d, best = a;
+  }
+  return best.empty() ? "" : "; did you mean '" + best + "'?";
+}
+
+bool isNull(const YAML::Node& n) { return !n.IsDefined() || n.IsNull(); }
+
+std::string shown(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "'" + n.Scalar() + "'";
+}
+
+/// Value conversion with messages "<file>: <path>: expected ..., got ...".
+struct Converter {
+  const std::string& file;
+  const std::string& robots_dir;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw InputError(file + ": " + path + ": " + what);
+  }
+  static const char* signWord(Sign s) {
+    return s == Sign::kPositive ? "positive " : s == Sign::kNonNegative ? "non-negative " : "";
+  }
+  static bool signOk(double v, Sign s) {
+    return s == Sign::kAny || (s == Sign::kPositive ? v > 0 : v >= 0);
+  }
+
+  double toDouble(const YAML::Node& n, const std::string& path, Sign s) const {
+    const std::string want = std::string("expected a finite ") + signWord(s) + "number";
+    double v = 0;
+    if (!n.IsScalar()) fail(path, want + ", got " + shown(n));
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(path, want + ", got " + shown(n));
+    }
+    if (!std::isfinite(v) || !signOk(v, s)) fail(path, want + ", got " + shown(n));
+    return v;
+  }
+  int toInt(const YAML::Node& n, const std::string& path, Sign s) const {
+    const std::string want = std::string("expected a ") + signWord(s) + "integer";
+    int v = 0;
+    if (!n.IsScalar()) fail(path, want + ", got " + shown(n));
+    try {
+      v = n.as<int>();
+    } catch (const YAML::Exception&) {
+      fail(path, want + ", got " + shown(n));
+    }
+    if (!signOk(v, s)) fail(path, want + ", got " + shown(n));
+    return v;
+  }
+  bool toBool(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "expected true or false, got " + shown(n));
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(path, "expected true or false, got " + shown(n));
+    }
+  }
+  std::string toString(const YAML::Node& n, const std::string& path,
+                       const std::vector<std::string>& choices = {}) const {
+    if (!n.IsScalar()) fail(path, "expected a string, got " + shown(n));
+    const std::string v = n.Scalar();
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), v) == choices.end())
+      fail(path, "expected one of " + join(choices) + "; got '" + v + "'");
+    return v;
+  }
+  std::string toRobot(const YAML::Node& n, const std::string& path) const {
+    const std::string v = toString(n, path);
+    const bool plain = !v.empty() && v.find('/') == std::string::npos && v != "." && v != "..";
+    if (!plain || !fs::is_regular_file(fs::path(robots_dir) / v / "model.yaml")) {
+      std::vector<std::string> known;
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(robots_dir, ec))
+        if (fs::is_regular_file(e.path() / "model.yaml")) known.push_back(e.path().filename().string());
+      std::sort(known.begin(), known.end());
+      fail(path, "unknown robot '" + v + "' (robots are the directories of " + robots_dir +
+                     " that contain a model.yaml: " + join(known) + ")");
+    }
+    return v;
+  }
+  template <class F>
+  auto toList(const YAML::Node& n, const std::string& path, const std::string& what, F element) const {
+    if (!n.IsSequence() || n.size() == 0) fail(path, "expected a non-empty list of " + what + ", got " + shown(n));
+    std::vector<decltype(element(n[0], path))> out;
+    for (size_t i = 0; i < n.size(); ++i) out.push_back(element(n[i], path + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+};
+
+/// Throws unless `n` is a mapping (or null = empty) whose keys are distinct strings.
+void checkMapping(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (isNull(n)) return;
+  if (!n.IsMap()) throw InputError(file + ": " + path + ": expected a mapping, got " + shown(n));
+  std::set<std::string> seen;
+  for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) throw InputError(file + ": " + path + ": keys must be plain strings");
+    if (!seen.insert(kv.first.Scalar()).second)
+      throw InputError(file + ": " + path + "." + kv.first.Scalar() + ": duplicate key");
+  }
+}
+
+}  // namespace
+
+// ------------------------------------------------------------- Config ----
+
+Config::Config(std::string file, std::vector<Layer> layers, std::string robots_dir)
+    : Config(std::make_shared<Shared>(Shared{std::move(file), std::move(robots_dir), {}, {}}), std::move(layers), "") {}
+
+Config::Config(std::shared_ptr<Shared> shared, std::vector<Layer> layers, std::string prefix)
+    : shared_(std::move(shared)), layers_(std::move(layers)), prefix_(std::move(prefix)) {
+  for (const auto& l : layers_) checkMapping(l.node, shared_->file, l.path);
+}
+
+void Config::fail(const std::string& path, const std::string& what) const {
+  throw InputError(shared_->file + ": " + path + ": " + what);
+}
+
+bool Config::has(const std::string& key) const {
+  for (const auto& l : layers_) {
+    const YAML::Node& n = l.node;
+    if (!isNull(n) && n[key].IsDefined()) return true;
+  }
+  return false;
+}
+
+std::vector<std::string> Config::keys() const {
+  std::set<std::string> all;
+  for (const auto& l : layers_)
+    if (!isNull(l.node))
+      for (const auto& kv : l.node) all.insert(kv.first.Scalar());
+  return {all.begin(), all.end()};
+}
+
+Config::Found Config::find(const std::string& key) const {
+  for (auto l = layers_.rbegin(); l != layers_.rend(); ++l) {
+    const YAML::Node& n = l->node;
+    if (!isNull(n) && n[key].IsDefined()) return {n[key], l->path + "." + key};
+  }
+  std::vector<std::string> where;
+  for (const auto& l : layers_) where.push_back(l.path);
+  fail(layers_.front().path + "." + key, "missing required key (set it under " + join(where, " or ") + ")");
+}
+
+Config::Found Config::use(const std::string& key) const {
+  Found f = find(key);
+  shared_->read.insert(canonical(key));
+  return f;
+}
+
+double Config::getDouble(const std::string& key, Sign sign) const {
+  const Found f = use(key);
+  return Converter{shared_->file, shared_->robots_dir}.toDouble(f.node, f.path, sign);
+}
+int Config::getInt(const std::string& key, Sign sign) const {
+  const Found f = use(key);
+  return Converter{shared_->file, shared_->robots_dir}.toInt(f.node, f.path, sign);
+}
+bool Config::getBool(const std::string& key) const {
+  const Found f = use(key);
+  return Converter{shared_->file, shared_->robots_dir}.toBool(f.node, f.path);
+}
+std::string Config::getString(const std::string& key) const {
+  const Found f = use(key);
+  return Converter{shared_->file, shared_->robots_dir}.toString(f.node, f.path);
+}
+std::string Config::getRobot(const std::string& key) const {
+  const Found f = use(key);
+  return Converter{shared_->file, shared_->robots_dir}.toRobot(f.node, f.path);
+}
+std::vector<double> Config::getDoubles(const std::string& key, Sign sign) const {
+  const Found f = use(key);
+  const Converter c{shared_->file, shared_->robots_dir};
+  return c.toList(f.node, f.path, std::string("finite ") + Converter::signWord(sign) + "numbers",
+                  [&](const YAML::Node& n, const std::string& p) { return c.toDouble(n, p, sign); });
+}
+std::vector<int> Config::getInts(const std::string& key, Sign sign) const {
+  const Found f = use(key);
+  const Converter c{shared_->file, shared_->robots_dir};
+  return c.toList(f.node, f.path, std::string(Converter::signWord(sign)) + "integers",
+                  [&](const YAML::Node& n, const std::string& p) { return c.toInt(n, p, sign); });
+}
+std::vector<std::string> Config::getStrings(const std::string& key) const {
+  const Found f = use(key);
+  const Converter c{shared_->file, shared_->robots_dir};
+  return c.toList(f.node, f.path, "strings",
+                  [&](const YAML::Node& n, const std::string& p) { return c.toString(n, p); });
+}
+std::vector<std::string> Config::getRobots(const std::string& key) const {
+  const Found f = use(key);
+  const Converter c{shared_->file, shared_->robots_dir};
+  return c.toList(f.node, f.path, "robot names",
+                  [&](const YAML::Node& n, const std::string& p) { return c.toRobot(n, p); });
+}
+
+Config Config::child(const std::string& key) const {
+  const Found top = find(key);
+  if (!isNull(top.node) && !top.node.IsMap()) fail(top.path, "expected a mapping, got " + shown(top.node));
+  // Highest layers first while they hold a mapping: a non-mapping below is replaced.
+  std::vector<Layer> sub;
+  for (auto l = layers_.rbegin(); l != layers_.rend(); ++l) {
+    const YAML::Node& n = l->node;
+    if (isNull(n) || !n[key].IsDefined()) continue;
+    if (!isNull(n[key]) && !n[key].IsMap()) break;
+    sub.insert(sub.begin(), Layer{n[key], l->path + "." + key});
+  }
+  return Config(shared_, std::move(sub), canonical(key) + ".");
+}
+
+std::vector<Config> Config::children(const std::string& key) const {
+  const Found f = find(key);
+  if (!f.node.IsSequence()) fail(f.path, "expected a list of mappings, got " + shown(f.node));
+  shared_->opened.insert(canonical(key));
+  std::vector<Config> out;
+  for (size_t i = 0; i < f.node.size(); ++i) {
+    const std::string idx = "[" + std::to_string(i) + "]";
+    if (!f.node[i].IsMap()) fail(f.path + idx, "expected a mapping, got " + shown(f.node[i]));
+    out.push_back(Config(shared_, {Layer{f.node[i], f.path + idx}}, canonical(key) + idx + "."));
+  }
+  return out;
+}
+
+std::string Config::robotModelFile(const std::string& robot) const {
+  return (fs::path(shared_->robots_dir) / robot / "model.yaml").string();
+}
+
+void Config::checkValue(const ParamSpec& s) const {
+  // Read through a probe that shares nothing with this Config's usage record.
+  const Config probe(std::make_shared<Shared>(*shared_), layers_, prefix_);
+  const auto checkChoice = [&](const std::string& v, const std::string& path) {
+    if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), v) == s.choices.end())
+      fail(path, "expected one of " + join(s.choices) + "; got '" + v + "'");
+  };
+  switch (s.type) {
+    case ParamType::kDouble: probe.getDouble(s.key, s.sign); break;
+    case ParamType::kInt: probe.getInt(s.key, s.sign); break;
+    case ParamType::kBool: probe.getBool(s.key); break;
+    case ParamType::kString: checkChoice(probe.getString(s.key), find(s.key).path); break;
+    case ParamType::kRobot: probe.getRobot(s.key); break;
+    case ParamType::kDoubles: probe.getDoubles(s.key, s.sign); break;
+    case ParamType::kInts: probe.getInts(s.key, s.sign); break;
+    case ParamType::kStrings: {
+      const auto values = probe.getStrings(s.key);
+      for (size_t i = 0; i < values.size(); ++i) checkChoice(values[i], find(s.key).path + "[" + std::to_string(i) + "]");
+      break;
+    }
+    case ParamType::kRobots: probe.getRobots(s.key); break;
+    case ParamType::kMap: {
+      const Config sub = probe.child(s.key);
+      if (!s.fields.empty()) sub.validate(s.fields, "'" + s.key + "'");
+      break;
+    }
+    case ParamType::kMapList:
+      for (const auto& item : probe.children(s.key))
+        if (!s.fields.empty()) item.validate(s.fields, "'" + s.key + "'");
+      break;
+  }
+}
+
+void Config::validate(const Schema& schema, const std::string& owner) const {
+  std::vector<std::string> allowed;
+  for (const auto& s : schema) allowed.push_back(s.key);
+  for (const auto& k : keys()) {
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      fail(find(k).path, "unknown key for " + owner + " (allowed: " + join(allowed) + ")" + suggestion(k, allowed));
+  }
+  for (const auto& s : schema) {
+    if (has(s.key)) checkValue(s);
+    else if (s.required) find(s.key);  // throws "missing required key"
+  }
+}
+
+void Config::checkAllUsed() const {
+  for (const auto& k : keys()) {
+    const std::string c = canonical(k);
+    if (shared_->read.count(c)) continue;
+    const Found f = find(k);
+    if (f.node.IsMap()) {
+      child(k).checkAllUsed();
+    } else if (f.node.IsSequence() && shared_->opened.count(c)) {
+      for (const auto& item : children(k)) item.checkAllUsed();
+    } else {
+      fail(f.path, "key was never read by the experiment, so it would have no effect on the results");
+    }
+  }
+}
+
+// ----------------------------------------------------- ExperimentFile ----
+
+ExperimentFile ExperimentFile::load(const std::string& path, const std::string& robots_dir) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the experiment file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), path, robots_dir);
+}
+
+ExperimentFile ExperimentFile::parse(const std::string& text, const std::string& path, const std::string& robots_dir) {
+  ExperimentFile f;
+  f.path_ = path;
+  f.text_ = text;
+  f.robots_dir_ = robots_dir;
+  f.name_ = fs::path(path).stem().string();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": malformed YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw InputError(path + ": expected a mapping with keys experiment, params, tiers");
+  checkMapping(root, path, "(top level)");
+  const std::vector<std::string> top = {"experiment", "description", "seed", "params", "tiers"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.Scalar();
+    if (std::find(top.begin(), top.end(), k) == top.end())
+      throw InputError(path + ": " + k + ": unknown top-level key (allowed: " + join(top) + ")" + suggestion(k, top));
+  }
+  const Converter c{path, robots_dir};
+  if (!root["experiment"]) throw InputError(path + ": experiment: missing required key (the experiment kind)");
+  f.kind_ = c.toString(root["experiment"], "experiment");
+  if (root["description"]) f.description_ = c.toString(root["description"], "description");
+  if (root["seed"]) {
+    if (!root["seed"].IsScalar() || root["seed"].Scalar().find('-') != std::string::npos)
+      c.fail("seed", "expected a non-negative integer, got " + shown(root["seed"]));
+    try {
+      f.seed_ = root["seed"].as<unsigned long long>();
+    } catch (const YAML::Exception&) {
+      c.fail("seed", "expected a non-negative integer, got " + shown(root["seed"]));
+    }
+    f.has_seed_ = true;
+  }
+  f.params_ = root["params"];
+  checkMapping(f.params_, path, "params");
+  f.tiers_ = root["tiers"];
+  if (!f.tiers_) throw InputError(path + ": tiers: missing required key (at least 'quick' and 'full')");
+  if (!f.tiers_.IsMap()) c.fail("tiers", "expected a mapping of tier name -> overrides, got " + shown(f.tiers_));
+  checkMapping(f.tiers_, path, "tiers");
+  for (const auto& t : {"quick", "full"})
+    if (!f.tiers_[t]) c.fail("tiers", std::string("missing tier '") + t + "' (every experiment has quick and full)");
+  for (const auto& kv : f.tiers_) checkMapping(kv.second, path, "tiers." + kv.first.Scalar());
+  return f;
+}
+
+std::vector<std::string> ExperimentFile::tierNames() const {
+  std::vector<std::string> names;
+  for (const auto& kv : tiers_) names.push_back(kv.first.Scalar());
+  return names;
+}
+
+Config ExperimentFile::tier(const std::string& tier) const {
+  if (!tiers_[tier])
+    throw InputError(path_ + ": tiers: no tier '" + tier + "' (available: " + join(tierNames()) + ")");
+  return Config(path_, {{params_, "params"}, {tiers_[tier], "tiers." + tier}}, robots_dir_);
+}
+
+}  // namespace dircon::experiment

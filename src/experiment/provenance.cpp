@@ -1,0 +1,161 @@
+#include "experiment/provenance.h"
+
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <thread>
+
+#include <Eigen/Core>
+#if __has_include(<coin/IpoptConfig.h>)
+#include <coin/IpoptConfig.h>
+#endif
+#if __has_include(<sundials/sundials_config.h>)
+#include <sundials/sundials_config.h>
+#endif
+
+// Versions CMake knows and the headers do not (see CMakeLists.txt).
+#ifndef DIRCON_SIMBODY_VERSION
+#define DIRCON_SIMBODY_VERSION "unknown"
+#endif
+#ifndef DIRCON_URDFDOM_VERSION
+#define DIRCON_URDFDOM_VERSION "unknown"
+#endif
+#ifndef DIRCON_URDFDOM_HEADERS_VERSION
+#define DIRCON_URDFDOM_HEADERS_VERSION "unknown"
+#endif
+#ifndef DIRCON_YAMLCPP_VERSION
+#define DIRCON_YAMLCPP_VERSION "unknown"
+#endif
+#ifndef DIRCON_IPOPT_PKG_VERSION
+#define DIRCON_IPOPT_PKG_VERSION "unknown"
+#endif
+#ifndef DIRCON_COMPILER_ID
+#define DIRCON_COMPILER_ID "unknown"
+#endif
+#ifndef DIRCON_COMPILER_VERSION
+#define DIRCON_COMPILER_VERSION __VERSION__
+#endif
+#ifndef DIRCON_BUILD_TYPE
+#define DIRCON_BUILD_TYPE "unknown"
+#endif
+
+namespace dircon::experiment {
+
+namespace {
+/// stdout of a shell command, trailing newline removed; "" on failure.
+std::string commandOutput(const std::string& cmd, bool* ok) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) {
+    *ok = false;
+    return out;
+  }
+  char buf[256];
+  while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  *ok = ::pclose(p) == 0;
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+nlohmann::json gitState(const std::string& source_dir) {
+  const std::string git = "git -C " + shellQuote(source_dir) + " ";
+  bool ok = false;
+  const std::string commit = commandOutput(git + "rev-parse HEAD 2>/dev/null", &ok);
+  if (!ok || commit.size() != 40) return {{"commit", "unknown"}, {"dirty", nullptr}};
+  const std::string status = commandOutput(git + "status --porcelain --untracked-files=no 2>/dev/null", &ok);
+  return {{"commit", commit}, {"dirty", ok ? nlohmann::json(!status.empty()) : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json dependencyVersions() {
+  nlohmann::json d;
+  d["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+               std::to_string(EIGEN_MINOR_VERSION);
+#ifdef IPOPT_VERSION
+  d["ipopt"] = IPOPT_VERSION;
+#else
+  d["ipopt"] = DIRCON_IPOPT_PKG_VERSION;
+#endif
+#ifdef SUNDIALS_VERSION
+  d["sundials"] = SUNDIALS_VERSION;
+#else
+  d["sundials"] = "unknown";
+#endif
+  d["simbody"] = DIRCON_SIMBODY_VERSION;
+  d["urdfdom"] = DIRCON_URDFDOM_VERSION;
+  d["urdfdom_headers"] = DIRCON_URDFDOM_HEADERS_VERSION;
+  d["yaml-cpp"] = DIRCON_YAMLCPP_VERSION;
+  d["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
+                       "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+  return d;
+}
+
+nlohmann::json buildInfo() {
+#ifdef NDEBUG
+  const bool ndebug = true;
+#else
+  const bool ndebug = false;
+#endif
+  return {{"compiler", {{"id", DIRCON_COMPILER_ID}, {"version", DIRCON_COMPILER_VERSION}}},
+          {"build_type", DIRCON_BUILD_TYPE},
+          {"ndebug", ndebug}};
+}
+
+nlohmann::json machineInfo() {
+  char host[256] = {0};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  std::string cpu = "unknown";
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) cpu = line.substr(line.find_first_not_of(" \t", colon + 1));
+      break;
+    }
+  }
+  struct utsname u {};
+  const std::string os = ::uname(&u) == 0 ? std::string(u.sysname) + " " + u.release : "unknown";
+  return {{"hostname", host[0] ? host : "unknown"},
+          {"cpu_model", cpu},
+          {"cores", std::thread::hardware_concurrency()},
+          {"os", os}};
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  ::gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+nlohmann::json collectProvenance(const RunInfo& run, const std::string& source_dir) {
+  nlohmann::json p;
+  p["experiment"] = run.kind;
+  p["name"] = run.name;
+  p["tier"] = run.tier;
+  p["seed"] = run.seed;
+  p["config_file"] = run.config_file;
+  p["config_text"] = run.config_text;
+  p["invocation"] = run.invocation;
+  p["wall_time_s"] = run.wall_time_s;
+  p["failures"] = run.failures;
+  p["date_utc"] = utcNow();
+  p["git"] = gitState(source_dir);
+  p["build"] = buildInfo();
+  p["dependencies"] = dependencyVersions();
+  p["machine"] = machineInfo();
+  return p;
+}
+
+}  // namespace dircon::experiment

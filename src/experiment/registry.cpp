@@ -1,0 +1,40 @@
+#include "experiment/registry.h"
+
+#include <cctype>
+
+#include "common/error.h"
+
+namespace dircon::experiment {
+
+Registry& Registry::global() {
+  static Registry registry;
+  return registry;
+}
+
+void Registry::add(Experiment e) {
+  bool plain = !e.kind.empty();
+  for (char c : e.kind) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!plain) throw ArgumentError("Registry::add: experiment kind '" + e.kind + "' is not a plain identifier");
+  if (!e.run) throw ArgumentError("Registry::add: experiment '" + e.kind + "' has no function");
+  const std::string kind = e.kind;
+  if (!experiments_.emplace(kind, std::move(e)).second)
+    throw ArgumentError("Registry::add: experiment '" + kind + "' is registered twice");
+}
+
+const Experiment* Registry::find(const std::string& kind) const {
+  const auto it = experiments_.find(kind);
+  return it == experiments_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> Registry::kinds() const {
+  std::vector<std::string> k;
+  for (const auto& [name, e] : experiments_) k.push_back(name);
+  return k;
+}
+
+bool registerExperiment(const std::string& kind, Schema schema, ExperimentFn fn) {
+  Registry::global().add(Experiment{kind, std::move(schema), std::move(fn)});
+  return true;
+}
+
+}  // namespace dircon::experiment

@@ -1,0 +1,217 @@
+// Runner: results layout, atomic writing, seeding, provenance, CLI errors.
+#include "experiment/runner.h"
+
+#include <regex>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "experiment/cli.h"
+#include "experiment/files.h"
+#include "test_util.h"
+
+using namespace dircon::experiment;
+using namespace dircon::experiment::testing;
+using nlohmann::json;
+
+namespace {
+RunOptions options(const ScratchDir& dir, const fs::path& config, std::string tier = "quick") {
+  RunOptions o;
+  o.config_path = config.string();
+  o.tier = std::move(tier);
+  o.out_dir = (dir.path() / "results").string();
+  return o;
+}
+
+/// Names in `dir` (including hidden ones), sorted.
+std::vector<std::string> listDir(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (fs::exists(dir))
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+json readJson(const fs::path& p) { return readJsonFile(p, "test file"); }
+}  // namespace
+
+TEST(Runner, WritesMetricsTablesFailuresAndLog) {
+  ScratchDir dir;
+  const Registry reg = toyRegistry();
+  std::ostringstream out;
+  const RunSummary s = runExperiment(options(dir, dir.write("toy_run.yaml", toyConfig())), reg, out);
+  EXPECT_EQ(s.results_dir, dir.path() / "results" / "toy_run");
+  EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{"toy_run"});  // no staging dir left
+  EXPECT_EQ(listDir(s.results_dir),
+            (std::vector<std::string>{"failures.json", "log.txt", "metrics.json", "provenance.json", "sweep.csv"}));
+  const json m = readJson(s.results_dir / "metrics.json");
+  // error = amplitude h^2 = 2 / 16 for N = 4, exactly representable.
+  EXPECT_EQ(m.at("pendulum.dircon.error.N=4").get<double>(), 0.125);
+  EXPECT_EQ(m.at("toy.solver.tol").get<double>(), 1e-8);
+  EXPECT_FALSE(m.contains("pendulum.dircon.error.N=1000"));  // failed sub-run: not a result
+  for (const auto& [k, v] : m.items()) EXPECT_TRUE(v.is_number()) << k;
+  const json f = readJson(s.results_dir / "failures.json");
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0]["name"], "pendulum.dircon.error.N=1000");
+  EXPECT_EQ(f[0]["reason"], "solver failed");
+  const std::string csv = readTextFile(s.results_dir / "sweep.csv", "csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "system,method,N,h,error,status");
+  EXPECT_NE(csv.find("pendulum,dircon,4,0.25,0.125,ok\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("pendulum,dircon,1000,0.001,nan,solver failed\n"), std::string::npos) << csv;
+  EXPECT_NE(readTextFile(s.results_dir / "log.txt", "log").find("FAILED pendulum.dircon.error.N=1000"), std::string::npos);
+  EXPECT_NE(out.str().find("seed 42 (config)"), std::string::npos) << out.str();
+  EXPECT_EQ(s.failures, 1u);
+}
+
+TEST(Runner, ExperimentThrowingMidwayLeavesNothingAndKeepsOldResults) {
+  ScratchDir dir;
+  const Registry reg = toyRegistry();
+  std::ostringstream out;
+  // First a crash with no previous results: nothing at all remains.
+  const fs::path crash = dir.write("toy_run.yaml", toyConfig("  throw_midway: true\n"));
+  EXPECT_THROW(runExperiment(options(dir, crash), reg, out), std::runtime_error);
+  EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{});
+  // Then a good run, then a crash: the good results survive untouched.
+  const fs::path good = dir.write("toy_run.yaml", toyConfig());
+  const RunSummary s = runExperiment(options(dir, good), reg, out);
+  const std::string before = readTextFile(s.results_dir / "metrics.json", "metrics");
+  dir.write("toy_run.yaml", toyConfig("  throw_midway: true\n"));
+  EXPECT_THROW(runExperiment(options(dir, crash), reg, out), std::runtime_error);
+  EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{"toy_run"});
+  EXPECT_EQ(readTextFile(s.results_dir / "metrics.json", "metrics"), before);
+  EXPECT_EQ(readJson(s.results_dir / "provenance.json")["config_text"], toyConfig());
+}
+
+TEST(Runner, RerunReplacesResultsAtomically) {
+  ScratchDir dir;
+  const Registry reg = toyRegistry();
+  std::ostringstream out;
+  const fs::path cfg = dir.write("toy_run.yaml", toyConfig());
+  runExperiment(options(dir, cfg), reg, out);
+  const RunSummary s = runExperiment(options(dir, cfg, "full"), reg, out);
+  EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{"toy_run"});
+  EXPECT_EQ(readJson(s.results_dir / "provenance.json")["tier"], "full");
+  EXPECT_TRUE(readJson(s.results_dir / "metrics.json").contains("pendulum.dircon.error.N=16"));
+}
+
+TEST(Runner, ConfigErrorsAndUnreadKeysWriteNothing) {
+  ScratchDir dir;
+  const Registry reg = toyRegistry();
+  std::ostringstream out;
+  const fs::path typo = dir.write("a.yaml", toyConfig() + "  paper:\n    amplitud: 3\n");
+  expectThrowWith([&] { runExperiment(options(dir, typo), reg, out); },
+                  {typo.string() + ": tiers.paper.amplitud: unknown key for experiment 'toy'"});
+  const fs::path unread = dir.write("b.yaml", toyConfig("  unused_option: x\n"));
+  expectThrowWith([&] { runExperiment(options(dir, unread), reg, out); }, {"params.unused_option: key was never read"});
+  const fs::path kind = dir.write("c.yaml", "experiment: nope\ntiers: {quick: {}, full: {}}\n");
+  expectThrowWith([&] { runExperiment(options(dir, kind), reg, out); },
+                  {"c.yaml: experiment: unknown experiment kind 'nope' (registered: toy)"});
+  expectThrowWith([&] { runExperiment(options(dir, dir.path() / "missing.yaml"), reg, out); },
+                  {"missing.yaml: cannot open the experiment file"});
+  EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{});
+}
+
+TEST(Runner, NonFiniteResultsAreRejectedUnlessMarkedFailed) {
+  ScratchDir dir;
+  std::ostringstream out;
+  RunContext ctx("n", "quick", 1, dir.path(), out);
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.metric("a.b", std::nan("")); }, {"metric 'a.b'", "not finite"});
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.metric("bad name", 1); }, {"invalid name"});
+  ctx.metric("a.b", 1);
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.metric("a.b", 2); }, {"recorded twice"});
+  ctx.fail("a.c", "diverged");
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.metric("a.c", 2); }, {"already recorded as failed"});
+  Table& t = ctx.table("t", {"x", "status"});
+  expectThrowWith<dircon::ArgumentError>([&] { t.addRow({INFINITY, "ok"}); }, {"table 't' row 0: column 'x' is not finite"});
+  expectThrowWith<dircon::ArgumentError>([&] { t.addRow({1.0}); }, {"has 1 cells, expected 2"});
+  t.addRow({INFINITY, "diverged"});
+  EXPECT_EQ(t.rowCount(), 1u);
+  Table& u = ctx.table("u", {"x"});  // no status column: never a NaN
+  expectThrowWith<dircon::ArgumentError>([&] { u.addRow({std::nan("")}); }, {"not finite"});
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.table("t", {"y"}); }, {"created twice"});
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.table("metrics", {"y"}); }, {"reserved"});
+}
+
+TEST(Runner, SeedComesFromCommandLineThenConfigAndDrivesTheRng) {
+  ScratchDir dir;
+  const Registry reg = toyRegistry();
+  std::ostringstream out;
+  const fs::path cfg = dir.write("toy_run.yaml", toyConfig());
+  const auto randomOf = [&](std::optional<std::uint64_t> seed) {
+    RunOptions o = options(dir, cfg);
+    o.seed = seed;
+    const RunSummary s = runExperiment(o, reg, out);
+    EXPECT_EQ(readJson(s.results_dir / "provenance.json")["seed"].get<std::uint64_t>(), seed ? *seed : 42u);
+    return readJson(s.results_dir / "metrics.json")["toy.random"].get<double>();
+  };
+  const double config_seed = randomOf(std::nullopt);
+  const double seed7 = randomOf(7);
+  std::cout << "seeds used: 42 (config), 7 (command line)\n";
+  std::mt19937_64 rng42(42);
+  EXPECT_EQ(config_seed, std::uniform_real_distribution<double>(0, 1)(rng42));
+  EXPECT_EQ(seed7, randomOf(7));
+  EXPECT_NE(seed7, config_seed);
+  EXPECT_NE(out.str().find("seed 7 (command line)"), std::string::npos);
+}
+
+TEST(Provenance, HasEveryField) {
+  ScratchDir dir;
+  const Registry reg = toyRegistry();
+  std::ostringstream out;
+  RunOptions o = options(dir, dir.write("toy_run.yaml", toyConfig()));
+  o.invocation = "dircon run toy_run.yaml";
+  const json p = readJson(runExperiment(o, reg, out).results_dir / "provenance.json");
+  EXPECT_EQ(p["experiment"], "toy");
+  EXPECT_EQ(p["name"], "toy_run");
+  EXPECT_EQ(p["tier"], "quick");
+  EXPECT_EQ(p["seed"], 42);
+  EXPECT_EQ(p["config_text"], toyConfig());
+  EXPECT_EQ(p["invocation"], "dircon run toy_run.yaml");
+  EXPECT_EQ(p["failures"], 1);
+  EXPECT_GE(p["wall_time_s"].get<double>(), 0.0);
+  EXPECT_TRUE(std::regex_match(p["date_utc"].get<std::string>(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")));
+  // The suite is built from a git checkout.
+  EXPECT_TRUE(std::regex_match(p["git"]["commit"].get<std::string>(), std::regex("[0-9a-f]{40}"))) << p["git"];
+  EXPECT_TRUE(p["git"]["dirty"].is_boolean());
+  EXPECT_FALSE(p["build"]["compiler"]["id"].get<std::string>().empty());
+  EXPECT_FALSE(p["build"]["compiler"]["version"].get<std::string>().empty());
+  EXPECT_FALSE(p["build"]["build_type"].get<std::string>().empty());
+  const std::regex version(R"(\d+\.\d+(\.\d+)?.*)");
+  for (const char* dep : {"eigen", "ipopt", "sundials", "simbody", "urdfdom", "yaml-cpp", "nlohmann_json"})
+    EXPECT_TRUE(p["dependencies"].contains(dep) && std::regex_match(p["dependencies"][dep].get<std::string>(), version))
+        << dep << ": " << p["dependencies"];
+  EXPECT_FALSE(p["machine"]["hostname"].get<std::string>().empty());
+  EXPECT_NE(p["machine"]["cpu_model"].get<std::string>(), "");
+  EXPECT_GE(p["machine"]["cores"].get<int>(), 1);
+  std::cout << p["dependencies"].dump() << "\n" << p["machine"].dump() << "\n";
+}
+
+TEST(Cli, UsageErrorsAreClear) {
+  const Registry reg = toyRegistry();
+  const auto run = [&](const std::vector<std::string>& args, std::string* err_text) {
+    std::ostringstream out, err;
+    const int rc = runCli(args, reg, out, err);
+    *err_text = err.str();
+    return rc;
+  };
+  std::string err;
+  EXPECT_EQ(run({"run", "x.yaml", "--bogus", "3"}, &err), 2);
+  EXPECT_NE(err.find("dircon run: unknown option '--bogus'"), std::string::npos) << err;
+  EXPECT_NE(err.find("usage:"), std::string::npos);
+  EXPECT_EQ(run({"run", "x.yaml", "--seed", "-4"}, &err), 2);
+  EXPECT_NE(err.find("--seed: expected a non-negative integer, got '-4'"), std::string::npos) << err;
+  EXPECT_EQ(run({"run", "x.yaml", "--tier"}, &err), 2);
+  EXPECT_NE(err.find("option --tier needs a value"), std::string::npos) << err;
+  EXPECT_EQ(run({"run"}, &err), 2);
+  EXPECT_NE(err.find("missing <config.yaml>"), std::string::npos) << err;
+  EXPECT_EQ(run({"check", "dir"}, &err), 2);
+  EXPECT_NE(err.find("missing required option --baseline"), std::string::npos) << err;
+  EXPECT_EQ(run({"frobnicate"}, &err), 2);
+  EXPECT_NE(err.find("unknown command 'frobnicate'"), std::string::npos) << err;
+  EXPECT_EQ(run({"baseline", "d", "--out", "b.json", "--rel-tol", "nan"}, &err), 2);
+  EXPECT_NE(err.find("--rel-tol: expected a finite non-negative number"), std::string::npos) << err;
+  // Input errors (not usage errors) exit 1 with the message, no usage text.
+  EXPECT_EQ(run({"run", "/nonexistent/x.yaml"}, &err), 1);
+  EXPECT_NE(err.find("/nonexistent/x.yaml: cannot open the experiment file"), std::string::npos) << err;
+  EXPECT_EQ(err.find("usage:"), std::string::npos);
+}
