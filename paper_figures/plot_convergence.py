@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""Error-vs-step-size figure of the convergence-order experiment.
+
+Reads the table convergence.csv written by `dircon run experiments/<...>.yaml`
+(columns system, method, N, h, final_state_error, max_state_error,
+force_error, phi_knot, phi_colloc, psi_knot, psi_colloc and optionally
+status) and draws, log-log, the chosen error against the knot spacing h:
+one panel per system, one line per method, with reference slopes h^1 and
+h^3 (the orders expected of constraint-violating vs. DIRCON-style
+transcriptions). Rows whose status is not "ok" are failed sub-runs and are
+skipped (and counted on stderr); so are non-positive or non-finite errors,
+which a log axis cannot show.
+
+usage: /usr/bin/python3 plot_convergence.py results/<name>/convergence.csv out.png
+           [--error final_state_error] [--no-pdf]
+Writes out.png and, unless --no-pdf, out.pdf next to it.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+from collections import OrderedDict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
+
+REQUIRED = ["system", "method", "N", "h", "final_state_error", "max_state_error", "force_error",
+            "phi_knot", "phi_colloc", "psi_knot", "psi_colloc"]
+ERROR_COLUMNS = REQUIRED[4:]
+REFERENCE_ORDERS = (1, 3)
+
+
+def read_table(path, error_column):
+    """Returns {system: {method: [(h, error), ...] sorted by h}} and the number of skipped rows."""
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in REQUIRED if c not in (reader.fieldnames or [])]
+        if missing:
+            raise ValueError(f"{path}: missing column(s) {', '.join(missing)}")
+        data = OrderedDict()
+        skipped = 0
+        for line, row in enumerate(reader, start=2):
+            if row.get("status", "ok") != "ok":
+                skipped += 1
+                continue
+            try:
+                h, err = float(row["h"]), float(row[error_column])
+            except ValueError as e:
+                raise ValueError(f"{path}:{line}: {e}") from None
+            if not (math.isfinite(h) and math.isfinite(err) and h > 0 and err > 0):
+                skipped += 1
+                continue
+            data.setdefault(row["system"], OrderedDict()).setdefault(row["method"], []).append((h, err))
+    for methods in data.values():
+        for points in methods.values():
+            points.sort()
+    return data, skipped
+
+
+def reference_slopes(ax, points):
+    """Draws C h^p for p in REFERENCE_ORDERS through the geometric centre of `points`."""
+    hs = [h for h, _ in points]
+    errs = [e for _, e in points]
+    h_lo, h_hi = min(hs), max(hs)
+    if h_hi <= h_lo:
+        return
+    log_h0 = sum(math.log(h) for h in hs) / len(hs)
+    log_e0 = sum(math.log(e) for e in errs) / len(errs)
+    for p, style in zip(REFERENCE_ORDERS, (":", "--")):
+        c = math.exp(log_e0 - p * log_h0)
+        ax.plot([h_lo, h_hi], [c * h_lo ** p, c * h_hi ** p], style, color="0.45", linewidth=1,
+                label=f"$O(h^{p})$")
+
+
+def plot(data, error_column, out_png, pdf=True):
+    if not data:
+        raise ValueError("no successful rows to plot")
+    n = len(data)
+    fig, axes = plt.subplots(1, n, figsize=(4.0 * n, 3.6), squeeze=False)
+    for ax, (system, methods) in zip(axes[0], data.items()):
+        all_points = []
+        for method, points in methods.items():
+            ax.loglog([h for h, _ in points], [e for _, e in points], "o-", markersize=4, label=method)
+            all_points += points
+        reference_slopes(ax, all_points)
+        ax.set_title(system)
+        ax.xaxis.set_minor_formatter(NullFormatter())  # minor labels overlap on short ranges
+        ax.set_xlabel("knot spacing $h$ [s]")
+        ax.grid(True, which="both", linewidth=0.3)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel(error_column.replace("_", " "))
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=150)
+    if pdf:
+        fig.savefig(os.path.splitext(out_png)[0] + ".pdf")
+    plt.close(fig)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("csv", help="convergence.csv from a results directory")
+    ap.add_argument("out", help="output PNG path (a PDF is written next to it)")
+    ap.add_argument("--error", default="final_state_error", choices=ERROR_COLUMNS, help="column to plot")
+    ap.add_argument("--no-pdf", action="store_true", help="write only the PNG")
+    args = ap.parse_args(argv)
+    try:
+        data, skipped = read_table(args.csv, args.error)
+        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+        plot(data, args.error, args.out, pdf=not args.no_pdf)
+    except (OSError, ValueError) as e:
+        print(f"plot_convergence.py: error: {e}", file=sys.stderr)
+        return 1
+    if skipped:
+        print(f"plot_convergence.py: skipped {skipped} failed or non-positive row(s)", file=sys.stderr)
+    print(f"wrote {args.out}" + ("" if args.no_pdf else " and " + os.path.splitext(args.out)[0] + ".pdf"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
