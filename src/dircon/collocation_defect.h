@@ -1,0 +1,175 @@
+#pragma once
+// The collocation defects between two knots, k and k+1:
+//
+//  * DIRCON's projected Hermite–Simpson defect, paper eq. (8):
+//      ḡ = ẋ_s(t_k + h/2) − [ v_c + J(q_c)ᵀ γ̄ ;  f̄(x_c, u_c, λ̄) ]
+//    with the cubic Hermite spline through (x_k, ẋ_k), (x_{k+1}, ẋ_{k+1}),
+//      ẋ_k = [v_k ; f̄(x_k, u_k, λ_k)]                          (eq. 2)
+//      x_c = ½(x_k + x_{k+1}) + h/8 (ẋ_k − ẋ_{k+1})
+//      ẋ_s(t_k + h/2) = 3/(2h) (x_{k+1} − x_k) − ¼(ẋ_k + ẋ_{k+1})
+//      u_c = ½(u_k + u_{k+1})   (first-order hold).
+//    λ̄ (force) and γ̄ (velocity correction) are the collocation-point slack
+//    variables that project the spline slope onto the manifold (Fig. 4).
+//  * without γ̄: classical Hermite–Simpson, eq. (6), used by the naive and the
+//    Baumgarte baselines (λ̄ is then pinned by an acceleration constraint);
+//  * backward Euler: x_{k+1} − x_k − h [v_{k+1} ; f̄(x_{k+1}, u_{k+1}, λ_{k+1})].
+//
+// Local variables, in order: x_k (2n), u_k (m), λ_k (d), x_{k+1}, u_{k+1},
+// λ_{k+1}, λ̄ (d), γ̄ (d, DIRCON only), h (1, if the time step is free).
+// Rows: 2n.
+#include "dircon/term.h"
+#include "dircon/workspace.h"
+#include "multibody/dynamics.h"
+
+namespace dircon::transcription {
+
+enum class DefectKind {
+  kDircon,           ///< eq. (8): λ̄ and γ̄
+  kHermiteSimpson,   ///< eq. (6): λ̄ only
+  kBackwardEuler,    ///< first order, implicit in x_{k+1}
+};
+
+/// Hermite–Simpson midpoint state x_c and spline slope ẋ_s(t_k + h/2).
+template <class S, class D1, class D2, class D3, class D4>
+void hermiteMidpoint(const Eigen::MatrixBase<D1>& x0, const Eigen::MatrixBase<D2>& xdot0,
+                     const Eigen::MatrixBase<D3>& x1, const Eigen::MatrixBase<D4>& xdot1, const S& h,
+                     multibody::VecX<S>& x_c, multibody::VecX<S>& xdot_c) {
+  x_c = 0.5 * (x0 + x1) + (h / 8.0) * (xdot0 - xdot1);
+  xdot_c = (1.5 / h) * (x1 - x0) - 0.25 * (xdot0 + xdot1);
+}
+
+/// The Hermite–Simpson segment from the local variables laid out as in
+/// CollocationDefect (x_k, u_k, λ_k, x_{k+1}, u_{k+1}, λ_{k+1}, ...): knot
+/// slopes from f̄ (eq. 2), then the midpoint state x_c, the spline slope there
+/// and the first-order-hold input u_c.
+template <class S>
+void hermiteSegment(const multibody::Model& model, const multibody::ConstraintSet& set, multibody::Data<S>& data,
+                    const multibody::VecX<S>& z, const S& h, multibody::VecX<S>& x_c, multibody::VecX<S>& xdot_c,
+                    multibody::VecX<S>& u_c) {
+  const int n = model.nv(), m = model.nu(), d = multibody::constraintRows(model, set);
+  const int K = 2 * n + m + d;
+  const auto x0 = z.segment(0, 2 * n);
+  const auto x1 = z.segment(K, 2 * n);
+  const auto u0 = z.segment(2 * n, m);
+  const auto u1 = z.segment(K + 2 * n, m);
+  multibody::VecX<S> xd0(2 * n), xd1(2 * n);
+  xd0.head(n) = x0.tail(n);
+  xd0.tail(n) = multibody::forwardDynamics(model, data, set, x0.head(n), x0.tail(n), u0, z.segment(2 * n + m, d));
+  xd1.head(n) = x1.tail(n);
+  xd1.tail(n) =
+      multibody::forwardDynamics(model, data, set, x1.head(n), x1.tail(n), u1, z.segment(K + 2 * n + m, d));
+  hermiteMidpoint<S>(x0, xd0, x1, xd1, h, x_c, xdot_c);
+  u_c = 0.5 * (u0 + u1);
+}
+
+class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
+ public:
+  /// `h_fixed` is used when `free_time_step` is false.
+  CollocationDefect(const multibody::Model& model, const multibody::ConstraintSet& set, DefectKind kind,
+                    bool free_time_step, double h_fixed)
+      : model_(model), set_(set), kind_(kind), free_h_(free_time_step), h_(h_fixed), ws_(model),
+        n_(model.nv()), m_(model.nu()), d_(multibody::constraintRows(model, set)) {}
+
+  std::string name() const override {
+    switch (kind_) {
+      case DefectKind::kDircon: return "dircon_defect";
+      case DefectKind::kHermiteSimpson: return "hermite_simpson_defect";
+      case DefectKind::kBackwardEuler: return "backward_euler_defect";
+    }
+    return "defect";
+  }
+  int rows() const override { return 2 * n_; }
+  int vars() const override { return 2 * knotVars() + numSlack() + (free_h_ ? 1 : 0); }
+  int knotVars() const { return 2 * n_ + m_ + d_; }
+  int numSlack() const {
+    return kind_ == DefectKind::kDircon ? 2 * d_ : kind_ == DefectKind::kHermiteSimpson ? d_ : 0;
+  }
+
+  template <class S>
+  void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
+    using multibody::VecX;
+    const int K = knotVars();
+    const S h = free_h_ ? z(z.size() - 1) : S(h_);
+    auto& data = ws_.get<S>();
+    out.resize(2 * n_);
+    if (kind_ == DefectKind::kBackwardEuler) {
+      const auto x0 = z.segment(0, 2 * n_);
+      const auto x1 = z.segment(K, 2 * n_);
+      const VecX<S> a1 = multibody::forwardDynamics(model_, data, set_, x1.head(n_), x1.tail(n_),
+                                                    z.segment(K + 2 * n_, m_), z.segment(K + 2 * n_ + m_, d_));
+      out.head(n_) = x1.head(n_) - x0.head(n_) - h * x1.tail(n_);
+      out.tail(n_) = x1.tail(n_) - x0.tail(n_) - h * a1;
+      return;
+    }
+    VecX<S> xc, xdc, uc;
+    hermiteSegment(model_, set_, data, z, h, xc, xdc, uc);
+    const auto lc = z.segment(2 * K, d_);
+    const VecX<S> ac = multibody::forwardDynamics(model_, data, set_, xc.head(n_), xc.tail(n_), uc, lc);
+    out.head(n_) = xdc.head(n_) - xc.tail(n_);
+    out.tail(n_) = xdc.tail(n_) - ac;
+    if (kind_ == DefectKind::kDircon && d_ > 0) {
+      // Velocity correction J(q_c)ᵀ γ̄ (kinematics at q_c are current in `data`).
+      multibody::MatX<S> Jc;
+      multibody::constraintKinematics<S>(model_, data, set_, nullptr, &Jc, nullptr);
+      out.head(n_) -= Jc.transpose() * z.segment(2 * K + d_, d_);
+    }
+  }
+
+ private:
+  const multibody::Model& model_;
+  multibody::ConstraintSet set_;
+  DefectKind kind_;
+  bool free_h_;
+  double h_;
+  Workspace ws_;
+  int n_, m_, d_;
+};
+
+/// Acceleration constraint at the collocation point, for the baselines that
+/// pin λ̄ by it instead of projecting (naive Hermite–Simpson, Baumgarte):
+///   α(x_c, u_c, λ̄) + 2a ψ(x_c) + a² (φ(q_c) − φ_target) = 0  on `rows`,
+/// a = 0 for the naive formulation. Local variables as CollocationDefect of
+/// kind kHermiteSimpson: x_k, u_k, λ_k, x_{k+1}, u_{k+1}, λ_{k+1}, λ̄ [, h].
+class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
+ public:
+  MidpointAcceleration(const multibody::Model& model, const multibody::ConstraintSet& set, std::vector<int> rows,
+                       std::vector<double> phi_target, double baumgarte_rate, bool free_time_step, double h_fixed)
+      : model_(model), set_(set), rows_(std::move(rows)), target_(std::move(phi_target)), a_(baumgarte_rate),
+        free_h_(free_time_step), h_(h_fixed), ws_(model), n_(model.nv()), m_(model.nu()),
+        d_(multibody::constraintRows(model, set)) {}
+  std::string name() const override { return "midpoint_acceleration"; }
+  int rows() const override { return static_cast<int>(rows_.size()); }
+  int vars() const override { return 2 * (2 * n_ + m_ + d_) + d_ + (free_h_ ? 1 : 0); }
+  template <class S>
+  void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
+    const int K = 2 * n_ + m_ + d_;
+    const S h = free_h_ ? z(z.size() - 1) : S(h_);
+    auto& data = ws_.get<S>();
+    multibody::VecX<S> xc, xdc, uc;
+    hermiteSegment(model_, set_, data, z, h, xc, xdc, uc);
+    const multibody::VecX<S> ac =
+        multibody::forwardDynamics(model_, data, set_, xc.head(n_), xc.tail(n_), uc, z.segment(2 * K, d_));
+    multibody::VecX<S> phi, Jdotv;
+    multibody::MatX<S> J;
+    multibody::constraintKinematics<S>(model_, data, set_, &phi, &J, &Jdotv);
+    out.resize(rows());
+    for (int i = 0; i < rows(); ++i) {
+      const int r = rows_[i];
+      out(i) = Jdotv(r) + J.row(r).dot(ac);
+      if (a_ > 0.0) out(i) += 2.0 * a_ * J.row(r).dot(xc.tail(n_)) + a_ * a_ * (phi(r) - target_[i]);
+    }
+  }
+
+ private:
+  const multibody::Model& model_;
+  multibody::ConstraintSet set_;
+  std::vector<int> rows_;
+  std::vector<double> target_;
+  double a_;
+  bool free_h_;
+  double h_;
+  Workspace ws_;
+  int n_, m_, d_;
+};
+
+}  // namespace dircon::transcription

@@ -1,0 +1,268 @@
+#include "dircon/ipopt_solver.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpIpoptData.hpp>
+#include <coin/IpTNLP.hpp>
+
+namespace dircon::transcription {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class ProblemTNLP : public Ipopt::TNLP {
+ public:
+  explicit ProblemTNLP(const Problem& p) : p_(p) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = p_.numVariables();
+    m = p_.numConstraints();
+    nnz_jac_g = p_.jacobianNonzeros();
+    nnz_h_lag = 0;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
+                       Ipopt::Number* g_u) override {
+    const double big = 1e19;  // Ipopt's infinity
+    auto clip = [&](double v) { return std::max(-big, std::min(big, v)); };
+    for (int i = 0; i < n; ++i) {
+      x_l[i] = clip(p_.variableLower()(i));
+      x_u[i] = clip(p_.variableUpper()(i));
+    }
+    const Eigen::VectorXd gl = p_.constraintLower(), gu = p_.constraintUpper();
+    for (int i = 0; i < m; ++i) {
+      g_l[i] = clip(gl(i));
+      g_u[i] = clip(gu(i));
+    }
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool init_lambda, Ipopt::Number*) override {
+    if (init_z || init_lambda) return false;
+    for (int i = 0; i < n; ++i) x[i] = p_.initialGuess()(i);
+    return true;
+  }
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& obj) override {
+    const auto t0 = Clock::now();
+    obj = p_.cost(Eigen::Map<const Eigen::VectorXd>(x, n));
+    tick(t0);
+    return std::isfinite(obj);
+  }
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
+    const auto t0 = Clock::now();
+    p_.costGradient(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
+    Eigen::Map<Eigen::VectorXd>(grad, n) = buf_;
+    tick(t0);
+    return buf_.allFinite();
+  }
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
+    const auto t0 = Clock::now();
+    p_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
+    Eigen::Map<Eigen::VectorXd>(g, m) = buf_;
+    tick(t0);
+    return buf_.allFinite();
+  }
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele,
+                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+    const auto t0 = Clock::now();
+    if (!values) {
+      std::vector<int> r, c;
+      p_.jacobianStructure(r, c);
+      std::copy(r.begin(), r.end(), iRow);
+      std::copy(c.begin(), c.end(), jCol);
+    } else {
+      p_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
+      Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
+      if (!buf_.allFinite()) {
+        tick(t0);
+        return false;
+      }
+    }
+    tick(t0);
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
+                         Ipopt::Number obj, const Ipopt::IpoptData* ip_data, Ipopt::IpoptCalculatedQuantities*) override {
+    z_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    obj_ = obj;
+    if (ip_data) iterations_ = ip_data->iter_count();
+  }
+
+  double callbackSeconds() const { return callback_seconds_; }
+  const Eigen::VectorXd& z() const { return z_; }
+  double objective() const { return obj_; }
+  int iterations() const { return iterations_; }
+
+ private:
+  void tick(Clock::time_point t0) { callback_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count(); }
+  const Problem& p_;
+  Eigen::VectorXd buf_;
+  Eigen::VectorXd z_;
+  double obj_ = 0.0;
+  int iterations_ = 0;
+  double callback_seconds_ = 0.0;
+};
+
+SolverStatus mapStatus(Ipopt::ApplicationReturnStatus s) {
+  using A = Ipopt::ApplicationReturnStatus;
+  switch (s) {
+    case A::Solve_Succeeded: return SolverStatus::kSolved;
+    case A::Solved_To_Acceptable_Level: return SolverStatus::kSolvedToAcceptableLevel;
+    case A::Infeasible_Problem_Detected: return SolverStatus::kInfeasible;
+    case A::Search_Direction_Becomes_Too_Small: return SolverStatus::kSearchDirectionTooSmall;
+    case A::Diverging_Iterates: return SolverStatus::kDiverging;
+    case A::User_Requested_Stop: return SolverStatus::kUserStop;
+    case A::Feasible_Point_Found: return SolverStatus::kSolvedToAcceptableLevel;
+    case A::Maximum_Iterations_Exceeded: return SolverStatus::kMaxIterations;
+    case A::Restoration_Failed: return SolverStatus::kRestorationFailed;
+    case A::Error_In_Step_Computation: return SolverStatus::kErrorInStepComputation;
+    case A::Maximum_CpuTime_Exceeded: return SolverStatus::kMaxTime;
+    case A::Not_Enough_Degrees_Of_Freedom: return SolverStatus::kNotEnoughDegreesOfFreedom;
+    case A::Invalid_Problem_Definition:
+    case A::Invalid_Option:
+    case A::Invalid_Number_Detected: return SolverStatus::kInvalidProblem;
+    default: return SolverStatus::kInternalError;
+  }
+}
+
+std::string ipoptName(Ipopt::ApplicationReturnStatus s) {
+  using A = Ipopt::ApplicationReturnStatus;
+  switch (s) {
+    case A::Solve_Succeeded: return "Solve_Succeeded";
+    case A::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case A::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case A::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case A::Diverging_Iterates: return "Diverging_Iterates";
+    case A::User_Requested_Stop: return "User_Requested_Stop";
+    case A::Feasible_Point_Found: return "Feasible_Point_Found";
+    case A::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case A::Restoration_Failed: return "Restoration_Failed";
+    case A::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case A::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case A::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case A::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case A::Invalid_Option: return "Invalid_Option";
+    case A::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case A::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case A::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case A::Insufficient_Memory: return "Insufficient_Memory";
+    default: return "Internal_Error";
+  }
+}
+
+/// Reads Ipopt's derivative-checker report out of its output file.
+void parseDerivativeTest(const std::string& file, SolveResult& r) {
+  std::ifstream in(file);
+  std::string line;
+  std::ostringstream report;
+  r.derivative_errors = -1;
+  const std::regex detected("Derivative checker detected ([0-9]+) error");
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (line.find("No errors detected by derivative checker") != std::string::npos) r.derivative_errors = 0;
+    if (std::regex_search(line, m, detected)) r.derivative_errors = std::stoi(m[1]);
+    if (line.find("* grad_f[") != std::string::npos || line.find("* jac_g ") != std::string::npos ||
+        line.find("jac_g [") != std::string::npos)
+      report << line << "\n";
+  }
+  r.derivative_report = report.str();
+}
+
+}  // namespace
+
+std::string toString(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::kSolved: return "solved";
+    case SolverStatus::kSolvedToAcceptableLevel: return "solved_to_acceptable_level";
+    case SolverStatus::kInfeasible: return "infeasible";
+    case SolverStatus::kMaxIterations: return "max_iterations";
+    case SolverStatus::kMaxTime: return "max_time";
+    case SolverStatus::kSearchDirectionTooSmall: return "search_direction_too_small";
+    case SolverStatus::kDiverging: return "diverging";
+    case SolverStatus::kRestorationFailed: return "restoration_failed";
+    case SolverStatus::kErrorInStepComputation: return "error_in_step_computation";
+    case SolverStatus::kNotEnoughDegreesOfFreedom: return "not_enough_degrees_of_freedom";
+    case SolverStatus::kInvalidProblem: return "invalid_problem";
+    case SolverStatus::kUserStop: return "user_stop";
+    case SolverStatus::kInternalError: return "internal_error";
+    case SolverStatus::kNotRun: return "not_run";
+  }
+  return "unknown";
+}
+
+bool isSuccess(SolverStatus s, bool accept_acceptable) {
+  return s == SolverStatus::kSolved || (accept_acceptable && s == SolverStatus::kSolvedToAcceptableLevel);
+}
+
+SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
+  SolveResult r;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetNumericValue("tol", o.tol);
+  app->Options()->SetNumericValue("constr_viol_tol", o.constr_viol_tol);
+  app->Options()->SetNumericValue("acceptable_tol", o.acceptable_tol);
+  app->Options()->SetIntegerValue("max_iter", o.max_iter);
+  app->Options()->SetNumericValue("max_cpu_time", o.max_cpu_time);
+  app->Options()->SetIntegerValue("print_level", o.print_level);
+  app->Options()->SetStringValue("hessian_approximation", o.hessian_approximation);
+  app->Options()->SetStringValue("linear_solver", o.linear_solver);
+  app->Options()->SetStringValue("nlp_scaling_method", o.nlp_scaling_method);
+  app->Options()->SetStringValue("sb", "yes");  // no banner
+  std::string out_file = o.output_file;
+  std::filesystem::path tmp;
+  if (o.derivative_test) {
+    app->Options()->SetStringValue("derivative_test", "first-order");
+    app->Options()->SetNumericValue("derivative_test_tol", o.derivative_test_tol);
+    app->Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
+    if (out_file.empty()) {
+      tmp = std::filesystem::temp_directory_path() /
+            ("dircon_ipopt_" + std::to_string(reinterpret_cast<uintptr_t>(&r)) + ".log");
+      out_file = tmp.string();
+    }
+  }
+  if (!out_file.empty()) {
+    app->Options()->SetStringValue("output_file", out_file);
+    app->Options()->SetIntegerValue("file_print_level", std::max(o.print_level, 5));
+  }
+  Ipopt::ApplicationReturnStatus st = app->Initialize();
+  if (st != Ipopt::Solve_Succeeded) {
+    r.status = SolverStatus::kInvalidProblem;
+    r.message = "Ipopt failed to initialize (" + ipoptName(st) + ")";
+    return r;
+  }
+  Ipopt::SmartPtr<ProblemTNLP> nlp = new ProblemTNLP(problem);
+  const auto t0 = Clock::now();
+  try {
+    st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  } catch (const std::exception& e) {
+    r.status = SolverStatus::kInternalError;
+    r.message = std::string("exception inside the NLP callbacks: ") + e.what();
+    return r;
+  }
+  r.seconds_total = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.seconds_callbacks = nlp->callbackSeconds();
+  r.status = mapStatus(st);
+  r.z = nlp->z().size() == problem.numVariables() ? nlp->z() : problem.initialGuess();
+  r.cost = nlp->objective();
+  r.iterations = nlp->iterations();
+  r.max_violation = problem.maxViolation(r.z, &r.worst_constraint);
+  std::ostringstream msg;
+  msg << "Ipopt returned " << ipoptName(st) << " after " << r.iterations << " iterations; max violation "
+      << r.max_violation << (r.worst_constraint.empty() ? "" : " at " + r.worst_constraint);
+  r.message = msg.str();
+  if (o.derivative_test) {
+    parseDerivativeTest(out_file, r);
+    if (!tmp.empty()) std::filesystem::remove(tmp);
+  }
+  return r;
+}
+
+}  // namespace dircon::transcription

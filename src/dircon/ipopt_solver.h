@@ -1,0 +1,47 @@
+#pragma once
+// Solves a Problem with Ipopt (exact sparse constraint Jacobian from the
+// terms; Hessian by Ipopt's limited-memory quasi-Newton by default).
+#include <string>
+
+#include "dircon/problem.h"
+#include "dircon/solver_status.h"
+
+namespace dircon::transcription {
+
+struct IpoptOptions {
+  double tol = 1e-8;
+  double constr_viol_tol = 1e-8;
+  double acceptable_tol = 1e-6;
+  int max_iter = 3000;
+  double max_cpu_time = 600.0;
+  int print_level = 0;
+  std::string hessian_approximation = "limited-memory";
+  std::string linear_solver = "mumps";
+  std::string nlp_scaling_method = "gradient-based";
+  /// Run Ipopt's first-order derivative checker; its findings are parsed
+  /// into SolveResult::derivative_errors (Ipopt itself only prints them).
+  bool derivative_test = false;
+  double derivative_test_tol = 1e-5;
+  double derivative_test_perturbation = 1e-7;
+  /// If non-empty Ipopt's output also goes to this file.
+  std::string output_file;
+};
+
+struct SolveResult {
+  SolverStatus status = SolverStatus::kNotRun;
+  std::string message;   ///< Ipopt's status text and our reading of it
+  Eigen::VectorXd z;     ///< final iterate; a solution only if isSuccess(status)
+  double cost = 0.0;
+  double max_violation = 0.0;
+  std::string worst_constraint;
+  int iterations = 0;
+  double seconds_total = 0.0;      ///< wall time of the whole Ipopt call
+  double seconds_callbacks = 0.0;  ///< wall time inside our f, ∇f, g, ∂g callbacks
+  int derivative_errors = -1;      ///< -1 if the derivative test was not run
+  std::string derivative_report;   ///< Ipopt's derivative-checker lines
+};
+
+/// Solves the problem. Never throws on a solver failure: the status says it.
+SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& options = {});
+
+}  // namespace dircon::transcription

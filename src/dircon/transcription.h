@@ -1,0 +1,129 @@
+#pragma once
+// Builds the trajectory NLP (paper eq. 9) for a sequence of contact modes,
+// with DIRCON or one of the baseline transcriptions on the same code:
+//
+//   kDircon                  eq. (8) defect with λ̄, γ̄; φ = ψ = α = 0 at knots
+//   kNaiveHermiteSimpson     eq. (6) defect; α = 0 at knots and collocation
+//                            points, plus φ = ψ = 0 at knots (over-constrained,
+//                            §III-A: the formulation the paper warns about)
+//   kBackwardEuler           first-order implicit Euler with explicit forces,
+//                            φ = 0 at the knots (as in contact-implicit methods)
+//   kBaumgarteHermiteSimpson eq. (6) on the Baumgarte-stabilised ODE
+//                            α + 2aψ + a²(φ − φ₀) = 0, no manifold constraints
+//
+// Decision variables per mode (K knots): x_k (2n), u_k (m), λ_k (d) for every
+// knot; λ̄_k (d) and, for DIRCON, γ̄_k (d) for every segment; the tangential
+// positions of the mode's contacts (one variable per kept tangential row);
+// and h, if the time step is free.
+//
+// The Model must outlive the Transcription.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dircon/collocation_defect.h"
+#include "dircon/friction.h"
+#include "dircon/manifold_constraints.h"
+#include "dircon/problem.h"
+
+namespace dircon::transcription {
+
+enum class Method { kDircon, kNaiveHermiteSimpson, kBackwardEuler, kBaumgarteHermiteSimpson };
+std::string toString(Method method);
+/// Parses "dircon", "naive_hs", "backward_euler", "baumgarte_hs"; throws ArgumentError.
+Method parseMethod(const std::string& name);
+
+struct ContactFriction {
+  double mu = 1.0;
+  FrictionModel model = FrictionModel::kCone;
+  int facets = 4;  ///< N_d for kPolyhedral in 3D
+};
+
+/// One contact mode of the sequence.
+struct ModeSpec {
+  std::string name = "mode";
+  std::vector<std::string> contacts;  ///< active contact names (model loops are always active)
+  int num_knots = 10;                 ///< K >= 2
+  double h = 0.05;                    ///< fixed time step, or initial guess if free
+  bool free_time_step = false;
+  double h_min = 1e-3, h_max = 0.2;   ///< bounds on a free time step
+  /// Height of the surface each contact touches (its φ normal target); 0 if absent.
+  std::map<std::string, double> surface_height;
+  /// Friction model per contact; contacts not listed have only λ_n >= 0.
+  std::map<std::string, ContactFriction> friction;
+  bool unilateral = true;  ///< bound λ_n >= 0 at knots (and λ̄ at collocation points)
+  /// Configuration used to choose the independent constraint rows (constant
+  /// rank over the mode is assumed, §II-A); defaults to zeros.
+  Eigen::VectorXd q_nominal;
+};
+
+struct TranscriptionOptions {
+  Method method = Method::kDircon;
+  double baumgarte_rate = 10.0;  ///< a in α + 2aψ + a²φ (kBaumgarteHermiteSimpson)
+  bool joint_limits = true;      ///< bound q by the model's joint limits
+  bool torque_limits = true;     ///< bound u by the model's torque limits
+};
+
+/// The decision variables of one mode, as global indices.
+struct ModeLayout {
+  int K = 0;
+  int n = 0, m = 0, d = 0;
+  std::vector<int> x, u, lambda;   ///< start of x_k, u_k, λ_k (k = 0..K-1)
+  std::vector<int> lambda_c, gamma_c;  ///< start of λ̄_k, γ̄_k (k = 0..K-2; -1 if absent)
+  int anchors = -1, num_anchors = 0;
+  int h = -1;                      ///< index of a free h, or -1
+  std::vector<int> selected_rows;  ///< independent rows of φ imposed at knots
+  std::vector<RowTarget> targets;  ///< their targets
+  multibody::ConstraintSet set;
+};
+
+/// A solved (or guessed) trajectory of one mode, extracted from z.
+struct ModeTrajectory {
+  Eigen::VectorXd t;         ///< knot times, K (mode starts at 0)
+  Eigen::MatrixXd x, u, lambda;  ///< 2n x K, m x K, d x K
+  Eigen::MatrixXd x_c, lambda_c, gamma_c;  ///< 2n x (K-1), d x (K-1), d x (K-1)
+  double h = 0.0;
+};
+
+class Transcription {
+ public:
+  Transcription(const multibody::Model& model, std::vector<ModeSpec> modes, TranscriptionOptions options);
+
+  Problem& problem() { return problem_; }
+  const Problem& problem() const { return problem_; }
+  const ModeLayout& layout(int mode) const;
+  int numModes() const { return static_cast<int>(layouts_.size()); }
+  const multibody::Model& model() const { return model_; }
+  Method method() const { return options_.method; }
+
+  /// Pins x_k (bounds lower = upper) and sets the initial guess.
+  void fixState(int mode, int k, const Eigen::VectorXd& x);
+  void fixInput(int mode, int k, const Eigen::VectorXd& u);
+  void setStateGuess(int mode, int k, const Eigen::VectorXd& x);
+  void setInputGuess(int mode, int k, const Eigen::VectorXd& u);
+  void setForceGuess(int mode, int k, const Eigen::VectorXd& lambda);
+
+  /// h Σ_k u_kᵀ R u_k over every knot of every mode (paper §IV).
+  void addEffortCost(const Eigen::VectorXd& R_diag, double weight = 1.0);
+  /// w h Σ_k |f̄(x_k, u_k, λ_k)|² (paper §IV-A's smoothing term).
+  void addAccelerationCost(double weight);
+  /// A small w Σ |λ|² over knot and collocation forces: picks the least-norm
+  /// force where J is rank-deficient and λ is otherwise not unique.
+  void addForceRegularization(double weight);
+
+  ModeTrajectory extract(int mode, const Eigen::VectorXd& z) const;
+
+ private:
+  void buildMode(int j);
+  std::vector<int> range(int start, int size) const;
+  std::vector<int> segmentVars(const ModeLayout& L, int k, bool with_gamma) const;
+
+  const multibody::Model& model_;
+  std::vector<ModeSpec> modes_;
+  TranscriptionOptions options_;
+  Problem problem_;
+  std::vector<ModeLayout> layouts_;
+};
+
+}  // namespace dircon::transcription

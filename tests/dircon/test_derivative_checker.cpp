@@ -1,0 +1,147 @@
+// Runs Ipopt's first-order derivative checker on every cost and constraint
+// kind, at a seeded random point, and fails if it reports any error (Ipopt
+// itself only prints and carries on).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "dircon/costs.h"
+#include "dircon/ipopt_solver.h"
+#include "dircon/transcription.h"
+#include "test_systems.h"
+
+using namespace dircon::transcription;
+namespace mb = dircon::multibody;
+
+namespace {
+
+constexpr unsigned kSeed = 20261213;
+
+/// Randomises the initial guess around the nominal one (seeded).
+void randomiseGuess(Problem& p, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  for (int i = 0; i < p.numVariables(); ++i) {
+    double z = p.initialGuess()(i) + noise(rng);
+    z = std::max(z, p.variableLower()(i) + 1e-3);
+    z = std::min(z, p.variableUpper()(i) - 1e-3);
+    if (p.variableLower()(i) == p.variableUpper()(i)) z = p.variableLower()(i);
+    p.setInitialGuess(i, z);
+  }
+}
+
+SolveResult checkDerivatives(const Problem& p, double perturbation = 1e-7) {
+  IpoptOptions o;
+  o.derivative_test_perturbation = perturbation;
+  o.derivative_test = true;
+  o.max_iter = 0;  // the checker runs at the starting point, before any iteration
+  o.derivative_test_tol = 1e-4;
+  return solveWithIpopt(p, o);
+}
+
+class DerivativeChecker : public ::testing::TestWithParam<Method> {};
+
+// Ipopt's checker uses one-sided differences with a fixed relative
+// perturbation; on the Atlas-like robots (cond H ~ 1e4, forces ~ 1e3 N) its
+// own round-off exceeds any useful tolerance, so it runs here on a small,
+// well-conditioned robot that exercises the same term kinds. The Atlas-like
+// robots are checked by central differences in test_problem_jacobian.cpp.
+TEST_P(DerivativeChecker, EveryTermKind) {
+  std::cout << "seed " << kSeed << "\n";
+  const mb::Model model = dircon::testing::boxWithLeg();
+  ModeSpec mode;
+  mode.contacts = {"foot", "corner_front", "corner_back"};
+  mode.num_knots = 3;
+  mode.h = 0.1;
+  mode.free_time_step = true;
+  mode.q_nominal = Eigen::Vector4d(0.0, 0.2, 0.0, 0.0);
+  mode.friction["foot"] = {0.8, FrictionModel::kCone, 4};
+  mode.friction["corner_back"] = {0.8, FrictionModel::kPolyhedral, 4};
+  TranscriptionOptions opt;
+  opt.method = GetParam();
+  Transcription tr(model, {mode}, opt);
+  tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+  tr.addAccelerationCost(1e-2);
+  tr.addForceRegularization(1e-3);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(2, 2 * model.nv());
+  A(1, 3) = 2.0;
+  tr.problem().addConstraint(std::make_shared<LinearTerm>(A, "linear"), [&] {
+    std::vector<int> v;
+    for (int i = 0; i < 2 * model.nv(); ++i) v.push_back(tr.layout(0).x[2] + i);
+    return v;
+  }(), Eigen::VectorXd::Constant(2, -1.0), Eigen::VectorXd::Constant(2, 1.0), "linear");
+  randomiseGuess(tr.problem(), kSeed);
+  const SolveResult r = checkDerivatives(tr.problem());
+  EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, DerivativeChecker,
+                         ::testing::Values(Method::kDircon, Method::kNaiveHermiteSimpson, Method::kBackwardEuler,
+                                           Method::kBaumgarteHermiteSimpson),
+                         [](const auto& info) { return toString(info.param); });
+
+TEST(DerivativeChecker, ThreeDimensionalFrictionCones) {
+  // The 3D cone and an N_d = 6 polyhedron, on the force variables directly.
+  Problem p;
+  p.addVariables("lambda", 3, Eigen::VectorXd::Constant(3, -10), Eigen::VectorXd::Constant(3, 10),
+                 Eigen::Vector3d(0.3, -0.2, 1.1));
+  auto cone = std::make_shared<FrictionCone>(3, 0.7, FrictionModel::kCone, 4);
+  auto poly = std::make_shared<FrictionCone>(3, 0.7, FrictionModel::kPolyhedral, 6);
+  const double inf = std::numeric_limits<double>::infinity();
+  p.addConstraint(cone, {0, 1, 2}, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, inf), "cone");
+  p.addConstraint(poly, {0, 1, 2}, Eigen::VectorXd::Zero(6), Eigen::VectorXd::Constant(6, inf), "poly");
+  const SolveResult r = checkDerivatives(p);
+  EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
+}
+
+TEST(DerivativeChecker, LoopConstraintsOnFourBarAndMaximalPendulum) {
+  for (const char* robot : {"four_bar", "pendulum_maximal"}) {
+    const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/model.yaml");
+    ModeSpec mode;
+    mode.num_knots = 3;
+    mode.h = 0.1;
+    mode.q_nominal = model.q_home;
+    for (Method method : {Method::kDircon, Method::kBaumgarteHermiteSimpson}) {
+      TranscriptionOptions opt;
+      opt.method = method;
+      Transcription tr(model, {mode}, opt);
+      if (model.nu() > 0) tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+      tr.addAccelerationCost(1e-2);
+      randomiseGuess(tr.problem(), kSeed + 2);
+      // The four-bar's acceleration cost has large curvature near the random
+      // point (f'' ~ 1e4): a smaller one-sided step keeps truncation below tol.
+      const SolveResult r = checkDerivatives(tr.problem(), 1e-8);
+      EXPECT_EQ(r.derivative_errors, 0) << robot << " " << toString(method) << "\n" << r.derivative_report;
+    }
+  }
+}
+
+/// A term whose Jacobian is deliberately wrong: the checker must catch it,
+/// which shows the tests above can fail.
+class WrongJacobian : public Term {
+ public:
+  std::string name() const override { return "wrong"; }
+  int rows() const override { return 1; }
+  int vars() const override { return 2; }
+  void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override {
+    value.resize(1);
+    value(0) = z(0) * z(0) + std::sin(z(1));
+    if (jac) {
+      jac->resize(1, 2);
+      (*jac)(0, 0) = 2.0 * z(0);
+      (*jac)(0, 1) = 1.5 * std::cos(z(1));  // wrong: should be cos(z1)
+    }
+  }
+};
+
+TEST(DerivativeChecker, CatchesAWrongJacobian) {
+  Problem p;
+  p.addVariables("z", 2, Eigen::VectorXd::Constant(2, -5), Eigen::VectorXd::Constant(2, 5),
+                 Eigen::Vector2d(0.3, 0.4));
+  p.addConstraint(std::make_shared<WrongJacobian>(), {0, 1}, Eigen::VectorXd::Constant(1, -1),
+                  Eigen::VectorXd::Constant(1, 1), "wrong");
+  const SolveResult r = checkDerivatives(p);
+  EXPECT_GT(r.derivative_errors, 0) << r.derivative_report;
+}
+
+}  // namespace
