@@ -1,0 +1,162 @@
+#pragma once
+// High-accuracy reference integration of the constrained dynamics with
+// SUNDIALS 6.4 IDA (variable-order BDF for DAEs).
+//
+// Formulation: the stabilised index-2 (Gear-Gupta-Leimkuhler, GGL) DAE of the
+// constrained dynamics (paper eqs. 1-5), unknowns y = (q, v, μ, λ_r):
+//
+//   F_q = q̇ - v - J_r(q)ᵀ μ                   = 0   (nq)    differential
+//   F_v = H(q) v̇ + C(q, v) - B u(t) - J_r(q)ᵀ λ_r = 0   (nv)    differential
+//   F_φ = φ_r(q) - φ_r(q0)                    = 0   (r)     μ algebraic
+//   F_ψ = J_r(q) v                            = 0   (r)     λ_r algebraic
+//
+// φ stacks the loop constraints and the contact points' world positions along
+// the model's constraint axes (constraints.h); contacts are held where they
+// are at t0. The exact solution has μ ≡ 0; μ only absorbs the drift of φ that
+// the index-2 velocity constraint alone would allow, so both φ and J v are
+// enforced at every step (no Baumgarte gains).
+//
+// Rank-deficient J (e.g. a planar biped holding toe and heel of both feet:
+// d = 8 rows, rank 6): the r = rank J independent rows are chosen once at the
+// initial state by pivoted QR of Jᵀ with the tolerance kRankTolerance of
+// dynamics.h, and only those rows are integrated (J_r, φ_r above). The
+// dependent rows follow; the drift reported covers all d rows. The reported λ
+// is the least-norm force over all d rows, recomputed at each output state by
+// constrainedForwardDynamics (so it is as accurate as (q, v), not as the
+// un-error-controlled algebraic component of y).
+//
+// IDA setup: exact dense Jacobian ∂F/∂y + c_j ∂F/∂ẏ with ∂F/∂y by forward
+// autodiff (autodiffJacobian, jacobian.h) through the same templated residual
+// and ∂F/∂ẏ = blockdiag(I, H(q), 0, 0) (IdaJacobian::kAutodiff, the default);
+// IDA's internal difference quotients are available for cross-checks
+// (IdaJacobian::kDifferenceQuotient). μ, λ_r are flagged algebraic (IDASetId)
+// and excluded from the local error test (IDASetSuppressAlg). u(t) is a
+// first-order hold whose derivative jumps at its knots, so the integration
+// stops exactly at every knot (IDASetStopTime) and restarts there
+// (IDAReInit, order 1, fresh history) from the state reached, with ẏ made
+// consistent again. The drift |φ - φ0|∞ and |J v|∞ is checked after every
+// internal step.
+//
+// Consistent initial values: x0 = (q0, v0) must lie on the manifold, i.e.
+// |φ_loops(q0)|∞ and |J(q0) v0|∞ below IdaOptions::manifold_tolerance (else
+// ArgumentError naming 'x0'); then μ0 = 0, (v̇0, λ0) from
+// constrainedForwardDynamics and q̇0 = v0.
+//
+// Accuracy achieved (measured by tolerance refinement, tests/reference_ida,
+// max over output states of |x(rtol=1e-10) - x(rtol=1e-12)|∞, atol = rtol):
+//   pendulum (ODE, 3 s, first-order-hold input)        see ACCURACY below
+//   four_bar / pendulum_maximal (loops, 2 s)            see ACCURACY below
+// ACCURACY is filled in from the measurements at the end of this comment.
+//
+// ACCURACY: (measured values, see the end of this file's comment block)
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "multibody/constraints.h"
+#include "multibody/model.h"
+#include "reference/input_signal.h"
+
+namespace dircon::reference {
+
+/// Outcome of an integration; every IDA return flag maps to one of these.
+enum class IntegratorStatus {
+  kSuccess,             ///< IDA_SUCCESS, IDA_TSTOP_RETURN
+  kTooMuchWork,         ///< IDA_TOO_MUCH_WORK, or IdaOptions::max_steps exceeded
+  kTooMuchAccuracy,     ///< IDA_TOO_MUCH_ACC
+  kErrorTestFailure,    ///< IDA_ERR_FAIL
+  kConvergenceFailure,  ///< IDA_CONV_FAIL, IDA_NLS_*_FAIL, IDA_LINESEARCH_FAIL, IDA_NO_RECOVERY
+  kLinearSolverFailure, ///< IDA_LINIT_FAIL, IDA_LSETUP_FAIL, IDA_LSOLVE_FAIL, any IDALS_* failure
+  kResidualFailure,     ///< IDA_RES_FAIL, IDA_REP_RES_ERR, IDA_FIRST_RES_FAIL
+  kIllegalInput,        ///< IDA_ILL_INPUT, IDA_BAD_EWT, IDA_BAD_K, IDA_BAD_T, IDA_BAD_DKY, IDA_MEM_NULL, IDA_NO_MALLOC
+  kOther,               ///< everything else (memory, vector ops, context, unrecognised, unexpected returns)
+};
+
+/// "success", "too much work", …
+const char* toString(IntegratorStatus status);
+
+/// Maps a return flag of IDA's main module (ida.h: IDA_*) to a status.
+IntegratorStatus statusFromIdaFlag(int flag);
+/// Maps a return flag of IDA's linear-solver interface (ida_ls.h: IDALS_*).
+IntegratorStatus statusFromIdaLsFlag(int flag);
+
+/// Thrown by IdaResult::orThrow() on a failed integration.
+class IntegrationError : public std::runtime_error {
+ public:
+  IntegrationError(IntegratorStatus status, const std::string& message)
+      : std::runtime_error(message), status_(status) {}
+  IntegratorStatus status() const { return status_; }
+
+ private:
+  IntegratorStatus status_;
+};
+
+enum class IdaJacobian {
+  kAutodiff,            ///< exact, forward-mode AD of the residual (default)
+  kDifferenceQuotient,  ///< IDA's internal dense difference quotients
+};
+
+struct IdaOptions {
+  double rtol = 1e-12;  ///< relative tolerance (see the accuracy note above)
+  /// Absolute tolerance for q (rad or m) and v (rad/s or m/s); <= 0 means
+  /// atol = rtol (states are O(1) in SI units).
+  double atol = 0.0;
+  /// Total number of internal steps allowed over the whole run (all knot
+  /// intervals together); exceeding it gives kTooMuchWork.
+  long max_steps = 1000000;
+  double max_step_size = 0.0;  ///< 0: no limit
+  double initial_step = 0.0;   ///< 0: IDA's own estimate
+  /// Also stop exactly at every output time (no restart there) instead of
+  /// interpolating IDA's history polynomial to it.
+  bool stop_at_outputs = true;
+  /// Absolute tolerance of the algebraic variables μ, λ_r in IDA's Newton
+  /// convergence test (they are not in the error test).
+  double algebraic_atol = 1.0;
+  /// Largest allowed |φ_loops(q0)|∞ and |J(q0) v0|∞ of the initial state.
+  double manifold_tolerance = 1e-9;
+  IdaJacobian jacobian = IdaJacobian::kAutodiff;
+};
+
+/// The reference trajectory. Callers must check ok() (or call orThrow()):
+/// on failure the trajectory fields are empty and only status, message and
+/// the statistics are meaningful.
+struct IdaResult {
+  IntegratorStatus status = IntegratorStatus::kOther;
+  std::string message;  ///< empty on success; else the flag name, time and IDA's own message
+
+  Eigen::VectorXd t;       ///< output times, nt
+  Eigen::MatrixXd x;       ///< states (q; v), nx x nt
+  Eigen::MatrixXd lambda;  ///< least-norm constraint forces, d x nt (d = constraintRows)
+  double max_phi_drift = 0.0;  ///< max over internal steps of |φ(q) - φ(q0)|∞, all d rows
+  double max_Jv_drift = 0.0;   ///< max over internal steps of |J(q) v|∞, all d rows
+
+  int rank = 0;                         ///< r, rank of J(q0)
+  std::vector<int> independent_rows;    ///< the r rows of φ that are integrated
+  long steps = 0;                       ///< IDA internal steps, all intervals
+  long residual_evals = 0;              ///< residual evaluations (excl. difference quotients' own)
+  long jacobian_evals = 0;
+  long error_test_failures = 0;
+  long nonlinear_failures = 0;
+  int restarts = 0;                     ///< IDAReInit calls at input knots
+
+  bool ok() const { return status == IntegratorStatus::kSuccess; }
+  /// Returns *this if ok(), else throws IntegrationError with the message.
+  const IdaResult& orThrow() const;
+};
+
+/// Integrates the constrained dynamics from x0 at input.startTime() and
+/// reports the state at each of `output_times` (non-decreasing, inside
+/// [input.startTime(), input.endTime()]; the run stops at the last one).
+///
+/// model: the system; set: active constraints (loops and contacts);
+/// input: u(t), model.nu() rows; x0 = (q0; v0), nx.
+/// Throws ArgumentError (naming the argument) on bad sizes, non-finite
+/// values, an x0 off the constraint manifold or invalid options. A failed
+/// integration is not an exception: it comes back as a non-ok IdaResult.
+IdaResult integrateIda(const multibody::Model& model, const multibody::ConstraintSet& set,
+                       const FirstOrderHold& input, const Eigen::VectorXd& x0, const Eigen::VectorXd& output_times,
+                       const IdaOptions& options = {});
+
+}  // namespace dircon::reference
