@@ -1,0 +1,1 @@
+dircon_add_test(test_simbody_crossval test_simbody_crossval.cpp LIBS dircon_reference)
