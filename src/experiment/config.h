@@ -93,6 +93,15 @@ class Config {
   /// List of mappings (a list is never merged: the highest layer's wins).
   std::vector<Config> children(const std::string& key) const;
 
+  /// Where `key` was written, e.g. "tiers.quick.N" (InputError if absent).
+  std::string keyPath(const std::string& key) const { return find(key).path; }
+  /// For checks across keys that the schema cannot express: throws
+  /// InputError "<file>: <keyPath(key)><suffix>: <what>", e.g.
+  /// cfg.invalid("N", "[2]", "must be a multiple of input_segments").
+  [[noreturn]] void invalid(const std::string& key, const std::string& suffix, const std::string& what) const {
+    fail(keyPath(key) + suffix, what);
+  }
+
   /// Full path of robots_dir/<name>/model.yaml (does not check existence).
   std::string robotModelFile(const std::string& robot) const;
   const std::string& robotsDir() const { return shared_->robots_dir; }

@@ -105,6 +105,10 @@ TEST(Config, UnknownRobotIsNamedWithTheKnownOnes) {
   expectThrowWith([] { validateAll(toyConfig("", "    systems: [../robots/pendulum]\n")); },
                   {"tiers.quick.systems[0]: unknown robot '../robots/pendulum'"});
   const Config c = parse(toyConfig()).tier("quick");
+  // Cross-key checks by the experiment name the source too.
+  EXPECT_EQ(c.keyPath("N"), "tiers.quick.N");
+  expectThrowWith([&] { c.invalid("N", "[1]", "must be a multiple of 4"); },
+                  {"experiments/x.yaml: tiers.quick.N[1]: must be a multiple of 4"});
   EXPECT_EQ(c.getRobots("systems"), std::vector<std::string>{"pendulum"});
   EXPECT_EQ(c.robotModelFile("pendulum"), kRobots + "/pendulum/model.yaml");
 }
