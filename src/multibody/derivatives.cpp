@@ -18,7 +18,7 @@ struct ImplicitResidual {
     const auto q = z.head(n);
     const auto v = z.tail(n);
     forwardKinematics(model, data, q, v);
-    out = inverseDynamics(model, data, a.cast<AD>());
+    out = inverseDynamics(model, data, a);
     out -= passiveForces<AD>(model, q, v);
     if (lambda.size() > 0) {
       MatX<AD> J;
@@ -28,17 +28,46 @@ struct ImplicitResidual {
   }
 };
 
-struct ConstrainedMap {
+// With v̇ = a, λ and w held fixed, the pieces whose (q, v) derivatives the
+// implicit differentiation of the constrained dynamics needs, stacked:
+//   [ ID(q, v, a) − τ_p(q, v)   (nv)
+//     J(q)ᵀ λ                   (nv)
+//     J(q) a + J̇(q, v) v        (d)   constraint acceleration α (eq. 5)
+//     J(q) w                    (d) ]
+struct ConstrainedResidual {
   const Model& model;
   Data<AD>& data;
   const ConstraintSet& set;
+  const Eigen::VectorXd& a;
+  const Eigen::VectorXd& lambda;
+  const Eigen::VectorXd& w;
   template <class S>
   void operator()(const VecX<S>& z, VecX<S>& out) const {
     const int n = model.nv();
-    const auto res = constrainedForwardDynamics(model, data, set, z.head(n), z.segment(n, n), z.tail(model.nu()));
-    out.resize(n + res.lambda.size());
-    out.head(n) = res.vdot;
-    out.tail(res.lambda.size()) = res.lambda;
+    const int d = static_cast<int>(lambda.size());
+    const auto q = z.head(n);
+    const auto v = z.tail(n);
+    forwardKinematics(model, data, q, v);
+    out.resize(2 * n + 2 * d);
+    out.head(n) = inverseDynamics(model, data, a);
+    out.head(n) -= passiveForces<AD>(model, q, v);
+    MatX<AD> J;
+    VecX<AD> Jdotv;
+    constraintKinematics<AD>(model, data, set, nullptr, &J, &Jdotv);
+    for (int j = 0; j < n; ++j) {
+      AD s(0.0);
+      for (int i = 0; i < d; ++i) s += J(i, j) * lambda(i);
+      out(n + j) = s;
+    }
+    for (int i = 0; i < d; ++i) {
+      AD acc = Jdotv(i), jw(0.0);
+      for (int j = 0; j < n; ++j) {
+        acc += J(i, j) * a(j);
+        jw += J(i, j) * w(j);
+      }
+      out(2 * n + i) = acc;
+      out(2 * n + d + i) = jw;
+    }
   }
 };
 
@@ -87,22 +116,68 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
                                            const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                            const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out) {
   checkArgs("constrainedForwardDynamicsDerivatives", model, set, q, v, u);
-  const int n = model.nv(), m = model.nu();
-  Eigen::VectorXd z(2 * n + m);
-  z << q, v, u;
-  Eigen::VectorXd val;
-  Eigen::MatrixXd jac;
-  autodiffJacobian(ConstrainedMap{model, ws.ad, set}, z, &val, jac);
-  const int d = static_cast<int>(val.size()) - n;
-  out.vdot = val.head(n);
-  out.lambda = val.tail(d);
-  out.rank = constrainedForwardDynamics(model, ws.d, set, q, v, u).rank;
-  out.dvdot_dq = jac.block(0, 0, n, n);
-  out.dvdot_dv = jac.block(0, n, n, n);
-  out.dvdot_du = jac.block(0, 2 * n, n, m);
-  out.dlambda_dq = jac.block(n, 0, d, n);
-  out.dlambda_dv = jac.block(n, n, d, n);
-  out.dlambda_du = jac.block(n, 2 * n, d, m);
+  const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
+  // Values (double). This leaves ws.d with the kinematics and H at (q, v).
+  const auto val = constrainedForwardDynamics(model, ws.d, set, q, v, u);
+  out.vdot = val.vdot;
+  out.lambda = val.lambda;
+  out.rank = val.rank;
+  const int d = static_cast<int>(val.lambda.size());
+  const Eigen::LLT<Eigen::MatrixXd> Hllt(ws.d.H);
+  Eigen::MatrixXd J;
+  if (d > 0) constraintKinematics<double>(model, ws.d, set, nullptr, &J, nullptr);
+  // Independent rows J_r (r x nv), J = T J_r, and P = (Jᵀ)⁺ = T (TᵀT)⁻¹ (J_r J_rᵀ)⁻¹ J_r
+  // (d x nv); N = I − P Jᵀ projects onto null(Jᵀ) (zero at full rank).
+  std::vector<int> rows;
+  const int r = d > 0 ? independentRows(J, rows) : 0;
+  Eigen::MatrixXd Jr(r, n), P, N;
+  for (int i = 0; i < r; ++i) Jr.row(i) = J.row(rows[i]);
+  if (r == d) {
+    P.resize(0, n);  // not needed: λ = μ
+  } else {
+    const Eigen::LLT<Eigen::MatrixXd> JrJrT(Jr * Jr.transpose());
+    const Eigen::MatrixXd T = JrJrT.solve(Jr * J.transpose()).transpose();  // d x r
+    const Eigen::MatrixXd TtT = T.transpose() * T;
+    const Eigen::MatrixXd LS = T * TtT.llt().solve(Eigen::MatrixXd::Identity(r, r));  // T (TᵀT)⁻¹, d x r
+    P = LS * JrJrT.solve(Jr);
+    N = Eigen::MatrixXd::Identity(d, d) - P * J.transpose();
+  }
+  const Eigen::VectorXd w = r == d ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(P.transpose() * val.lambda);
+  // One AD pass over z = (q, v): G = ∂/∂z [ID − τ_p; Jᵀλ; J v̇ + J̇v; J w].
+  Eigen::VectorXd z(2 * n);
+  z << q, v;
+  Eigen::MatrixXd G;
+  autodiffJacobian(ConstrainedResidual{model, ws.ad, set, val.vdot, val.lambda, w}, z, nullptr, G);
+  // Implicit differentiation over all directions (q, v, u), nv x nz each:
+  //   H dv̇ − J_rᵀ dμ = R1 := −∂(ID − τ_p − Jᵀλ) + B du,   J_r dv̇ = R2 := −∂_r(J v̇ + J̇v),
+  //   dv̇ = H⁻¹(R1 + J_rᵀ dμ),   (J_r H⁻¹ J_rᵀ) dμ = R2 − J_r H⁻¹ R1.
+  // With f = Jᵀλ = J_rᵀμ and λ = (Jᵀ)⁺ f, the derivative of the pseudo-inverse at
+  // constant rank gives dλ = −P dJᵀλ + N dJ (Pᵀλ) + P df, and df = dJᵀλ + J_rᵀ dμ, so
+  //   dλ = P J_rᵀ dμ + N ∂(J w)   (= dμ at full rank).
+  Eigen::MatrixXd R1 = Eigen::MatrixXd::Zero(n, nz);
+  R1.leftCols(2 * n) = G.middleRows(n, n) - G.topRows(n);
+  R1.rightCols(m) = model.B;
+  Eigen::MatrixXd dvdot = Hllt.solve(R1);
+  Eigen::MatrixXd dlambda = Eigen::MatrixXd::Zero(d, nz);
+  if (r > 0) {
+    Eigen::MatrixXd R2r = Eigen::MatrixXd::Zero(r, nz);
+    for (int i = 0; i < r; ++i) R2r.row(i).head(2 * n) = -G.row(2 * n + rows[i]);
+    const Eigen::MatrixXd Y = Hllt.solve(Jr.transpose());  // H⁻¹ J_rᵀ
+    const Eigen::MatrixXd dmu = (Jr * Y).llt().solve(R2r - Jr * dvdot);
+    dvdot.noalias() += Y * dmu;
+    if (r == d) {
+      dlambda = dmu;
+    } else {
+      dlambda.noalias() = P * (Jr.transpose() * dmu);
+      dlambda.leftCols(2 * n).noalias() += N * G.bottomRows(d);
+    }
+  }
+  out.dvdot_dq = dvdot.leftCols(n);
+  out.dvdot_dv = dvdot.middleCols(n, n);
+  out.dvdot_du = dvdot.rightCols(m);
+  out.dlambda_dq = dlambda.leftCols(n);
+  out.dlambda_dv = dlambda.middleCols(n, n);
+  out.dlambda_du = dlambda.rightCols(m);
 }
 
 }  // namespace dircon::multibody

@@ -32,6 +32,12 @@ void forwardDynamicsDerivatives(const Model& model, DerivativeWorkspace& ws, con
                                 const Eigen::VectorXd& lambda, ForwardDynamicsDerivatives& out);
 
 /// Constrained forward dynamics (v̇, least-norm λ) and derivatives w.r.t. q, v, u.
+/// Values from the double constrainedForwardDynamics; derivatives by implicit
+/// differentiation of H v̇ + C − Bu − Jᵀλ = 0, J v̇ + J̇v = 0 (eqs. 2, 5) on the
+/// independent rows J_r, with one autodiff pass over (q, v) only (u enters
+/// linearly) and, for rank-deficient J, the derivative of λ = (Jᵀ)⁺ Jᵀλ at
+/// constant rank (see derivatives.cpp). Valid where the rank of J is locally
+/// constant.
 struct ConstrainedDynamicsDerivatives {
   Eigen::VectorXd vdot, lambda;
   int rank = 0;

@@ -5,6 +5,9 @@
 //
 // Algorithms: composite-rigid-body (H), recursive Newton-Euler (inverse
 // dynamics and C), all in world-frame spatial algebra.
+#include <algorithm>
+#include <vector>
+
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 
@@ -114,6 +117,18 @@ struct ConstrainedAccel {
 /// Relative tolerance used to decide the rank of J.
 constexpr double kRankTolerance = 1e-9;
 
+/// Numerical rank r of J (d x nv) and the indices of r linearly independent
+/// rows, ascending (pivoted QR of Jᵀ with relative threshold kRankTolerance).
+inline int independentRows(const Eigen::MatrixXd& J, std::vector<int>& rows) {
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J.transpose());
+  qr.setThreshold(kRankTolerance);
+  const int r = static_cast<int>(qr.rank());
+  const auto& perm = qr.colsPermutation().indices();
+  rows.assign(perm.data(), perm.data() + r);
+  std::sort(rows.begin(), rows.end());
+  return r;
+}
+
 /// Constrained forward dynamics for the active set (paper eqs. 2, 5):
 /// solves  H v̇ + C = B u + Jᵀλ,  J v̇ + J̇v = 0.
 /// When J is rank-deficient (toe and heel of one foot both held in 3D, or a
@@ -143,13 +158,9 @@ ConstrainedAccel<S> constrainedForwardDynamics(const Model& model, Data<S>& data
   VecX<S> Jdotv;
   constraintKinematics<S>(model, data, set, nullptr, &J, &Jdotv);
   // Rank and independent rows from the double values.
-  const Eigen::MatrixXd Jd = valuesOf(J);
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Jd.transpose());
-  qr.setThreshold(kRankTolerance);
-  const int r = static_cast<int>(qr.rank());
+  std::vector<int> rows;
+  const int r = independentRows(valuesOf(J), rows);
   out.rank = r;
-  std::vector<int> rows(qr.colsPermutation().indices().data(), qr.colsPermutation().indices().data() + r);
-  std::sort(rows.begin(), rows.end());
   MatX<S> Jr(r, model.nv());
   VecX<S> br(r);
   for (int i = 0; i < r; ++i) {

@@ -20,7 +20,7 @@ void autodiffJacobian(const F& f, const Eigen::VectorXd& z, Eigen::VectorXd* val
     const int width = std::min(kMaxDirections, nz - start);
     for (int i = 0; i < nz; ++i) {
       zad(i).value() = z(i);
-      zad(i).derivatives().setZero(std::max(width, 0));
+      zad(i).derivatives().setZero();
       if (i >= start && i < start + width) zad(i).derivatives()(i - start) = 1.0;
     }
     f(zad, out);
@@ -33,9 +33,7 @@ void autodiffJacobian(const F& f, const Eigen::VectorXd& z, Eigen::VectorXd* val
       have_rows = true;
     }
     for (Eigen::Index k = 0; k < out.size(); ++k) {
-      const auto& dk = out(k).derivatives();
-      if (dk.size() == 0) continue;  // constant output
-      jacobian.block(k, start, 1, width) = dk.head(width).transpose();
+      jacobian.block(k, start, 1, width) = out(k).derivatives().head(width).transpose();
     }
     if (nz == 0) break;
   }

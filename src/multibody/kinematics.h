@@ -8,6 +8,13 @@ namespace dircon::multibody {
 
 /// Positions of all bodies, joint motion subspaces S_W and body inertias in W.
 /// q: nq.
+///
+/// A revolute joint with unit axis a rotates its child by Rodrigues' formula
+/// R_J = I + sin(q) K + (1 − cos q) K², K = [a]x, so R_PB = R_PJ R_J is the
+/// constant R_PJ plus two constant matrices scaled by scalars of q, and
+/// R_WB = R_WP R_PB. The inertia about the world origin is
+/// I_O = R I_cm Rᵀ + m (|c|² 1 − c cᵀ) (symmetric, 6 entries formed).
+/// Constants stay double so mixed products cost one multiply per direction.
 template <class S, class DerivedQ>
 void forwardKinematics(const Model& model, Data<S>& data, const Eigen::MatrixBase<DerivedQ>& q) {
   checkSize("forwardKinematics", "q", q.size(), model.nq());
@@ -16,26 +23,43 @@ void forwardKinematics(const Model& model, Data<S>& data, const Eigen::MatrixBas
     const Body& body = model.bodies[b];
     const int p = body.parent;
     const S& qi = q(b - 1);
-    const Mat3<S> R_WJ = data.R_WB[p] * body.R_PJ.template cast<S>();
-    const Vec3<S> a_W = R_WJ * body.axis_J.template cast<S>();
-    data.p_WB[b] = data.p_WB[p] + data.R_WB[p] * body.p_PJ.template cast<S>();
+    const Mat3<S>& R_WP = data.R_WB[p];
+    const Eigen::Vector3d a_P = body.R_PJ * body.axis_J;  // joint axis in the parent frame
+    const Vec3<S> a_W = R_WP * a_P;
+    data.p_WB[b] = data.p_WB[p] + R_WP * body.p_PJ;
     if (body.joint_type == JointType::kRevolute) {
-      data.R_WB[b] = R_WJ * axisAngle<S>(body.axis_J, qi);
+      using std::cos;
+      using std::sin;
+      const Eigen::Matrix3d K = skew<double>(body.axis_J);
+      const Eigen::Matrix3d RK = body.R_PJ * K, RK2 = RK * K;
+      const S s = sin(qi), t = 1.0 - cos(qi);
+      Mat3<S> R_PB;
+      for (int k = 0; k < 9; ++k) R_PB(k) = body.R_PJ(k) + s * RK(k) + t * RK2(k);
+      data.R_WB[b].noalias() = R_WP * R_PB;
       data.S_W[b].template head<3>() = a_W;
       data.S_W[b].template tail<3>() = data.p_WB[b].cross(a_W);
     } else {
-      data.R_WB[b] = R_WJ;
+      data.R_WB[b].noalias() = R_WP * body.R_PJ;
       data.p_WB[b] += a_W * qi;
       data.S_W[b].template head<3>().setZero();
       data.S_W[b].template tail<3>() = a_W;
     }
-    // Inertia about the world origin: I_O = R I_cm R^T - m [c]x^2, h = m c.
     SpatialInertia<S>& I = data.I_W[b];
-    I.m = S(body.mass);
-    const Vec3<S> c = data.p_WB[b] + data.R_WB[b] * body.com_B.template cast<S>();
-    I.h = I.m * c;
-    const Mat3<S> cx = skew<S>(c);
-    I.I = data.R_WB[b] * body.I_Bcm.template cast<S>() * data.R_WB[b].transpose() - I.m * cx * cx;
+    const Mat3<S>& R = data.R_WB[b];
+    const Vec3<S> c = data.p_WB[b] + R * body.com_B;
+    I.m = body.mass;
+    I.h = body.mass * c;
+    Mat3<S> RI;
+    RI.noalias() = R * body.I_Bcm;
+    const S c2 = c.squaredNorm();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i; j < 3; ++j) {
+        S Iij = RI.row(i).dot(R.row(j)) - body.mass * c(i) * c(j);
+        if (i == j) Iij += body.mass * c2;
+        I.I(i, j) = Iij;
+        I.I(j, i) = Iij;
+      }
+    }
   }
 }
 
@@ -60,7 +84,7 @@ void forwardKinematics(const Model& model, Data<S>& data, const Eigen::MatrixBas
 /// p_WC, the world position of point C = (body, p_BC). Needs forwardKinematics(q).
 template <class S>
 Vec3<S> pointPosition(const Data<S>& data, const PointOnBody& C) {
-  return data.p_WB[C.body] + data.R_WB[C.body] * C.p_BC.template cast<S>();
+  return data.p_WB[C.body] + data.R_WB[C.body] * C.p_BC;
 }
 
 /// J_WC (3 x nv): d p_WC / dt = J_WC v. Needs forwardKinematics(q).

@@ -6,11 +6,13 @@
 
 namespace dircon::multibody {
 
-/// Largest number of derivative directions one AD pass carries. The
-/// derivative vector lives inline (no heap allocation in the hot path);
-/// wider Jacobians are taken in chunks of this many directions.
-constexpr int kMaxDirections = 64;
-using ADDerivatives = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDirections, 1>;
+/// Number of derivative directions one AD pass carries. The derivative
+/// vector has this fixed size: no heap allocation, no run-time size checks,
+/// and constants carry explicit zero derivatives (a dynamic-size derivative
+/// vector lets a size-0 constant meet a sized one, which Eigen does not
+/// reconcile inside expressions). Wider Jacobians are taken in chunks.
+constexpr int kMaxDirections = 12;
+using ADDerivatives = Eigen::Matrix<double, kMaxDirections, 1>;
 /// Forward-mode autodiff scalar used for all exact derivatives.
 using AD = Eigen::AutoDiffScalar<ADDerivatives>;
 

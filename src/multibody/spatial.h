@@ -64,7 +64,7 @@ Vec6<S> crossForce(const Vec6<S>& V, const Vec6<S>& F) {
 /// I_O = I_C - m [c]x^2.  Spatial inertia [[I_O, [h]x], [[h]x^T, m 1]].
 template <class S>
 struct SpatialInertia {
-  S m = S(0);
+  double m = 0.0;  ///< masses are constants: keeping m a double saves AD work
   Vec3<S> h = Vec3<S>::Zero();
   Mat3<S> I = Mat3<S>::Zero();
 
@@ -84,7 +84,7 @@ struct SpatialInertia {
     return *this;
   }
   void setZero() {
-    m = S(0);
+    m = 0.0;
     h.setZero();
     I.setZero();
   }
