@@ -28,7 +28,7 @@ using dircon::reference::SimbodyModel;
 namespace {
 
 constexpr double kTol = 1e-9;
-constexpr int kStatesPerRobot = 6;
+constexpr int kStatesPerRobot = 20;
 
 /// Worst relative error seen per quantity, with where it happened.
 struct Worst {
@@ -392,4 +392,41 @@ TEST(SimbodyCrossValidation, RejectsSpringOnSpatialBase) {
   Model model = spatialTree();
   model.stiffness(3) = 1.0;  // base_roll
   EXPECT_THROW(SimbodyModel{model}, dircon::ArgumentError);
+}
+
+// The comparison is sharp: a Simbody model built from a slightly different
+// model (1e-7 relative mass, 1e-6 rad axis tilt, 1e-7 m contact offset, 1e-6
+// relative stiffness) must disagree with ours by far more than the tolerance.
+TEST(SimbodyCrossValidation, DetectsSmallModelDifferences) {
+  const Model model = spatialTree();
+  std::mt19937 rng(baseSeed());
+  const State s = randomState(model, rng);
+  Data<double> data(model);
+  forwardKinematics(model, data, s.q, s.v);
+  const Eigen::MatrixXd H = massMatrix(model, data);
+  const Eigen::VectorXd C = biasForces(model, data, s.q, s.v);
+  const PointOnBody& toe = model.contacts[model.contactIndex("toe")];
+  const Eigen::Vector3d p_toe = pointPosition(data, toe);
+  auto relH = [&](const Model& other) {
+    SimbodyModel sim(other);
+    sim.setState(s.q, s.v);
+    return (H - sim.massMatrix()).norm() / std::max(1.0, H.norm());
+  };
+  Model heavier = model;
+  heavier.bodies[model.bodyIndex("leg")].mass *= 1.0 + 1e-7;
+  EXPECT_GT(relH(heavier), 10 * kTol);
+  Model tilted = model;
+  auto& axis = tilted.bodies[model.bodyIndex("leg")].axis_J;
+  axis = (axis + 1e-6 * axis.unitOrthogonal()).normalized();
+  EXPECT_GT(relH(tilted), 10 * kTol);
+  Model stiffer = model;
+  stiffer.stiffness(model.jointIndex("hip")) *= 1.0 + 1e-6;
+  SimbodyModel sim_stiffer(stiffer);
+  sim_stiffer.setState(s.q, s.v);
+  EXPECT_GT((C - sim_stiffer.biasForces()).norm() / std::max(1.0, C.norm()), kTol);
+  SimbodyModel sim(model);
+  sim.setState(s.q, s.v);
+  PointOnBody moved = toe;
+  moved.p_BC.x() += 1e-7;
+  EXPECT_GT((p_toe - sim.pointPosition(moved)).norm() / std::max(1.0, p_toe.norm()), 10 * kTol);
 }
