@@ -171,9 +171,10 @@ class Builder {
       const Eigen::Vector3d p_BJ = p_BL + R_BL * p_LJ;
       switch (joint->type) {
         case urdf::Joint::FIXED: {
+          const bool outer = fixed_child_;
           fixed_child_ = true;
           attachLink(*child_link, body, R_BJ, p_BJ, false);
-          fixed_child_ = false;
+          fixed_child_ = outer;
           break;
         }
         case urdf::Joint::REVOLUTE:
@@ -212,7 +213,11 @@ class Builder {
           efforts_.push_back(effort);
           damping_urdf_.push_back(joint->dynamics ? joint->dynamics->damping : 0.0);
           const int idx = static_cast<int>(model_.bodies.size()) - 1;
+          // A moving link needs its own mass even below a fixed joint.
+          const bool outer = fixed_child_;
+          fixed_child_ = false;
           attachLink(*child_link, idx, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), false);
+          fixed_child_ = outer;
           break;
         }
         default:
