@@ -168,18 +168,42 @@ ConstrainedAccel<S> constrainedForwardDynamics(const Model& model, Data<S>& data
     br(i) = Jdotv(rows[i]);
   }
   const VecX<S> a0 = Hllt.solve(tau);
-  const MatX<S> Y = Hllt.solve(Jr.transpose());  // H⁻¹ J_rᵀ
-  const MatX<S> Lambda_inv = Jr * Y;              // J_r H⁻¹ J_rᵀ, r x r, SPD
-  const VecX<S> mu = Lambda_inv.llt().solve(-br - Jr * a0);
-  out.vdot = a0 + Y * mu;
+  // With H = L Lᵀ and Z = L⁻¹ J_rᵀ (nv x r): J_r H⁻¹ J_rᵀ = ZᵀZ (r x r, SPD)
+  // and H⁻¹ J_rᵀ μ = L⁻ᵀ (Z μ); half the work of forming H⁻¹ J_rᵀ.
+  MatX<S> Z = Jr.transpose();
+  Hllt.matrixL().solveInPlace(Z);
+  MatX<S> Lambda_inv(r, r);
+  Lambda_inv.noalias() = Z.transpose() * Z;
+  VecX<S> rhs = -br;
+  rhs.noalias() -= Jr * a0;
+  const VecX<S> mu = Lambda_inv.llt().solve(rhs);
+  VecX<S> dv = Z * mu;
+  Hllt.matrixU().solveInPlace(dv);
+  out.vdot = a0 + dv;
   if (r == d) {
     // Full rank: λ = μ up to the row order (rows is then 0..d-1).
     out.lambda = mu;
   } else {
-    const MatX<S> JrJrT = Jr * Jr.transpose();
-    const MatX<S> T = JrJrT.llt().solve(Jr * J.transpose()).transpose();  // d x r
-    const MatX<S> TtT = T.transpose() * T;
-    out.lambda = T * TtT.llt().solve(mu);
+    // T (d x r) is the identity on the selected rows; only the other rows
+    // T_o = J_o J_rᵀ (J_r J_rᵀ)⁻¹ are formed, and TᵀT = 1 + T_oᵀ T_o.
+    std::vector<int> others;
+    for (int i = 0, k = 0; i < d; ++i) {
+      if (k < r && rows[k] == i) ++k;
+      else others.push_back(i);
+    }
+    MatX<S> Jo(d - r, model.nv());
+    for (int k = 0; k < d - r; ++k) Jo.row(k) = J.row(others[k]);
+    MatX<S> JrJrT(r, r);
+    JrJrT.noalias() = Jr * Jr.transpose();
+    MatX<S> JrJoT(r, d - r);
+    JrJoT.noalias() = Jr * Jo.transpose();
+    const MatX<S> To = JrJrT.llt().solve(JrJoT).transpose();  // (d - r) x r
+    MatX<S> TtT = MatX<S>::Identity(r, r);
+    TtT.noalias() += To.transpose() * To;
+    const VecX<S> sol = TtT.llt().solve(mu);
+    out.lambda.resize(d);
+    for (int i = 0; i < r; ++i) out.lambda(rows[i]) = sol(i);
+    for (int k = 0; k < d - r; ++k) out.lambda(others[k]) = To.row(k).dot(sol);
   }
   return out;
 }
