@@ -5,6 +5,29 @@
 namespace dircon::multibody {
 namespace {
 
+/// Jᵀx for an AD matrix J and a constant x: one multiply per direction per
+/// entry (casting x to AD would double that).
+VecX<AD> transposeTimes(const MatX<AD>& J, const Eigen::VectorXd& x) {
+  VecX<AD> y(J.cols());
+  for (Eigen::Index j = 0; j < J.cols(); ++j) {
+    AD s(0.0);
+    for (Eigen::Index i = 0; i < J.rows(); ++i) s += J(i, j) * x(i);
+    y(j) = s;
+  }
+  return y;
+}
+
+/// J x for an AD matrix J and a constant x.
+VecX<AD> times(const MatX<AD>& J, const Eigen::VectorXd& x) {
+  VecX<AD> y(J.rows());
+  for (Eigen::Index i = 0; i < J.rows(); ++i) {
+    AD s(0.0);
+    for (Eigen::Index j = 0; j < J.cols(); ++j) s += J(i, j) * x(j);
+    y(i) = s;
+  }
+  return y;
+}
+
 // r(q, v) = ID(q, v, a) - τ_p(q, v) - J(q)ᵀλ with a, λ held fixed.
 struct ImplicitResidual {
   const Model& model;
@@ -23,7 +46,7 @@ struct ImplicitResidual {
     if (lambda.size() > 0) {
       MatX<AD> J;
       constraintKinematics<AD>(model, data, set, nullptr, &J, nullptr);
-      out -= J.transpose() * lambda.cast<AD>();
+      out -= transposeTimes(J, lambda);
     }
   }
 };
@@ -54,20 +77,9 @@ struct ConstrainedResidual {
     MatX<AD> J;
     VecX<AD> Jdotv;
     constraintKinematics<AD>(model, data, set, nullptr, &J, &Jdotv);
-    for (int j = 0; j < n; ++j) {
-      AD s(0.0);
-      for (int i = 0; i < d; ++i) s += J(i, j) * lambda(i);
-      out(n + j) = s;
-    }
-    for (int i = 0; i < d; ++i) {
-      AD acc = Jdotv(i), jw(0.0);
-      for (int j = 0; j < n; ++j) {
-        acc += J(i, j) * a(j);
-        jw += J(i, j) * w(j);
-      }
-      out(2 * n + i) = acc;
-      out(2 * n + d + i) = jw;
-    }
+    out.segment(n, n) = transposeTimes(J, lambda);
+    out.segment(2 * n, d) = Jdotv + times(J, a);
+    out.tail(d) = times(J, w);
   }
 };
 
