@@ -49,7 +49,7 @@ bool isNull(const YAML::Node& n) { return !n.IsDefined() || n.IsNull(); }
 
 std::string shown(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "nothing";
-  if (n.IsSequence()) return "a list";
+  if (n.IsSequence()) return n.size() == 0 ? "an empty list" : "a list";
   if (n.IsMap()) return "a mapping";
   return "'" + n.Scalar() + "'";
 }
@@ -125,7 +125,7 @@ struct Converter {
   }
   template <class F>
   auto toList(const YAML::Node& n, const std::string& path, const std::string& what, F element) const {
-    if (!n.IsSequence() || n.size() == 0) fail(path, "expected a non-empty list of " + what + ", got " + shown(n));
+    if (!n.IsSequence()) fail(path, "expected a list of " + what + ", got " + shown(n));
     std::vector<decltype(element(n[0], path))> out;
     for (size_t i = 0; i < n.size(); ++i) out.push_back(element(n[i], path + "[" + std::to_string(i) + "]"));
     return out;
@@ -275,29 +275,37 @@ void Config::checkValue(const ParamSpec& s) const {
     if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), v) == s.choices.end())
       fail(path, "expected one of " + join(s.choices) + "; got '" + v + "'");
   };
+  const Found f = find(s.key);
+  const auto checkSize = [&](size_t size) {
+    if (s.non_empty && size == 0) fail(f.path, "expected a non-empty list, got an empty list");
+  };
   switch (s.type) {
     case ParamType::kDouble: probe.getDouble(s.key, s.sign); break;
     case ParamType::kInt: probe.getInt(s.key, s.sign); break;
     case ParamType::kBool: probe.getBool(s.key); break;
-    case ParamType::kString: checkChoice(probe.getString(s.key), find(s.key).path); break;
+    case ParamType::kString: checkChoice(probe.getString(s.key), f.path); break;
     case ParamType::kRobot: probe.getRobot(s.key); break;
-    case ParamType::kDoubles: probe.getDoubles(s.key, s.sign); break;
-    case ParamType::kInts: probe.getInts(s.key, s.sign); break;
+    case ParamType::kDoubles: checkSize(probe.getDoubles(s.key, s.sign).size()); break;
+    case ParamType::kInts: checkSize(probe.getInts(s.key, s.sign).size()); break;
     case ParamType::kStrings: {
       const auto values = probe.getStrings(s.key);
-      for (size_t i = 0; i < values.size(); ++i) checkChoice(values[i], find(s.key).path + "[" + std::to_string(i) + "]");
+      checkSize(values.size());
+      for (size_t i = 0; i < values.size(); ++i) checkChoice(values[i], f.path + "[" + std::to_string(i) + "]");
       break;
     }
-    case ParamType::kRobots: probe.getRobots(s.key); break;
+    case ParamType::kRobots: checkSize(probe.getRobots(s.key).size()); break;
     case ParamType::kMap: {
       const Config sub = probe.child(s.key);
       if (!s.fields.empty()) sub.validate(s.fields, "'" + s.key + "'");
       break;
     }
-    case ParamType::kMapList:
-      for (const auto& item : probe.children(s.key))
+    case ParamType::kMapList: {
+      const auto items = probe.children(s.key);
+      checkSize(items.size());
+      for (const auto& item : items)
         if (!s.fields.empty()) item.validate(s.fields, "'" + s.key + "'");
       break;
+    }
   }
 }
 

@@ -47,6 +47,7 @@ struct ParamSpec {
   ParamSpec& positive() { sign = Sign::kPositive; return *this; }
   ParamSpec& nonNegative() { sign = Sign::kNonNegative; return *this; }
   ParamSpec& optional() { required = false; return *this; }
+  ParamSpec& nonEmpty() { non_empty = true; return *this; }  ///< lists: at least one element
   ParamSpec& oneOf(std::vector<std::string> values) { choices = std::move(values); return *this; }
   ParamSpec& withFields(std::vector<ParamSpec> f) { fields = std::move(f); return *this; }
 
@@ -55,6 +56,7 @@ struct ParamSpec {
   std::string doc;
   Sign sign = Sign::kAny;
   bool required = true;
+  bool non_empty = false;            ///< lists: reject [] (lists may be empty by default)
   std::vector<std::string> choices;  ///< allowed values of kString/kStrings (empty: any)
   std::vector<ParamSpec> fields;     ///< schema of kMap / kMapList entries
 };

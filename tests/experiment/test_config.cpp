@@ -79,7 +79,12 @@ TEST(Config, WrongTypesNameTheElement) {
   expectThrowWith([] { validateAll(toyConfig("", "    N: [10, 2.5]\n")); },
                   {"experiments/x.yaml: tiers.quick.N[1]: expected a positive integer, got '2.5'"});
   expectThrowWith([] { validateAll(toyConfig("", "    N: 10\n")); },
-                  {"tiers.quick.N: expected a non-empty list of positive integers, got '10'"});
+                  {"tiers.quick.N: expected a list of positive integers, got '10'"});
+  // Lists may be empty unless the schema says nonEmpty().
+  expectThrowWith([] { validateAll(toyConfig("", "    N: []\n")); },
+                  {"tiers.quick.N: expected a non-empty list, got an empty list"});
+  EXPECT_NO_THROW(validateAll(toyConfig("  tags: []\n")));
+  EXPECT_TRUE(parse(toyConfig("  tags: []\n")).tier("quick").getStrings("tags").empty());
   expectThrowWith([] { validateAll(toyConfig("", "    amplitude: [1, 2]\n")); },
                   {"tiers.quick.amplitude: expected a finite positive number, got a list"});
   expectThrowWith([] { validateAll(toyConfig("", "    amplitude: big\n")); },

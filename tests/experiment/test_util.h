@@ -64,7 +64,7 @@ void expectThrowWith(const std::function<void()>& f, const std::vector<std::stri
 inline Schema toySchema() {
   return {
       ParamSpec("amplitude", ParamType::kDouble, "scale of the synthetic error").positive(),
-      ParamSpec("N", ParamType::kInts, "knot counts").positive(),
+      ParamSpec("N", ParamType::kInts, "knot counts").positive().nonEmpty(),
       ParamSpec("systems", ParamType::kRobots, "robots"),
       ParamSpec("method", ParamType::kString, "method").oneOf({"dircon", "hermite_simpson"}),
       ParamSpec("solver", ParamType::kMap, "solver settings")
@@ -72,6 +72,7 @@ inline Schema toySchema() {
           .withFields({ParamSpec("tol", ParamType::kDouble).positive(), ParamSpec("verbose", ParamType::kBool)}),
       ParamSpec("throw_midway", ParamType::kBool, "throw after recording results").optional(),
       ParamSpec("unused_option", ParamType::kString, "declared but never read").optional(),
+      ParamSpec("tags", ParamType::kStrings, "may be empty").optional(),
   };
 }
 
@@ -89,6 +90,7 @@ inline void toyRun(const Config& cfg, RunContext& ctx) {
     ctx.log() << "verbose " << s.getBool("verbose") << "\n";
   }
   const bool throw_midway = cfg.has("throw_midway") && cfg.getBool("throw_midway");
+  if (cfg.has("tags")) ctx.log() << cfg.getStrings("tags").size() << " tags\n";
   Table& t = ctx.table("sweep", {"system", "method", "N", "h", "error", "status"});
   for (const auto& sys : systems)
     for (int N : Ns) {
