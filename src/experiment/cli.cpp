@@ -138,12 +138,37 @@ int cmdBaseline(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+std::string typeName(const ParamSpec& s) {
+  static const std::map<ParamType, std::string> names = {
+      {ParamType::kDouble, "number"},   {ParamType::kInt, "integer"},        {ParamType::kBool, "bool"},
+      {ParamType::kString, "string"},   {ParamType::kRobot, "robot"},        {ParamType::kDoubles, "list of numbers"},
+      {ParamType::kInts, "list of integers"}, {ParamType::kStrings, "list of strings"},
+      {ParamType::kRobots, "list of robots"}, {ParamType::kMap, "mapping"}, {ParamType::kMapList, "list of mappings"}};
+  const std::string sign = s.sign == Sign::kPositive ? "positive " : s.sign == Sign::kNonNegative ? "non-negative " : "";
+  std::string t = names.at(s.type);
+  t.insert(t.rfind("list of ", 0) == 0 ? 8 : 0, sign);
+  if (!s.choices.empty()) {
+    t += " in {";
+    for (size_t i = 0; i < s.choices.size(); ++i) t += (i ? ", " : "") + s.choices[i];
+    t += "}";
+  }
+  if (s.non_empty) t += ", non-empty";
+  if (!s.required) t += ", optional";
+  return t;
+}
+
+void listSchema(const Schema& schema, const std::string& indent, std::ostream& out) {
+  for (const auto& s : schema) {
+    out << indent << s.key << " (" << typeName(s) << ")" << (s.doc.empty() ? "" : ": " + s.doc) << "\n";
+    listSchema(s.fields, indent + "  ", out);
+  }
+}
+
 int cmdList(const std::vector<std::string>& args, const Registry& registry, std::ostream& out) {
   parse("list", args, false, {});
   for (const auto& kind : registry.kinds()) {
     out << kind << "\n";
-    for (const auto& s : registry.find(kind)->schema)
-      out << "  " << s.key << (s.required ? "" : " (optional)") << (s.doc.empty() ? "" : ": " + s.doc) << "\n";
+    listSchema(registry.find(kind)->schema, "  ", out);
   }
   return 0;
 }
