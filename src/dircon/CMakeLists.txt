@@ -1,4 +1,4 @@
 # The trajectory-optimisation transcriptions (DIRCON and baselines) on Ipopt.
-add_library(dircon_transcription problem.cpp ipopt_solver.cpp transcription.cpp)
+add_library(dircon_transcription problem.cpp ipopt_solver.cpp transcription.cpp forward_prediction.cpp)
 target_include_directories(dircon_transcription PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dircon_transcription PUBLIC dircon_multibody PkgConfig::IPOPT)

@@ -1,0 +1,300 @@
+// The convergence-order experiment (paper §III-A, Theorem 1, eq. 10):
+// forward prediction with each transcription on a fixed x₀ and input signal,
+// compared with a SUNDIALS IDA reference over a fixed horizon T, for a sweep
+// of N. Writes convergence.csv (one row per system, method, N) and metrics
+// "<system>.<method>.order" etc.
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+#include "dircon/forward_prediction.h"
+#include "experiment/convergence_analysis.h"
+#include "experiment/registry.h"
+#include "multibody/dynamics.h"
+#include "reference/ida_reference.h"
+
+namespace dircon::experiment {
+namespace {
+
+namespace mb = multibody;
+namespace tr = transcription;
+
+const Schema kSchema = {
+    ParamSpec("methods", ParamType::kStrings, "transcriptions to compare")
+        .oneOf({"dircon", "naive_hs", "backward_euler", "baumgarte_hs"}),
+    ParamSpec("N", ParamType::kInts, "numbers of segments of the sweep (multiples of input_segments)").positive(),
+    ParamSpec("input_segments", ParamType::kInt, "segments of the first-order-hold input signal").positive(),
+    ParamSpec("error_floor", ParamType::kDouble, "errors below this are left out of the order fits").positive(),
+    ParamSpec("baumgarte_rate", ParamType::kDouble, "a in α + 2aψ + a²φ for baumgarte_hs").positive(),
+    ParamSpec("reference", ParamType::kMap, "IDA reference")
+        .withFields({ParamSpec("rtol", ParamType::kDouble).positive(),
+                     ParamSpec("check_rtol", ParamType::kDouble, "looser run for tolerance refinement").positive()}),
+    ParamSpec("solver", ParamType::kMap, "Ipopt options")
+        .withFields({ParamSpec("tol", ParamType::kDouble).positive(),
+                     ParamSpec("constr_viol_tol", ParamType::kDouble).positive(),
+                     ParamSpec("max_iter", ParamType::kInt).positive(),
+                     ParamSpec("max_cpu_time", ParamType::kDouble).positive()}),
+    ParamSpec("systems", ParamType::kMapList, "systems to predict")
+        .withFields({ParamSpec("name", ParamType::kString, "label in metric names (default: robot)").optional(),
+                     ParamSpec("robot", ParamType::kRobot),
+                     ParamSpec("contacts", ParamType::kStrings, "contacts held during the horizon"),
+                     ParamSpec("horizon", ParamType::kDouble, "T [s]").positive(),
+                     ParamSpec("input_amplitude", ParamType::kDouble, "std. dev. of the random input").nonNegative(),
+                     ParamSpec("velocity_scale", ParamType::kDouble, "scale of the random v0 in null(J)")
+                         .nonNegative()}),
+};
+
+struct System {
+  std::string name;
+  mb::Model model;
+  std::vector<std::string> contacts;
+  mb::ConstraintSet set;
+  double T = 1.0;
+  Eigen::VectorXd x0;
+  std::unique_ptr<reference::FirstOrderHold> input;
+};
+
+double maxAbs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+/// Torques that best hold q0 still: min |u| over B u + Jᵀλ = C(q0, 0).
+Eigen::VectorXd holdingTorques(const System& s) {
+  const mb::Model& m = s.model;
+  if (m.nu() == 0) return Eigen::VectorXd(0);
+  mb::Data<double> d(m);
+  const Eigen::VectorXd q0 = s.x0.head(m.nq()), zero = Eigen::VectorXd::Zero(m.nv());
+  mb::forwardKinematics(m, d, q0, zero);
+  const Eigen::VectorXd C = mb::biasForces(m, d, q0, zero);
+  Eigen::MatrixXd J;
+  mb::constraintKinematics<double>(m, d, s.set, nullptr, &J, nullptr);
+  Eigen::MatrixXd A(m.nv(), m.nu() + J.rows());
+  A << m.B, J.transpose();
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
+  return cod.solve(C).head(m.nu());
+}
+
+System makeSystem(const Config& c, int input_segments, std::mt19937_64& rng, std::ostream& log) {
+  System s;
+  const std::string robot = c.getRobot("robot");
+  s.name = c.has("name") ? c.getString("name") : robot;
+  s.model = mb::loadModel(c.robotModelFile(robot));
+  s.contacts = c.getStrings("contacts");
+  try {
+    s.set = mb::makeConstraintSet(s.model, s.contacts);
+  } catch (const ArgumentError& e) {
+    throw InputError(c.file() + ": systems '" + s.name + "'.contacts: " + e.what());
+  }
+  s.T = c.getDouble("horizon", Sign::kPositive);
+  const double amp = c.getDouble("input_amplitude", Sign::kNonNegative);
+  const double vscale = c.getDouble("velocity_scale", Sign::kNonNegative);
+  const mb::Model& m = s.model;
+  std::normal_distribution<double> normal(0.0, 1.0);
+  // x0 = (q_home, v0) with v0 a random vector projected onto null(J(q_home)).
+  s.x0 = Eigen::VectorXd::Zero(m.nx());
+  s.x0.head(m.nq()) = m.q_home;
+  Eigen::VectorXd v(m.nv());
+  for (int i = 0; i < m.nv(); ++i) v(i) = vscale * normal(rng);
+  mb::Data<double> d(m);
+  mb::forwardKinematics(m, d, m.q_home);
+  Eigen::MatrixXd J;
+  mb::constraintKinematics<double>(m, d, s.set, nullptr, &J, nullptr);
+  if (J.rows() > 0) {
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(J);
+    cod.setThreshold(1e-9);
+    v -= cod.solve(J * v);
+  }
+  s.x0.tail(m.nv()) = v;
+  // Input: holding torques plus a seeded random first-order-hold signal.
+  const Eigen::VectorXd u_hold = holdingTorques(s);
+  Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(input_segments + 1, 0.0, s.T);
+  Eigen::MatrixXd U(m.nu(), input_segments + 1);
+  for (int k = 0; k <= input_segments; ++k)
+    for (int i = 0; i < m.nu(); ++i) U(i, k) = u_hold(i) + amp * normal(rng);
+  s.input = std::make_unique<reference::FirstOrderHold>(times, U);
+  log << s.name << ": nq=" << m.nq() << " d=" << mb::constraintRows(m, s.set) << " T=" << s.T
+      << " |v0|=" << v.norm() << "\n";
+  return s;
+}
+
+struct Row {
+  double final_err = NAN, max_err = NAN, force_err = NAN, phi_k = NAN, phi_c = NAN, psi_k = NAN, psi_c = NAN;
+  double phi_c_over_h4 = NAN;
+};
+
+/// Errors of one forward prediction against the reference sampled every
+/// `stride` output columns.
+Row measure(const System& s, const tr::ForwardPrediction& fp, const reference::IdaResult& ref, int stride,
+            tr::Method method) {
+  const mb::Model& m = s.model;
+  const auto& T = fp.traj;
+  const int N = static_cast<int>(T.x.cols()) - 1;
+  mb::Data<double> d(m);
+  Eigen::VectorXd phi0;
+  mb::forwardKinematics(m, d, s.x0.head(m.nq()));
+  mb::constraintKinematics<double>(m, d, s.set, &phi0, nullptr, nullptr);
+  Row r;
+  r.max_err = r.force_err = r.phi_k = r.phi_c = r.psi_k = r.psi_c = 0.0;
+  auto drift = [&](const Eigen::VectorXd& x, double& phi_max, double& psi_max) {
+    Eigen::VectorXd phi;
+    Eigen::MatrixXd J;
+    mb::forwardKinematics(m, d, x.head(m.nq()));
+    mb::constraintKinematics<double>(m, d, s.set, &phi, &J, nullptr);
+    if (phi.size() == 0) return J;
+    phi_max = std::max(phi_max, maxAbs(phi - phi0));
+    psi_max = std::max(psi_max, maxAbs(J * x.tail(m.nv())));
+    return J;
+  };
+  for (int k = 0; k <= N; ++k) {
+    const Eigen::VectorXd e = T.x.col(k) - ref.x.col(k * stride);
+    r.max_err = std::max(r.max_err, maxAbs(e));
+    if (k == N) r.final_err = maxAbs(e);
+    const Eigen::MatrixXd J = drift(T.x.col(k), r.phi_k, r.psi_k);
+    const bool force_defined = !(method == tr::Method::kBackwardEuler && k == 0);
+    if (J.rows() > 0 && force_defined)
+      r.force_err = std::max(r.force_err, maxAbs(leastNormForce(J, T.lambda.col(k)) - ref.lambda.col(k * stride)));
+  }
+  if (method != tr::Method::kBackwardEuler)
+    for (int k = 0; k < N; ++k) drift(T.x_c.col(k), r.phi_c, r.psi_c);
+  r.phi_c_over_h4 = r.phi_c / std::pow(T.h, 4);
+  return r;
+}
+
+/// max over the segments of the finest grid of |J(q) q⁽⁴⁾|∞ at the
+/// collocation points, from second differences of v̇ along the reference.
+double maxJq4(const System& s, const reference::IdaResult& ref, int Nmax, int stride) {
+  const mb::Model& m = s.model;
+  mb::Data<double> d(m);
+  const double dt = ref.t(1) - ref.t(0);
+  auto vdot = [&](int col) {
+    const Eigen::VectorXd x = ref.x.col(col);
+    return mb::constrainedForwardDynamics(m, d, s.set, x.head(m.nq()), x.tail(m.nv()), s.input->value(ref.t(col)))
+        .vdot;
+  };
+  double worst = 0.0;
+  for (int k = 0; k < Nmax; ++k) {
+    const int c = k * stride + stride / 2;
+    const Eigen::VectorXd q4 = (vdot(c + 1) - 2.0 * vdot(c) + vdot(c - 1)) / (dt * dt);
+    Eigen::MatrixXd J;
+    mb::forwardKinematics(m, d, ref.x.col(c).head(m.nq()));
+    mb::constraintKinematics<double>(m, d, s.set, nullptr, &J, nullptr);
+    worst = std::max(worst, maxAbs(J * q4));
+  }
+  return worst;
+}
+
+void run(const Config& cfg, RunContext& ctx) {
+  std::vector<tr::Method> methods;
+  for (const auto& name : cfg.getStrings("methods")) methods.push_back(tr::parseMethod(name));
+  const std::vector<int> Ns = cfg.getInts("N", Sign::kPositive);
+  const int segs = cfg.getInt("input_segments", Sign::kPositive);
+  int Nmax = 0;
+  for (size_t i = 0; i < Ns.size(); ++i) {
+    if (Ns[i] % segs != 0)
+      throw InputError(cfg.file() + ": N[" + std::to_string(i) + "] = " + std::to_string(Ns[i]) +
+                       " is not a multiple of input_segments = " + std::to_string(segs));
+    Nmax = std::max(Nmax, Ns[i]);
+  }
+  const double floor = cfg.getDouble("error_floor", Sign::kPositive);
+  const Config rc = cfg.child("reference");
+  reference::IdaOptions ida;
+  ida.rtol = rc.getDouble("rtol", Sign::kPositive);
+  reference::IdaOptions ida_check = ida;
+  ida_check.rtol = rc.getDouble("check_rtol", Sign::kPositive);
+  const Config sc = cfg.child("solver");
+  tr::ForwardPredictionOptions fpo;
+  fpo.baumgarte_rate = cfg.getDouble("baumgarte_rate", Sign::kPositive);
+  fpo.ipopt.tol = sc.getDouble("tol", Sign::kPositive);
+  fpo.ipopt.constr_viol_tol = sc.getDouble("constr_viol_tol", Sign::kPositive);
+  fpo.ipopt.max_iter = sc.getInt("max_iter", Sign::kPositive);
+  fpo.ipopt.max_cpu_time = sc.getDouble("max_cpu_time", Sign::kPositive);
+
+  Table& table = ctx.table("convergence", {"system", "method", "N", "h", "status", "final_state_error",
+                                           "max_state_error", "force_error", "phi_knot", "phi_colloc", "psi_knot",
+                                           "psi_colloc", "iterations", "solve_seconds"});
+  const int out_per_seg = 4;  // reference outputs per finest segment: knots, midpoints, stencils
+  for (const Config& sys_cfg : cfg.children("systems")) {
+    const System s = makeSystem(sys_cfg, segs, ctx.rng(), ctx.log());
+    const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
+    const reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida);
+    if (!ref.ok()) {
+      ctx.fail(s.name + ".reference", std::string(reference::toString(ref.status)) + ": " + ref.message);
+      continue;
+    }
+    const reference::IdaResult chk = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida_check);
+    if (!chk.ok()) {
+      ctx.fail(s.name + ".reference_check", std::string(reference::toString(chk.status)) + ": " + chk.message);
+      continue;
+    }
+    const double ref_acc = (ref.x - chk.x).cwiseAbs().maxCoeff();
+    ctx.metric(s.name + ".reference.tolerance_refinement", ref_acc);
+    ctx.log() << s.name << ": IDA " << ref.steps << " steps, |x(rtol " << ida_check.rtol << ") - x(rtol " << ida.rtol
+              << ")| = " << ref_acc << ", drift phi " << ref.max_phi_drift << " psi " << ref.max_Jv_drift << "\n";
+    const bool constrained = mb::constraintRows(s.model, s.set) > 0;
+    for (tr::Method method : methods) {
+      const std::string key = s.name + "." + tr::toString(method);
+      std::vector<double> hs, errs, ferrs, phics;
+      int solved = 0;
+      double last_phi_c_h4 = NAN;
+      fpo.method = method;
+      for (int N : Ns) {
+        const int stride = out_per_seg * Nmax / N;
+        Eigen::MatrixXd U(s.model.nu(), N + 1);
+        for (int k = 0; k <= N; ++k) U.col(k) = s.input->value(s.T * k / N);
+        const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
+        const double h = s.T / N;
+        if (!tr::isSuccess(fp.solve.status)) {
+          ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
+          table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
+                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total});
+          ctx.log() << key << " N=" << N << ": FAILED " << fp.solve.message << "\n";
+          continue;
+        }
+        ++solved;
+        const Row r = measure(s, fp, ref, stride, method);
+        table.addRow({s.name, tr::toString(method), N, h, "ok", r.final_err, r.max_err,
+                      constrained ? r.force_err : NAN, r.phi_k, r.phi_c, r.psi_k, r.psi_c, fp.solve.iterations,
+                      fp.solve.seconds_total});
+        ctx.log() << key << " N=" << N << ": max state error " << r.max_err << ", phi_c " << r.phi_c << " ("
+                  << fp.solve.iterations << " it, " << fp.solve.seconds_total << " s)\n";
+        hs.push_back(h);
+        errs.push_back(r.max_err);
+        ferrs.push_back(r.force_err);
+        phics.push_back(r.phi_c);
+        last_phi_c_h4 = r.phi_c_over_h4;
+      }
+      ctx.metric(key + ".solved_runs", solved);
+      if (solved == 0) continue;
+      const PowerFit f = fitPowerLaw(hs, errs, floor);
+      if (f.points >= 2) {
+        ctx.metric(key + ".order", f.order);
+        if (std::isfinite(f.stderr_order)) ctx.metric(key + ".order_stderr", f.stderr_order);
+        ctx.metric(key + ".fit_points", f.points);
+      } else {
+        ctx.fail(key + ".order", "fewer than two errors above the floor " + std::to_string(floor));
+      }
+      ctx.metric(key + ".max_state_error_finest", errs.back());
+      if (constrained) {
+        const PowerFit ff = fitPowerLaw(hs, ferrs, floor);
+        if (ff.points >= 2) ctx.metric(key + ".force_order", ff.order);
+        if (method != tr::Method::kBackwardEuler) {
+          const PowerFit pf = fitPowerLaw(hs, phics, floor);
+          if (pf.points >= 2) ctx.metric(key + ".phi_colloc_order", pf.order);
+        }
+        if (method == tr::Method::kDircon && std::isfinite(last_phi_c_h4)) {
+          // Eq. (10): φ(q_c) = c h⁴ d⁴φ/dt⁴. Our derivation gives c = 1/384
+          // (the cubic Hermite interpolation error at the midpoint, h⁴/384 ·
+          // q⁽⁴⁾, seen through J); the paper prints c = 233/1142.
+          const double jq4 = maxJq4(s, ref, Nmax, out_per_seg);
+          ctx.metric(key + ".phi_colloc_over_h4", last_phi_c_h4);
+          ctx.metric(key + ".phi_colloc_over_h4_predicted_1_384", jq4 / 384.0);
+          ctx.metric(key + ".phi_colloc_over_h4_predicted_paper", jq4 * 233.0 / 1142.0);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+DIRCON_REGISTER_EXPERIMENT(convergence_order, kSchema, run);
+
+}  // namespace dircon::experiment
