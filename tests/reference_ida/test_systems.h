@@ -1,31 +1,31 @@
 #pragma once
-// Small test systems for the IDA reference, built from URDF strings so the
-// tests do not depend on files being edited elsewhere:
-//  - pendulum (robots/pendulum, ODE, 1 dof, actuated),
-//  - pendulumMaximal: the same pendulum as a planar floating body (x, z,
+// Test systems for the IDA reference:
+//  - robot(name): robots/<name>/model.yaml,
+//  - pendulumPinnedFloating: robots/pendulum as a planar floating body (x, z,
 //    pitch) whose pivot is held by a point-to-world loop, optionally also by a
-//    redundant contact at the same point (4 rows, rank 2),
-//  - fourBar: a planar parallelogram four-bar (3 joints, 2 loop rows, 1 dof).
+//    redundant contact at the same point (4 rows, rank 2).
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/SVD>
 
+#include "multibody/dynamics.h"
 #include "multibody/model.h"
 
 namespace dircon::reference::test {
 
-/// robots/pendulum: bob of 1 kg at 1 m, I_cm = 0.001, pivot about y, nu = 1.
-inline multibody::Model pendulum() {
-  return multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/pendulum/model.yaml");
+/// robots/<name>/model.yaml (pendulum: bob of 1 kg at 1 m, I_cm = 0.001, nu = 1).
+inline multibody::Model robot(const std::string& name) {
+  return multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + name + "/model.yaml");
 }
 
 /// The pendulum in maximal coordinates q = (x, z, θ). Loop "pivot" holds the
 /// arm's origin at the world origin; contact "pivot_contact" is the same
 /// point (for a rank-deficient set). Actuated: base_pitch (same torque as the
 /// pendulum's pivot motor). With x = z = 0, θ matches the pendulum's q.
-inline multibody::Model pendulumMaximal() {
+inline multibody::Model pendulumPinnedFloating() {
   const std::string urdf = R"(<?xml version="1.0"?>
-<robot name="pendulum_maximal">
+<robot name="pendulum_pinned_floating">
   <link name="arm">
     <inertial>
       <origin xyz="0 0 -1" rpy="0 0 0"/>
@@ -45,60 +45,45 @@ inline multibody::Model pendulumMaximal() {
   loop.a = {"pivot", "arm", Eigen::Vector3d::Zero()};
   loop.anchor_W = Eigen::Vector3d::Zero();
   opt.loops = {loop};
-  return multibody::buildModel(urdf, opt, "test_systems.h:pendulum_maximal");
+  return multibody::buildModel(urdf, opt, "test_systems.h:pendulum_pinned_floating");
 }
 
-/// Link lengths of the four-bar: crank and rocker 1 m, coupler and ground 1.5 m.
-constexpr double kFourBarCoupler = 1.5;
-
-/// Planar parallelogram four-bar: crank (j1, hanging along -z), coupler (j2,
-/// along +x), rocker (j3, along +z); loop "closure" holds the rocker tip at
-/// (1.5, 0, 0). Rotation about +y by θ maps (0,0,-1) to (-sin θ, 0, -cos θ),
-/// so q = (θ, -θ, θ) closes the loop for every θ (the coupler stays level)
-/// and v = ω (1, -1, 1) is tangent to it. Actuated: j1.
-inline multibody::Model fourBar() {
-  const std::string urdf = R"(<?xml version="1.0"?>
-<robot name="four_bar">
-  <link name="ground"/>
-  <link name="crank">
-    <inertial><origin xyz="0 0 -0.5"/><mass value="1.0"/>
-      <inertia ixx="0.0834" ixy="0" ixz="0" iyy="0.0834" iyz="0" izz="0.001"/></inertial>
-  </link>
-  <link name="coupler">
-    <inertial><origin xyz="0.75 0 0"/><mass value="1.0"/>
-      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.1876" iyz="0" izz="0.1876"/></inertial>
-  </link>
-  <link name="rocker">
-    <inertial><origin xyz="0 0 0.5"/><mass value="1.0"/>
-      <inertia ixx="0.0834" ixy="0" ixz="0" iyy="0.0834" iyz="0" izz="0.001"/></inertial>
-  </link>
-  <joint name="j1" type="continuous">
-    <parent link="ground"/><child link="crank"/><origin xyz="0 0 0"/><axis xyz="0 1 0"/>
-  </joint>
-  <joint name="j2" type="continuous">
-    <parent link="crank"/><child link="coupler"/><origin xyz="0 0 -1"/><axis xyz="0 1 0"/>
-  </joint>
-  <joint name="j3" type="continuous">
-    <parent link="coupler"/><child link="rocker"/><origin xyz="1.5 0 0"/><axis xyz="0 1 0"/>
-  </joint>
-</robot>)";
-  multibody::ModelOptions opt;
-  opt.planar = true;
-  opt.actuated = {"j1"};
-  multibody::ModelOptions::LoopSpec loop;
-  loop.name = "closure";
-  loop.kind = multibody::LoopConstraint::Kind::kPointToWorld;
-  loop.a = {"tip", "rocker", Eigen::Vector3d(0, 0, 1)};
-  loop.anchor_W = Eigen::Vector3d(kFourBarCoupler, 0, 0);
-  opt.loops = {loop};
-  return multibody::buildModel(urdf, opt, "test_systems.h:four_bar");
-}
-
-/// A state on the four-bar's manifold: q = (θ, -θ, θ), v = ω (1, -1, 1).
-inline Eigen::VectorXd fourBarState(double theta, double omega) {
-  Eigen::VectorXd x(6);
-  x << theta, -theta, theta, omega, -omega, omega;
+/// x = (q, v) with v = speed * n, n the unit null vector of J(q) with the
+/// largest weight on coordinate `lead` (a velocity on the manifold; q is
+/// assumed to close the loops). No constraints: v = speed * e_lead.
+inline Eigen::VectorXd tangentState(const multibody::Model& model, const multibody::ConstraintSet& set,
+                                    const Eigen::VectorXd& q, double speed, int lead = 0) {
+  const int n = model.nq();
+  Eigen::VectorXd x(2 * n);
+  x.head(n) = q;
+  Eigen::VectorXd dir = Eigen::VectorXd::Unit(n, lead);
+  if (multibody::constraintRows(model, set) > 0) {
+    multibody::Data<double> data(model);
+    multibody::forwardKinematics(model, data, q);
+    Eigen::MatrixXd J;
+    multibody::constraintKinematics<double>(model, data, set, nullptr, &J, nullptr);
+    // Project e_lead onto null(J): dir - J⁺ J dir.
+    dir -= J.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(J * dir);
+    dir.normalize();
+  }
+  x.tail(n) = speed * dir;
   return x;
+}
+
+/// The least-norm input u that holds x = (q, 0) still (v̇ = 0) with the
+/// set's constraint forces: [B  Jᵀ] (u; λ) = C(q, 0), least squares.
+inline Eigen::VectorXd holdingInput(const multibody::Model& model, const multibody::ConstraintSet& set,
+                                    const Eigen::VectorXd& q) {
+  multibody::Data<double> data(model);
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
+  multibody::forwardKinematics(model, data, q, v);
+  const Eigen::VectorXd C = multibody::biasForces(model, data, q, v);
+  Eigen::MatrixXd J;
+  multibody::constraintKinematics<double>(model, data, set, nullptr, &J, nullptr);
+  Eigen::MatrixXd A(model.nv(), model.nu() + J.rows());
+  A << model.B, J.transpose();
+  const Eigen::VectorXd sol = A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(C);
+  return sol.head(model.nu());
 }
 
 }  // namespace dircon::reference::test
