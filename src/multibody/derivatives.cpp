@@ -142,15 +142,15 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
   // (d x nv); N = I − P Jᵀ projects onto null(Jᵀ) (zero at full rank).
   std::vector<int> rows;
   const int r = d > 0 ? independentRows(J, rows) : 0;
-  Eigen::MatrixXd Jr(r, n), P, N;
+  Eigen::MatrixXd Jr(r, n), P, N, LS;
   for (int i = 0; i < r; ++i) Jr.row(i) = J.row(rows[i]);
   if (r == d) {
-    P.resize(0, n);  // not needed: λ = μ
+    P.resize(0, n);  // not needed: λ = μ, dλ = dμ
   } else {
     const Eigen::LLT<Eigen::MatrixXd> JrJrT(Jr * Jr.transpose());
     const Eigen::MatrixXd T = JrJrT.solve(Jr * J.transpose()).transpose();  // d x r
     const Eigen::MatrixXd TtT = T.transpose() * T;
-    const Eigen::MatrixXd LS = T * TtT.llt().solve(Eigen::MatrixXd::Identity(r, r));  // T (TᵀT)⁻¹, d x r
+    LS = T * TtT.llt().solve(Eigen::MatrixXd::Identity(r, r));  // T (TᵀT)⁻¹ = P J_rᵀ, d x r
     P = LS * JrJrT.solve(Jr);
     N = Eigen::MatrixXd::Identity(d, d) - P * J.transpose();
   }
@@ -165,7 +165,7 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
   //   dv̇ = H⁻¹(R1 + J_rᵀ dμ),   (J_r H⁻¹ J_rᵀ) dμ = R2 − J_r H⁻¹ R1.
   // With f = Jᵀλ = J_rᵀμ and λ = (Jᵀ)⁺ f, the derivative of the pseudo-inverse at
   // constant rank gives dλ = −P dJᵀλ + N dJ (Pᵀλ) + P df, and df = dJᵀλ + J_rᵀ dμ, so
-  //   dλ = P J_rᵀ dμ + N ∂(J w)   (= dμ at full rank).
+  //   dλ = P J_rᵀ dμ + N ∂(J w) = T (TᵀT)⁻¹ dμ + N ∂(J w)   (= dμ at full rank).
   Eigen::MatrixXd R1 = Eigen::MatrixXd::Zero(n, nz);
   R1.leftCols(2 * n) = G.middleRows(n, n) - G.topRows(n);
   R1.rightCols(m) = model.B;
@@ -180,7 +180,7 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
     if (r == d) {
       dlambda = dmu;
     } else {
-      dlambda.noalias() = P * (Jr.transpose() * dmu);
+      dlambda.noalias() = LS * dmu;
       dlambda.leftCols(2 * n).noalias() += N * G.bottomRows(d);
     }
   }
