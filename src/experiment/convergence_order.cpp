@@ -33,7 +33,10 @@ const Schema kSchema = {
         .withFields({ParamSpec("tol", ParamType::kDouble).positive(),
                      ParamSpec("constr_viol_tol", ParamType::kDouble).positive(),
                      ParamSpec("max_iter", ParamType::kInt).positive(),
-                     ParamSpec("max_cpu_time", ParamType::kDouble).positive()}),
+                     ParamSpec("max_cpu_time", ParamType::kDouble).positive(),
+                     ParamSpec("accept_acceptable", ParamType::kBool,
+                               "also take Ipopt's Solved_To_Acceptable_Level (forward prediction is a "
+                               "feasibility problem: constraints still hold to constr_viol_tol)")}),
     ParamSpec("systems", ParamType::kMapList, "systems to predict")
         .withFields({ParamSpec("name", ParamType::kString, "label in metric names (default: robot)").optional(),
                      ParamSpec("robot", ParamType::kRobot),
@@ -206,10 +209,11 @@ void run(const Config& cfg, RunContext& ctx) {
   fpo.ipopt.constr_viol_tol = sc.getDouble("constr_viol_tol", Sign::kPositive);
   fpo.ipopt.max_iter = sc.getInt("max_iter", Sign::kPositive);
   fpo.ipopt.max_cpu_time = sc.getDouble("max_cpu_time", Sign::kPositive);
+  const bool accept_acceptable = sc.getBool("accept_acceptable");
 
   Table& table = ctx.table("convergence", {"system", "method", "N", "h", "status", "final_state_error",
                                            "max_state_error", "force_error", "phi_knot", "phi_colloc", "psi_knot",
-                                           "psi_colloc", "iterations", "solve_seconds"});
+                                           "psi_colloc", "iterations", "solve_seconds", "ipopt_status"});
   const int out_per_seg = 4;  // reference outputs per finest segment: knots, midpoints, stencils
   for (const Config& sys_cfg : cfg.children("systems")) {
     const System s = makeSystem(sys_cfg, segs, ctx.rng(), ctx.log());
@@ -241,18 +245,21 @@ void run(const Config& cfg, RunContext& ctx) {
         for (int k = 0; k <= N; ++k) U.col(k) = s.input->value(s.T * k / N);
         const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
         const double h = s.T / N;
-        if (!tr::isSuccess(fp.solve.status)) {
+        // An "acceptable" solve counts only if it is also feasible to constr_viol_tol.
+        const bool ok = tr::isSuccess(fp.solve.status, accept_acceptable) &&
+                        fp.solve.max_violation <= fpo.ipopt.constr_viol_tol;
+        if (!ok) {
           ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
           table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
-                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total});
+                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, tr::toString(fp.solve.status)});
           ctx.log() << key << " N=" << N << ": FAILED " << fp.solve.message << "\n";
           continue;
         }
         ++solved;
         const Row r = measure(s, fp, ref, stride, method);
         table.addRow({s.name, tr::toString(method), N, h, "ok", r.final_err, r.max_err,
-                      constrained ? r.force_err : NAN, r.phi_k, r.phi_c, r.psi_k, r.psi_c, fp.solve.iterations,
-                      fp.solve.seconds_total});
+                      constrained ? r.force_err : 0.0, r.phi_k, r.phi_c, r.psi_k, r.psi_c, fp.solve.iterations,
+                      fp.solve.seconds_total, tr::toString(fp.solve.status)});
         ctx.log() << key << " N=" << N << ": max state error " << r.max_err << ", phi_c " << r.phi_c << " ("
                   << fp.solve.iterations << " it, " << fp.solve.seconds_total << " s)\n";
         hs.push_back(h);
