@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -29,6 +30,7 @@ template <class E, class F>
     for (const auto& n : needles)
       if (msg.find(n) == std::string::npos)
         return ::testing::AssertionFailure() << "message \"" << msg << "\" does not contain \"" << n << "\"";
+    std::cout << "  [message] " << msg << "\n";  // so the log shows what a user would read
     return ::testing::AssertionSuccess() << msg;
   } catch (const std::exception& e) {
     return ::testing::AssertionFailure() << "threw the wrong type: " << e.what();
@@ -127,6 +129,31 @@ TEST_F(BadInput, MissingInertialOnMovingLink) {
   ArmUrdf u;
   u.lower_inertial = "";
   const std::string f = writeArm(u.text());
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "link 'lower'", "<inertial>"}));
+}
+
+// A moving link below a fixed joint: the fixed link may lump into its parent
+// without <inertial>, the moving one below it may not.
+TEST_F(BadInput, MissingInertialBelowFixedJoint) {
+  const std::string urdf = R"(<?xml version="1.0"?>
+<robot name="arm">
+  <link name="base"/>
+  <link name="upper">
+    <inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+  </link>
+  <link name="bracket"/>
+  <link name="lower"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="upper"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="10" velocity="5"/>
+  </joint>
+  <joint name="weld" type="fixed"><parent link="upper"/><child link="bracket"/></joint>
+  <joint name="j2" type="continuous">
+    <parent link="bracket"/><child link="lower"/><origin xyz="0 0 -1"/><axis xyz="0 1 0"/>
+  </joint>
+</robot>
+)";
+  const std::string f = writeArm(urdf, "urdf: arm.urdf\n");
   EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "link 'lower'", "<inertial>"}));
 }
 
