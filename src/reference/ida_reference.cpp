@@ -220,11 +220,36 @@ struct Problem {
     Jv_drift = (J * v).lpNorm<Eigen::Infinity>();
   }
 
+  /// Removes the residual constraint error that IDA's Newton iteration
+  /// leaves (of the order of the tolerances) before a restart, so that the
+  /// restart, like the start, has F(y, ẏ) = 0 to round-off:
+  /// q ← q - J_r⁺(φ_r(q) - φ_r0) (Gauss-Newton, a few passes), then
+  /// v ← v - J_r⁺ J_r v, with J_r⁺ = J_rᵀ(J_r J_rᵀ)⁻¹ (the least-norm change).
+  void projectOntoManifold(Eigen::Ref<Eigen::VectorXd> y) {
+    if (r == 0) return;
+    Eigen::VectorXd phi;
+    Eigen::MatrixXd J, Jr(r, n);
+    Eigen::VectorXd e(r);
+    for (int pass = 0; pass < 3; ++pass) {
+      multibody::forwardKinematics(model, data_d, y.segment(0, n));
+      multibody::constraintKinematics<double>(model, data_d, set, &phi, &J, nullptr);
+      for (int i = 0; i < r; ++i) {
+        Jr.row(i) = J.row(rows[i]);
+        e(i) = phi(rows[i]) - phi0(rows[i]);
+      }
+      if (pass == 2 || e.lpNorm<Eigen::Infinity>() == 0.0) break;
+      y.segment(0, n) -= Jr.transpose() * (Jr * Jr.transpose()).ldlt().solve(e);
+    }
+    const Eigen::VectorXd Jv = Jr * y.segment(n, n);
+    y.segment(n, n) -= Jr.transpose() * (Jr * Jr.transpose()).ldlt().solve(Jv);
+  }
+
   /// Consistent (y, ẏ) at time t from (q, v, μ): v̇ and λ_r from the
   /// constrained dynamics, q̇ = v + J_rᵀμ. The least-norm λ (d rows) of
   /// constrainedForwardDynamics maps to the integrated rows by
   /// λ_r = Tᵀλ with J = T J_r, T = J J_rᵀ (J_r J_rᵀ)⁻¹ (so Jᵀλ = J_rᵀλ_r).
   void makeConsistent(double t, Eigen::Ref<Eigen::VectorXd> y, Eigen::Ref<Eigen::VectorXd> yp) {
+    projectOntoManifold(y);
     const Eigen::VectorXd q = y.segment(0, n), v = y.segment(n, n);
     const auto acc = multibody::constrainedForwardDynamics(model, data_d, set, q, v, input.value(t));
     yp.setZero();
@@ -494,7 +519,15 @@ IdaResult integrateIda(const Model& model, const ConstraintSet& set, const First
     if (t > t0) {
       Eigen::Map<Eigen::VectorXd> ys = view(yy.get()), yps = view(yp.get());
       p.makeConsistent(t, ys, yps);
+      // Restart with the step size IDA would have tried next (IDA's own h0
+      // estimate after a restart is ~rtol-sized, and at h ~ 1e-12 the index-2
+      // Newton matrix, condition ~ 1/h², is too ill-conditioned to converge);
+      // the error test shrinks it as far as order 1 needs.
+      sunrealtype h_next = 0.0;
+      IDAGetCurrentStep(mem.get(), &h_next);
       if (!check(IDAReInit(mem.get(), t, yy.get(), yp.get()), "IDAReInit")) return result;
+      const double h_restart = options.initial_step > 0.0 ? options.initial_step : h_next;
+      if (h_restart > 0.0 && !check(IDASetInitStep(mem.get(), h_restart), "IDASetInitStep")) return result;
       ++result.restarts;
     }
     const long steps_before_interval = total.steps;

@@ -33,8 +33,13 @@
 // and excluded from the local error test (IDASetSuppressAlg). u(t) is a
 // first-order hold whose derivative jumps at its knots, so the integration
 // stops exactly at every knot (IDASetStopTime) and restarts there
-// (IDAReInit, order 1, fresh history) from the state reached, with ẏ made
-// consistent again. The drift |φ - φ0|∞ and |J v|∞ is checked after every
+// (IDAReInit, order 1, fresh history) from the state reached, first projected
+// back onto φ_r = φ_r0, J_r v = 0 (least-norm Gauss-Newton; removes the
+// Newton-tolerance-sized residue), with ẏ made consistent again and the first
+// step set to the step IDA would have tried next (IDA's own ~rtol-sized h0
+// after a restart made the biped fail at knots: at h ~ 1e-19 the index-2
+// Newton matrix, condition ~ 1/h², cannot converge). It also stops at every
+// output time (IdaOptions::stop_at_outputs, no restart). The drift |φ - φ0|∞ and |J v|∞ is checked after every
 // internal step.
 //
 // Consistent initial values: x0 = (q0, v0) must lie on the manifold, i.e.
@@ -42,13 +47,45 @@
 // ArgumentError naming 'x0'); then μ0 = 0, (v̇0, λ0) from
 // constrainedForwardDynamics and q̇0 = v0.
 //
-// Accuracy achieved (measured by tolerance refinement, tests/reference_ida,
-// max over output states of |x(rtol=1e-10) - x(rtol=1e-12)|∞, atol = rtol):
-//   pendulum (ODE, 3 s, first-order-hold input)        see ACCURACY below
-//   four_bar / pendulum_maximal (loops, 2 s)            see ACCURACY below
-// ACCURACY is filled in from the measurements at the end of this comment.
+// Newton weights of μ, λ_r: their absolute tolerance is IdaOptions::
+// algebraic_atol (default 1, i.e. they are effectively left out of IDA's
+// Newton convergence test as well). Reason: for index-2 variables round-off δ
+// in the constraint residuals shows up amplified as δ/h in μ and λ, and at
+// the tiny first steps that rtol 1e-12 forces (h ~ 1e-12 after every restart)
+// a tight weight on them made every Newton iteration "fail" (measured: with
+// algebraic_atol = rtol the four-bar failed at t = 0 for rtol <= 1e-10).
+// q and v keep their tolerances, so they still have to converge; λ is
+// recomputed from (q, v) for output anyway.
 //
-// ACCURACY: (measured values, see the end of this file's comment block)
+// Linking: libSimTKmath (Simbody) exports its own bundled pre-6.0 N_V*
+// functions; dircon_reference therefore links SUNDIALS statically and before
+// Simbody (src/reference/CMakeLists.txt), else IDA receives foreign vectors.
+//
+// ACCURACY (measured, tests/reference_ida; max over 21-41 output states of the
+// absolute difference in x = (q, v), SI units; atol = rtol; g++ 12, Release).
+// The 1e-10 numbers move by up to ~3x between builds (rounding changes the
+// step sequence):
+//   system (horizon, input)                       1e-10 vs 1e-12   1e-12 vs 1e-13
+//   pendulum (2 s, first-order hold, ODE)         ~4e-9            ~7e-11
+//   pendulum_maximal (2 s, distance loop)         3.3e-9           1.3e-10
+//   pinned floating pendulum (2 s, 2 loop rows)   ~7e-9            ~9e-11
+//   four_bar (2 s, crank whips at up to 8 rad/s)  7e-8 .. 3.4e-7   6e-10 .. 3e-9
+//   planar_biped, 4 contacts, rank 6 (0.12 s)     4.2e-8           1.0e-9
+// Independent checks at the default rtol 1e-12: pendulum and acrobot vs a
+// fine RK4 (h = 1.25e-4) 1.4e-10 / 1.5e-10; the pinned floating pendulum vs
+// the minimal pendulum 3e-11 in θ; energy drift (zero input, 4 s) <= 1.7e-10
+// relative on pendulum, acrobot, four_bar, pendulum_maximal; drift
+// |φ - φ0| <= 1.2e-12 and |J v| <= 7.4e-12 at every internal step.
+// So at rtol 1e-12 the reference is good to ~1e-10 on smooth O(1) motions and
+// ~3e-9 on the four-bar and ~1e-9 on the falling biped. The tightest rtol that converges on all of pendulum,
+// acrobot, four_bar, pendulum_maximal and the biped is 1e-14 (1e-15: the biped
+// fails to converge at t = 6e-3 and the driven four_bar needs > 2e6 steps);
+// 1e-12 is the default because below it the cost grows 1.5-6x per decade for
+// little gain (the 1e-13/1e-14 differences sit at 1e-11 .. 1e-12).
+// Limitation: the rank of J is fixed at t0. When a trajectory reaches a
+// configuration where it changes (e.g. the double-stance biped straightening
+// its knees, rank 6 -> 5), J_r becomes singular and the run ends with
+// kConvergenceFailure; it is never returned as a result.
 #include <stdexcept>
 #include <string>
 #include <vector>

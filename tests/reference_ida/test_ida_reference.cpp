@@ -192,13 +192,13 @@ std::vector<ConstrainedCase> constrainedCases() {
   {
     // Crank-rocker released at rest from home under gravity and a small crank
     // torque: the light crank (0.4 kg) whips over the top at up to 8 rad/s.
-    // The rtol 1e-10 run is only good to ~1e-7 here (measured 7e-8 to 2e-7
+    // The rtol 1e-10 run is only good to ~1e-7 here (measured 7e-8 to 3.4e-7
     // depending on the build's rounding), so the brief's 1e-8 target is NOT
     // met at rtol 1e-10 on this robot; the default rtol 1e-12 is checked
     // against 1e-13 in FourBarDefaultToleranceAccuracy.
     Model m = test::robot("four_bar");
     const Eigen::VectorXd x0 = test::tangentState(m, ConstraintSet{}, m.q_home, 0.0);
-    cases.push_back({"four_bar", m, ConstraintSet{}, x0, wavyInput(1, 2.0, 0.2, 0.1), 2.0, 0.3, 5e-7});
+    cases.push_back({"four_bar", m, ConstraintSet{}, x0, wavyInput(1, 2.0, 0.2, 0.1), 2.0, 0.3, 1e-6});
   }
   {
     Model m = test::robot("pendulum_maximal");
@@ -238,7 +238,7 @@ TEST(IdaReference, ToleranceRefinementOnConstrainedSystems) {
   }
 }
 
-// The default rtol 1e-12 on the four-bar, refined to 1e-13 (measured ~4e-9).
+// The default rtol 1e-12 on the four-bar, refined to 1e-13 (measured 6e-10 .. 3e-9).
 TEST(IdaReference, FourBarDefaultToleranceAccuracy) {
   const ConstrainedCase c = constrainedCases()[0];
   const Eigen::VectorXd t_out = linspace(0, c.T, 41);
