@@ -71,6 +71,10 @@
 //   pinned floating pendulum (2 s, 2 loop rows)   ~7e-9            ~9e-11
 //   four_bar (2 s, crank whips at up to 8 rad/s)  7e-8 .. 3.4e-7   6e-10 .. 3e-9
 //   planar_biped, 4 contacts, rank 6 (0.12 s)     4.2e-8           1.0e-9
+// The four-bar's larger numbers are not caused by the knot restarts (with no
+// interior knot the 1e-10 vs 1e-12 difference is the same, 2.4e-7): released
+// at rest, its light crank swings over the top close to the crank-up
+// unstable configuration, which amplifies every local error.
 // Independent checks at the default rtol 1e-12: pendulum and acrobot vs a
 // fine RK4 (h = 1.25e-4) 1.4e-10 / 1.5e-10; the pinned floating pendulum vs
 // the minimal pendulum 3e-11 in θ; energy drift (zero input, 4 s) <= 1.7e-10
