@@ -17,6 +17,7 @@
 // Local variables, in order: x_k (2n), u_k (m), λ_k (d), x_{k+1}, u_{k+1},
 // λ_{k+1}, λ̄ (d), γ̄ (d, DIRCON only), h (1, if the time step is free).
 // Rows: 2n.
+#include "dircon/fast_jacobians.h"
 #include "dircon/term.h"
 #include "dircon/workspace.h"
 #include "multibody/dynamics.h"
@@ -84,6 +85,9 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
   int numSlack() const {
     return kind_ == DefectKind::kDircon ? 2 * d_ : kind_ == DefectKind::kHermiteSimpson ? d_ : 0;
   }
+  /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
+  /// equal to evaluateAutodiff()'s to rounding.
+  void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
 
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
@@ -122,6 +126,8 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
   bool free_h_;
   double h_;
   Workspace ws_;
+  mutable KnotDynamicsCache knots_;
+  mutable HermiteSegmentJacobian seg_;
   int n_, m_, d_;
 };
 
@@ -140,6 +146,9 @@ class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
   std::string name() const override { return "midpoint_acceleration"; }
   int rows() const override { return static_cast<int>(rows_.size()); }
   int vars() const override { return 2 * (2 * n_ + m_ + d_) + d_ + (free_h_ ? 1 : 0); }
+  /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
+  /// equal to evaluateAutodiff()'s to rounding.
+  void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     const int K = 2 * n_ + m_ + d_;
@@ -169,6 +178,8 @@ class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
   bool free_h_;
   double h_;
   Workspace ws_;
+  mutable KnotDynamicsCache knots_;
+  mutable HermiteSegmentJacobian seg_;
   int n_, m_, d_;
 };
 

@@ -41,6 +41,9 @@ class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
   std::string name() const override { return "acceleration"; }
   int rows() const override { return 1; }
   int vars() const override { return 2 * model_.nq() + model_.nu() + d_ + (free_h_ ? 1 : 0); }
+  /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
+  /// equal to evaluateAutodiff()'s to rounding.
+  void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     const int n = model_.nq(), m = model_.nu();

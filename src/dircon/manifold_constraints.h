@@ -90,6 +90,9 @@ class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
   std::string name() const override { return a_ > 0 ? "baumgarte_acceleration" : "manifold_acceleration"; }
   int rows() const override { return static_cast<int>(targets_.size()); }
   int vars() const override { return 2 * model_.nq() + model_.nu() + d_; }
+  /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
+  /// equal to evaluateAutodiff()'s to rounding.
+  void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     const int n = model_.nq(), m = model_.nu();

@@ -47,6 +47,11 @@ class AutoDiffTerm : public Term {
     }
     multibody::autodiffJacobian(EvalFn{self}, z_local, &value, *jac);
   }
+  /// The reference: values from eval<double>, Jacobian by AD over all of
+  /// z_local, whatever evaluate() a Derived overrides it with.
+  void evaluateAutodiff(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const {
+    AutoDiffTerm<Derived>::evaluate(z_local, value, jac);
+  }
 };
 
 }  // namespace dircon::transcription
