@@ -65,7 +65,9 @@ ForwardPrediction forwardPredict(const multibody::Model& model, const std::vecto
   }
   tr.fixState(0, 0, x0);
   ForwardPrediction out;
-  out.solve = solveWithIpopt(tr.problem(), o.ipopt);
+  IpoptOptions io = o.ipopt;
+  io.bound_relax_factor = 0.0;  // x0 and u are fixed exactly: keep them so
+  out.solve = solveWithIpopt(tr.problem(), io);
   out.layout = tr.layout(0);
   out.traj = tr.extract(0, out.solve.z);
   return out;

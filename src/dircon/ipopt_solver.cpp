@@ -215,6 +215,7 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   app->Options()->SetStringValue("hessian_approximation", o.hessian_approximation);
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
   app->Options()->SetStringValue("nlp_scaling_method", o.nlp_scaling_method);
+  app->Options()->SetNumericValue("bound_relax_factor", o.bound_relax_factor);
   app->Options()->SetStringValue("sb", "yes");  // no banner
   std::string out_file = o.output_file;
   std::filesystem::path tmp;

@@ -18,6 +18,10 @@ struct IpoptOptions {
   std::string hessian_approximation = "limited-memory";
   std::string linear_solver = "mumps";
   std::string nlp_scaling_method = "gradient-based";
+  /// Ipopt relaxes every bound by this factor while it iterates and projects
+  /// back at the end, which can leave equality constraints next to fixed
+  /// variables violated by ~1e-8 |∂g/∂z|. 0 keeps the bounds exact.
+  double bound_relax_factor = 1e-8;
   /// Run Ipopt's first-order derivative checker; its findings are parsed
   /// into SolveResult::derivative_errors (Ipopt itself only prints them).
   bool derivative_test = false;

@@ -245,9 +245,12 @@ void run(const Config& cfg, RunContext& ctx) {
         for (int k = 0; k <= N; ++k) U.col(k) = s.input->value(s.T * k / N);
         const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
         const double h = s.T / N;
-        // An "acceptable" solve counts only if it is also feasible to constr_viol_tol.
-        const bool ok = tr::isSuccess(fp.solve.status, accept_acceptable) &&
-                        fp.solve.max_violation <= fpo.ipopt.constr_viol_tol;
+        // An "acceptable" solve counts only if it is also feasible to within
+        // 10 constr_viol_tol (the defect rows are O(x/h), so round-off alone
+        // reaches ~1e-12 |x|/h).
+        const bool ok = tr::isSuccess(fp.solve.status) ||
+                        (accept_acceptable && fp.solve.status == tr::SolverStatus::kSolvedToAcceptableLevel &&
+                         fp.solve.max_violation <= 10.0 * fpo.ipopt.constr_viol_tol);
         if (!ok) {
           ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
           table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
