@@ -6,6 +6,7 @@
 // Algorithms: composite-rigid-body (H), recursive Newton-Euler (inverse
 // dynamics and C), all in world-frame spatial algebra.
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -118,22 +119,40 @@ struct ConstrainedAccel {
 constexpr double kRankTolerance = 1e-9;
 
 /// Numerical rank r of J (d x nv) and the indices of r linearly independent
-/// rows, ascending (pivoted QR of Jᵀ with relative threshold kRankTolerance).
+/// rows, ascending. Row-pivoted modified Gram-Schmidt (the same pivots as a
+/// column-pivoted QR of Jᵀ): each step takes the row with the largest
+/// residual norm ρ_k and stops once ρ_k ≤ kRankTolerance · ρ_0; residual
+/// norms are recomputed, not downdated. Stops at the rank, so it is cheaper
+/// than a full QR when J is rank-deficient.
 inline int independentRows(const Eigen::MatrixXd& J, std::vector<int>& rows) {
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J.transpose());
-  qr.setThreshold(kRankTolerance);
-  const int r = static_cast<int>(qr.rank());
-  const auto& perm = qr.colsPermutation().indices();
-  rows.assign(perm.data(), perm.data() + r);
+  const Eigen::Index d = J.rows(), n = J.cols();
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> W = J;  // residual rows
+  Eigen::VectorXd rho2 = W.rowwise().squaredNorm();  // -1 marks a chosen row
+  rows.clear();
+  double rho0 = 0.0;
+  for (Eigen::Index k = 0; k < std::min(d, n); ++k) {
+    Eigen::Index best = 0;
+    const double rho = std::sqrt(std::max(rho2.maxCoeff(&best), 0.0));
+    if (k == 0) rho0 = rho;
+    if (!(rho > kRankTolerance * rho0)) break;
+    rows.push_back(static_cast<int>(best));
+    const Eigen::RowVectorXd e = W.row(best) / rho;
+    rho2(best) = -1.0;
+    for (Eigen::Index i = 0; i < d; ++i) {
+      if (rho2(i) < 0.0) continue;
+      W.row(i) -= W.row(i).dot(e) * e;
+      rho2(i) = W.row(i).squaredNorm();
+    }
+  }
   std::sort(rows.begin(), rows.end());
-  return r;
+  return static_cast<int>(rows.size());
 }
 
 /// Constrained forward dynamics for the active set (paper eqs. 2, 5):
 /// solves  H v̇ + C = B u + Jᵀλ,  J v̇ + J̇v = 0.
 /// When J is rank-deficient (toe and heel of one foot both held in 3D, or a
 /// redundant loop), λ is not unique; this returns the least-norm λ and the
-/// rank. Derivation: pick r = rank(J) independent rows J_r (pivoted QR on the
+/// rank. Derivation: pick r = rank(J) independent rows J_r (independentRows on the
 /// double values); J = T J_r with T = J J_rᵀ(J_r J_rᵀ)⁻¹. Solve the full-rank
 /// problem for μ (J_rᵀμ = Jᵀλ), then λ = T (TᵀT)⁻¹ μ is the least-norm force
 /// with Jᵀλ = J_rᵀμ. Every step is smooth at constant rank, so autodiff
