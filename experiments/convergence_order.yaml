@@ -21,7 +21,7 @@ params:
     - name: planar_biped_double_support
       robot: planar_biped
       contacts: [left_toe, left_heel, right_toe, right_heel]
-      horizon: 0.12             # free fall of the passive-ankle chain; longer reaches a straight-knee singularity
+      horizon: 0.1             # free fall of the passive-ankle chain; longer reaches a straight-knee singularity
       input_amplitude: 5.0
       velocity_scale: 0.1
     - {robot: acrobot, contacts: [], horizon: 1.0, input_amplitude: 1.0, velocity_scale: 1.0}

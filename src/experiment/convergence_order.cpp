@@ -215,8 +215,16 @@ void run(const Config& cfg, RunContext& ctx) {
                                            "max_state_error", "force_error", "phi_knot", "phi_colloc", "psi_knot",
                                            "psi_colloc", "iterations", "solve_seconds", "ipopt_status"});
   const int out_per_seg = 4;  // reference outputs per finest segment: knots, midpoints, stencils
-  for (const Config& sys_cfg : cfg.children("systems")) {
-    const System s = makeSystem(sys_cfg, segs, ctx.rng(), ctx.log());
+  const std::vector<Config> systems = cfg.children("systems");
+  for (size_t si = 0; si < systems.size(); ++si) {
+    const Config& sys_cfg = systems[si];
+    // Each system draws from its own stream, seeded from the run's seed and
+    // its name, so adding or editing one system does not change the others.
+    const std::string label = sys_cfg.has("name") ? sys_cfg.getString("name") : sys_cfg.getRobot("robot");
+    const std::uint64_t sys_seed = ctx.seed() * 1000003ULL + std::hash<std::string>{}(label) % 1000003ULL;
+    std::mt19937_64 rng(sys_seed);
+    ctx.log() << "system seed " << sys_seed << "\n";
+    const System s = makeSystem(sys_cfg, segs, rng, ctx.log());
     const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
     const reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida);
     if (!ref.ok()) {
