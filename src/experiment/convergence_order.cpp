@@ -28,7 +28,9 @@ const Schema kSchema = {
     ParamSpec("baumgarte_rate", ParamType::kDouble, "a in α + 2aψ + a²φ for baumgarte_hs").positive(),
     ParamSpec("reference", ParamType::kMap, "IDA reference")
         .withFields({ParamSpec("rtol", ParamType::kDouble).positive(),
-                     ParamSpec("check_rtol", ParamType::kDouble, "looser run for tolerance refinement").positive()}),
+                     ParamSpec("check_rtol", ParamType::kDouble, "looser run for tolerance refinement").positive(),
+                     ParamSpec("stop_at_outputs", ParamType::kBool,
+                               "stop IDA at every output time (else interpolate; it always stops at input knots)")}),
     ParamSpec("solver", ParamType::kMap, "Ipopt options")
         .withFields({ParamSpec("tol", ParamType::kDouble).positive(),
                      ParamSpec("constr_viol_tol", ParamType::kDouble).positive(),
@@ -200,6 +202,7 @@ void run(const Config& cfg, RunContext& ctx) {
   const Config rc = cfg.child("reference");
   reference::IdaOptions ida;
   ida.rtol = rc.getDouble("rtol", Sign::kPositive);
+  ida.stop_at_outputs = rc.getBool("stop_at_outputs");
   reference::IdaOptions ida_check = ida;
   ida_check.rtol = rc.getDouble("check_rtol", Sign::kPositive);
   const Config sc = cfg.child("solver");
