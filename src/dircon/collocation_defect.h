@@ -66,9 +66,11 @@ void hermiteSegment(const multibody::Model& model, const multibody::ConstraintSe
 class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
  public:
   /// `h_fixed` is used when `free_time_step` is false.
+  /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   CollocationDefect(const multibody::Model& model, const multibody::ConstraintSet& set, DefectKind kind,
-                    bool free_time_step, double h_fixed)
+                    bool free_time_step, double h_fixed, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
       : model_(model), set_(set), kind_(kind), free_h_(free_time_step), h_(h_fixed), ws_(model),
+        knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()),
         n_(model.nv()), m_(model.nu()), d_(multibody::constraintRows(model, set)) {}
 
   std::string name() const override {
@@ -126,7 +128,7 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
   bool free_h_;
   double h_;
   Workspace ws_;
-  mutable KnotDynamicsCache knots_;
+  std::shared_ptr<KnotDynamicsCache> knots_;
   mutable HermiteSegmentJacobian seg_;
   int n_, m_, d_;
 };
@@ -138,10 +140,12 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
 /// kind kHermiteSimpson: x_k, u_k, λ_k, x_{k+1}, u_{k+1}, λ_{k+1}, λ̄ [, h].
 class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
  public:
+  /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   MidpointAcceleration(const multibody::Model& model, const multibody::ConstraintSet& set, std::vector<int> rows,
-                       std::vector<double> phi_target, double baumgarte_rate, bool free_time_step, double h_fixed)
+                       std::vector<double> phi_target, double baumgarte_rate, bool free_time_step, double h_fixed, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
       : model_(model), set_(set), rows_(std::move(rows)), target_(std::move(phi_target)), a_(baumgarte_rate),
-        free_h_(free_time_step), h_(h_fixed), ws_(model), n_(model.nv()), m_(model.nu()),
+        free_h_(free_time_step), h_(h_fixed), ws_(model),
+        knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()), n_(model.nv()), m_(model.nu()),
         d_(multibody::constraintRows(model, set)) {}
   std::string name() const override { return "midpoint_acceleration"; }
   int rows() const override { return static_cast<int>(rows_.size()); }
@@ -178,7 +182,7 @@ class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
   bool free_h_;
   double h_;
   Workspace ws_;
-  mutable KnotDynamicsCache knots_;
+  std::shared_ptr<KnotDynamicsCache> knots_;
   mutable HermiteSegmentJacobian seg_;
   int n_, m_, d_;
 };

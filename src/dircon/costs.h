@@ -1,5 +1,6 @@
 #pragma once
 // Running costs h ℓ(x_k, u_k) (paper eq. 7/9), one binding per knot.
+#include "dircon/fast_jacobians.h"
 #include "dircon/term.h"
 #include "dircon/workspace.h"
 #include "multibody/dynamics.h"
@@ -34,9 +35,11 @@ class EffortCost : public AutoDiffTerm<EffortCost> {
 /// Local variables: x (2n), u (m), λ (d) [, h].
 class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
  public:
+  /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   AccelerationCost(const multibody::Model& model, const multibody::ConstraintSet& set, double weight, bool free_h,
-                   double h)
+                   double h, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
       : model_(model), set_(set), w_(weight), free_h_(free_h), h_(h), ws_(model),
+        knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()),
         d_(multibody::constraintRows(model, set)) {}
   std::string name() const override { return "acceleration"; }
   int rows() const override { return 1; }
@@ -61,6 +64,7 @@ class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
   bool free_h_;
   double h_;
   Workspace ws_;
+  std::shared_ptr<KnotDynamicsCache> knots_;
   int d_;
 };
 

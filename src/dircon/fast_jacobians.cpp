@@ -9,57 +9,51 @@ using Eigen::VectorXd;
 
 namespace {
 
-/// J(q)ᵀγ with γ constant (one AD multiply per entry).
-struct JacobianTransposeProduct {
-  const mb::Model& model;
-  mb::Data<mb::AD>& data;
-  const mb::ConstraintSet& set;
-  const VectorXd& gamma;
-  template <class S>
-  void operator()(const mb::VecX<S>& q, mb::VecX<S>& out) const {
-    mb::forwardKinematics(model, data, q);
-    mb::MatX<mb::AD> J;
-    mb::constraintKinematics<mb::AD>(model, data, set, nullptr, &J, nullptr);
-    out.resize(J.cols());
-    for (Eigen::Index j = 0; j < J.cols(); ++j) {
-      mb::AD s(0.0);
-      for (Eigen::Index i = 0; i < J.rows(); ++i) s += J(i, j) * gamma(i);
-      out(j) = s;
-    }
-  }
-};
+/// Σ_i J_ij x_i (Jᵀx) and Σ_j J_ij x_j (J x) for an AD matrix and a constant
+/// x: one multiply per direction per entry.
+mb::AD dotColumn(const mb::MatX<mb::AD>& J, Eigen::Index j, const VectorXd& x) {
+  mb::AD s(0.0);
+  for (Eigen::Index i = 0; i < J.rows(); ++i) s += J(i, j) * x(i);
+  return s;
+}
+mb::AD dotRow(const mb::MatX<mb::AD>& J, Eigen::Index i, const VectorXd& x) {
+  mb::AD s(0.0);
+  for (Eigen::Index j = 0; j < J.cols(); ++j) s += J(i, j) * x(j);
+  return s;
+}
 
-/// r(q, v) = J̇v + J a + 2α J v + α² φ at constant a.
-struct AccelerationResidual {
+/// The stacked residual of KnotDynamics over z = (q, v), with a, λ, γ fixed:
+///   [ID(q, v, a) − τ_p − Jᵀλ (n);  J̇v + J a (d);  J v (d);  Jᵀγ (n, if γ)].
+struct KnotResidual {
   const mb::Model& model;
   mb::Data<mb::AD>& data;
   const mb::ConstraintSet& set;
   const VectorXd& a;
-  double alpha;
+  const VectorXd& lambda;
+  const VectorXd* gamma;
   template <class S>
   void operator()(const mb::VecX<S>& z, mb::VecX<S>& out) const {
     const int n = model.nv();
+    const int d = static_cast<int>(lambda.size());
     const auto q = z.head(n);
     const auto v = z.tail(n);
     mb::forwardKinematics(model, data, q, v);
-    mb::VecX<mb::AD> phi, Jdotv;
+    out.resize(n + 2 * d + (gamma ? n : 0));
+    out.head(n) = mb::inverseDynamics(model, data, a);
+    out.head(n) -= mb::passiveForces<mb::AD>(model, q, v);
+    if (d == 0) return;
     mb::MatX<mb::AD> J;
-    mb::constraintKinematics<mb::AD>(model, data, set, alpha > 0.0 ? &phi : nullptr, &J, &Jdotv);
-    out = Jdotv;
-    for (Eigen::Index i = 0; i < J.rows(); ++i) {
-      mb::AD s(0.0);
-      for (Eigen::Index j = 0; j < J.cols(); ++j) s += J(i, j) * a(j);
-      out(i) += s;
-      if (alpha > 0.0) out(i) += 2.0 * alpha * J.row(i).dot(v) + alpha * alpha * phi(i);
+    mb::VecX<mb::AD> Jdotv;
+    mb::constraintKinematics<mb::AD>(model, data, set, nullptr, &J, &Jdotv);
+    for (int j = 0; j < n; ++j) out(j) -= dotColumn(J, j, lambda);
+    for (int i = 0; i < d; ++i) {
+      out(n + i) = Jdotv(i) + dotRow(J, i, a);
+      out(n + d + i) = J.row(i).dot(v);
     }
+    if (gamma)
+      for (int j = 0; j < n; ++j) out(n + 2 * d + j) = dotColumn(J, j, *gamma);
   }
 };
-
-void constraintJacobian(const mb::Model& model, mb::Data<double>& data, const mb::ConstraintSet& set,
-                        const VectorXd& q, MatrixXd& J) {
-  mb::forwardKinematics(model, data, q);
-  mb::constraintKinematics<double>(model, data, set, nullptr, &J, nullptr);
-}
 
 /// ∂ẋ/∂(x, u, λ) = [0 I 0 0; D] added, times `scale`, into `out` at column `col`.
 void addSlopeJacobian(const KnotDynamics& kd, int n, double scale, int col, MatrixXd& out) {
@@ -69,55 +63,78 @@ void addSlopeJacobian(const KnotDynamics& kd, int n, double scale, int col, Matr
 
 }  // namespace
 
+MatrixXd KnotDynamics::accelerationResidualJacobian(double alpha) const {
+  MatrixXd R = dalpha_dx;
+  if (alpha > 0.0 && J.rows() > 0) {
+    const int n = static_cast<int>(J.cols());
+    R.leftCols(n) += 2.0 * alpha * dpsi_dq + alpha * alpha * J;  // ∂(2αJv + α²φ)/∂q
+    R.rightCols(n) += 2.0 * alpha * J;                          // ∂(2αJv)/∂v
+  }
+  return R;
+}
+
 void knotDynamics(const mb::Model& model, mb::DerivativeWorkspace& ws, const mb::ConstraintSet& set,
-                  const Eigen::Ref<const VectorXd>& z_knot, KnotDynamics& out) {
-  const int n = model.nv(), m = model.nu();
-  const int d = static_cast<int>(z_knot.size()) - 2 * n - m;
-  mb::ForwardDynamicsDerivatives fd;
-  mb::forwardDynamicsDerivatives(model, ws, set, z_knot.head(n), z_knot.segment(n, n), z_knot.segment(2 * n, m),
-                                 z_knot.tail(d), fd);
-  out.vdot = std::move(fd.vdot);
+                  const Eigen::Ref<const VectorXd>& z_knot, const VectorXd* gamma, KnotDynamics& out) {
+  const int n = model.nv(), m = model.nu(), d = mb::constraintRows(model, set);
+  checkSize("knotDynamics", "z_knot", z_knot.size(), 2 * n + m + d);
+  const VectorXd q = z_knot.head(n), v = z_knot.segment(n, n), lambda = z_knot.tail(d);
+  // Values in double: f̄ = H⁻¹(Bu − C + Jᵀλ).
+  mb::forwardKinematics(model, ws.d, q, v);
+  VectorXd rhs = model.B * z_knot.segment(2 * n, m) - mb::biasForces(model, ws.d, q, v);
+  if (d > 0) {
+    mb::constraintKinematics<double>(model, ws.d, set, nullptr, &out.J, nullptr);
+    rhs.noalias() += out.J.transpose() * lambda;
+  } else {
+    out.J.resize(0, n);
+  }
+  mb::massMatrix(model, ws.d);
+  const Eigen::LLT<MatrixXd> llt(ws.d.H);
+  out.vdot = llt.solve(rhs);
+  // One AD pass over (q, v).
+  VectorXd x(2 * n);
+  x << q, v;
+  MatrixXd G;
+  mb::autodiffJacobian(KnotResidual{model, ws.ad, set, out.vdot, lambda, d > 0 ? gamma : nullptr}, x, nullptr, G);
   out.D.resize(n, 2 * n + m + d);
-  out.D << fd.dvdot_dq, fd.dvdot_dv, fd.dvdot_du, fd.dvdot_dlambda;
+  out.D.leftCols(2 * n) = -llt.solve(G.topRows(n));
+  out.D.middleCols(2 * n, m) = llt.solve(model.B);
+  if (d > 0) out.D.rightCols(d) = llt.solve(out.J.transpose());
+  out.dalpha_dx = G.middleRows(n, d);
+  out.dpsi_dq = G.block(n + d, 0, d, n);
+  if (gamma && d > 0) out.dJTgamma_dq = G.block(n + 2 * d, 0, n, n);
+  else out.dJTgamma_dq = MatrixXd::Zero(n, n);
 }
 
 const KnotDynamics& KnotDynamicsCache::get(const mb::Model& model, mb::DerivativeWorkspace& ws,
                                            const mb::ConstraintSet& set,
                                            const Eigen::Ref<const VectorXd>& z_knot) {
-  for (int i = 0; i < 2; ++i) {
-    Slot& s = slots_[i];
-    if (s.valid && s.key.size() == z_knot.size() && s.key == z_knot) {
-      next_ = 1 - i;  // least recently used goes next
+  Slot* oldest = &slots_[0];
+  for (Slot& s : slots_) {
+    if (s.stamp >= 0 && s.key.size() == z_knot.size() && s.key == z_knot) {
+      s.stamp = ++clock_;
       return s.value;
     }
+    if (s.stamp < oldest->stamp) oldest = &s;
   }
-  Slot& s = slots_[next_];
-  next_ = 1 - next_;
-  s.valid = false;  // stays invalid if knotDynamics throws
-  knotDynamics(model, ws, set, z_knot, s.value);
-  s.key = z_knot;
-  s.valid = true;
-  return s.value;
+  oldest->stamp = -1;  // stays empty if knotDynamics throws
+  knotDynamics(model, ws, set, z_knot, nullptr, oldest->value);
+  oldest->key = z_knot;
+  oldest->stamp = ++clock_;
+  return oldest->value;
 }
 
-void jacobianTransposeProductDerivative(const mb::Model& model, mb::DerivativeWorkspace& ws,
-                                        const mb::ConstraintSet& set, const VectorXd& q, const VectorXd& gamma,
-                                        MatrixXd& G, MatrixXd& J) {
-  mb::autodiffJacobian(JacobianTransposeProduct{model, ws.ad, set, gamma}, q, nullptr, G);
-  constraintJacobian(model, ws.d, set, q, J);
-}
-
-void accelerationResidualDerivative(const mb::Model& model, mb::DerivativeWorkspace& ws,
-                                    const mb::ConstraintSet& set, const VectorXd& q, const VectorXd& v,
-                                    const VectorXd& a, double alpha, MatrixXd& R, MatrixXd& J) {
-  VectorXd x(q.size() + v.size());
-  x << q, v;
-  mb::autodiffJacobian(AccelerationResidual{model, ws.ad, set, a, alpha}, x, nullptr, R);
-  constraintJacobian(model, ws.d, set, q, J);
+const KnotDynamics* KnotDynamicsCache::findByPrefix(const Eigen::Ref<const VectorXd>& prefix) {
+  for (Slot& s : slots_) {
+    if (s.stamp >= 0 && s.key.size() >= prefix.size() && s.key.head(prefix.size()) == prefix) {
+      s.stamp = ++clock_;
+      return &s.value;
+    }
+  }
+  return nullptr;
 }
 
 void hermiteSegmentJacobian(const mb::Model& model, mb::DerivativeWorkspace& ws, const mb::ConstraintSet& set,
-                            KnotDynamicsCache& cache, const VectorXd& z, double h, int h_col,
+                            KnotDynamicsCache& cache, const VectorXd& z, double h, int h_col, const VectorXd* gamma,
                             HermiteSegmentJacobian& out) {
   const int n = model.nv(), m = model.nu(), d = mb::constraintRows(model, set);
   const int K = 2 * n + m + d, nz = static_cast<int>(z.size());
@@ -153,7 +170,7 @@ void hermiteSegmentJacobian(const mb::Model& model, mb::DerivativeWorkspace& ws,
   // Midpoint dynamics f̄(x_c, u_c, λ̄), λ̄ = z[2K, 2K + d).
   VectorXd zc(K);
   zc << out.x_c, out.u_c, z.segment(2 * K, d);
-  knotDynamics(model, ws, set, zc, out.mid);
+  knotDynamics(model, ws, set, zc, gamma, out.mid);
   const MatrixXd& Dc = out.mid.D;
   out.fbar_c = out.mid.vdot;
   out.dfbar_c.noalias() = Dc.leftCols(2 * n) * out.dx_c;

@@ -10,56 +10,59 @@
 // composed through the Hermite–Simpson interpolation (paper eqs. 6, 8).
 // The templated eval<S>() of each term stays the reference for the values and
 // for the AD Jacobian (AutoDiffTerm::evaluateAutodiff).
+#include <algorithm>
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "multibody/derivatives.h"
 
 namespace dircon::transcription {
 
-/// f̄ at one knot and D = ∂f̄/∂(q, v, u, λ) (nv x (2n + m + d)), columns in
-/// the knot-variable order of the transcription.
+/// Everything the dynamics terms need at one point (q, v, u, λ), from one
+/// double pass and one AD pass over (q, v) (2n directions) of the stacked
+///   [ID(q, v, a) − τ_p(q, v) − J(q)ᵀλ ;  J̇v + J a ;  J v ;  J(q)ᵀγ (optional)]
+/// at a = f̄ held fixed. Implicit differentiation of H f̄ + C − Bu − Jᵀλ = 0:
+///   ∂f̄/∂(q,v) = −H⁻¹ ∂[ID − τ_p − Jᵀλ]/∂(q,v),  ∂f̄/∂u = H⁻¹B,  ∂f̄/∂λ = H⁻¹Jᵀ.
 struct KnotDynamics {
-  Eigen::VectorXd vdot;  ///< nv
-  Eigen::MatrixXd D;     ///< nv x (2n + m + d)
+  Eigen::VectorXd vdot;         ///< f̄ (nv)
+  Eigen::MatrixXd D;            ///< ∂f̄/∂(q, v, u, λ), nv x (2n + m + d), knot-variable order
+  Eigen::MatrixXd J;            ///< J(q), d x nv
+  Eigen::MatrixXd dalpha_dx;    ///< ∂(J̇v + J a)/∂(q, v) at fixed a = f̄, d x 2n (eq. 5)
+  Eigen::MatrixXd dpsi_dq;      ///< ∂(J v)/∂q at fixed v, d x n (eq. 4; ∂/∂v is J)
+  Eigen::MatrixXd dJTgamma_dq;  ///< ∂(J(q)ᵀγ)/∂q, n x n (only when γ is given)
+  /// ∂r/∂(q, v) (d x 2n) of the acceleration residual r = J̇v + J a + 2α J v + α² φ
+  /// at fixed a (Baumgarte-stabilised eq. 5 when α > 0).
+  Eigen::MatrixXd accelerationResidualJacobian(double alpha) const;
 };
 
-/// KnotDynamics at z_knot = (q, v, u, λ).
+/// KnotDynamics at z_knot = (q, v, u, λ); `gamma` (d) may be null.
 void knotDynamics(const multibody::Model& model, multibody::DerivativeWorkspace& ws,
                   const multibody::ConstraintSet& set, const Eigen::Ref<const Eigen::VectorXd>& z_knot,
-                  KnotDynamics& out);
+                  const Eigen::VectorXd* gamma, KnotDynamics& out);
 
-/// Remembers the last two knots by their exact variable values: consecutive
-/// defect bindings share knot k+1 / k, so each knot's f̄ derivatives are
-/// computed once per sweep. Any change of a value is a miss (no tolerance).
-/// Least recently used is evicted, so the entry returned by one get() stays
-/// valid across the next get().
+/// KnotDynamics (without γ) remembered by the exact knot variable values, so
+/// that the terms sharing a knot (the two defects around it, its acceleration
+/// constraint and cost, its velocity constraint) compute them once per sweep.
+/// Any change of a value is a miss (no tolerance). Least recently used is
+/// evicted, so the entry returned by one get() stays valid across the next.
 class KnotDynamicsCache {
  public:
+  explicit KnotDynamicsCache(int capacity = 2) : slots_(std::max(capacity, 2)) {}
   const KnotDynamics& get(const multibody::Model& model, multibody::DerivativeWorkspace& ws,
                           const multibody::ConstraintSet& set, const Eigen::Ref<const Eigen::VectorXd>& z_knot);
+  /// An entry whose knot variables start with `prefix` (e.g. x = (q, v)), or null.
+  const KnotDynamics* findByPrefix(const Eigen::Ref<const Eigen::VectorXd>& prefix);
 
  private:
   struct Slot {
     Eigen::VectorXd key;
     KnotDynamics value;
-    bool valid = false;
+    long stamp = -1;  ///< last use; −1: empty
   };
-  Slot slots_[2];
-  int next_ = 0;
+  std::vector<Slot> slots_;
+  long clock_ = 0;
 };
-
-/// G = ∂(J(q)ᵀγ)/∂q (nv x nq) at fixed γ (d), one AD pass over q; also J(q) (d x nv).
-void jacobianTransposeProductDerivative(const multibody::Model& model, multibody::DerivativeWorkspace& ws,
-                                        const multibody::ConstraintSet& set, const Eigen::VectorXd& q,
-                                        const Eigen::VectorXd& gamma, Eigen::MatrixXd& G, Eigen::MatrixXd& J);
-
-/// The constraint-acceleration residual at fixed a = v̇ (all d rows),
-///   r(q, v) = J̇v + J a + 2α J v + α² φ   (eq. 5, Baumgarte-stabilised if α > 0),
-/// its derivative R = ∂r/∂(q, v) (d x 2n) from one AD pass over (q, v), and J(q).
-void accelerationResidualDerivative(const multibody::Model& model, multibody::DerivativeWorkspace& ws,
-                                    const multibody::ConstraintSet& set, const Eigen::VectorXd& q,
-                                    const Eigen::VectorXd& v, const Eigen::VectorXd& a, double alpha,
-                                    Eigen::MatrixXd& R, Eigen::MatrixXd& J);
 
 /// The Hermite–Simpson segment of collocation_defect.h and its derivatives
 /// with respect to the segment's local variables z (nz columns: x_k, u_k, λ_k,
@@ -73,12 +76,14 @@ void accelerationResidualDerivative(const multibody::Model& model, multibody::De
 struct HermiteSegmentJacobian {
   Eigen::VectorXd x_c, xdot_s, u_c, fbar_c;  ///< 2n, 2n, m, n
   Eigen::MatrixXd dx_c, dxdot_s, dfbar_c;    ///< 2n x nz, 2n x nz, n x nz
-  KnotDynamics mid;                           ///< f̄ and D at the collocation point
+  KnotDynamics mid;                           ///< everything at the collocation point
 };
 
-/// `h_col` is the column of h in z, or −1 for a fixed step `h`.
+/// `h_col` is the column of h in z, or −1 for a fixed step `h`; `gamma`
+/// (the DIRCON velocity correction γ̄, may be null) is passed to the
+/// midpoint KnotDynamics.
 void hermiteSegmentJacobian(const multibody::Model& model, multibody::DerivativeWorkspace& ws,
                             const multibody::ConstraintSet& set, KnotDynamicsCache& cache, const Eigen::VectorXd& z,
-                            double h, int h_col, HermiteSegmentJacobian& out);
+                            double h, int h_col, const Eigen::VectorXd* gamma, HermiteSegmentJacobian& out);
 
 }  // namespace dircon::transcription

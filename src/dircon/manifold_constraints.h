@@ -9,6 +9,7 @@
 // normal) or a free decision variable of its mode (its tangential position).
 #include <vector>
 
+#include "dircon/fast_jacobians.h"
 #include "dircon/term.h"
 #include "dircon/workspace.h"
 #include "multibody/dynamics.h"
@@ -31,6 +32,8 @@ class PositionConstraint : public AutoDiffTerm<PositionConstraint> {
   std::string name() const override { return "manifold_position"; }
   int rows() const override { return static_cast<int>(targets_.size()); }
   int vars() const override { return model_.nq() + na_; }
+  /// Value from eval<double>; Jacobian [J_sel  −E_anchor] with ∂φ/∂q = J.
+  void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     auto& data = ws_.get<S>();
@@ -55,11 +58,15 @@ class PositionConstraint : public AutoDiffTerm<PositionConstraint> {
 /// ψ_sel = (J v)_sel = 0 (eq. 4). Local variables: x = (q, v).
 class VelocityConstraint : public AutoDiffTerm<VelocityConstraint> {
  public:
-  VelocityConstraint(const multibody::Model& model, const multibody::ConstraintSet& set, std::vector<int> rows)
-      : model_(model), set_(set), rows_(std::move(rows)), ws_(model) {}
+  /// With a shared `knot_cache`, the Jacobian [∂(Jv)/∂q  J] is taken from the
+  /// knot's KnotDynamics when present; otherwise by AD.
+  VelocityConstraint(const multibody::Model& model, const multibody::ConstraintSet& set, std::vector<int> rows,
+                     std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
+      : model_(model), set_(set), rows_(std::move(rows)), ws_(model), knots_(std::move(knot_cache)) {}
   std::string name() const override { return "manifold_velocity"; }
   int rows() const override { return static_cast<int>(rows_.size()); }
   int vars() const override { return 2 * model_.nq(); }
+  void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     const int n = model_.nq();
@@ -76,6 +83,7 @@ class VelocityConstraint : public AutoDiffTerm<VelocityConstraint> {
   multibody::ConstraintSet set_;
   std::vector<int> rows_;
   Workspace ws_;
+  std::shared_ptr<KnotDynamicsCache> knots_;
 };
 
 /// α_sel = (J̇v + J f̄(q, v, u, λ))_sel = 0 (eq. 5), optionally Baumgarte
@@ -83,9 +91,11 @@ class VelocityConstraint : public AutoDiffTerm<VelocityConstraint> {
 /// Local variables: x (2n), u (m), λ (d).
 class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
  public:
+  /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   AccelerationConstraint(const multibody::Model& model, const multibody::ConstraintSet& set,
-                         std::vector<RowTarget> targets, double baumgarte_rate = 0.0)
+                         std::vector<RowTarget> targets, double baumgarte_rate = 0.0, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
       : model_(model), set_(set), targets_(std::move(targets)), a_(baumgarte_rate), ws_(model),
+        knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()),
         d_(multibody::constraintRows(model, set)) {}
   std::string name() const override { return a_ > 0 ? "baumgarte_acceleration" : "manifold_acceleration"; }
   int rows() const override { return static_cast<int>(targets_.size()); }
@@ -118,6 +128,7 @@ class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
   std::vector<RowTarget> targets_;
   double a_;
   Workspace ws_;
+  std::shared_ptr<KnotDynamicsCache> knots_;
   int d_;
 };
 

@@ -23,7 +23,7 @@ void CollocationDefect::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* j
   Jz.setZero(2 * n, nz);
   if (kind_ == DefectKind::kBackwardEuler) {
     // [q1 − q0 − h v1;  v1 − v0 − h f̄(x1, u1, λ1)]
-    const KnotDynamics& k1 = knots_.get(model_, ws_.deriv, set_, z.segment(K, K));
+    const KnotDynamics& k1 = knots_->get(model_, ws_.deriv, set_, z.segment(K, K));
     for (int i = 0; i < 2 * n; ++i) {
       Jz(i, i) = -1.0;
       Jz(i, K + i) = 1.0;
@@ -37,14 +37,15 @@ void CollocationDefect::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* j
     return;
   }
   // ḡ = ẋ_s − [v_c + J(q_c)ᵀγ̄; f̄_c]   (eq. 8; γ̄ term only for DIRCON)
-  hermiteSegmentJacobian(model_, ws_.deriv, set_, knots_, z, h, h_col, seg_);
+  const bool dircon = kind_ == DefectKind::kDircon && d_ > 0;
+  const VectorXd gamma = dircon ? VectorXd(z.segment(2 * K + d_, d_)) : VectorXd();
+  hermiteSegmentJacobian(model_, ws_.deriv, set_, *knots_, z, h, h_col, dircon ? &gamma : nullptr, seg_);
   Jz.topRows(n) = seg_.dxdot_s.topRows(n) - seg_.dx_c.bottomRows(n);
   Jz.bottomRows(n) = seg_.dxdot_s.bottomRows(n) - seg_.dfbar_c;
-  if (kind_ == DefectKind::kDircon && d_ > 0) {
-    MatrixXd G, Jc;
-    jacobianTransposeProductDerivative(model_, ws_.deriv, set_, seg_.x_c.head(n), z.segment(2 * K + d_, d_), G, Jc);
-    Jz.topRows(n).noalias() -= G * seg_.dx_c.topRows(n);
-    Jz.block(0, 2 * K + d_, n, d_) -= Jc.transpose();
+  if (dircon) {
+    // ∂(J(q_c)ᵀγ̄)/∂z = G ∂q_c/∂z + J(q_c)ᵀ ∂γ̄/∂z
+    Jz.topRows(n).noalias() -= seg_.mid.dJTgamma_dq * seg_.dx_c.topRows(n);
+    Jz.block(0, 2 * K + d_, n, d_) -= seg_.mid.J.transpose();
   }
 }
 
@@ -56,11 +57,10 @@ void MidpointAcceleration::evaluate(const VectorXd& z, VectorXd& value, MatrixXd
   const int n = n_, nz = vars();
   const int h_col = free_h_ ? nz - 1 : -1;
   const double h = free_h_ ? z(nz - 1) : h_;
-  hermiteSegmentJacobian(model_, ws_.deriv, set_, knots_, z, h, h_col, seg_);
+  hermiteSegmentJacobian(model_, ws_.deriv, set_, *knots_, z, h, h_col, nullptr, seg_);
   // r = J̇v + J f̄_c + 2a J v_c + a² φ at x_c:  ∂r/∂z = R ∂x_c/∂z + J ∂f̄_c/∂z.
-  MatrixXd R, J;
-  accelerationResidualDerivative(model_, ws_.deriv, set_, seg_.x_c.head(n), seg_.x_c.tail(n), seg_.fbar_c,
-                                 a_ > 0.0 ? a_ : 0.0, R, J);
+  const MatrixXd R = seg_.mid.accelerationResidualJacobian(a_);
+  const MatrixXd& J = seg_.mid.J;
   jac->resize(rows(), nz);
   for (int i = 0; i < rows(); ++i) {
     const int r = rows_[i];
@@ -75,12 +75,10 @@ void AccelerationConstraint::evaluate(const VectorXd& z, VectorXd& value, Matrix
   value = out;
   if (!jac) return;
   const int n = model_.nv();
-  KnotDynamics kd;
-  knotDynamics(model_, ws_.deriv, set_, z, kd);
+  const KnotDynamics& kd = knots_->get(model_, ws_.deriv, set_, z);
   // r = J̇v + J f̄ + 2a J v + a² φ:  ∂r/∂(x, u, λ) = [R 0 0] + J D.
-  MatrixXd R, J;
-  accelerationResidualDerivative(model_, ws_.deriv, set_, z.head(n), z.segment(n, n), kd.vdot, a_ > 0.0 ? a_ : 0.0,
-                                 R, J);
+  const MatrixXd R = kd.accelerationResidualJacobian(a_);
+  const MatrixXd& J = kd.J;
   jac->resize(rows(), vars());
   for (int i = 0; i < rows(); ++i) {
     const int r = targets_[i].row;
@@ -96,12 +94,48 @@ void AccelerationCost::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* ja
   if (!jac) return;
   // c = w h |f̄|²:  ∂c/∂(x, u, λ) = 2 w h f̄ᵀ D,  ∂c/∂h = w |f̄|².
   const int K = 2 * model_.nv() + model_.nu() + d_;
-  KnotDynamics kd;
-  knotDynamics(model_, ws_.deriv, set_, z.head(K), kd);
+  const KnotDynamics& kd = knots_->get(model_, ws_.deriv, set_, z.head(K));
   const double h = free_h_ ? z(K) : h_;
   jac->resize(1, vars());
   jac->leftCols(K).noalias() = (2.0 * w_ * h) * kd.vdot.transpose() * kd.D;
   if (free_h_) (*jac)(0, K) = w_ * kd.vdot.squaredNorm();
+}
+
+void PositionConstraint::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* jac) const {
+  multibody::VecX<double> out;
+  eval(z, out);
+  value = out;
+  if (!jac) return;
+  // φ_sel(q) − anchor:  [J_sel  −E] (J = ∂φ/∂q; E selects the row's anchor).
+  const int n = model_.nq();
+  auto& data = ws_.get<double>();
+  multibody::forwardKinematics(model_, data, z.head(n));
+  MatrixXd J;
+  multibody::constraintKinematics<double>(model_, data, set_, nullptr, &J, nullptr);
+  jac->setZero(rows(), vars());
+  for (int i = 0; i < rows(); ++i) {
+    const RowTarget& t = targets_[i];
+    jac->row(i).head(n) = J.row(t.row);
+    if (t.anchor >= 0) (*jac)(i, n + t.anchor) = -1.0;
+  }
+}
+
+void VelocityConstraint::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* jac) const {
+  const KnotDynamics* kd = jac && knots_ ? knots_->findByPrefix(z) : nullptr;
+  if (!kd) {
+    evaluateAutodiff(z, value, jac);
+    return;
+  }
+  multibody::VecX<double> out;
+  eval(z, out);
+  value = out;
+  // ψ_sel = (J v)_sel:  [∂(Jv)/∂q  J]_sel.
+  const int n = model_.nq();
+  jac->resize(rows(), vars());
+  for (int i = 0; i < rows(); ++i) {
+    jac->row(i).head(n) = kd->dpsi_dq.row(rows_[i]);
+    jac->row(i).tail(n) = kd->J.row(rows_[i]);
+  }
 }
 
 }  // namespace dircon::transcription

@@ -199,7 +199,8 @@ void Transcription::buildMode(int j) {
   const DefectKind kind = method == Method::kDircon          ? DefectKind::kDircon
                           : method == Method::kBackwardEuler ? DefectKind::kBackwardEuler
                                                              : DefectKind::kHermiteSimpson;
-  auto defect = std::make_shared<CollocationDefect>(model_, L.set, kind, s.free_time_step, s.h);
+  L.knot_cache = std::make_shared<KnotDynamicsCache>(L.K + 2);
+  auto defect = std::make_shared<CollocationDefect>(model_, L.set, kind, s.free_time_step, s.h, L.knot_cache);
   for (int k = 0; k + 1 < L.K; ++k)
     problem_.addEquality(defect, segmentVars(L, k, true), prefix + defect->name() + "[" + std::to_string(k) + "]");
 
@@ -214,9 +215,9 @@ void Transcription::buildMode(int j) {
     const bool vel = method == Method::kDircon || method == Method::kNaiveHermiteSimpson;
     const bool acc = method != Method::kBackwardEuler;
     auto position = std::make_shared<PositionConstraint>(model_, L.set, L.targets, L.num_anchors);
-    auto velocity = std::make_shared<VelocityConstraint>(model_, L.set, L.selected_rows);
+    auto velocity = std::make_shared<VelocityConstraint>(model_, L.set, L.selected_rows, L.knot_cache);
     const double a = method == Method::kBaumgarteHermiteSimpson ? options_.baumgarte_rate : 0.0;
-    auto accel = std::make_shared<AccelerationConstraint>(model_, L.set, L.targets, a);
+    auto accel = std::make_shared<AccelerationConstraint>(model_, L.set, L.targets, a, L.knot_cache);
     for (int k = 0; k < L.K; ++k) {
       const std::string kk = "[" + std::to_string(k) + "]";
       if (pos) problem_.addEquality(position, withAnchors(range(L.x[k], n)), prefix + position->name() + kk);
@@ -227,7 +228,7 @@ void Transcription::buildMode(int j) {
       std::vector<double> tgt;
       for (const auto& t : L.targets) tgt.push_back(t.value);
       auto mid = std::make_shared<MidpointAcceleration>(model_, L.set, L.selected_rows, tgt, a, s.free_time_step,
-                                                        s.h);
+                                                        s.h, L.knot_cache);
       for (int k = 0; k + 1 < L.K; ++k)
         problem_.addEquality(mid, segmentVars(L, k, false), prefix + mid->name() + "[" + std::to_string(k) + "]");
     }
@@ -311,7 +312,7 @@ void Transcription::addEffortCost(const Eigen::VectorXd& R_diag, double weight) 
 void Transcription::addAccelerationCost(double weight) {
   for (int j = 0; j < numModes(); ++j) {
     const ModeLayout& L = layouts_[j];
-    auto cost = std::make_shared<AccelerationCost>(model_, L.set, weight, L.h >= 0, modes_[j].h);
+    auto cost = std::make_shared<AccelerationCost>(model_, L.set, weight, L.h >= 0, modes_[j].h, L.knot_cache);
     for (int k = 0; k < L.K; ++k) {
       auto v = range(L.x[k], 2 * L.n + L.m + L.d);
       if (L.h >= 0) v.push_back(L.h);

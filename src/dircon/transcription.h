@@ -76,6 +76,8 @@ struct ModeLayout {
   std::vector<int> selected_rows;  ///< independent rows of φ imposed at knots
   std::vector<RowTarget> targets;  ///< their targets
   multibody::ConstraintSet set;
+  /// Per-knot f̄ derivatives shared by the mode's dynamics terms (fast_jacobians.h).
+  std::shared_ptr<KnotDynamicsCache> knot_cache;
 };
 
 /// A solved (or guessed) trajectory of one mode, extracted from z.

@@ -204,3 +204,33 @@ TEST(FastJacobians, ComparisonDetectsACorruptedJacobian) {
   // A transposed shape is a mismatch too.
   EXPECT_TRUE(std::isinf(compareJacobians(J_fast.transpose(), J_ad).worst));
 }
+
+TEST(FastJacobians, KinematicTermsAndSharedKnotCacheMatchAutodiff) {
+  printSeed(kSeed + 3);
+  std::mt19937 rng(kSeed + 3);
+  for (const Robot& r : robots()) {
+    const RobotCase s = load(r);
+    // Position: rows 0 and 1 held at fixed values, row 2 at anchor variable 1.
+    std::vector<RowTarget> targets = {{0, -1, 0.1}, {1, -1, -0.2}, {2, 1, 0.0}};
+    const PositionConstraint position(s.model, s.set, targets, 2);
+    VectorXd zp(s.n + 2);
+    zp << randomKnot(s, rng).head(s.n), 0.3, -0.4;
+    fastVsAutodiff(position, zp, r.name + " position");
+    // Velocity and the acceleration terms sharing one cache: the acceleration
+    // constraint fills it, the velocity constraint reads the knot's entry,
+    // the cost hits it; then a knot the cache has not seen (AD fallback).
+    auto cache = std::make_shared<KnotDynamicsCache>(4);
+    std::vector<int> rows;
+    for (int i = 0; i < s.d; ++i) rows.push_back(i);
+    const VelocityConstraint velocity(s.model, s.set, rows, cache);
+    const AccelerationConstraint accel(s.model, s.set, allRows(s.d), 5.0, cache);
+    const AccelerationCost cost(s.model, s.set, 1e-3, false, 0.05, cache);
+    for (int k = 0; k < 3; ++k) {
+      const VectorXd knot = randomKnot(s, rng);
+      const std::string tag = r.name + " knot " + std::to_string(k);
+      if (k < 2) fastVsAutodiff(accel, knot, tag + " baumgarte (cache fill)");
+      fastVsAutodiff(velocity, VectorXd(knot.head(2 * s.n)), tag + " velocity");
+      fastVsAutodiff(cost, knot, tag + " cost");
+    }
+  }
+}
