@@ -1,0 +1,44 @@
+#!/usr/bin/env python3
+"""Applies the project's tolerance policy to a baseline file made by
+`dircon baseline`, by metric-name suffix (run it after creating a baseline;
+re-creating one with `dircon baseline` keeps the tolerances already there):
+
+  *.order, *_order       fitted log-log slopes        abs 0.05
+  *.order_stderr         their standard errors         abs 0.02
+  *.solved_runs, *.fit_points   counts                 exact
+  *.tolerance_refinement reference accuracy            abs 1e-7 around 0 (i.e. must stay below 1e-7)
+  anything else          errors, coefficients          rel 2 %
+
+usage: set_baseline_tolerances.py results/baselines/<name>.json
+"""
+import json
+import sys
+
+
+def policy(name):
+    if name.endswith(".order_stderr"):
+        return {"abs_tol": 0.02, "rel_tol": 0.0}
+    if name.endswith(".order") or name.endswith("_order"):
+        return {"abs_tol": 0.05, "rel_tol": 0.0}
+    if name.endswith(".solved_runs") or name.endswith(".fit_points"):
+        return {"abs_tol": 0.0, "rel_tol": 0.0}
+    if name.endswith(".tolerance_refinement"):
+        return {"abs_tol": 1e-7, "rel_tol": 0.0, "value": 0.0}
+    return {"abs_tol": 1e-12, "rel_tol": 0.02}
+
+
+def main(path):
+    with open(path) as f:
+        baseline = json.load(f)
+    for name, metric in baseline["metrics"].items():
+        metric.update(policy(name))
+    with open(path, "w") as f:
+        json.dump(baseline, f, indent=2)
+        f.write("\n")
+    print(f"{path}: tolerances set on {len(baseline['metrics'])} metrics")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
