@@ -13,12 +13,12 @@ struct Data {
       : R_WB(model.bodies.size(), Mat3<S>::Identity()),
         p_WB(model.bodies.size(), Vec3<S>::Zero()),
         S_W(model.bodies.size(), Vec6<S>::Zero()),
+        I_W(model.bodies.size()),
         V_W(model.bodies.size(), Vec6<S>::Zero()),
         cbias_W(model.bodies.size(), Vec6<S>::Zero()),
         Abias_W(model.bodies.size(), Vec6<S>::Zero()),
         A_W(model.bodies.size(), Vec6<S>::Zero()),
         F_W(model.bodies.size(), Vec6<S>::Zero()),
-        I_W(model.bodies.size()),
         Ic_W(model.bodies.size()),
         H(model.nv(), model.nv()),
         tau(model.nv()) {}
