@@ -1,15 +1,17 @@
 #pragma once
 // Chain-rule building blocks for the analytic Jacobians of the dynamics terms
-// (collocation defects, acceleration constraints, acceleration cost). They
-// replace one forward-mode AD pass over all of a term's local variables by
-//   * multibody::forwardDynamicsDerivatives at each point where f̄ is needed
-//     (∂f̄/∂u = H⁻¹B, ∂f̄/∂λ = H⁻¹Jᵀ, ∂f̄/∂(q,v) = −H⁻¹ ∂ID/∂(q,v) by
-//     implicit differentiation), and
-//   * small AD passes over q or (q, v) only for the kinematic quantities
-//     J(q)ᵀγ and J̇v + J a + 2a ψ + a² φ,
-// composed through the Hermite–Simpson interpolation (paper eqs. 6, 8).
+// (collocation defects, acceleration / velocity / position constraints,
+// acceleration cost). They replace one forward-mode AD pass over all of a
+// term's local variables (2(2n+m+d)+2d+1 directions for a DIRCON segment) by,
+// at each point where f̄ is needed, one double evaluation and one AD pass
+// over (q, v) only (2n directions), the same implicit differentiation as
+// multibody::forwardDynamicsDerivatives but fused with the kinematic
+// quantities the terms need (J̇v + J a, J v, J(q)ᵀγ), so that each point costs
+// one pass; the per-knot results are shared between terms through a cache.
+// They are composed through the Hermite–Simpson interpolation (eqs. 6, 8).
 // The templated eval<S>() of each term stays the reference for the values and
-// for the AD Jacobian (AutoDiffTerm::evaluateAutodiff).
+// for the AD Jacobian (AutoDiffTerm::evaluateAutodiff; tests/dircon/
+// test_fast_jacobians.cpp compares the two to 1e-9).
 #include <algorithm>
 #include <vector>
 

@@ -1,7 +1,8 @@
 // The chain-rule Jacobians of the dynamics terms (term_jacobians.cpp) against
 // the forward-mode AD reference (AutoDiffTerm::evaluateAutodiff) on the
 // Atlas-like robots, at seeded random points, for every defect kind, with a
-// fixed and a free time step, plain and Baumgarte acceleration constraints.
+// fixed and a free time step, plain and Baumgarte acceleration constraints,
+// the position / velocity constraints, and the knot cache shared by terms.
 #include <gtest/gtest.h>
 
 #include <functional>
