@@ -5,7 +5,7 @@ Reads the table convergence.csv written by `dircon run experiments/<...>.yaml`
 (columns system, method, N, h, final_state_error, max_state_error,
 force_error, phi_knot, phi_colloc, psi_knot, psi_colloc and optionally
 status) and draws, log-log, the chosen error against the knot spacing h:
-one panel per system, one line per method, with reference slopes h^1 and
+one panel per system, one line per method, with reference slopes h^1, h^3 and h^4
 h^3 (the orders expected of constraint-violating vs. DIRCON-style
 transcriptions). Rows whose status is not "ok" are failed sub-runs and are
 skipped (and counted on stderr); so are non-positive or non-finite errors,
@@ -31,7 +31,7 @@ from matplotlib.ticker import NullFormatter  # noqa: E402
 REQUIRED = ["system", "method", "N", "h", "final_state_error", "max_state_error", "force_error",
             "phi_knot", "phi_colloc", "psi_knot", "psi_colloc"]
 ERROR_COLUMNS = REQUIRED[4:]
-REFERENCE_ORDERS = (1, 3)
+REFERENCE_ORDERS = (1, 3, 4)
 
 
 def read_table(path, error_column):
@@ -70,7 +70,7 @@ def reference_slopes(ax, points):
         return
     log_h0 = sum(math.log(h) for h in hs) / len(hs)
     log_e0 = sum(math.log(e) for e in errs) / len(errs)
-    for p, style in zip(REFERENCE_ORDERS, (":", "--")):
+    for p, style in zip(REFERENCE_ORDERS, (":", "--", "-.")):
         c = math.exp(log_e0 - p * log_h0)
         ax.plot([h_lo, h_hi], [c * h_lo ** p, c * h_hi ** p], style, color="0.45", linewidth=1,
                 label=f"$O(h^{p})$")
@@ -81,10 +81,17 @@ def plot(data, error_column, out_png, pdf=True):
         raise ValueError("no successful rows to plot")
     n = len(data)
     fig, axes = plt.subplots(1, n, figsize=(4.0 * n, 3.6), squeeze=False)
+    # One colour per method across all panels, in order of first appearance.
+    palette = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colours = {}
+    for methods in data.values():
+        for method in methods:
+            colours.setdefault(method, palette[len(colours) % len(palette)])
     for ax, (system, methods) in zip(axes[0], data.items()):
         all_points = []
         for method, points in methods.items():
-            ax.loglog([h for h, _ in points], [e for _, e in points], "o-", markersize=4, label=method)
+            ax.loglog([h for h, _ in points], [e for _, e in points], "o-", markersize=4, label=method,
+                      color=colours[method])
             all_points += points
         reference_slopes(ax, all_points)
         ax.set_title(system)
