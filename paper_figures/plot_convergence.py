@@ -5,9 +5,9 @@ Reads the table convergence.csv written by `dircon run experiments/<...>.yaml`
 (columns system, method, N, h, final_state_error, max_state_error,
 force_error, phi_knot, phi_colloc, psi_knot, psi_colloc and optionally
 status) and draws, log-log, the chosen error against the knot spacing h:
-one panel per system, one line per method, with reference slopes h^1, h^3 and h^4
-h^3 (the orders expected of constraint-violating vs. DIRCON-style
-transcriptions). Rows whose status is not "ok" are failed sub-runs and are
+one panel per system, one line per method, with reference slopes h^1, h^3
+and h^4 (first-order methods; the paper's claimed order; Hermite-Simpson at
+the knots). Rows whose status is not "ok" are failed sub-runs and are
 skipped (and counted on stderr); so are non-positive or non-finite errors,
 which a log axis cannot show.
 
