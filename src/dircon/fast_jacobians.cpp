@@ -31,6 +31,7 @@ struct KnotResidual {
   const VectorXd& a;
   const VectorXd& lambda;
   const VectorXd* gamma;
+  bool rates;  ///< with the J̇v + J a and J v rows
   template <class S>
   void operator()(const mb::VecX<S>& z, mb::VecX<S>& out) const {
     const int n = model.nv();
@@ -38,20 +39,21 @@ struct KnotResidual {
     const auto q = z.head(n);
     const auto v = z.tail(n);
     mb::forwardKinematics(model, data, q, v);
-    out.resize(n + 2 * d + (gamma ? n : 0));
+    const int nr = rates ? d : 0;
+    out.resize(n + 2 * nr + (gamma ? n : 0));
     out.head(n) = mb::inverseDynamics(model, data, a);
     out.head(n) -= mb::passiveForces<mb::AD>(model, q, v);
     if (d == 0) return;
     mb::MatX<mb::AD> J;
     mb::VecX<mb::AD> Jdotv;
-    mb::constraintKinematics<mb::AD>(model, data, set, nullptr, &J, &Jdotv);
+    mb::constraintKinematics<mb::AD>(model, data, set, nullptr, &J, rates ? &Jdotv : nullptr);
     for (int j = 0; j < n; ++j) out(j) -= dotColumn(J, j, lambda);
-    for (int i = 0; i < d; ++i) {
+    for (int i = 0; i < nr; ++i) {
       out(n + i) = Jdotv(i) + dotRow(J, i, a);
       out(n + d + i) = J.row(i).dot(v);
     }
     if (gamma)
-      for (int j = 0; j < n; ++j) out(n + 2 * d + j) = dotColumn(J, j, *gamma);
+      for (int j = 0; j < n; ++j) out(n + 2 * nr + j) = dotColumn(J, j, *gamma);
   }
 };
 
@@ -74,7 +76,8 @@ MatrixXd KnotDynamics::accelerationResidualJacobian(double alpha) const {
 }
 
 void knotDynamics(const mb::Model& model, mb::DerivativeWorkspace& ws, const mb::ConstraintSet& set,
-                  const Eigen::Ref<const VectorXd>& z_knot, const VectorXd* gamma, KnotDynamics& out) {
+                  const Eigen::Ref<const VectorXd>& z_knot, const VectorXd* gamma, bool rates,
+                  KnotDynamics& out) {
   const int n = model.nv(), m = model.nu(), d = mb::constraintRows(model, set);
   checkSize("knotDynamics", "z_knot", z_knot.size(), 2 * n + m + d);
   const VectorXd q = z_knot.head(n), v = z_knot.segment(n, n), lambda = z_knot.tail(d);
@@ -94,14 +97,15 @@ void knotDynamics(const mb::Model& model, mb::DerivativeWorkspace& ws, const mb:
   VectorXd x(2 * n);
   x << q, v;
   MatrixXd G;
-  mb::autodiffJacobian(KnotResidual{model, ws.ad, set, out.vdot, lambda, d > 0 ? gamma : nullptr}, x, nullptr, G);
+  mb::autodiffJacobian(KnotResidual{model, ws.ad, set, out.vdot, lambda, d > 0 ? gamma : nullptr, rates}, x, nullptr, G);
   out.D.resize(n, 2 * n + m + d);
   out.D.leftCols(2 * n) = -llt.solve(G.topRows(n));
   out.D.middleCols(2 * n, m) = llt.solve(model.B);
   if (d > 0) out.D.rightCols(d) = llt.solve(out.J.transpose());
-  out.dalpha_dx = G.middleRows(n, d);
-  out.dpsi_dq = G.block(n + d, 0, d, n);
-  if (gamma && d > 0) out.dJTgamma_dq = G.block(n + 2 * d, 0, n, n);
+  const int nr = rates ? d : 0;
+  out.dalpha_dx = G.middleRows(n, nr);
+  out.dpsi_dq = G.block(n + nr, 0, nr, n);
+  if (gamma && d > 0) out.dJTgamma_dq = G.block(n + 2 * nr, 0, n, n);
   else out.dJTgamma_dq = MatrixXd::Zero(n, n);
 }
 
@@ -117,7 +121,7 @@ const KnotDynamics& KnotDynamicsCache::get(const mb::Model& model, mb::Derivativ
     if (s.stamp < oldest->stamp) oldest = &s;
   }
   oldest->stamp = -1;  // stays empty if knotDynamics throws
-  knotDynamics(model, ws, set, z_knot, nullptr, oldest->value);
+  knotDynamics(model, ws, set, z_knot, nullptr, true, oldest->value);
   oldest->key = z_knot;
   oldest->stamp = ++clock_;
   return oldest->value;
@@ -135,7 +139,7 @@ const KnotDynamics* KnotDynamicsCache::findByPrefix(const Eigen::Ref<const Vecto
 
 void hermiteSegmentJacobian(const mb::Model& model, mb::DerivativeWorkspace& ws, const mb::ConstraintSet& set,
                             KnotDynamicsCache& cache, const VectorXd& z, double h, int h_col, const VectorXd* gamma,
-                            HermiteSegmentJacobian& out) {
+                            bool rates, HermiteSegmentJacobian& out) {
   const int n = model.nv(), m = model.nu(), d = mb::constraintRows(model, set);
   const int K = 2 * n + m + d, nz = static_cast<int>(z.size());
   // The cache evicts least recently used, so k0 survives the second look-up.
@@ -170,7 +174,7 @@ void hermiteSegmentJacobian(const mb::Model& model, mb::DerivativeWorkspace& ws,
   // Midpoint dynamics f̄(x_c, u_c, λ̄), λ̄ = z[2K, 2K + d).
   VectorXd zc(K);
   zc << out.x_c, out.u_c, z.segment(2 * K, d);
-  knotDynamics(model, ws, set, zc, gamma, out.mid);
+  knotDynamics(model, ws, set, zc, gamma, rates, out.mid);
   const MatrixXd& Dc = out.mid.D;
   out.fbar_c = out.mid.vdot;
   out.dfbar_c.noalias() = Dc.leftCols(2 * n) * out.dx_c;

@@ -38,10 +38,12 @@ struct KnotDynamics {
   Eigen::MatrixXd accelerationResidualJacobian(double alpha) const;
 };
 
-/// KnotDynamics at z_knot = (q, v, u, λ); `gamma` (d) may be null.
+/// KnotDynamics at z_knot = (q, v, u, λ); `gamma` (d) may be null. Without
+/// `rates`, dalpha_dx and dpsi_dq are left empty (0 rows), which saves the
+/// AD of J̇v where only f̄ (and Jᵀγ) are needed.
 void knotDynamics(const multibody::Model& model, multibody::DerivativeWorkspace& ws,
                   const multibody::ConstraintSet& set, const Eigen::Ref<const Eigen::VectorXd>& z_knot,
-                  const Eigen::VectorXd* gamma, KnotDynamics& out);
+                  const Eigen::VectorXd* gamma, bool rates, KnotDynamics& out);
 
 /// KnotDynamics (without γ) remembered by the exact knot variable values, so
 /// that the terms sharing a knot (the two defects around it, its acceleration
@@ -83,9 +85,10 @@ struct HermiteSegmentJacobian {
 
 /// `h_col` is the column of h in z, or −1 for a fixed step `h`; `gamma`
 /// (the DIRCON velocity correction γ̄, may be null) is passed to the
-/// midpoint KnotDynamics.
+/// midpoint KnotDynamics, computed with `rates` (see knotDynamics).
 void hermiteSegmentJacobian(const multibody::Model& model, multibody::DerivativeWorkspace& ws,
                             const multibody::ConstraintSet& set, KnotDynamicsCache& cache, const Eigen::VectorXd& z,
-                            double h, int h_col, const Eigen::VectorXd* gamma, HermiteSegmentJacobian& out);
+                            double h, int h_col, const Eigen::VectorXd* gamma, bool rates,
+                            HermiteSegmentJacobian& out);
 
 }  // namespace dircon::transcription

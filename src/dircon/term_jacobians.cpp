@@ -39,7 +39,7 @@ void CollocationDefect::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* j
   // ḡ = ẋ_s − [v_c + J(q_c)ᵀγ̄; f̄_c]   (eq. 8; γ̄ term only for DIRCON)
   const bool dircon = kind_ == DefectKind::kDircon && d_ > 0;
   const VectorXd gamma = dircon ? VectorXd(z.segment(2 * K + d_, d_)) : VectorXd();
-  hermiteSegmentJacobian(model_, ws_.deriv, set_, *knots_, z, h, h_col, dircon ? &gamma : nullptr, seg_);
+  hermiteSegmentJacobian(model_, ws_.deriv, set_, *knots_, z, h, h_col, dircon ? &gamma : nullptr, false, seg_);
   Jz.topRows(n) = seg_.dxdot_s.topRows(n) - seg_.dx_c.bottomRows(n);
   Jz.bottomRows(n) = seg_.dxdot_s.bottomRows(n) - seg_.dfbar_c;
   if (dircon) {
@@ -57,7 +57,7 @@ void MidpointAcceleration::evaluate(const VectorXd& z, VectorXd& value, MatrixXd
   const int n = n_, nz = vars();
   const int h_col = free_h_ ? nz - 1 : -1;
   const double h = free_h_ ? z(nz - 1) : h_;
-  hermiteSegmentJacobian(model_, ws_.deriv, set_, *knots_, z, h, h_col, nullptr, seg_);
+  hermiteSegmentJacobian(model_, ws_.deriv, set_, *knots_, z, h, h_col, nullptr, true, seg_);
   // r = J̇v + J f̄_c + 2a J v_c + a² φ at x_c:  ∂r/∂z = R ∂x_c/∂z + J ∂f̄_c/∂z.
   const MatrixXd R = seg_.mid.accelerationResidualJacobian(a_);
   const MatrixXd& J = seg_.mid.J;
