@@ -1,20 +1,21 @@
 #!/usr/bin/env bash
-# The quick tier of the convergence-order experiment, as CI runs it:
+# One tier of the convergence-order experiment, as CI runs it:
 #  1. run it into a scratch results dir,
-#  2. compare its metrics with the stored baseline (tolerance per metric),
+#  2. compare its metrics with the stored baseline of that tier,
 #  3. assert the paper's claims the issue sets: DIRCON order >= 2.8 in state
 #     on every constrained system, backward Euler about 1.
-# usage: check_quick_tier.sh <dircon executable> <source dir> <scratch dir>
+# usage: check_tier.sh <dircon executable> <source dir> <scratch dir> <tier> <baseline.json> <system>...
 set -euo pipefail
-dircon=$1 src=$2 out=$3
+dircon=$1 src=$2 out=$3 tier=$4 baseline=$5
+shift 5
 rm -rf "$out"
-"$dircon" run "$src/experiments/convergence_order.yaml" --tier quick --out "$out"
-"$dircon" check "$out/convergence_order" --baseline "$src/results/baselines/convergence_order.quick.json"
-/usr/bin/python3 - "$out/convergence_order/metrics.json" <<'PY'
+"$dircon" run "$src/experiments/convergence_order.yaml" --tier "$tier" --out "$out"
+"$dircon" check "$out/convergence_order" --baseline "$src/results/baselines/$baseline"
+/usr/bin/python3 - "$out/convergence_order/metrics.json" "$@" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
 bad = []
-for system in ("pendulum_maximal", "four_bar"):
+for system in sys.argv[2:]:
     key = f"{system}.dircon.order"
     if key not in m or not m[key] >= 2.8:
         bad.append(f"{key} = {m.get(key)} (want >= 2.8)")
