@@ -194,8 +194,8 @@ void run(const Config& cfg, RunContext& ctx) {
   int Nmax = 0;
   for (size_t i = 0; i < Ns.size(); ++i) {
     if (Ns[i] % segs != 0)
-      throw InputError(cfg.file() + ": N[" + std::to_string(i) + "] = " + std::to_string(Ns[i]) +
-                       " is not a multiple of input_segments = " + std::to_string(segs));
+      cfg.invalid("N", "[" + std::to_string(i) + "]",
+                  std::to_string(Ns[i]) + " is not a multiple of input_segments = " + std::to_string(segs));
     Nmax = std::max(Nmax, Ns[i]);
   }
   const double floor = cfg.getDouble("error_floor", Sign::kPositive);
@@ -218,16 +218,19 @@ void run(const Config& cfg, RunContext& ctx) {
                                            "max_state_error", "force_error", "phi_knot", "phi_colloc", "psi_knot",
                                            "psi_colloc", "iterations", "solve_seconds", "ipopt_status"});
   const int out_per_seg = 4;  // reference outputs per finest segment: knots, midpoints, stencils
-  const std::vector<Config> systems = cfg.children("systems");
-  for (size_t si = 0; si < systems.size(); ++si) {
-    const Config& sys_cfg = systems[si];
-    // Each system draws from its own stream, seeded from the run's seed and
-    // its name, so adding or editing one system does not change the others.
+  // Build every system first, so a bad robot or contact name stops the run
+  // before anything is computed. Each system draws from its own stream,
+  // seeded from the run's seed and its name, so adding or editing one
+  // system does not change the others.
+  std::vector<System> systems;
+  for (const Config& sys_cfg : cfg.children("systems")) {
     const std::string label = sys_cfg.has("name") ? sys_cfg.getString("name") : sys_cfg.getRobot("robot");
     const std::uint64_t sys_seed = ctx.seed() * 1000003ULL + std::hash<std::string>{}(label) % 1000003ULL;
     std::mt19937_64 rng(sys_seed);
     ctx.log() << "system seed " << sys_seed << "\n";
-    const System s = makeSystem(sys_cfg, segs, rng, ctx.log());
+    systems.push_back(makeSystem(sys_cfg, segs, rng, ctx.log()));
+  }
+  for (const System& s : systems) {
     const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
     const reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida);
     if (!ref.ok()) {

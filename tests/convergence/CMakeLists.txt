@@ -12,3 +12,8 @@ if(TARGET dircon)
                    pendulum_maximal four_bar planar_biped_double_support)
   set_tests_properties(convergence_order_quick_tier convergence_order_full_tier PROPERTIES TIMEOUT 900)
 endif()
+if(TARGET dircon)
+  add_test(NAME convergence_order_bad_configs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_configs.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/bad-configs)
+endif()

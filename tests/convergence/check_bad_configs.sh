@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Bad convergence-order configs: each must stop with exit 1, a message naming
+# the offending key or name, and no results directory.
+# usage: check_bad_configs.sh <dircon executable> <source dir> <scratch dir>
+set -uo pipefail
+dircon=$1 src=$2 tmp=$3
+rm -rf "$tmp" && mkdir -p "$tmp"
+base="$src/experiments/convergence_order.yaml"
+failures=0
+# expect <name> <sed expression applied to the config> <text the error must contain> [tier]
+expect() {
+  local name=$1 edit=$2 want=$3 tier=${4:-quick}
+  sed -e "$edit" "$base" > "$tmp/$name.yaml"
+  out=$("$dircon" run "$tmp/$name.yaml" --tier "$tier" --out "$tmp/out" 2>&1)
+  code=$?
+  if [ $code -ne 1 ] || ! grep -qF -- "$want" <<<"$out" || [ -e "$tmp/out/$name" ]; then
+    echo "FAIL $name: exit $code, wanted message containing '$want', got:"; echo "$out" | tail -3
+    failures=$((failures + 1))
+  else
+    echo "ok   $name: $(grep -F -- "$want" <<<"$out" | head -1)"
+  fi
+}
+expect unknown_key 's/^  error_floor:/  error_flor:/' "error_flor"
+expect nan_horizon '0,/horizon: 1.0/s//horizon: .nan/' "horizon"
+expect unknown_robot 's/robot: pendulum_maximal/robot: pendulum_minimal/' "pendulum_minimal"
+expect unknown_contact 's/contacts: \[left_toe, left_heel, right_toe, right_heel\]/contacts: [left_toe, left_hand]/' "left_hand" full
+expect N_not_multiple 's/    N: \[8, 16, 32, 64\]/    N: [8, 12, 32, 64]/' "input_segments"
+expect unknown_method 's/    methods: \[dircon, naive_hs, backward_euler\]/    methods: [dircon, rk4]/' "rk4"
+echo "$failures bad-config case(s) failed"
+exit $((failures > 0))
