@@ -35,17 +35,6 @@ void validate(const multibody::Model& model, const ModeSpec& s) {
     if (!std::isfinite(hgt)) throw ArgumentError(where + "surface_height of '" + c + "' is not finite");
   }
 }
-
-/// Independent rows of J(q_nominal), by pivoted QR (same tolerance as the dynamics).
-std::vector<int> independentRows(const Eigen::MatrixXd& J) {
-  if (J.rows() == 0) return {};
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J.transpose());
-  qr.setThreshold(multibody::kRankTolerance);
-  std::vector<int> rows(qr.colsPermutation().indices().data(),
-                        qr.colsPermutation().indices().data() + qr.rank());
-  std::sort(rows.begin(), rows.end());
-  return rows;
-}
 }  // namespace
 
 std::string toString(Method m) {
@@ -125,7 +114,8 @@ void Transcription::buildMode(int j) {
   Eigen::VectorXd phi_nom;
   Eigen::MatrixXd J_nom;
   multibody::constraintKinematics<double>(model_, data, L.set, &phi_nom, &J_nom, nullptr);
-  L.selected_rows = independentRows(J_nom);
+  // The same row choice as the constrained dynamics and the IDA reference.
+  multibody::independentRows(J_nom, L.selected_rows);
   const int loop_rows = multibody::constraintRows(model_, multibody::ConstraintSet{{}, true});
   for (int row : L.selected_rows) {
     RowTarget t;
@@ -174,8 +164,7 @@ void Transcription::buildMode(int j) {
   }
   for (int k = 0; k + 1 < L.K; ++k) {
     const std::string kk = "[" + std::to_string(k) + "]";
-    const bool has_lc = hs;
-    L.lambda_c.push_back(has_lc ? problem_.addVariables(prefix + "lambda_c" + kk, d, l_lo, l_hi,
+    L.lambda_c.push_back(hs ? problem_.addVariables(prefix + "lambda_c" + kk, d, l_lo, l_hi,
                                                         Eigen::VectorXd::Zero(d)).start
                                 : -1);
     L.gamma_c.push_back(method == Method::kDircon ? problem_.addVariables(prefix + "gamma_c" + kk, d).start : -1);

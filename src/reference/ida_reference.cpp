@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include <Eigen/LU>
-#include <Eigen/QR>
 #include <ida/ida.h>
 #include <ida/ida_ls.h>
 #include <nvector/nvector_serial.h>
@@ -362,7 +361,7 @@ void checkArguments(const Model& model, const FirstOrderHold& input, const Eigen
   if (!(opt.initial_step >= 0.0) || !std::isfinite(opt.initial_step)) bad("initial_step must be >= 0 and finite");
 }
 
-/// Independent rows of J at q0 (pivoted QR of Jᵀ, tolerance kRankTolerance),
+/// Independent rows of J at q0 (multibody::independentRows, tolerance kRankTolerance),
 /// φ0, and the manifold check of x0.
 void setUpConstraints(Problem& p, const Eigen::VectorXd& x0, double tolerance) {
   const Model& model = p.model;
@@ -385,12 +384,7 @@ void setUpConstraints(Problem& p, const Eigen::VectorXd& x0, double tolerance) {
        << ")";
     throw ArgumentError(os.str());
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J.transpose());
-  qr.setThreshold(multibody::kRankTolerance);
-  p.r = static_cast<int>(qr.rank());
-  const auto& perm = qr.colsPermutation().indices();
-  p.rows.assign(perm.data(), perm.data() + p.r);
-  std::sort(p.rows.begin(), p.rows.end());
+  p.r = multibody::independentRows(J, p.rows);  // the rows constrainedForwardDynamics uses
 }
 
 /// Accumulated IDA counters (IDAReInit resets them).

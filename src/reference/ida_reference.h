@@ -18,8 +18,9 @@
 //
 // Rank-deficient J (e.g. a planar biped holding toe and heel of both feet:
 // d = 8 rows, rank 6): the r = rank J independent rows are chosen once at the
-// initial state by pivoted QR of Jᵀ with the tolerance kRankTolerance of
-// dynamics.h, and only those rows are integrated (J_r, φ_r above). The
+// initial state by multibody::independentRows (pivoted Gram-Schmidt, the
+// same choice constrainedForwardDynamics and DIRCON make) with the tolerance
+// kRankTolerance of dynamics.h, and only those rows are integrated (J_r, φ_r above). The
 // dependent rows follow; the drift reported covers all d rows. The reported λ
 // is the least-norm force over all d rows, recomputed at each output state by
 // constrainedForwardDynamics (so it is as accurate as (q, v), not as the
