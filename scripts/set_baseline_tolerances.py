@@ -7,6 +7,10 @@ re-creating one with `dircon baseline` keeps the tolerances already there):
   *.order_stderr         their standard errors         abs 0.02
   *.solved_runs, *.fit_points   counts                 exact
   *.tolerance_refinement reference accuracy            abs 1e-7 around 0 (i.e. must stay below 1e-7)
+  *.error_floor          fit floor from that accuracy  abs 1e-8 around 0 (must stay below 1e-8)
+  *.check.knot_residual_max        post-solve manifold check: must stay below 1e-8
+  *.check.colloc_residual_over_bound_max   must stay below 1 (the check's own bound)
+  *.check.gamma_velocity_ratio_max         must stay below 0.1 (the check's gamma_tol)
   anything else          errors, coefficients          rel 2 %
 
 usage: set_baseline_tolerances.py results/baselines/<name>.json
@@ -24,6 +28,14 @@ def policy(name):
         return {"abs_tol": 0.0, "rel_tol": 0.0}
     if name.endswith(".tolerance_refinement"):
         return {"abs_tol": 1e-7, "rel_tol": 0.0, "value": 0.0}
+    if name.endswith(".error_floor"):
+        return {"abs_tol": 1e-8, "rel_tol": 0.0, "value": 0.0}
+    if name.endswith(".check.knot_residual_max"):
+        return {"abs_tol": 1e-8, "rel_tol": 0.0, "value": 0.0}
+    if name.endswith(".check.colloc_residual_over_bound_max"):
+        return {"abs_tol": 1.0, "rel_tol": 0.0, "value": 0.0}
+    if name.endswith(".check.gamma_velocity_ratio_max"):
+        return {"abs_tol": 0.1, "rel_tol": 0.0, "value": 0.0}
     return {"abs_tol": 1e-12, "rel_tol": 0.02}
 
 

@@ -18,6 +18,7 @@
 // λ_{k+1}, λ̄ (d), γ̄ (d, DIRCON only), h (1, if the time step is free).
 // Rows: 2n.
 #include "dircon/fast_jacobians.h"
+#include "dircon/manifold_constraints.h"
 #include "dircon/term.h"
 #include "dircon/workspace.h"
 #include "multibody/dynamics.h"
@@ -135,20 +136,22 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
 
 /// Acceleration constraint at the collocation point, for the baselines that
 /// pin λ̄ by it instead of projecting (naive Hermite–Simpson, Baumgarte):
-///   α(x_c, u_c, λ̄) + 2a ψ(x_c) + a² (φ(q_c) − φ_target) = 0  on `rows`,
-/// a = 0 for the naive formulation. Local variables as CollocationDefect of
+///   α(x_c, u_c, λ̄) + 2a ψ(x_c) + a² (φ(q_c) − φ_target) = 0  on the target
+/// rows, a = 0 for the naive formulation; the a² term only where the row has
+/// a fixed target (RowTarget::free_position false). Local variables as CollocationDefect of
 /// kind kHermiteSimpson: x_k, u_k, λ_k, x_{k+1}, u_{k+1}, λ_{k+1}, λ̄ [, h].
 class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
  public:
   /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
-  MidpointAcceleration(const multibody::Model& model, const multibody::ConstraintSet& set, std::vector<int> rows,
-                       std::vector<double> phi_target, double baumgarte_rate, bool free_time_step, double h_fixed, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
-      : model_(model), set_(set), rows_(std::move(rows)), target_(std::move(phi_target)), a_(baumgarte_rate),
+  MidpointAcceleration(const multibody::Model& model, const multibody::ConstraintSet& set,
+                       std::vector<RowTarget> targets, double baumgarte_rate, bool free_time_step, double h_fixed,
+                       std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
+      : model_(model), set_(set), targets_(std::move(targets)), a_(baumgarte_rate),
         free_h_(free_time_step), h_(h_fixed), ws_(model),
         knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()), n_(model.nv()), m_(model.nu()),
         d_(multibody::constraintRows(model, set)) {}
   std::string name() const override { return "midpoint_acceleration"; }
-  int rows() const override { return static_cast<int>(rows_.size()); }
+  int rows() const override { return static_cast<int>(targets_.size()); }
   int vars() const override { return 2 * (2 * n_ + m_ + d_) + d_ + (free_h_ ? 1 : 0); }
   /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
   /// equal to evaluateAutodiff()'s to rounding.
@@ -167,17 +170,17 @@ class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
     multibody::constraintKinematics<S>(model_, data, set_, &phi, &J, &Jdotv);
     out.resize(rows());
     for (int i = 0; i < rows(); ++i) {
-      const int r = rows_[i];
-      out(i) = Jdotv(r) + J.row(r).dot(ac);
-      if (a_ > 0.0) out(i) += 2.0 * a_ * J.row(r).dot(xc.tail(n_)) + a_ * a_ * (phi(r) - target_[i]);
+      const RowTarget& t = targets_[i];
+      out(i) = Jdotv(t.row) + J.row(t.row).dot(ac);
+      if (a_ > 0.0) out(i) += 2.0 * a_ * J.row(t.row).dot(xc.tail(n_));
+      if (a_ > 0.0 && !t.free_position) out(i) += a_ * a_ * (phi(t.row) - t.value);
     }
   }
 
  private:
   const multibody::Model& model_;
   multibody::ConstraintSet set_;
-  std::vector<int> rows_;
-  std::vector<double> target_;
+  std::vector<RowTarget> targets_;
   double a_;
   bool free_h_;
   double h_;

@@ -1,66 +1,80 @@
 #pragma once
-// Running costs h ℓ(x_k, u_k) (paper eq. 7/9), one binding per knot.
+// Running costs ∫ ℓ dt (paper eqs. 7/9), one binding per segment, by the
+// transcription's Quadrature (quadrature.h).
 #include "dircon/fast_jacobians.h"
 #include "dircon/term.h"
+#include "dircon/quadrature.h"
 #include "dircon/workspace.h"
 #include "multibody/dynamics.h"
 
 namespace dircon::transcription {
 
-/// h · uᵀ R u with diagonal R. Local variables: u (m) [, h].
-class EffortCost : public AutoDiffTerm<EffortCost> {
+/// One segment's share of w ∫ yᵀ R y dt (diagonal R) by a Quadrature
+/// (quadrature.h): w h (w0 y_kᵀRy_k + wc y_cᵀRy_c + w1 y_{k+1}ᵀRy_{k+1}),
+/// with y_c either its own variable (λ̄_k for forces) or the first-order
+/// hold ½(y_k + y_{k+1}) (u_c for inputs).
+/// Local variables: y_k (p), y_{k+1} (p) [, y_c (p) if explicit_mid] [, h].
+class QuadraticSegmentCost : public Term {
  public:
-  EffortCost(Eigen::VectorXd R_diag, bool free_h, double h, double weight = 1.0)
-      : R_(std::move(R_diag)), free_h_(free_h), h_(h), w_(weight) {}
-  std::string name() const override { return "effort"; }
+  QuadraticSegmentCost(std::string name, Eigen::VectorXd R_diag, Quadrature rule, bool explicit_mid, bool free_h,
+                       double h, double weight = 1.0)
+      : name_(std::move(name)), R_(std::move(R_diag)), rule_(rule), explicit_mid_(explicit_mid), free_h_(free_h),
+        h_(h), w_(weight) {}
+  std::string name() const override { return name_; }
   int rows() const override { return 1; }
-  int vars() const override { return static_cast<int>(R_.size()) + (free_h_ ? 1 : 0); }
-  template <class S>
-  void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
-    const int m = static_cast<int>(R_.size());
-    S c(0.0);
-    for (int i = 0; i < m; ++i) c += R_(i) * z(i) * z(i);
-    const S h = free_h_ ? z(m) : S(h_);
-    out.resize(1);
-    out(0) = w_ * h * c;
-  }
+  int vars() const override { return static_cast<int>(R_.size()) * (explicit_mid_ ? 3 : 2) + (free_h_ ? 1 : 0); }
+  /// Value and its exact gradient (a quadratic form: no AD needed).
+  void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
 
  private:
+  std::string name_;
   Eigen::VectorXd R_;
-  bool free_h_;
+  Quadrature rule_;
+  bool explicit_mid_, free_h_;
   double h_, w_;
 };
 
-/// h · w |f̄(x, u, λ)|², the paper's smoothing acceleration penalty (§IV-A).
-/// Local variables: x (2n), u (m), λ (d) [, h].
+/// One segment's share of w ∫ |v̇|² dt, the paper's smoothing acceleration
+/// penalty (§IV-A), by a Quadrature: w h (w0 |a_k|² + wc |a_c|² + w1 |a_{k+1}|²)
+/// with a_i = f̄(x_i, u_i, λ_i) (eq. 2) at the knots and, at the collocation
+/// point, the Hermite spline's slope a_c = v̇_s(t_c) = 3/(2h)(v_{k+1} − v_k)
+/// − ¼(a_k + a_{k+1}) (eqs. 6, 8: equal to f̄(x_c, u_c, λ̄_k) on a feasible
+/// point). Local variables: x_k (2n), u_k (m), λ_k (d), x_{k+1}, u_{k+1}, λ_{k+1} [, h].
 class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
  public:
   /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
-  AccelerationCost(const multibody::Model& model, const multibody::ConstraintSet& set, double weight, bool free_h,
-                   double h, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
-      : model_(model), set_(set), w_(weight), free_h_(free_h), h_(h), ws_(model),
+  AccelerationCost(const multibody::Model& model, const multibody::ConstraintSet& set, double weight, Quadrature rule,
+                   bool free_h, double h, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
+      : model_(model), set_(set), w_(weight), rule_(rule), free_h_(free_h), h_(h), ws_(model),
         knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()),
         d_(multibody::constraintRows(model, set)) {}
   std::string name() const override { return "acceleration"; }
   int rows() const override { return 1; }
-  int vars() const override { return 2 * model_.nq() + model_.nu() + d_ + (free_h_ ? 1 : 0); }
+  int knotVars() const { return 2 * model_.nq() + model_.nu() + d_; }
+  int vars() const override { return 2 * knotVars() + (free_h_ ? 1 : 0); }
   /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
   /// equal to evaluateAutodiff()'s to rounding.
   void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
-    const int n = model_.nq(), m = model_.nu();
-    const multibody::VecX<S> a = multibody::forwardDynamics(model_, ws_.get<S>(), set_, z.head(n), z.segment(n, n),
-                                                            z.segment(2 * n, m), z.segment(2 * n + m, d_));
-    const S h = free_h_ ? z(2 * n + m + d_) : S(h_);
+    const int n = model_.nq(), m = model_.nu(), K = knotVars();
+    auto& data = ws_.get<S>();
+    const multibody::VecX<S> a0 = multibody::forwardDynamics(model_, data, set_, z.head(n), z.segment(n, n),
+                                                             z.segment(2 * n, m), z.segment(2 * n + m, d_));
+    const multibody::VecX<S> a1 = multibody::forwardDynamics(model_, data, set_, z.segment(K, n),
+                                                             z.segment(K + n, n), z.segment(K + 2 * n, m),
+                                                             z.segment(K + 2 * n + m, d_));
+    const S h = free_h_ ? z(2 * K) : S(h_);
+    const multibody::VecX<S> ac = (1.5 / h) * (z.segment(K + n, n) - z.segment(n, n)) - 0.25 * (a0 + a1);
     out.resize(1);
-    out(0) = w_ * h * a.squaredNorm();
+    out(0) = w_ * h * (rule_.w0 * a0.squaredNorm() + rule_.wc * ac.squaredNorm() + rule_.w1 * a1.squaredNorm());
   }
 
  private:
   const multibody::Model& model_;
   multibody::ConstraintSet set_;
   double w_;
+  Quadrature rule_;
   bool free_h_;
   double h_;
   Workspace ws_;

@@ -1,5 +1,8 @@
 #include "dircon/fast_jacobians.h"
 
+#include <cstdint>
+#include <cstring>
+
 #include "multibody/jacobian.h"
 
 namespace dircon::transcription {
@@ -109,31 +112,83 @@ void knotDynamics(const mb::Model& model, mb::DerivativeWorkspace& ws, const mb:
   else out.dJTgamma_dq = MatrixXd::Zero(n, n);
 }
 
+KnotDynamicsCache::KnotDynamicsCache(int capacity, int prefix_size)
+    : slots_(std::max(capacity, 2)), prefix_size_(prefix_size) {
+  for (int i = 0; i < static_cast<int>(slots_.size()); ++i) {
+    lru_.push_back(i);
+    slots_[i].lru = std::prev(lru_.end());
+  }
+}
+
+std::size_t KnotDynamicsCache::hashOf(const Eigen::Ref<const VectorXd>& v) {
+  // FNV-1a over the bytes of the values (exact keys: no tolerance).
+  std::uint64_t h = 1469598103934665603ULL;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const double x = v(i) == 0.0 ? 0.0 : v(i);  // −0 and +0 compare equal: hash them alike
+    unsigned char bytes[sizeof(double)];
+    std::memcpy(bytes, &x, sizeof(double));
+    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
+  }
+  return static_cast<std::size_t>(h);
+}
+
+void KnotDynamicsCache::touch(int slot) { lru_.splice(lru_.begin(), lru_, slots_[slot].lru); }
+
+void KnotDynamicsCache::forget(int slot) {
+  Slot& s = slots_[slot];
+  if (!s.used) return;
+  auto erase = [slot](std::unordered_multimap<std::size_t, int>& map, std::size_t h) {
+    for (auto [it, end] = map.equal_range(h); it != end; ++it)
+      if (it->second == slot) {
+        map.erase(it);
+        return;
+      }
+  };
+  erase(by_key_, hashOf(s.key));
+  if (prefix_size_ >= 0 && s.key.size() >= prefix_size_) erase(by_prefix_, hashOf(s.key.head(prefix_size_)));
+  s.used = false;
+}
+
 const KnotDynamics& KnotDynamicsCache::get(const mb::Model& model, mb::DerivativeWorkspace& ws,
                                            const mb::ConstraintSet& set,
                                            const Eigen::Ref<const VectorXd>& z_knot) {
-  Slot* oldest = &slots_[0];
-  for (Slot& s : slots_) {
-    if (s.stamp >= 0 && s.key.size() == z_knot.size() && s.key == z_knot) {
-      s.stamp = ++clock_;
+  const std::size_t h = hashOf(z_knot);
+  for (auto [it, end] = by_key_.equal_range(h); it != end; ++it) {
+    Slot& s = slots_[it->second];
+    if (s.key.size() == z_knot.size() && s.key == z_knot) {
+      touch(it->second);
       return s.value;
     }
-    if (s.stamp < oldest->stamp) oldest = &s;
   }
-  oldest->stamp = -1;  // stays empty if knotDynamics throws
-  knotDynamics(model, ws, set, z_knot, nullptr, true, oldest->value);
-  oldest->key = z_knot;
-  oldest->stamp = ++clock_;
-  return oldest->value;
+  const int victim = lru_.back();  // least recently used (or never used)
+  forget(victim);                   // stays empty if knotDynamics throws
+  Slot& s = slots_[victim];
+  knotDynamics(model, ws, set, z_knot, nullptr, true, s.value);
+  s.key = z_knot;
+  s.used = true;
+  by_key_.emplace(h, victim);
+  if (prefix_size_ >= 0 && z_knot.size() >= prefix_size_) by_prefix_.emplace(hashOf(z_knot.head(prefix_size_)), victim);
+  touch(victim);
+  return s.value;
 }
 
 const KnotDynamics* KnotDynamicsCache::findByPrefix(const Eigen::Ref<const VectorXd>& prefix) {
-  for (Slot& s : slots_) {
-    if (s.stamp >= 0 && s.key.size() >= prefix.size() && s.key.head(prefix.size()) == prefix) {
-      s.stamp = ++clock_;
-      return &s.value;
-    }
+  auto matches = [&](const Slot& s) {
+    return s.used && s.key.size() >= prefix.size() && s.key.head(prefix.size()) == prefix;
+  };
+  if (prefix.size() == prefix_size_) {
+    for (auto [it, end] = by_prefix_.equal_range(hashOf(prefix)); it != end; ++it)
+      if (matches(slots_[it->second])) {
+        touch(it->second);
+        return &slots_[it->second].value;
+      }
+    return nullptr;
   }
+  for (int i = 0; i < static_cast<int>(slots_.size()); ++i)
+    if (matches(slots_[i])) {
+      touch(i);
+      return &slots_[i].value;
+    }
   return nullptr;
 }
 

@@ -13,6 +13,8 @@
 // for the AD Jacobian (AutoDiffTerm::evaluateAutodiff; tests/dircon/
 // test_fast_jacobians.cpp compares the two to 1e-9).
 #include <algorithm>
+#include <list>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,9 +52,15 @@ void knotDynamics(const multibody::Model& model, multibody::DerivativeWorkspace&
 /// constraint and cost, its velocity constraint) compute them once per sweep.
 /// Any change of a value is a miss (no tolerance). Least recently used is
 /// evicted, so the entry returned by one get() stays valid across the next.
+///
+/// Look-ups are O(1) in the capacity (a hash of the key's bytes, then an
+/// exact comparison), so a sweep over N knots costs O(N), not O(N²): the
+/// transcription sizes the cache to hold every knot of a mode.
 class KnotDynamicsCache {
  public:
-  explicit KnotDynamicsCache(int capacity = 2) : slots_(std::max(capacity, 2)) {}
+  /// `prefix_size` is the length of the prefixes findByPrefix() is asked
+  /// for (2n: the state x = (q, v)); other lengths fall back to a scan.
+  explicit KnotDynamicsCache(int capacity = 2, int prefix_size = -1);
   const KnotDynamics& get(const multibody::Model& model, multibody::DerivativeWorkspace& ws,
                           const multibody::ConstraintSet& set, const Eigen::Ref<const Eigen::VectorXd>& z_knot);
   /// An entry whose knot variables start with `prefix` (e.g. x = (q, v)), or null.
@@ -62,10 +70,17 @@ class KnotDynamicsCache {
   struct Slot {
     Eigen::VectorXd key;
     KnotDynamics value;
-    long stamp = -1;  ///< last use; −1: empty
+    bool used = false;
+    std::list<int>::iterator lru;  ///< position in lru_ (front: most recent)
   };
+  static std::size_t hashOf(const Eigen::Ref<const Eigen::VectorXd>& v);
+  void touch(int slot);
+  void forget(int slot);
+
   std::vector<Slot> slots_;
-  long clock_ = 0;
+  std::list<int> lru_;  ///< slot indices, most recently used first
+  std::unordered_multimap<std::size_t, int> by_key_, by_prefix_;
+  int prefix_size_;
 };
 
 /// The Hermite–Simpson segment of collocation_defect.h and its derivatives

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dircon/ipopt_solver.h"
+#include "dircon/manifold_check.h"
 #include "dircon/transcription.h"
 
 namespace dircon::transcription {
@@ -22,10 +23,12 @@ struct ForwardPredictionOptions {
   /// the NLP; the solution does not depend on it.
   int guess_substeps = 8;
   IpoptOptions ipopt;
+  ManifoldCheckOptions check;  ///< the post-solve manifold check (manifold_check.h)
 };
 
 struct ForwardPrediction {
   SolveResult solve;       ///< check isSuccess(solve.status) before using traj
+  ManifoldCheck check;     ///< post-solve manifold check (already folded into solve.status)
   ModeTrajectory traj;     ///< knots t_k = k h, k = 0..N
   ModeLayout layout;
 };

@@ -1,11 +1,14 @@
 #include "dircon/ipopt_solver.h"
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpIpoptData.hpp>
@@ -121,7 +124,7 @@ SolverStatus mapStatus(Ipopt::ApplicationReturnStatus s) {
     case A::Search_Direction_Becomes_Too_Small: return SolverStatus::kSearchDirectionTooSmall;
     case A::Diverging_Iterates: return SolverStatus::kDiverging;
     case A::User_Requested_Stop: return SolverStatus::kUserStop;
-    case A::Feasible_Point_Found: return SolverStatus::kSolvedToAcceptableLevel;
+    case A::Feasible_Point_Found: return SolverStatus::kFeasiblePointFound;  // not optimal: never acceptable
     case A::Maximum_Iterations_Exceeded: return SolverStatus::kMaxIterations;
     case A::Restoration_Failed: return SolverStatus::kRestorationFailed;
     case A::Error_In_Step_Computation: return SolverStatus::kErrorInStepComputation;
@@ -195,6 +198,9 @@ std::string toString(SolverStatus s) {
     case SolverStatus::kUserStop: return "user_stop";
     case SolverStatus::kInternalError: return "internal_error";
     case SolverStatus::kNotRun: return "not_run";
+    case SolverStatus::kFeasiblePointFound: return "feasible_point_found";
+    case SolverStatus::kConstraintViolated: return "solved_but_constraint_violated";
+    case SolverStatus::kOffManifoldBetweenKnots: return "solved_but_off_manifold_between_knots";
   }
   return "unknown";
 }
@@ -204,6 +210,8 @@ bool isSuccess(SolverStatus s, bool accept_acceptable) {
 }
 
 SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
+  // Unique per process and call: parallel test processes and threads never share a log.
+  static std::atomic<long> log_counter{0};
   SolveResult r;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", o.tol);
@@ -213,6 +221,7 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   app->Options()->SetNumericValue("max_cpu_time", o.max_cpu_time);
   app->Options()->SetIntegerValue("print_level", o.print_level);
   app->Options()->SetStringValue("hessian_approximation", o.hessian_approximation);
+  app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_max_history);
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
   app->Options()->SetStringValue("nlp_scaling_method", o.nlp_scaling_method);
   app->Options()->SetNumericValue("bound_relax_factor", o.bound_relax_factor);
@@ -225,7 +234,7 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
     app->Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
     if (out_file.empty()) {
       tmp = std::filesystem::temp_directory_path() /
-            ("dircon_ipopt_" + std::to_string(reinterpret_cast<uintptr_t>(&r)) + ".log");
+            ("dircon_ipopt_" + std::to_string(::getpid()) + "_" + std::to_string(++log_counter) + ".log");
       out_file = tmp.string();
     }
   }

@@ -16,6 +16,8 @@ struct IpoptOptions {
   double max_cpu_time = 600.0;
   int print_level = 0;
   std::string hessian_approximation = "limited-memory";
+  /// L-BFGS memory (Ipopt's default 6).
+  int limited_memory_max_history = 6;
   std::string linear_solver = "mumps";
   std::string nlp_scaling_method = "gradient-based";
   /// Ipopt relaxes every bound by this factor while it iterates and projects

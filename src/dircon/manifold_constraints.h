@@ -20,7 +20,11 @@ namespace dircon::transcription {
 struct RowTarget {
   int row = 0;           ///< row of the full constraint vector φ (d rows)
   int anchor = -1;       ///< index into the anchor variables, or -1 for `value`
-  double value = 0.0;    ///< fixed target when anchor < 0
+  double value = 0.0;    ///< fixed target when anchor < 0 and !free_position
+  /// A tangential contact row: its position is free (an anchor variable, or,
+  /// under Baumgarte stabilisation, no position term at all: only ψ is
+  /// stabilised there, since no definition fixes where the contact sits).
+  bool free_position = false;
 };
 
 /// φ_sel(q) − target = 0. Local variables: q (n), anchors (num_anchors).
@@ -87,7 +91,8 @@ class VelocityConstraint : public AutoDiffTerm<VelocityConstraint> {
 };
 
 /// α_sel = (J̇v + J f̄(q, v, u, λ))_sel = 0 (eq. 5), optionally Baumgarte
-/// stabilised: α + 2a ψ + a² (φ − φ_target) = 0 (targets must then be fixed).
+/// stabilised: α + 2a ψ + a² (φ − φ_target) = 0, the a² term only on rows
+/// with a fixed target (not free_position).
 /// Local variables: x (2n), u (m), λ (d).
 class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
  public:
@@ -118,7 +123,8 @@ class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
     for (int i = 0; i < rows(); ++i) {
       const RowTarget& t = targets_[i];
       out(i) = Jdotv(t.row) + J.row(t.row).dot(vdot);
-      if (a_ > 0.0) out(i) += 2.0 * a_ * J.row(t.row).dot(v) + a_ * a_ * (phi(t.row) - t.value);
+      if (a_ > 0.0) out(i) += 2.0 * a_ * J.row(t.row).dot(v);
+      if (a_ > 0.0 && !t.free_position) out(i) += a_ * a_ * (phi(t.row) - t.value);
     }
   }
 

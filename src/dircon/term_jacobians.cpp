@@ -63,9 +63,11 @@ void MidpointAcceleration::evaluate(const VectorXd& z, VectorXd& value, MatrixXd
   const MatrixXd& J = seg_.mid.J;
   jac->resize(rows(), nz);
   for (int i = 0; i < rows(); ++i) {
-    const int r = rows_[i];
-    jac->row(i).noalias() = R.row(r) * seg_.dx_c;
-    jac->row(i).noalias() += J.row(r) * seg_.dfbar_c;
+    const RowTarget& t = targets_[i];
+    Eigen::RowVectorXd Rr = R.row(t.row);
+    if (a_ > 0.0 && t.free_position) Rr.head(n) -= a_ * a_ * J.row(t.row);  // no a² φ term on this row
+    jac->row(i).noalias() = Rr * seg_.dx_c;
+    jac->row(i).noalias() += J.row(t.row) * seg_.dfbar_c;
   }
 }
 
@@ -81,9 +83,10 @@ void AccelerationConstraint::evaluate(const VectorXd& z, VectorXd& value, Matrix
   const MatrixXd& J = kd.J;
   jac->resize(rows(), vars());
   for (int i = 0; i < rows(); ++i) {
-    const int r = targets_[i].row;
-    jac->row(i).noalias() = J.row(r) * kd.D;
-    jac->row(i).head(2 * n) += R.row(r);
+    const RowTarget& t = targets_[i];
+    jac->row(i).noalias() = J.row(t.row) * kd.D;
+    jac->row(i).head(2 * n) += R.row(t.row);
+    if (a_ > 0.0 && t.free_position) jac->row(i).head(n) -= a_ * a_ * J.row(t.row);  // no a² φ term on this row
   }
 }
 
@@ -92,13 +95,53 @@ void AccelerationCost::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* ja
   eval(z, out);
   value = out;
   if (!jac) return;
-  // c = w h |f̄|²:  ∂c/∂(x, u, λ) = 2 w h f̄ᵀ D,  ∂c/∂h = w |f̄|².
-  const int K = 2 * model_.nv() + model_.nu() + d_;
-  const KnotDynamics& kd = knots_->get(model_, ws_.deriv, set_, z.head(K));
-  const double h = free_h_ ? z(K) : h_;
-  jac->resize(1, vars());
-  jac->leftCols(K).noalias() = (2.0 * w_ * h) * kd.vdot.transpose() * kd.D;
-  if (free_h_) (*jac)(0, K) = w_ * kd.vdot.squaredNorm();
+  // c = w h (w0 |a0|² + wc |a_c|² + w1 |a1|²), a_c = 3/(2h)(v1 − v0) − ¼(a0 + a1):
+  //   ∂a_i/∂z_i = D_i,  ∂a_c/∂z_k = −3/(2h) E_v − ¼ D_0,  ∂a_c/∂z_{k+1} = 3/(2h) E_v − ¼ D_1,
+  //   ∂a_c/∂h = −3/(2h²)(v1 − v0)   (E_v selects v from a knot's variables).
+  const int n = model_.nv(), K = knotVars();
+  const KnotDynamics& k0 = knots_->get(model_, ws_.deriv, set_, z.head(K));
+  const KnotDynamics& k1 = knots_->get(model_, ws_.deriv, set_, z.segment(K, K));
+  const double h = free_h_ ? z(2 * K) : h_;
+  const VectorXd dv = z.segment(K + n, n) - z.segment(n, n);
+  const VectorXd ac = (1.5 / h) * dv - 0.25 * (k0.vdot + k1.vdot);
+  const double s = w_ * h;
+  jac->setZero(1, vars());
+  // gradient of Σ w_i |a_i|² wrt the a's, then through the chain.
+  const Eigen::RowVectorXd g0 = 2.0 * s * rule_.w0 * k0.vdot.transpose();
+  const Eigen::RowVectorXd g1 = 2.0 * s * rule_.w1 * k1.vdot.transpose();
+  const Eigen::RowVectorXd gc = 2.0 * s * rule_.wc * ac.transpose();
+  jac->leftCols(K).noalias() = (g0 - 0.25 * gc) * k0.D;
+  jac->middleCols(K, K).noalias() = (g1 - 0.25 * gc) * k1.D;
+  jac->middleCols(n, n) -= (1.5 / h) * gc;
+  jac->middleCols(K + n, n) += (1.5 / h) * gc;
+  if (free_h_)
+    (*jac)(0, 2 * K) = value(0) / h + gc.dot((-1.5 / (h * h)) * dv);
+}
+
+void QuadraticSegmentCost::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* jac) const {
+  // c = w h (w0 y0ᵀRy0 + wc ycᵀRyc + w1 y1ᵀRy1), y_c explicit or ½(y0 + y1).
+  const int p = static_cast<int>(R_.size());
+  const int nz = vars();
+  const double h = free_h_ ? z(nz - 1) : h_;
+  const auto y0 = z.segment(0, p), y1 = z.segment(p, p);
+  const VectorXd yc = explicit_mid_ ? VectorXd(z.segment(2 * p, p)) : VectorXd(0.5 * (y0 + y1));
+  auto quad = [&](const VectorXd& y) { return y.dot(R_.cwiseProduct(y)); };
+  const double inner = rule_.w0 * quad(y0) + rule_.wc * quad(yc) + rule_.w1 * quad(y1);
+  value.resize(1);
+  value(0) = w_ * h * inner;
+  if (!jac) return;
+  const double s = 2.0 * w_ * h;
+  jac->setZero(1, nz);
+  const VectorXd gc = s * rule_.wc * R_.cwiseProduct(yc);
+  jac->leftCols(p) = (s * rule_.w0 * R_.cwiseProduct(y0)).transpose();
+  jac->middleCols(p, p) = (s * rule_.w1 * R_.cwiseProduct(y1)).transpose();
+  if (explicit_mid_) {
+    jac->middleCols(2 * p, p) = gc.transpose();
+  } else {
+    jac->leftCols(p) += 0.5 * gc.transpose();
+    jac->middleCols(p, p) += 0.5 * gc.transpose();
+  }
+  if (free_h_) (*jac)(0, nz - 1) = w_ * inner;
 }
 
 void PositionConstraint::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* jac) const {

@@ -21,6 +21,8 @@ void validate(const multibody::Model& model, const ModeSpec& s) {
     throw ArgumentError(where + "q_nominal has size " + std::to_string(s.q_nominal.size()) + ", expected " +
                         std::to_string(model.nq()));
   if (!s.q_nominal.allFinite()) throw ArgumentError(where + "q_nominal is not finite");
+  if (s.q_nominal.size() == 0 && model.q_home.size() != model.nq())
+    throw ArgumentError(where + "no q_nominal given and the model has no home pose");
   auto active = [&](const std::string& c) {
     return std::find(s.contacts.begin(), s.contacts.end(), c) != s.contacts.end();
   };
@@ -106,33 +108,58 @@ void Transcription::buildMode(int j) {
   const Method method = options_.method;
   const bool hs = method != Method::kBackwardEuler;
   const std::string prefix = modes_.size() > 1 ? s.name + "." : "";
-  const Eigen::VectorXd q_nom = s.q_nominal.size() ? s.q_nominal : Eigen::VectorXd::Zero(model_.nq());
+  // The rows are chosen at q_nominal, by default the robot's home pose.
+  const Eigen::VectorXd q_nom = s.q_nominal.size() ? s.q_nominal : model_.q_home;
 
   // Which rows of φ are independent at the nominal configuration, and what each is held at.
   multibody::Data<double> data(model_);
-  multibody::forwardKinematics(model_, data, q_nom);
   Eigen::VectorXd phi_nom;
   Eigen::MatrixXd J_nom;
-  multibody::constraintKinematics<double>(model_, data, L.set, &phi_nom, &J_nom, nullptr);
-  // The same row choice as the constrained dynamics and the IDA reference.
-  multibody::independentRows(J_nom, L.selected_rows);
+  auto rankAt = [&](const Eigen::VectorXd& q, std::vector<int>& rows) {
+    multibody::forwardKinematics(model_, data, q);
+    multibody::constraintKinematics<double>(model_, data, L.set, &phi_nom, &J_nom, nullptr);
+    return multibody::independentRows(J_nom, rows);  // the same choice as the constrained dynamics
+  };
+  std::vector<int> home_rows;
+  const int rank_home = rankAt(model_.q_home, home_rows);
+  const int rank = rankAt(q_nom, L.selected_rows);
+  if (L.d > 0 && (rank == 0 || rank < rank_home)) {
+    std::ostringstream msg;
+    msg << "mode '" << s.name << "' (contacts: [";
+    for (size_t i = 0; i < s.contacts.size(); ++i) msg << (i ? ", " : "") << s.contacts[i];
+    msg << "], loops: [";
+    for (size_t i = 0; i < model_.loops.size(); ++i) msg << (i ? ", " : "") << model_.loops[i].name;
+    msg << "]): the constraint Jacobian has rank " << rank << " of " << L.d << " rows at "
+        << (s.q_nominal.size() ? "q_nominal" : "the home pose") << " (rank " << rank_home
+        << " at the home pose); choosing rows there would silently drop manifold constraints. "
+        << "Give a q_nominal where the active set has its full rank.";
+    throw ArgumentError(msg.str());
+  }
   const int loop_rows = multibody::constraintRows(model_, multibody::ConstraintSet{{}, true});
+  // Every row's definition: loops at 0, a contact's normal at its surface, its
+  // tangential rows free but constant over the mode.
+  L.rows.resize(L.d);
+  for (int row = loop_rows; row < L.d; ++row) {
+    const int c = (row - loop_rows) / model_.pointDim();
+    const int axis = model_.constraint_axes[(row - loop_rows) % model_.pointDim()];
+    const std::string& name = model_.contacts[L.set.contacts[c]].name;
+    if (axis == 2) {
+      auto it = s.surface_height.find(name);
+      L.rows[row].value = it == s.surface_height.end() ? 0.0 : it->second;
+    } else {
+      L.rows[row].tangential = true;
+    }
+  }
   for (int row : L.selected_rows) {
     RowTarget t;
     t.row = row;
-    if (method == Method::kBaumgarteHermiteSimpson) {
-      t.value = phi_nom(row);  // stabilise toward the nominal (initial) contact positions
-    } else if (row >= loop_rows) {
-      const int c = (row - loop_rows) / model_.pointDim();
-      const int axis = model_.constraint_axes[(row - loop_rows) % model_.pointDim()];
-      const std::string& name = model_.contacts[L.set.contacts[c]].name;
-      if (axis == 2) {
-        auto it = s.surface_height.find(name);
-        t.value = it == s.surface_height.end() ? 0.0 : it->second;
-      } else {
-        t.anchor = L.num_anchors++;  // tangential position: a free variable of the mode
-        t.value = phi_nom(row);      // its initial guess
-      }
+    t.value = L.rows[row].value;
+    if (L.rows[row].tangential) {
+      t.free_position = true;
+      // A free variable of the mode (DIRCON, naive HS, backward Euler, which
+      // impose φ); Baumgarte only stabilises ψ on this row.
+      if (method != Method::kBaumgarteHermiteSimpson) t.anchor = L.num_anchors++;
+      t.value = phi_nom(row);  // the anchor's initial guess
     }
     L.targets.push_back(t);
   }
@@ -188,7 +215,7 @@ void Transcription::buildMode(int j) {
   const DefectKind kind = method == Method::kDircon          ? DefectKind::kDircon
                           : method == Method::kBackwardEuler ? DefectKind::kBackwardEuler
                                                              : DefectKind::kHermiteSimpson;
-  L.knot_cache = std::make_shared<KnotDynamicsCache>(L.K + 2);
+  L.knot_cache = std::make_shared<KnotDynamicsCache>(L.K + 2, 2 * L.n);
   auto defect = std::make_shared<CollocationDefect>(model_, L.set, kind, s.free_time_step, s.h, L.knot_cache);
   for (int k = 0; k + 1 < L.K; ++k)
     problem_.addEquality(defect, segmentVars(L, k, true), prefix + defect->name() + "[" + std::to_string(k) + "]");
@@ -214,10 +241,8 @@ void Transcription::buildMode(int j) {
       if (acc) problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
     }
     if (method == Method::kNaiveHermiteSimpson || method == Method::kBaumgarteHermiteSimpson) {
-      std::vector<double> tgt;
-      for (const auto& t : L.targets) tgt.push_back(t.value);
-      auto mid = std::make_shared<MidpointAcceleration>(model_, L.set, L.selected_rows, tgt, a, s.free_time_step,
-                                                        s.h, L.knot_cache);
+      auto mid = std::make_shared<MidpointAcceleration>(model_, L.set, L.targets, a, s.free_time_step, s.h,
+                                                        L.knot_cache);
       for (int k = 0; k + 1 < L.K; ++k)
         problem_.addEquality(mid, segmentVars(L, k, false), prefix + mid->name() + "[" + std::to_string(k) + "]");
     }
@@ -285,13 +310,26 @@ void Transcription::setForceGuess(int mode, int k, const Eigen::VectorXd& lambda
   }
 }
 
+Quadrature Transcription::quadrature() const {
+  return options_.method == Method::kBackwardEuler ? Quadrature::trapezoid() : Quadrature::simpson();
+}
+
+const ModeSpec& Transcription::modeSpec(int mode) const {
+  layout(mode);  // range check
+  return modes_[mode];
+}
+
 void Transcription::addEffortCost(const Eigen::VectorXd& R_diag, double weight) {
   for (int j = 0; j < numModes(); ++j) {
     const ModeLayout& L = layouts_[j];
     checkSize("Transcription::addEffortCost", "R_diag", R_diag.size(), L.m);
-    auto cost = std::make_shared<EffortCost>(R_diag, L.h >= 0, modes_[j].h, weight);
-    for (int k = 0; k < L.K; ++k) {
+    checkFinite("Transcription::addEffortCost", "R_diag", R_diag);
+    auto cost = std::make_shared<QuadraticSegmentCost>("effort", R_diag, quadrature(), false, L.h >= 0,
+                                                       modes_[j].h, weight);
+    for (int k = 0; k + 1 < L.K; ++k) {
       auto v = range(L.u[k], L.m);
+      const auto v1 = range(L.u[k + 1], L.m);
+      v.insert(v.end(), v1.begin(), v1.end());
       if (L.h >= 0) v.push_back(L.h);
       problem_.addCost(cost, v, "effort[" + std::to_string(k) + "]");
     }
@@ -301,9 +339,13 @@ void Transcription::addEffortCost(const Eigen::VectorXd& R_diag, double weight) 
 void Transcription::addAccelerationCost(double weight) {
   for (int j = 0; j < numModes(); ++j) {
     const ModeLayout& L = layouts_[j];
-    auto cost = std::make_shared<AccelerationCost>(model_, L.set, weight, L.h >= 0, modes_[j].h, L.knot_cache);
-    for (int k = 0; k < L.K; ++k) {
-      auto v = range(L.x[k], 2 * L.n + L.m + L.d);
+    auto cost = std::make_shared<AccelerationCost>(model_, L.set, weight, quadrature(), L.h >= 0, modes_[j].h,
+                                                   L.knot_cache);
+    const int knot = 2 * L.n + L.m + L.d;
+    for (int k = 0; k + 1 < L.K; ++k) {
+      auto v = range(L.x[k], knot);
+      const auto v1 = range(L.x[k + 1], knot);
+      v.insert(v.end(), v1.begin(), v1.end());
       if (L.h >= 0) v.push_back(L.h);
       problem_.addCost(cost, v, "acceleration[" + std::to_string(k) + "]");
     }
@@ -314,11 +356,20 @@ void Transcription::addForceRegularization(double weight) {
   for (int j = 0; j < numModes(); ++j) {
     const ModeLayout& L = layouts_[j];
     if (L.d == 0) continue;
-    auto cost = std::make_shared<EffortCost>(Eigen::VectorXd::Ones(L.d), false, 1.0, weight);
-    for (int k = 0; k < L.K; ++k) {
-      problem_.addCost(cost, range(L.lambda[k], L.d), "force_regularization[" + std::to_string(k) + "]");
-      if (k + 1 < L.K && L.lambda_c[k] >= 0)
-        problem_.addCost(cost, range(L.lambda_c[k], L.d), "force_regularization_c[" + std::to_string(k) + "]");
+    const Quadrature rule = quadrature();
+    const bool mid = rule.wc > 0.0 && L.lambda_c[0] >= 0;
+    auto cost = std::make_shared<QuadraticSegmentCost>("force_regularization", Eigen::VectorXd::Ones(L.d), rule, mid,
+                                                       L.h >= 0, modes_[j].h, weight);
+    for (int k = 0; k + 1 < L.K; ++k) {
+      auto v = range(L.lambda[k], L.d);
+      const auto v1 = range(L.lambda[k + 1], L.d);
+      v.insert(v.end(), v1.begin(), v1.end());
+      if (mid) {
+        const auto vc = range(L.lambda_c[k], L.d);
+        v.insert(v.end(), vc.begin(), vc.end());
+      }
+      if (L.h >= 0) v.push_back(L.h);
+      problem_.addCost(cost, v, "force_regularization[" + std::to_string(k) + "]");
     }
   }
 }

@@ -9,7 +9,10 @@
 //   kBackwardEuler           first-order implicit Euler with explicit forces,
 //                            φ = 0 at the knots (as in contact-implicit methods)
 //   kBaumgarteHermiteSimpson eq. (6) on the Baumgarte-stabilised ODE
-//                            α + 2aψ + a²(φ − φ₀) = 0, no manifold constraints
+//                            α + 2aψ + a²(φ − φ_target) = 0, no manifold
+//                            constraints; φ_target from the constraint's
+//                            definition (loops 0, contacts their surface; no
+//                            a² term on tangential contact rows)
 //
 // Decision variables per mode (K knots): x_k (2n), u_k (m), λ_k (d) for every
 // knot; λ̄_k (d) and, for DIRCON, γ̄_k (d) for every segment; the tangential
@@ -17,6 +20,7 @@
 // and h, if the time step is free.
 //
 // The Model must outlive the Transcription.
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -26,6 +30,7 @@
 #include "dircon/friction.h"
 #include "dircon/manifold_constraints.h"
 #include "dircon/problem.h"
+#include "dircon/quadrature.h"
 
 namespace dircon::transcription {
 
@@ -54,7 +59,11 @@ struct ModeSpec {
   std::map<std::string, ContactFriction> friction;
   bool unilateral = true;  ///< bound λ_n >= 0 at knots (and λ̄ at collocation points)
   /// Configuration used to choose the independent constraint rows (constant
-  /// rank over the mode is assumed, §II-A); defaults to zeros.
+  /// rank over the mode is assumed, §II-A). Empty: the robot's home pose
+  /// (Model::q_home, the model file's `home:`). A configuration where the
+  /// active set's Jacobian has lower rank than at the home pose, or rank 0
+  /// for a non-empty set, is refused (ArgumentError naming the mode, its
+  /// contacts and loops and the ranks): rows would silently drop out.
   Eigen::VectorXd q_nominal;
 };
 
@@ -63,6 +72,15 @@ struct TranscriptionOptions {
   double baumgarte_rate = 10.0;  ///< a in α + 2aψ + a²φ (kBaumgarteHermiteSimpson)
   bool joint_limits = true;      ///< bound q by the model's joint limits
   bool torque_limits = true;     ///< bound u by the model's torque limits
+};
+
+/// What a row of φ (any of the d rows, selected or not) is held at, from
+/// the constraint's definition, never from a reference pose: loops at 0; a
+/// contact's normal row at its surface height; a contact's tangential row at
+/// a free but constant position over the mode (no slip).
+struct RowDefinition {
+  bool tangential = false;
+  double value = 0.0;  ///< the target of a non-tangential row
 };
 
 /// The decision variables of one mode, as global indices.
@@ -75,6 +93,7 @@ struct ModeLayout {
   int h = -1;                      ///< index of a free h, or -1
   std::vector<int> selected_rows;  ///< independent rows of φ imposed at knots
   std::vector<RowTarget> targets;  ///< their targets
+  std::vector<RowDefinition> rows;  ///< every row of φ (d), for the post-solve check
   multibody::ConstraintSet set;
   /// Per-knot f̄ derivatives shared by the mode's dynamics terms (fast_jacobians.h).
   std::shared_ptr<KnotDynamicsCache> knot_cache;
@@ -106,13 +125,21 @@ class Transcription {
   void setInputGuess(int mode, int k, const Eigen::VectorXd& u);
   void setForceGuess(int mode, int k, const Eigen::VectorXd& lambda);
 
-  /// h Σ_k u_kᵀ R u_k over every knot of every mode (paper §IV).
+  /// w ∫ uᵀ R u dt over every mode (paper §IV), by quadrature().
   void addEffortCost(const Eigen::VectorXd& R_diag, double weight = 1.0);
-  /// w h Σ_k |f̄(x_k, u_k, λ_k)|² (paper §IV-A's smoothing term).
+  /// w ∫ |v̇|² dt with v̇ = f̄(x_k, u_k, λ_k) at the knots and the spline's
+  /// v̇_s(t_c) at the collocation points (paper §IV-A's smoothing term), by
+  /// quadrature().
   void addAccelerationCost(double weight);
-  /// A small w Σ |λ|² over knot and collocation forces: picks the least-norm
-  /// force where J is rank-deficient and λ is otherwise not unique.
+  /// A small w ∫ |λ|² dt over knot and collocation forces (λ_k, λ̄_k), by
+  /// quadrature(): picks the least-norm force where J is rank-deficient and
+  /// λ is otherwise not unique.
   void addForceRegularization(double weight);
+  /// The running-cost rule of this transcription (see Quadrature).
+  Quadrature quadrature() const;
+
+  const ModeSpec& modeSpec(int mode) const;
+  const TranscriptionOptions& options() const { return options_; }
 
   ModeTrajectory extract(int mode, const Eigen::VectorXd& z) const;
 

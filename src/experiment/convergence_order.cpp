@@ -24,7 +24,9 @@ const Schema kSchema = {
         .oneOf({"dircon", "naive_hs", "backward_euler", "baumgarte_hs"}),
     ParamSpec("N", ParamType::kInts, "numbers of segments of the sweep (multiples of input_segments)").positive(),
     ParamSpec("input_segments", ParamType::kInt, "segments of the first-order-hold input signal").positive(),
-    ParamSpec("error_floor", ParamType::kDouble, "errors below this are left out of the order fits").positive(),
+    ParamSpec("error_floor", ParamType::kDouble,
+              "errors below max(this, 10 x the reference's estimated accuracy) are left out of the order fits")
+        .positive(),
     ParamSpec("baumgarte_rate", ParamType::kDouble, "a in α + 2aψ + a²φ for baumgarte_hs").positive(),
     ParamSpec("reference", ParamType::kMap, "IDA reference")
         .withFields({ParamSpec("rtol", ParamType::kDouble).positive(),
@@ -216,7 +218,9 @@ void run(const Config& cfg, RunContext& ctx) {
 
   Table& table = ctx.table("convergence", {"system", "method", "N", "h", "status", "final_state_error",
                                            "max_state_error", "force_error", "phi_knot", "phi_colloc", "psi_knot",
-                                           "psi_colloc", "iterations", "solve_seconds", "ipopt_status"});
+                                           "psi_colloc", "iterations", "solve_seconds", "ipopt_status",
+                                           "check_knot_residual", "check_colloc_residual", "check_colloc_bound",
+                                           "check_gamma_velocity_ratio"});
   const int out_per_seg = 4;  // reference outputs per finest segment: knots, midpoints, stencils
   // Build every system first, so a bad robot or contact name stops the run
   // before anything is computed. Each system draws from its own stream,
@@ -244,12 +248,17 @@ void run(const Config& cfg, RunContext& ctx) {
     }
     const double ref_acc = (ref.x - chk.x).cwiseAbs().maxCoeff();
     ctx.metric(s.name + ".reference.tolerance_refinement", ref_acc);
+    // The reference's own error, estimated from the refinement assuming it
+    // scales with rtol; errors within 10x of it are not fitted.
+    const double sys_floor = std::max(floor, 10.0 * ref_acc * ida.rtol / ida_check.rtol);
+    ctx.metric(s.name + ".reference.error_floor", sys_floor);
     ctx.log() << s.name << ": IDA " << ref.steps << " steps, |x(rtol " << ida_check.rtol << ") - x(rtol " << ida.rtol
               << ")| = " << ref_acc << ", drift phi " << ref.max_phi_drift << " psi " << ref.max_Jv_drift << "\n";
     const bool constrained = mb::constraintRows(s.model, s.set) > 0;
     for (tr::Method method : methods) {
       const std::string key = s.name + "." + tr::toString(method);
       std::vector<double> hs, errs, ferrs, phics;
+      double check_knot = 0.0, check_colloc_ratio = 0.0, check_gamma = 0.0;
       int solved = 0;
       double last_phi_c_h4 = NAN;
       fpo.method = method;
@@ -268,7 +277,9 @@ void run(const Config& cfg, RunContext& ctx) {
         if (!ok) {
           ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
           table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
-                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, tr::toString(fp.solve.status)});
+                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, tr::toString(fp.solve.status),
+                        fp.check.knot_residual, fp.check.colloc_residual, fp.check.colloc_bound,
+                        fp.check.gamma_velocity_ratio});
           ctx.log() << key << " N=" << N << ": FAILED " << fp.solve.message << "\n";
           continue;
         }
@@ -276,7 +287,12 @@ void run(const Config& cfg, RunContext& ctx) {
         const Row r = measure(s, fp, ref, stride, method);
         table.addRow({s.name, tr::toString(method), N, h, "ok", r.final_err, r.max_err,
                       constrained ? r.force_err : 0.0, r.phi_k, r.phi_c, r.psi_k, r.psi_c, fp.solve.iterations,
-                      fp.solve.seconds_total, tr::toString(fp.solve.status)});
+                      fp.solve.seconds_total, tr::toString(fp.solve.status), fp.check.knot_residual,
+                      fp.check.colloc_residual, fp.check.colloc_bound, fp.check.gamma_velocity_ratio});
+        check_knot = std::max(check_knot, fp.check.knot_residual);
+        if (fp.check.checked_between)
+          check_colloc_ratio = std::max(check_colloc_ratio, fp.check.colloc_residual / fp.check.colloc_bound);
+        check_gamma = std::max(check_gamma, fp.check.gamma_velocity_ratio);
         ctx.log() << key << " N=" << N << ": max state error " << r.max_err << ", phi_c " << r.phi_c << " ("
                   << fp.solve.iterations << " it, " << fp.solve.seconds_total << " s)\n";
         hs.push_back(h);
@@ -287,20 +303,27 @@ void run(const Config& cfg, RunContext& ctx) {
       }
       ctx.metric(key + ".solved_runs", solved);
       if (solved == 0) continue;
-      const PowerFit f = fitPowerLaw(hs, errs, floor);
+      // The post-solve manifold check (dircon/manifold_check.h) over the solved runs.
+      if (constrained) {
+        ctx.metric(key + ".check.knot_residual_max", check_knot);
+        if (method != tr::Method::kBaumgarteHermiteSimpson)
+          ctx.metric(key + ".check.colloc_residual_over_bound_max", check_colloc_ratio);
+        if (method == tr::Method::kDircon) ctx.metric(key + ".check.gamma_velocity_ratio_max", check_gamma);
+      }
+      const PowerFit f = fitPowerLaw(hs, errs, sys_floor);
       if (f.points >= 2) {
         ctx.metric(key + ".order", f.order);
         if (std::isfinite(f.stderr_order)) ctx.metric(key + ".order_stderr", f.stderr_order);
         ctx.metric(key + ".fit_points", f.points);
       } else {
-        ctx.fail(key + ".order", "fewer than two errors above the floor " + std::to_string(floor));
+        ctx.fail(key + ".order", "fewer than two errors above the floor " + std::to_string(sys_floor));
       }
       ctx.metric(key + ".max_state_error_finest", errs.back());
       if (constrained) {
-        const PowerFit ff = fitPowerLaw(hs, ferrs, floor);
+        const PowerFit ff = fitPowerLaw(hs, ferrs, sys_floor);
         if (ff.points >= 2) ctx.metric(key + ".force_order", ff.order);
         if (method != tr::Method::kBackwardEuler) {
-          const PowerFit pf = fitPowerLaw(hs, phics, floor);
+          const PowerFit pf = fitPowerLaw(hs, phics, floor);  // from the plan alone, not the reference
           if (pf.points >= 2) ctx.metric(key + ".phi_colloc_order", pf.order);
         }
         if (method == tr::Method::kDircon && std::isfinite(last_phi_c_h4)) {

@@ -120,6 +120,7 @@ Mismatch fastVsAutodiff(const T& term, const VectorXd& z, const std::string& wha
 std::vector<RowTarget> allRows(int d) {
   std::vector<RowTarget> t(d);
   for (int i = 0; i < d; ++i) t[i] = {i, -1, 0.01 * i};
+  if (d > 1) t[d - 1].free_position = true;  // a tangential row: no a² φ term under Baumgarte
   return t;
 }
 
@@ -158,25 +159,22 @@ TEST(FastJacobians, AccelerationTermsMatchAutodiff) {
   std::mt19937 rng(kSeed + 1);
   for (const Robot& r : robots()) {
     const RobotCase s = load(r);
-    std::vector<int> rows;
-    for (int i = 0; i < s.d; ++i) rows.push_back(i);
-    std::vector<double> targets(s.d, 0.02);
     for (double a : {0.0, 10.0}) {  // plain (eq. 5) and Baumgarte
       const AccelerationConstraint knot(s.model, s.set, allRows(s.d), a);
       fastVsAutodiff(knot, randomKnot(s, rng), r.name + " " + knot.name());
       for (bool free_h : {false, true}) {
-        const MidpointAcceleration mid(s.model, s.set, rows, targets, a, free_h, 0.05);
+        const MidpointAcceleration mid(s.model, s.set, allRows(s.d), a, free_h, 0.05);
         const VectorXd z = segment(s, randomKnot(s, rng), randomKnot(s, rng), s.d, free_h, rng);
         fastVsAutodiff(mid, z, r.name + " midpoint a=" + std::to_string(a) + (free_h ? " free h" : " fixed h"));
       }
     }
-    for (bool free_h : {false, true}) {
-      const AccelerationCost cost(s.model, s.set, 1e-3, free_h, 0.05);
-      VectorXd z(cost.vars());
-      z.head(2 * s.n + s.m + s.d) = randomKnot(s, rng);
-      if (free_h) z(z.size() - 1) = 0.045;
-      fastVsAutodiff(cost, z, r.name + " acceleration cost" + (free_h ? " free h" : " fixed h"));
-    }
+    for (const Quadrature rule : {Quadrature::simpson(), Quadrature::trapezoid()})
+      for (bool free_h : {false, true}) {
+        const AccelerationCost cost(s.model, s.set, 1e-3, rule, free_h, 0.05);
+        const VectorXd z = segment(s, randomKnot(s, rng), randomKnot(s, rng), 0, free_h, rng);
+        fastVsAutodiff(cost, z, r.name + " acceleration cost wc=" + std::to_string(rule.wc) +
+                                    (free_h ? " free h" : " fixed h"));
+      }
   }
 }
 
@@ -225,13 +223,17 @@ TEST(FastJacobians, KinematicTermsAndSharedKnotCacheMatchAutodiff) {
     for (int i = 0; i < s.d; ++i) rows.push_back(i);
     const VelocityConstraint velocity(s.model, s.set, rows, cache);
     const AccelerationConstraint accel(s.model, s.set, allRows(s.d), 5.0, cache);
-    const AccelerationCost cost(s.model, s.set, 1e-3, false, 0.05, cache);
+    const AccelerationCost cost(s.model, s.set, 1e-3, Quadrature::simpson(), false, 0.05, cache);
+    VectorXd previous = randomKnot(s, rng);
     for (int k = 0; k < 3; ++k) {
       const VectorXd knot = randomKnot(s, rng);
       const std::string tag = r.name + " knot " + std::to_string(k);
       if (k < 2) fastVsAutodiff(accel, knot, tag + " baumgarte (cache fill)");
       fastVsAutodiff(velocity, VectorXd(knot.head(2 * s.n)), tag + " velocity");
-      fastVsAutodiff(cost, knot, tag + " cost");
+      VectorXd zs(cost.vars());
+      zs << previous, knot;
+      fastVsAutodiff(cost, zs, tag + " cost");
+      previous = knot;
     }
   }
 }

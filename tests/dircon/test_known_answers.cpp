@@ -92,3 +92,31 @@ TEST(KnownAnswers, MinimumTimeDoubleIntegratorIsBangBang) {
   }
   EXPECT_EQ(switches, 1);
 }
+
+TEST(KnownAnswers, RunningCostQuadrature) {
+  // Effort ∫ u² dt of a fixed input u_k = t_k² on [0, 1] (N = 4): Simpson
+  // under the first-order hold is the exact integral of the piecewise-linear
+  // input, Σ h/3 (u_k² + u_k u_{k+1} + u_{k+1}²); backward Euler's trapezoid
+  // is h Σ' u_k² with half weight on the end knots. Neither weighs both ends fully.
+  const auto model = dircon::testing::slider(0.0, true);
+  const int N = 4;
+  const double h = 1.0 / N;
+  ModeSpec mode;
+  mode.num_knots = N + 1;
+  mode.h = h;
+  double simpson = 0.0, trapezoid = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const double a = std::pow(k * h, 2), b = std::pow((k + 1) * h, 2);
+    simpson += h / 3.0 * (a * a + a * b + b * b);
+    trapezoid += h / 2.0 * (a * a + b * b);
+  }
+  for (Method method : {Method::kDircon, Method::kBackwardEuler}) {
+    TranscriptionOptions opt;
+    opt.method = method;
+    Transcription tr(model, {mode}, opt);
+    tr.addEffortCost(Eigen::VectorXd::Constant(1, 2.0), 0.5);  // R = 2, weight ½: ∫u² dt
+    for (int k = 0; k <= N; ++k) tr.setInputGuess(0, k, Eigen::VectorXd::Constant(1, std::pow(k * h, 2)));
+    const double expected = method == Method::kDircon ? simpson : trapezoid;
+    EXPECT_NEAR(tr.problem().cost(tr.problem().initialGuess()), expected, 1e-14) << toString(method);
+  }
+}

@@ -119,20 +119,25 @@ TEST(ProblemJacobian, CostGradientMatchesCentralDifferences) {
   mode.num_knots = 3;
   mode.free_time_step = true;
   mode.q_nominal = model.q_home;
-  Transcription tr(model, {mode}, {});
-  tr.addEffortCost(Eigen::VectorXd::Constant(model.nu(), 0.5));
-  tr.addAccelerationCost(1e-4);
-  tr.addForceRegularization(1e-6);
-  const Eigen::VectorXd z = randomPoint(tr.problem(), kSeed + 1);
-  Eigen::VectorXd grad;
-  tr.problem().costGradient(z, grad);
-  double worst = 0.0;
-  for (int j = 0; j < z.size(); ++j) {
-    Eigen::VectorXd zp = z, zm = z;
-    zp(j) += 1e-6;
-    zm(j) -= 1e-6;
-    const double fd = (tr.problem().cost(zp) - tr.problem().cost(zm)) / 2e-6;
-    worst = std::max(worst, std::abs(fd - grad(j)) / (1.0 + std::abs(fd)));
+  // Simpson (Hermite–Simpson transcriptions) and trapezoid (backward Euler) quadratures.
+  for (Method method : {Method::kDircon, Method::kBackwardEuler}) {
+    TranscriptionOptions opt;
+    opt.method = method;
+    Transcription tr(model, {mode}, opt);
+    tr.addEffortCost(Eigen::VectorXd::Constant(model.nu(), 0.5));
+    tr.addAccelerationCost(1e-4);
+    tr.addForceRegularization(1e-6);
+    const Eigen::VectorXd z = randomPoint(tr.problem(), kSeed + 1);
+    Eigen::VectorXd grad;
+    tr.problem().costGradient(z, grad);
+    double worst = 0.0;
+    for (int j = 0; j < z.size(); ++j) {
+      Eigen::VectorXd zp = z, zm = z;
+      zp(j) += 1e-6;
+      zm(j) -= 1e-6;
+      const double fd = (tr.problem().cost(zp) - tr.problem().cost(zm)) / 2e-6;
+      worst = std::max(worst, std::abs(fd - grad(j)) / (1.0 + std::abs(fd)));
+    }
+    EXPECT_LT(worst, 1e-6) << toString(method);
   }
-  EXPECT_LT(worst, 1e-6);
 }
