@@ -22,6 +22,7 @@ find_package(Simbody REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of configs and robot models (provenance)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

@@ -2,9 +2,12 @@
 """Error-vs-step-size figure of the convergence-order experiment.
 
 Reads the table convergence.csv written by `dircon run experiments/<...>.yaml`
-(columns system, method, N, h, final_state_error, max_state_error,
-force_error, phi_knot, phi_colloc, psi_knot, psi_colloc and optionally
-status) and draws, log-log, the chosen error against the knot spacing h:
+and its schema convergence.schema.json written beside it (the experiment
+declares each column once, with its unit and meaning, in
+src/experiment/convergence_order.cpp; nothing here repeats that list). It
+needs the columns system, method, h and status, and draws, log-log, the chosen
+error column (any other numeric column of the schema) against the knot
+spacing h, labelling the axes with the schema's meaning and unit:
 one panel per system, one line per method, with reference slopes h^1, h^3
 and h^4 (first-order methods; the paper's claimed order; Hermite-Simpson at
 the knots). Rows whose status is not "ok" are failed sub-runs and are
@@ -17,6 +20,7 @@ Writes out.png and, unless --no-pdf, out.pdf next to it.
 """
 import argparse
 import csv
+import json
 import math
 import os
 import sys
@@ -28,19 +32,52 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
-REQUIRED = ["system", "method", "N", "h", "final_state_error", "max_state_error", "force_error",
-            "phi_knot", "phi_colloc", "psi_knot", "psi_colloc"]
-ERROR_COLUMNS = REQUIRED[4:]
+# The columns this script reads by name; the error columns come from the schema.
+KEY_COLUMNS = ["system", "method", "h", "status"]
+NOT_ERRORS = KEY_COLUMNS + ["N", "iterations", "solve_seconds"]
 REFERENCE_ORDERS = (1, 3, 4)
 
 
-def read_table(path, error_column):
+def schema_path(csv_path):
+    """results/<name>/convergence.csv -> results/<name>/convergence.schema.json"""
+    return os.path.splitext(csv_path)[0] + ".schema.json"
+
+
+def read_schema(csv_path):
+    """Returns the schema's columns [{name, unit, meaning}] (ValueError naming the file if unusable)."""
+    path = schema_path(csv_path)
+    try:
+        with open(path) as f:
+            schema = json.load(f)
+        columns = schema["columns"]
+        for c in columns:
+            c["name"], c["unit"], c["meaning"]
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise ValueError(f"{path}: cannot read the table schema ({e}); it is written beside the CSV by dircon run") from None
+    names = [c["name"] for c in columns]
+    missing = [c for c in KEY_COLUMNS if c not in names]
+    if missing:
+        raise ValueError(f"{path}: the schema lacks column(s) {', '.join(missing)}")
+    return columns
+
+
+def error_columns(columns):
+    """The columns that can be plotted against h: numeric ones (with a unit) other than the keys."""
+    return [c["name"] for c in columns if c["unit"] and c["name"] not in NOT_ERRORS]
+
+
+def axis_label(columns, name):
+    c = next(c for c in columns if c["name"] == name)
+    return f"{name.replace('_', ' ')} [{c['unit']}]"
+
+
+def read_table(path, error_column, columns):
     """Returns {system: {method: [(h, error), ...] sorted by h}} and the number of skipped rows."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
-        missing = [c for c in REQUIRED if c not in (reader.fieldnames or [])]
-        if missing:
-            raise ValueError(f"{path}: missing column(s) {', '.join(missing)}")
+        names = [c["name"] for c in columns]
+        if (reader.fieldnames or []) != names:
+            raise ValueError(f"{path}: header {reader.fieldnames} differs from its schema {schema_path(path)}: {names}")
         data = OrderedDict()
         skipped = 0
         for line, row in enumerate(reader, start=2):
@@ -76,7 +113,7 @@ def reference_slopes(ax, points):
                 label=f"$O(h^{p})$")
 
 
-def plot(data, error_column, out_png, pdf=True):
+def plot(data, error_column, y_label, out_png, pdf=True):
     if not data:
         raise ValueError("no successful rows to plot")
     n = len(data)
@@ -99,7 +136,7 @@ def plot(data, error_column, out_png, pdf=True):
         ax.set_xlabel("knot spacing $h$ [s]")
         ax.grid(True, which="both", linewidth=0.3)
         ax.legend(fontsize=7)
-    axes[0][0].set_ylabel(error_column.replace("_", " "))
+    axes[0][0].set_ylabel(y_label)
     fig.tight_layout()
     fig.savefig(out_png, dpi=150)
     if pdf:
@@ -111,13 +148,18 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("csv", help="convergence.csv from a results directory")
     ap.add_argument("out", help="output PNG path (a PDF is written next to it)")
-    ap.add_argument("--error", default="final_state_error", choices=ERROR_COLUMNS, help="column to plot")
+    ap.add_argument("--error", default="final_state_error",
+                    help="column to plot (an error column of the schema; default final_state_error)")
     ap.add_argument("--no-pdf", action="store_true", help="write only the PNG")
     args = ap.parse_args(argv)
     try:
-        data, skipped = read_table(args.csv, args.error)
+        columns = read_schema(args.csv)
+        if args.error not in error_columns(columns):
+            raise ValueError(f"--error {args.error}: not an error column of {schema_path(args.csv)} "
+                             f"(choose from {', '.join(error_columns(columns))})")
+        data, skipped = read_table(args.csv, args.error, columns)
         os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-        plot(data, args.error, args.out, pdf=not args.no_pdf)
+        plot(data, args.error, axis_label(columns, args.error), args.out, pdf=not args.no_pdf)
     except (OSError, ValueError) as e:
         print(f"plot_convergence.py: error: {e}", file=sys.stderr)
         return 1

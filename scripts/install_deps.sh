@@ -3,7 +3,7 @@
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config git
       libeigen3-dev coinor-libipopt-dev libsundials-dev libsimbody-dev liburdfdom-dev
-      libyaml-cpp-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+      libyaml-cpp-dev nlohmann-json3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
       python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do

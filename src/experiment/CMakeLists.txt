@@ -2,9 +2,11 @@
 # baselines) and the `dircon` command-line program.
 
 add_library(dircon_experiment
-  config.cpp run_context.cpp registry.cpp files.cpp provenance.cpp runner.cpp baseline.cpp cli.cpp)
+  config.cpp run_context.cpp registry.cpp files.cpp provenance.cpp runner.cpp baseline.cpp cli.cpp
+  memory_budget.cpp build_info.cpp)
 target_include_directories(dircon_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dircon_experiment PUBLIC dircon_multibody yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(dircon_experiment PUBLIC dircon_multibody yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen
+                      PRIVATE OpenSSL::Crypto)
 
 # Versions for provenance.json that no header states (see provenance.cpp).
 pkg_check_modules(DIRCON_URDFDOM_PC QUIET urdfdom)
@@ -37,3 +39,13 @@ foreach(lib dircon_transcription dircon_reference)
     target_link_libraries(dircon PRIVATE ${lib})
   endif()
 endforeach()
+
+# The commit the program was built from, compiled in (provenance "build").
+set(DIRCON_BUILD_INFO_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/dircon_build_info.h)
+add_custom_target(dircon_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${DIRCON_SOURCE_DIR} -DOUTPUT=${DIRCON_BUILD_INFO_HEADER}
+          -P ${DIRCON_SOURCE_DIR}/cmake/write_build_info.cmake
+  BYPRODUCTS ${DIRCON_BUILD_INFO_HEADER}
+  COMMENT "Recording the source tree's git state for provenance")
+add_dependencies(dircon_experiment dircon_build_info)
+target_include_directories(dircon_experiment PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

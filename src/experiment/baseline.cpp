@@ -16,6 +16,15 @@ using nlohmann::json;
 
 double BaselineMetric::tolerance() const { return abs_tol + rel_tol * std::abs(value); }
 
+const char* toString(Direction d) {
+  switch (d) {
+    case Direction::kLowerIsBetter: return "lower_is_better";
+    case Direction::kHigherIsBetter: return "higher_is_better";
+    case Direction::kTwoSided: break;
+  }
+  return "two_sided";
+}
+
 namespace {
 [[noreturn]] void fail(const fs::path& file, const std::string& path, const std::string& what) {
   throw InputError(file.string() + ": " + path + ": " + what);
@@ -62,13 +71,22 @@ Baseline readBaseline(const fs::path& file) {
   b.tier = stringAt(j, "tier", file);
   const json& metrics = member(j, "metrics", file, "");
   if (!metrics.is_object()) fail(file, "metrics", "expected an object of name -> {value, abs_tol, rel_tol}");
+  if (metrics.empty())
+    fail(file, "metrics", "no metrics: a baseline must hold at least one (a check against it would pass vacuously)");
   for (const auto& [name, m] : metrics.items()) {
     const std::string path = "metrics." + name;
-    checkKeys(m, {"value", "abs_tol", "rel_tol"}, file, path);
+    checkKeys(m, {"value", "abs_tol", "rel_tol", "direction"}, file, path);
     BaselineMetric bm;
     bm.value = finiteNumber(member(m, "value", file, path + "."), file, path + ".value", false);
     bm.abs_tol = finiteNumber(member(m, "abs_tol", file, path + "."), file, path + ".abs_tol", true);
     bm.rel_tol = finiteNumber(member(m, "rel_tol", file, path + "."), file, path + ".rel_tol", true);
+    if (m.contains("direction")) {
+      const json& d = m.at("direction");
+      bool known = false;
+      for (Direction dir : {Direction::kTwoSided, Direction::kLowerIsBetter, Direction::kHigherIsBetter})
+        if (d.is_string() && d.get<std::string>() == toString(dir)) bm.direction = dir, known = true;
+      if (!known) fail(file, path + ".direction", "expected one of two_sided, lower_is_better, higher_is_better");
+    }
     b.metrics[name] = bm;
   }
   return b;
@@ -101,8 +119,10 @@ RunResults readResults(const fs::path& dir) {
 
 void writeBaseline(const Baseline& b, const fs::path& file) {
   json metrics = json::object();
-  for (const auto& [name, m] : b.metrics)
+  for (const auto& [name, m] : b.metrics) {
     metrics[name] = {{"value", m.value}, {"abs_tol", m.abs_tol}, {"rel_tol", m.rel_tol}};
+    if (m.direction != Direction::kTwoSided) metrics[name]["direction"] = toString(m.direction);
+  }
   const json j = {{"experiment", b.experiment}, {"tier", b.tier}, {"metrics", metrics}};
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
   writeTextFileAtomic(file, j.dump(2) + "\n");
@@ -114,6 +134,7 @@ CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& b) {
     rep.errors.push_back("baseline is for experiment '" + b.experiment + "', the run is '" + run.experiment + "'");
   if (run.tier != b.tier)
     rep.errors.push_back("baseline is for tier '" + b.tier + "', the run is tier '" + run.tier + "'");
+  if (b.metrics.empty()) rep.errors.push_back("the baseline has no metrics, so it checks nothing");
   for (const auto& [name, m] : b.metrics) {
     CheckRow row;
     row.name = name;
@@ -122,7 +143,13 @@ CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& b) {
     const auto it = run.metrics.find(name);
     if (it != run.metrics.end()) {
       row.got = it->second;
-      row.pass = std::abs(it->second - m.value) <= row.tolerance;
+      const double change = it->second - m.value;
+      row.pass = std::abs(change) <= row.tolerance;
+      if (!row.pass && ((m.direction == Direction::kLowerIsBetter && change < 0) ||
+                        (m.direction == Direction::kHigherIsBetter && change > 0))) {
+        row.pass = row.improved = true;
+        row.note = std::string("improved (") + toString(m.direction) + "), update the baseline";
+      }
     } else {
       const auto f = run.failures.find(name);
       row.note = f != run.failures.end() ? "sub-run failed: " + f->second : "missing from the run";
@@ -134,6 +161,10 @@ CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& b) {
   for (const auto& [name, reason] : run.failures)
     if (!b.metrics.count(name)) rep.warnings.push_back("sub-run '" + name + "' failed: " + reason);
   return rep;
+}
+
+size_t CheckReport::improvedCount() const {
+  return static_cast<size_t>(std::count_if(rows.begin(), rows.end(), [](const CheckRow& r) { return r.improved; }));
 }
 
 bool CheckReport::passed() const {
@@ -158,19 +189,24 @@ std::string CheckReport::text() const {
   for (const auto& r : rows) {
     failed += !r.pass;
     emit(r.name, r.baseline ? num(*r.baseline) : "-", r.got ? num(*r.got) : "-",
-         r.got && r.baseline ? num(std::abs(*r.got - *r.baseline)) : "-", num(r.tolerance), r.pass ? "PASS" : "FAIL");
+         r.got && r.baseline ? num(std::abs(*r.got - *r.baseline)) : "-", num(r.tolerance), r.improved ? "IMPROVED" : r.pass ? "PASS" : "FAIL");
     if (!r.note.empty()) os << "  (" << r.note << ")";
     os << "\n";
   }
   for (const auto& e : errors) os << "ERROR: " << e << "\n";
   for (const auto& wmsg : warnings) os << "warning: " << wmsg << "\n";
   os << (passed() ? "PASS" : "FAIL") << ": " << rows.size() - failed << "/" << rows.size() << " metrics within tolerance";
+  if (improvedCount())
+    os << ", " << improvedCount() << " improved beyond the tolerance (update the baseline: dircon baseline ...)";
   if (!errors.empty()) os << ", " << errors.size() << " error(s)";
   os << "\n";
   return os.str();
 }
 
 Baseline makeBaseline(const RunResults& run, const std::optional<Baseline>& existing, double abs_tol, double rel_tol) {
+  if (run.metrics.empty())
+    throw InputError("the run (experiment '" + run.experiment + "', tier '" + run.tier +
+                     "') has no metrics; refusing to write an empty baseline (it would check nothing)");
   Baseline b;
   b.experiment = run.experiment;
   b.tier = run.tier;
@@ -178,7 +214,11 @@ Baseline makeBaseline(const RunResults& run, const std::optional<Baseline>& exis
     BaselineMetric m{v, abs_tol, rel_tol};
     if (existing) {
       const auto it = existing->metrics.find(name);
-      if (it != existing->metrics.end()) m.abs_tol = it->second.abs_tol, m.rel_tol = it->second.rel_tol;
+      if (it != existing->metrics.end()) {
+        m.abs_tol = it->second.abs_tol;
+        m.rel_tol = it->second.rel_tol;
+        m.direction = it->second.direction;
+      }
     }
     b.metrics[name] = m;
   }

@@ -3,9 +3,15 @@
 // by metric, with results/baselines/<name>.json:
 //   {"experiment": <kind>, "tier": <tier>,
 //    "metrics": {"<name>": {"value": v, "abs_tol": a, "rel_tol": r}, ...}}
-// A metric passes if |x - v| <= abs_tol + rel_tol * |v|. A baseline metric
-// missing from the run fails (with the failure reason if the run recorded
-// that sub-run as failed); metrics the baseline does not know are warnings.
+// A metric passes if |x - v| <= abs_tol + rel_tol * |v|. A metric may also
+// say which way is better ("direction": "lower_is_better" or
+// "higher_is_better"; the default, "two_sided", omitted in the file): a
+// change beyond the tolerance in the better direction is then reported as
+// IMPROVED ("update the baseline") and does not fail; in the other
+// direction it still fails. A baseline metric missing from the run fails
+// (with the failure reason if the run recorded that sub-run as failed);
+// metrics the baseline does not know are warnings. A baseline without
+// metrics is refused (a check against it would pass vacuously).
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -14,10 +20,16 @@
 
 namespace dircon::experiment {
 
+/// Which change of a metric is an improvement.
+enum class Direction { kTwoSided, kLowerIsBetter, kHigherIsBetter };
+/// "two_sided", "lower_is_better", "higher_is_better".
+const char* toString(Direction d);
+
 struct BaselineMetric {
   double value = 0;
   double abs_tol = 0;
   double rel_tol = 0;
+  Direction direction = Direction::kTwoSided;
   double tolerance() const;  ///< abs_tol + rel_tol * |value|
 };
 
@@ -45,6 +57,7 @@ struct CheckRow {
   std::optional<double> baseline, got;
   double tolerance = 0;
   bool pass = false;
+  bool improved = false;  ///< beyond the tolerance in the better direction (pass stays true)
   std::string note;  ///< e.g. "missing from the run", "sub-run failed: ..."
 };
 
@@ -53,14 +66,17 @@ struct CheckReport {
   std::vector<std::string> errors;    ///< experiment/tier mismatches (failures)
   std::vector<std::string> warnings;  ///< extra metrics, failed sub-runs without baseline
   bool passed() const;
-  /// Aligned table: metric, baseline, got, |got-baseline|, tolerance, PASS/FAIL.
+  size_t improvedCount() const;
+  /// Aligned table: metric, baseline, got, |got-baseline|, tolerance,
+  /// PASS/FAIL/IMPROVED, then the errors, warnings and a summary line.
   std::string text() const;
 };
 
 CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& baseline);
 
-/// A baseline from a run: value = the run's metric; tolerances from
-/// `existing` for metrics it has, else (abs_tol, rel_tol).
+/// A baseline from a run: value = the run's metric; tolerances and direction
+/// from `existing` for metrics it has, else (abs_tol, rel_tol, two-sided).
+/// InputError if the run has no metrics (an empty baseline checks nothing).
 Baseline makeBaseline(const RunResults& run, const std::optional<Baseline>& existing, double abs_tol,
                       double rel_tol);
 

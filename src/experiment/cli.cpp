@@ -1,29 +1,87 @@
 #include "experiment/cli.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <set>
 
 #include "common/error.h"
 #include "experiment/baseline.h"
+#include "experiment/files.h"
+#include "experiment/provenance.h"
 #include "experiment/runner.h"
 
 namespace dircon::experiment {
 namespace fs = std::filesystem;
 
+namespace {
+
+// ------------------------------------------------- the commands' syntax ----
+
+struct Option {
+  std::string name, arg, doc;
+  bool repeatable = false;
+};
+
+struct Command {
+  std::string name, positional, summary;
+  bool positional_required;
+  std::vector<Option> options;
+};
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> list = {
+      {"run", "<config.yaml>", "run an experiment; writes <out>/<config name>/", true,
+       {{"tier", "NAME", "tier of the config to run (default quick)"},
+        {"out", "DIR", "parent of the results directory (default: the suite's results/ for a config in the source "
+                       "tree, else results/ next to the config file; now " + defaultResultsDir() + ")"},
+        {"seed", "N", "RNG seed, overrides the config's (default: the config's, else 1)"},
+        {"robots", "DIR", "look robot names up in DIR first (repeatable; then $DIRCON_ROBOTS, then " +
+                              defaultRobotsDir() + ")",
+         true}}},
+      {"check", "<results-dir>", "compare a run's metrics.json with a baseline; exit 1 on any failure", true,
+       {{"baseline", "FILE", "the baseline JSON (required)"}}},
+      {"baseline", "<results-dir>", "(re)create a baseline from a run, keeping existing per-metric tolerances", true,
+       {{"out", "FILE", "the baseline JSON to write (required)"},
+        {"abs-tol", "A", "absolute tolerance of new metrics (default 1e-12)"},
+        {"rel-tol", "R", "relative tolerance of new metrics (default 1e-6)"}}},
+      {"list", "[<configs-dir>]",
+       "list the experiment kinds (keys, tables), the configs in <configs-dir> (default " + defaultExperimentsDir() +
+           ") and the stored results with their baseline verdict",
+       false,
+       {{"results", "DIR", "where the results are (default: where `dircon run` writes for configs of <configs-dir>)"},
+        {"baselines", "DIR", "where the baselines are (default <results>/baselines)"}}},
+  };
+  return list;
+}
+
+const Command* findCommand(const std::string& name) {
+  for (const auto& c : commands())
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+std::string commandHelp(const Command& c) {
+  std::string s = "usage: dircon " + c.name + " " + c.positional;
+  for (const auto& o : c.options) s += " [--" + o.name + " " + o.arg + "]" + (o.repeatable ? "..." : "");
+  s += "\n  " + c.summary + "\n";
+  if (!c.options.empty()) s += "options:\n";
+  for (const auto& o : c.options) s += "  --" + o.name + " " + o.arg + "\n      " + o.doc + "\n";
+  s += "  -h, --help\n      show this help\n";
+  return s;
+}
+
+}  // namespace
+
 std::string usage() {
-  return "usage:\n"
-         "  dircon run <config.yaml> [--tier quick|full|...] [--out DIR] [--seed N]\n"
-         "      run an experiment; writes DIR/<config name>/ (default DIR: " + defaultResultsDir() + ")\n"
-         "  dircon check <results-dir> --baseline <baseline.json>\n"
-         "      compare the run's metrics.json with a baseline; exit 1 on any failure\n"
-         "  dircon baseline <results-dir> --out <baseline.json> [--abs-tol A] [--rel-tol R]\n"
-         "      (re)create a baseline from a run, keeping existing per-metric tolerances\n"
-         "      (defaults for new metrics: --abs-tol 1e-12 --rel-tol 1e-6)\n"
-         "  dircon list\n"
-         "      list the registered experiments and their parameters\n";
+  std::string s = "usage: dircon <command> [options]   (dircon <command> --help for its options)\n";
+  for (const auto& c : commands()) s += "  dircon " + c.name + " " + c.positional + "\n      " + c.summary + "\n";
+  s += "exit status: 0 success, 1 bad input / failed run / failed check, 2 malformed command line,\n"
+       "128+n killed by signal n (SIGINT, SIGTERM: the unfinished results are deleted)\n";
+  return s;
 }
 
 namespace {
@@ -33,40 +91,49 @@ struct UsageError : ArgumentError {
   using ArgumentError::ArgumentError;
 };
 
-/// `<command> <positional> [--opt value | --opt=value]...`
+/// `<command> [<positional>] [--opt value | --opt=value]...`
 struct Parsed {
-  std::string positional;
-  std::map<std::string, std::string> options;
+  std::optional<std::string> positional;
+  std::map<std::string, std::vector<std::string>> options;
+  bool help = false;
+  bool has(const std::string& key) const { return options.count(key) > 0; }
+  const std::string& at(const std::string& key) const { return options.at(key).front(); }
 };
 
-Parsed parse(const std::string& command, const std::vector<std::string>& args, bool want_positional,
-             const std::set<std::string>& allowed) {
+Parsed parse(const Command& c, const std::vector<std::string>& args) {
+  const auto option = [&](const std::string& name) -> const Option* {
+    for (const auto& o : c.options)
+      if (o.name == name) return &o;
+    return nullptr;
+  };
   Parsed p;
-  bool have_positional = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a.rfind("--", 0) == 0) {
+    if (a == "-h" || a == "--help") {
+      p.help = true;
+    } else if (a.rfind("--", 0) == 0) {
       std::string key = a.substr(2), value;
       const auto eq = key.find('=');
       if (eq != std::string::npos) {
         value = key.substr(eq + 1);
         key = key.substr(0, eq);
-      } else if (allowed.count(key)) {
-        if (i + 1 >= args.size()) throw UsageError("dircon " + command + ": option --" + key + " needs a value");
+      }
+      const Option* o = option(key);
+      if (!o) throw UsageError("dircon " + c.name + ": unknown option '" + a + "'");
+      if (eq == std::string::npos) {
+        if (i + 1 >= args.size()) throw UsageError("dircon " + c.name + ": option --" + key + " needs a value");
         value = args[++i];
       }
-      if (!allowed.count(key)) throw UsageError("dircon " + command + ": unknown option '" + a + "'");
-      if (p.options.count(key)) throw UsageError("dircon " + command + ": option --" + key + " given twice");
-      p.options[key] = value;
-    } else if (want_positional && !have_positional) {
+      if (p.has(key) && !o->repeatable) throw UsageError("dircon " + c.name + ": option --" + key + " given twice");
+      p.options[key].push_back(value);
+    } else if (!p.positional) {
       p.positional = a;
-      have_positional = true;
     } else {
-      throw UsageError("dircon " + command + ": unexpected argument '" + a + "'");
+      throw UsageError("dircon " + c.name + ": unexpected argument '" + a + "'");
     }
   }
-  if (want_positional && !have_positional)
-    throw UsageError("dircon " + command + ": missing " + (command == "run" ? "<config.yaml>" : "<results-dir>"));
+  if (!p.help && c.positional_required && !p.positional)
+    throw UsageError("dircon " + c.name + ": missing " + c.positional);
   return p;
 }
 
@@ -89,38 +156,45 @@ double parseTolerance(const std::string& opt, const std::string& s) {
 }
 
 std::string required(const Parsed& p, const std::string& command, const std::string& key) {
-  const auto it = p.options.find(key);
-  if (it == p.options.end()) throw UsageError("dircon " + command + ": missing required option --" + key);
-  return it->second;
+  if (!p.has(key)) throw UsageError("dircon " + command + ": missing required option --" + key);
+  return p.at(key);
 }
 
-int cmdRun(const std::vector<std::string>& args, const Registry& registry, std::ostream& out) {
-  const Parsed p = parse("run", args, true, {"tier", "out", "seed"});
+/// The provenance's modified-tree reasons as "note:" lines.
+void reportModifiedTree(const fs::path& results_dir, std::ostream& out) {
+  const fs::path file = results_dir / "provenance.json";
+  if (!fs::exists(file)) return;
+  for (const auto& why : modifiedTreeReasons(readJsonFile(file, "the provenance of a results directory")))
+    out << "note: run from a modified tree: " << why << "\n";
+}
+
+int cmdRun(const Parsed& p, const Registry& registry, const std::vector<std::string>& args, std::ostream& out) {
   RunOptions opt;
-  opt.config_path = p.positional;
-  if (p.options.count("tier")) opt.tier = p.options.at("tier");
-  if (p.options.count("out")) opt.out_dir = p.options.at("out");
-  if (p.options.count("seed")) opt.seed = parseSeed(p.options.at("seed"));
+  opt.config_path = *p.positional;
+  if (p.has("tier")) opt.tier = p.at("tier");
+  if (p.has("out")) opt.out_dir = p.at("out");
+  if (p.has("seed")) opt.seed = parseSeed(p.at("seed"));
+  if (p.has("robots")) opt.robot_dirs = p.options.at("robots");
   opt.invocation = "dircon run";
   for (const auto& a : args) opt.invocation += " " + a;
-  runExperiment(opt, registry, out);
+  const RunSummary s = runExperiment(opt, registry, out);
+  reportModifiedTree(s.results_dir, out);
   return 0;
 }
 
-int cmdCheck(const std::vector<std::string>& args, std::ostream& out) {
-  const Parsed p = parse("check", args, true, {"baseline"});
+int cmdCheck(const Parsed& p, std::ostream& out) {
   const Baseline baseline = readBaseline(required(p, "check", "baseline"));
-  const CheckReport report = checkAgainstBaseline(readResults(p.positional), baseline);
-  out << "dircon check " << p.positional << " against " << p.options.at("baseline") << "\n" << report.text();
+  const CheckReport report = checkAgainstBaseline(readResults(*p.positional), baseline);
+  out << "dircon check " << *p.positional << " against " << p.at("baseline") << "\n" << report.text();
+  reportModifiedTree(*p.positional, out);
   return report.passed() ? 0 : 1;
 }
 
-int cmdBaseline(const std::vector<std::string>& args, std::ostream& out) {
-  const Parsed p = parse("baseline", args, true, {"out", "abs-tol", "rel-tol"});
+int cmdBaseline(const Parsed& p, std::ostream& out) {
   const fs::path file = required(p, "baseline", "out");
-  const double abs_tol = p.options.count("abs-tol") ? parseTolerance("abs-tol", p.options.at("abs-tol")) : 1e-12;
-  const double rel_tol = p.options.count("rel-tol") ? parseTolerance("rel-tol", p.options.at("rel-tol")) : 1e-6;
-  const RunResults run = readResults(p.positional);
+  const double abs_tol = p.has("abs-tol") ? parseTolerance("abs-tol", p.at("abs-tol")) : 1e-12;
+  const double rel_tol = p.has("rel-tol") ? parseTolerance("rel-tol", p.at("rel-tol")) : 1e-6;
+  const RunResults run = readResults(*p.positional);
   std::optional<Baseline> existing;
   if (fs::exists(file)) existing = readBaseline(file);
   const Baseline b = makeBaseline(run, existing, abs_tol, rel_tol);
@@ -133,10 +207,13 @@ int cmdBaseline(const std::vector<std::string>& args, std::ostream& out) {
   }
   for (const auto& [name, reason] : run.failures)
     out << "warning: sub-run '" << name << "' failed (" << reason << "); it has no baseline value\n";
+  reportModifiedTree(*p.positional, out);
   writeBaseline(b, file);
   out << "dircon: wrote " << b.metrics.size() << " metrics to " << file.string() << "\n";
   return 0;
 }
+
+// ------------------------------------------------------------- list ----
 
 std::string typeName(const ParamSpec& s) {
   static const std::map<ParamType, std::string> names = {
@@ -153,6 +230,8 @@ std::string typeName(const ParamSpec& s) {
     t += "}";
   }
   if (s.non_empty) t += ", non-empty";
+  if (s.distinct_values) t += ", distinct";
+  if (!s.identity_fields.empty()) t += ", distinct " + s.identity_fields.front();
   if (!s.required) t += ", optional";
   return t;
 }
@@ -164,12 +243,102 @@ void listSchema(const Schema& schema, const std::string& indent, std::ostream& o
   }
 }
 
-int cmdList(const std::vector<std::string>& args, const Registry& registry, std::ostream& out) {
-  parse("list", args, false, {});
+void listKinds(const Registry& registry, std::ostream& out) {
+  out << "experiment kinds (config keys under params / tiers):\n";
   for (const auto& kind : registry.kinds()) {
-    out << kind << "\n";
-    listSchema(registry.find(kind)->schema, "  ", out);
+    const Experiment& e = *registry.find(kind);
+    out << "  " << kind << "\n";
+    listSchema(e.schema, "    ", out);
+    for (const auto& t : e.tables) {
+      out << "    table " << t.name << ".csv (+ " << t.name << ".schema.json)" << (t.meaning.empty() ? "" : ": " + t.meaning)
+          << "\n";
+      for (const auto& c : t.columns)
+        out << "      " << c.name << (c.unit.empty() ? "" : " [" + c.unit + "]") << ": " << c.meaning << "\n";
+    }
   }
+}
+
+std::vector<fs::path> sortedEntries(const fs::path& dir) {
+  std::vector<fs::path> entries;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) entries.push_back(e.path());
+  std::sort(entries.begin(), entries.end());
+  return entries;
+}
+
+void listConfigs(const fs::path& dir, const RobotSearchPath& robots, std::ostream& out) {
+  out << "configs in " << dir.string() << ":\n";
+  size_t n = 0;
+  for (const auto& p : sortedEntries(dir)) {
+    if (p.extension() != ".yaml" && p.extension() != ".yml") continue;
+    ++n;
+    try {
+      const ExperimentFile f = ExperimentFile::load(p.string(), robots);
+      std::string tiers;
+      for (const auto& t : f.tierNames()) tiers += (tiers.empty() ? "" : ", ") + t;
+      out << "  " << p.filename().string() << ": experiment " << f.kind() << ", tiers " << tiers
+          << (f.description().empty() ? "" : "\n      " + f.description()) << "\n";
+    } catch (const std::exception& e) {
+      out << "  " << p.filename().string() << ": INVALID: " << e.what() << "\n";
+    }
+  }
+  if (n == 0) out << "  (none)\n";
+}
+
+/// "PASS (file, n/n)", "FAIL (...)", "IMPROVED ..." or "no baseline" for one results directory.
+std::string baselineVerdict(const fs::path& results_dir, const RunResults& run, const fs::path& baselines) {
+  const std::string name = results_dir.filename().string();
+  for (const std::string& stem : {name + "." + run.tier, name}) {
+    const fs::path file = baselines / (stem + ".json");
+    if (!fs::exists(file)) continue;
+    const Baseline b = readBaseline(file);
+    if (b.tier != run.tier || b.experiment != run.experiment) continue;
+    const CheckReport rep = checkAgainstBaseline(run, b);
+    size_t pass = 0;
+    for (const auto& r : rep.rows) pass += r.pass;
+    std::string v = rep.passed() ? "PASS" : "FAIL";
+    v += " (" + file.filename().string() + ": " + std::to_string(pass) + "/" + std::to_string(rep.rows.size()) +
+         " within tolerance";
+    if (rep.improvedCount()) v += ", " + std::to_string(rep.improvedCount()) + " improved: update the baseline";
+    return v + ")";
+  }
+  return "no baseline in " + baselines.string();
+}
+
+void listResults(const fs::path& dir, const fs::path& baselines, std::ostream& out) {
+  out << "results in " << dir.string() << ":\n";
+  size_t n = 0;
+  for (const auto& p : sortedEntries(dir)) {
+    const std::string name = p.filename().string();
+    if (name.empty() || name[0] == '.' || !fs::is_regular_file(p / "provenance.json")) continue;
+    ++n;
+    try {
+      const RunResults run = readResults(p);
+      const auto prov = readJsonFile(p / "provenance.json", "the provenance of a results directory");
+      const auto str = [&](const nlohmann::json& j, const char* key) {
+        return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string("?");
+      };
+      const std::string commit = prov.contains("git") ? str(prov["git"], "commit").substr(0, 12) : "?";
+      out << "  " << name << ": " << run.experiment << ", tier " << run.tier << ", " << str(prov, "date_utc")
+          << ", commit " << commit << ", " << run.metrics.size() << " metrics, " << run.failures.size()
+          << " failed sub-runs\n      baseline: " << baselineVerdict(p, run, baselines) << "\n";
+      for (const auto& why : modifiedTreeReasons(prov)) out << "      modified tree: " << why << "\n";
+    } catch (const std::exception& e) {
+      out << "  " << name << ": UNREADABLE: " << e.what() << "\n";
+    }
+  }
+  if (n == 0) out << "  (none)\n";
+}
+
+int cmdList(const Parsed& p, const Registry& registry, std::ostream& out) {
+  const fs::path configs = p.positional ? fs::path(*p.positional) : fs::path(defaultExperimentsDir());
+  if (!fs::is_directory(configs)) throw InputError(configs.string() + ": not a directory (dircon list <configs-dir>)");
+  const fs::path results =
+      p.has("results") ? fs::path(p.at("results")) : fs::path(defaultResultsDir((configs / "x.yaml").string()));
+  const fs::path baselines = p.has("baselines") ? fs::path(p.at("baselines")) : results / "baselines";
+  listKinds(registry, out);
+  listConfigs(configs, robotSearchPath({}), out);
+  listResults(results, baselines, out);
   return 0;
 }
 
@@ -180,20 +349,27 @@ int runCli(const std::vector<std::string>& args, const Registry& registry, std::
     err << usage();
     return 2;
   }
-  const std::string& command = args[0];
+  const std::string& name = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
+  const Command* command = findCommand(name);
   try {
-    if (command == "-h" || command == "--help" || command == "help") {
-      out << usage();
+    if (name == "-h" || name == "--help" || name == "help") {
+      const Command* about = rest.empty() ? nullptr : findCommand(rest[0]);
+      out << (about ? commandHelp(*about) : usage());
       return 0;
     }
-    if (command == "run") return cmdRun(rest, registry, out);
-    if (command == "check") return cmdCheck(rest, out);
-    if (command == "baseline") return cmdBaseline(rest, out);
-    if (command == "list") return cmdList(rest, registry, out);
-    throw UsageError("dircon: unknown command '" + command + "'");
+    if (!command) throw UsageError("dircon: unknown command '" + name + "'");
+    const Parsed p = parse(*command, rest);
+    if (p.help) {
+      out << commandHelp(*command);
+      return 0;
+    }
+    if (name == "run") return cmdRun(p, registry, rest, out);
+    if (name == "check") return cmdCheck(p, out);
+    if (name == "baseline") return cmdBaseline(p, out);
+    return cmdList(p, registry, out);
   } catch (const UsageError& e) {
-    err << "error: " << e.what() << "\n" << usage();
+    err << "error: " << e.what() << "\n" << (command ? commandHelp(*command) : usage());
     return 2;
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "common/error.h"
+#include "experiment/run_context.h"  // isValidMetricName
 
 namespace dircon::experiment {
 namespace fs = std::filesystem;
@@ -57,7 +59,7 @@ std::string shown(const YAML::Node& n) {
 /// Value conversion with messages "<file>: <path>: expected ..., got ...".
 struct Converter {
   const std::string& file;
-  const std::string& robots_dir;
+  const RobotSearchPath& robots;
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
     throw InputError(file + ": " + path + ": " + what);
@@ -109,19 +111,39 @@ struct Converter {
       fail(path, "expected one of " + join(choices) + "; got '" + v + "'");
     return v;
   }
-  std::string toRobot(const YAML::Node& n, const std::string& path) const {
+  /// A robot value: a directory path (with a '/') relative to the config
+  /// file, or a name looked up along the search path.
+  ResolvedRobot toRobot(const YAML::Node& n, const std::string& path) const {
     const std::string v = toString(n, path);
-    const bool plain = !v.empty() && v.find('/') == std::string::npos && v != "." && v != "..";
-    if (!plain || !fs::is_regular_file(fs::path(robots_dir) / v / "model.yaml")) {
-      std::vector<std::string> known;
-      std::error_code ec;
-      for (const auto& e : fs::directory_iterator(robots_dir, ec))
-        if (fs::is_regular_file(e.path() / "model.yaml")) known.push_back(e.path().filename().string());
-      std::sort(known.begin(), known.end());
-      fail(path, "unknown robot '" + v + "' (robots are the directories of " + robots_dir +
-                     " that contain a model.yaml: " + join(known) + ")");
+    if (v.empty()) fail(path, "expected a robot name or a robot directory, got ''");
+    const fs::path base = fs::path(file).parent_path();
+    if (v.find('/') != std::string::npos || v == "." || v == "..") {
+      const fs::path dir = fs::path(v).is_absolute() ? fs::path(v) : base / v;
+      if (auto r = robotIn(dir)) return *r;
+      fail(path, "unknown robot '" + v + "': the directory " + dir.string() +
+                     " (relative to the config file) has no model.yaml");
     }
-    return v;
+    for (const auto& d : robots.dirs)
+      if (auto r = robotIn(fs::path(d) / v)) return *r;
+    std::vector<std::string> known;
+    for (const auto& d : robots.dirs) {
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(d, ec))
+        if (fs::is_regular_file(e.path() / "model.yaml")) known.push_back(e.path().filename().string());
+    }
+    std::sort(known.begin(), known.end());
+    known.erase(std::unique(known.begin(), known.end()), known.end());
+    const std::string hint = robotIn(base / v) ? "; a robot directory of that name is next to the config file: write './" + v + "'" : "";
+    fail(path, "unknown robot '" + v + "' (a name is looked up in " + join(robots.dirs) +
+                   ", the directories with a model.yaml there are: " + join(known) + hint +
+                   "; a robot elsewhere is given by its directory path, e.g. '../my_robot')");
+  }
+  static std::optional<ResolvedRobot> robotIn(const fs::path& dir) {
+    std::error_code ec;
+    if (!fs::is_regular_file(dir / "model.yaml", ec)) return std::nullopt;
+    const fs::path abs = fs::canonical(dir, ec);
+    if (ec) return std::nullopt;
+    return ResolvedRobot{abs.filename().string(), abs.string(), (abs / "model.yaml").string()};
   }
   template <class F>
   auto toList(const YAML::Node& n, const std::string& path, const std::string& what, F element) const {
@@ -148,8 +170,8 @@ void checkMapping(const YAML::Node& n, const std::string& file, const std::strin
 
 // ------------------------------------------------------------- Config ----
 
-Config::Config(std::string file, std::vector<Layer> layers, std::string robots_dir)
-    : Config(std::make_shared<Shared>(Shared{std::move(file), std::move(robots_dir), {}, {}}), std::move(layers), "") {}
+Config::Config(std::string file, std::vector<Layer> layers, RobotSearchPath robots)
+    : Config(std::make_shared<Shared>(Shared{std::move(file), std::move(robots), {}, {}, {}}), std::move(layers), "") {}
 
 Config::Config(std::shared_ptr<Shared> shared, std::vector<Layer> layers, std::string prefix)
     : shared_(std::move(shared)), layers_(std::move(layers)), prefix_(std::move(prefix)) {
@@ -194,47 +216,51 @@ Config::Found Config::use(const std::string& key) const {
 
 double Config::getDouble(const std::string& key, Sign sign) const {
   const Found f = use(key);
-  return Converter{shared_->file, shared_->robots_dir}.toDouble(f.node, f.path, sign);
+  return Converter{shared_->file, shared_->robots}.toDouble(f.node, f.path, sign);
 }
 int Config::getInt(const std::string& key, Sign sign) const {
   const Found f = use(key);
-  return Converter{shared_->file, shared_->robots_dir}.toInt(f.node, f.path, sign);
+  return Converter{shared_->file, shared_->robots}.toInt(f.node, f.path, sign);
 }
 bool Config::getBool(const std::string& key) const {
   const Found f = use(key);
-  return Converter{shared_->file, shared_->robots_dir}.toBool(f.node, f.path);
+  return Converter{shared_->file, shared_->robots}.toBool(f.node, f.path);
 }
 std::string Config::getString(const std::string& key) const {
   const Found f = use(key);
-  return Converter{shared_->file, shared_->robots_dir}.toString(f.node, f.path);
+  return Converter{shared_->file, shared_->robots}.toString(f.node, f.path);
 }
 std::string Config::getRobot(const std::string& key) const {
   const Found f = use(key);
-  return Converter{shared_->file, shared_->robots_dir}.toRobot(f.node, f.path);
+  const ResolvedRobot r = Converter{shared_->file, shared_->robots}.toRobot(f.node, f.path);
+  shared_->robots_resolved[f.node.Scalar()] = r;
+  return f.node.Scalar();
 }
 std::vector<double> Config::getDoubles(const std::string& key, Sign sign) const {
   const Found f = use(key);
-  const Converter c{shared_->file, shared_->robots_dir};
+  const Converter c{shared_->file, shared_->robots};
   return c.toList(f.node, f.path, std::string("finite ") + Converter::signWord(sign) + "numbers",
                   [&](const YAML::Node& n, const std::string& p) { return c.toDouble(n, p, sign); });
 }
 std::vector<int> Config::getInts(const std::string& key, Sign sign) const {
   const Found f = use(key);
-  const Converter c{shared_->file, shared_->robots_dir};
+  const Converter c{shared_->file, shared_->robots};
   return c.toList(f.node, f.path, std::string(Converter::signWord(sign)) + "integers",
                   [&](const YAML::Node& n, const std::string& p) { return c.toInt(n, p, sign); });
 }
 std::vector<std::string> Config::getStrings(const std::string& key) const {
   const Found f = use(key);
-  const Converter c{shared_->file, shared_->robots_dir};
+  const Converter c{shared_->file, shared_->robots};
   return c.toList(f.node, f.path, "strings",
                   [&](const YAML::Node& n, const std::string& p) { return c.toString(n, p); });
 }
 std::vector<std::string> Config::getRobots(const std::string& key) const {
   const Found f = use(key);
-  const Converter c{shared_->file, shared_->robots_dir};
-  return c.toList(f.node, f.path, "robot names",
-                  [&](const YAML::Node& n, const std::string& p) { return c.toRobot(n, p); });
+  const Converter c{shared_->file, shared_->robots};
+  return c.toList(f.node, f.path, "robot names or directories", [&](const YAML::Node& n, const std::string& p) {
+    shared_->robots_resolved[n.Scalar()] = c.toRobot(n, p);
+    return n.Scalar();
+  });
 }
 
 Config Config::child(const std::string& key) const {
@@ -264,36 +290,71 @@ std::vector<Config> Config::children(const std::string& key) const {
   return out;
 }
 
-std::string Config::robotModelFile(const std::string& robot) const {
-  return (fs::path(shared_->robots_dir) / robot / "model.yaml").string();
+ResolvedRobot Config::resolveRobot(const std::string& robot) const {
+  const auto it = shared_->robots_resolved.find(robot);
+  if (it != shared_->robots_resolved.end()) return it->second;
+  const ResolvedRobot r = Converter{shared_->file, shared_->robots}.toRobot(YAML::Node(robot), "robot");
+  shared_->robots_resolved[robot] = r;
+  return r;
 }
 
 void Config::checkValue(const ParamSpec& s) const {
   // Read through a probe that shares nothing with this Config's usage record.
   const Config probe(std::make_shared<Shared>(*shared_), layers_, prefix_);
+  const Found f = find(s.key);
+  const auto at = [&](size_t i) { return f.path + "[" + std::to_string(i) + "]"; };
   const auto checkChoice = [&](const std::string& v, const std::string& path) {
     if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), v) == s.choices.end())
       fail(path, "expected one of " + join(s.choices) + "; got '" + v + "'");
   };
-  const Found f = find(s.key);
-  const auto checkSize = [&](size_t size) {
-    if (s.non_empty && size == 0) fail(f.path, "expected a non-empty list, got an empty list");
+  const auto checkMetricName = [&](const std::string& v, const std::string& path, const std::string& what) {
+    if (s.metric_name && !isValidMetricName(v))
+      fail(path, what + "'" + v + "' is not usable in a metric name (use letters, digits and _ . : = + -)");
+  };
+  // Size and, for distinct(), repeated values (compared by `id`, shown by `show`).
+  const auto checkList = [&](const auto& values, auto id, auto show) {
+    if (s.non_empty && values.empty()) fail(f.path, "expected a non-empty list, got an empty list");
+    if (!s.distinct_values) return;
+    for (size_t j = 0; j < values.size(); ++j)
+      for (size_t i = 0; i < j; ++i)
+        if (id(values[i]) == id(values[j]))
+          fail(at(j), "duplicate value " + show(values[j]) + " (also at [" + std::to_string(i) + "])");
+  };
+  const auto same = [](const auto& v) { return v; };
+  const auto quoted = [](const std::string& v) { return "'" + v + "'"; };
+  const auto number = [](auto v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
   };
   switch (s.type) {
     case ParamType::kDouble: probe.getDouble(s.key, s.sign); break;
     case ParamType::kInt: probe.getInt(s.key, s.sign); break;
     case ParamType::kBool: probe.getBool(s.key); break;
-    case ParamType::kString: checkChoice(probe.getString(s.key), f.path); break;
-    case ParamType::kRobot: probe.getRobot(s.key); break;
-    case ParamType::kDoubles: checkSize(probe.getDoubles(s.key, s.sign).size()); break;
-    case ParamType::kInts: checkSize(probe.getInts(s.key, s.sign).size()); break;
-    case ParamType::kStrings: {
-      const auto values = probe.getStrings(s.key);
-      checkSize(values.size());
-      for (size_t i = 0; i < values.size(); ++i) checkChoice(values[i], f.path + "[" + std::to_string(i) + "]");
+    case ParamType::kString: {
+      const std::string v = probe.getString(s.key);
+      checkChoice(v, f.path);
+      checkMetricName(v, f.path, "");
       break;
     }
-    case ParamType::kRobots: checkSize(probe.getRobots(s.key).size()); break;
+    case ParamType::kRobot: checkMetricName(probe.robotName(probe.getRobot(s.key)), f.path, "the robot name "); break;
+    case ParamType::kDoubles: checkList(probe.getDoubles(s.key, s.sign), same, number); break;
+    case ParamType::kInts: checkList(probe.getInts(s.key, s.sign), same, number); break;
+    case ParamType::kStrings: {
+      const auto values = probe.getStrings(s.key);
+      checkList(values, same, quoted);
+      for (size_t i = 0; i < values.size(); ++i) {
+        checkChoice(values[i], at(i));
+        checkMetricName(values[i], at(i), "");
+      }
+      break;
+    }
+    case ParamType::kRobots: {
+      const auto values = probe.getRobots(s.key);
+      checkList(values, [&](const std::string& v) { return probe.resolveRobot(v).dir; }, quoted);
+      for (size_t i = 0; i < values.size(); ++i) checkMetricName(probe.robotName(values[i]), at(i), "the robot name ");
+      break;
+    }
     case ParamType::kMap: {
       const Config sub = probe.child(s.key);
       if (!s.fields.empty()) sub.validate(s.fields, "'" + s.key + "'");
@@ -301,9 +362,25 @@ void Config::checkValue(const ParamSpec& s) const {
     }
     case ParamType::kMapList: {
       const auto items = probe.children(s.key);
-      checkSize(items.size());
-      for (const auto& item : items)
-        if (!s.fields.empty()) item.validate(s.fields, "'" + s.key + "'");
+      if (s.non_empty && items.empty()) fail(f.path, "expected a non-empty list, got an empty list");
+      std::vector<std::string> ids;
+      for (size_t j = 0; j < items.size(); ++j) {
+        if (!s.fields.empty()) items[j].validate(s.fields, "'" + s.key + "'");
+        if (s.identity_fields.empty()) continue;
+        std::string id;
+        for (const auto& field : s.identity_fields) {
+          if (!items[j].has(field)) continue;
+          const auto spec = std::find_if(s.fields.begin(), s.fields.end(), [&](const ParamSpec& p) { return p.key == field; });
+          const bool robot = spec != s.fields.end() && spec->type == ParamType::kRobot;
+          id = robot ? items[j].robotName(items[j].getRobot(field)) : items[j].getString(field);
+          break;
+        }
+        for (size_t i = 0; i < ids.size(); ++i)
+          if (!id.empty() && ids[i] == id)
+            fail(at(j), "duplicate entry '" + id + "' (also at [" + std::to_string(i) + "]); give each a distinct '" +
+                            s.identity_fields.front() + "'");
+        ids.push_back(id);
+      }
       break;
     }
   }
@@ -339,19 +416,19 @@ void Config::checkAllUsed() const {
 
 // ----------------------------------------------------- ExperimentFile ----
 
-ExperimentFile ExperimentFile::load(const std::string& path, const std::string& robots_dir) {
+ExperimentFile ExperimentFile::load(const std::string& path, const RobotSearchPath& robots) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the experiment file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse(ss.str(), path, robots_dir);
+  return parse(ss.str(), path, robots);
 }
 
-ExperimentFile ExperimentFile::parse(const std::string& text, const std::string& path, const std::string& robots_dir) {
+ExperimentFile ExperimentFile::parse(const std::string& text, const std::string& path, const RobotSearchPath& robots) {
   ExperimentFile f;
   f.path_ = path;
   f.text_ = text;
-  f.robots_dir_ = robots_dir;
+  f.robots_ = robots;
   f.name_ = fs::path(path).stem().string();
   YAML::Node root;
   try {
@@ -367,7 +444,7 @@ ExperimentFile ExperimentFile::parse(const std::string& text, const std::string&
     if (std::find(top.begin(), top.end(), k) == top.end())
       throw InputError(path + ": " + k + ": unknown top-level key (allowed: " + join(top) + ")" + suggestion(k, top));
   }
-  const Converter c{path, robots_dir};
+  const Converter c{path, robots};
   if (!root["experiment"]) throw InputError(path + ": experiment: missing required key (the experiment kind)");
   f.kind_ = c.toString(root["experiment"], "experiment");
   if (root["description"]) f.description_ = c.toString(root["description"], "description");
@@ -402,7 +479,7 @@ std::vector<std::string> ExperimentFile::tierNames() const {
 Config ExperimentFile::tier(const std::string& tier) const {
   if (!tiers_[tier])
     throw InputError(path_ + ": tiers: no tier '" + tier + "' (available: " + join(tierNames()) + ")");
-  return Config(path_, {{params_, "params"}, {tiers_[tier], "tiers." + tier}}, robots_dir_);
+  return Config(path_, {{params_, "params"}, {tiers_[tier], "tiers." + tier}}, robots_);
 }
 
 }  // namespace dircon::experiment

@@ -16,6 +16,7 @@
 //   experiments/x.yaml: tiers.quick.N[2]: expected a positive integer
 // Reading a key marks it used; Config::checkAllUsed() rejects keys that were
 // never read (they would have had no effect on the results).
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -48,6 +49,14 @@ struct ParamSpec {
   ParamSpec& nonNegative() { sign = Sign::kNonNegative; return *this; }
   ParamSpec& optional() { required = false; return *this; }
   ParamSpec& nonEmpty() { non_empty = true; return *this; }  ///< lists: at least one element
+  ParamSpec& distinct() { distinct_values = true; return *this; }  ///< lists of scalars: no value twice
+  /// kString/kStrings/kRobot: every value (for a robot: its name) must be a
+  /// valid metric name (letters, digits, _ . : = + -), as it becomes part of one.
+  ParamSpec& metricName() { metric_name = true; return *this; }
+  /// kMapList: entries are identified by the first of `fields` they hold
+  /// (a robot field by the robot's name); two entries with the same identity
+  /// are an error. E.g. distinctBy({"name", "robot"}).
+  ParamSpec& distinctBy(std::vector<std::string> f) { identity_fields = std::move(f); return *this; }
   ParamSpec& oneOf(std::vector<std::string> values) { choices = std::move(values); return *this; }
   ParamSpec& withFields(std::vector<ParamSpec> f) { fields = std::move(f); return *this; }
 
@@ -57,10 +66,31 @@ struct ParamSpec {
   Sign sign = Sign::kAny;
   bool required = true;
   bool non_empty = false;            ///< lists: reject [] (lists may be empty by default)
+  bool distinct_values = false;      ///< lists of scalars: reject repeated values
+  bool metric_name = false;          ///< values must be valid metric names
+  std::vector<std::string> identity_fields;  ///< kMapList: fields identifying an entry
   std::vector<std::string> choices;  ///< allowed values of kString/kStrings (empty: any)
   std::vector<ParamSpec> fields;     ///< schema of kMap / kMapList entries
 };
 using Schema = std::vector<ParamSpec>;
+
+/// Where `robot:` values are found. A value containing a '/' is a path to a
+/// directory holding a model.yaml, relative to the config file's directory
+/// (or absolute). A plain name is looked up as <dir>/<name>/model.yaml in
+/// `dirs`, in order (the runner passes the --robots directories, then those
+/// of $DIRCON_ROBOTS, then the suite's own robots/).
+struct RobotSearchPath {
+  RobotSearchPath(std::string dir) : dirs{std::move(dir)} {}  // NOLINT: one directory
+  RobotSearchPath(std::vector<std::string> d) : dirs(std::move(d)) {}  // NOLINT
+  std::vector<std::string> dirs;
+};
+
+/// A `robot:` value resolved to its directory.
+struct ResolvedRobot {
+  std::string name;        ///< the directory's name (labels, metric names)
+  std::string dir;         ///< absolute, normalised directory
+  std::string model_file;  ///< dir/model.yaml
+};
 
 /// Merged, usage-tracked view of the parameters of one tier (or of a nested
 /// mapping inside them). Cheap to copy; copies share the usage record.
@@ -72,9 +102,9 @@ class Config {
     YAML::Node node;
     std::string path;
   };
-  /// `file` names the source in error messages; `robots_dir` holds one
-  /// directory per robot with a model.yaml (see kRobot).
-  Config(std::string file, std::vector<Layer> layers, std::string robots_dir);
+  /// `file` names the source in error messages and is the base of relative
+  /// robot paths; `robots` says where robot names are looked up (see kRobot).
+  Config(std::string file, std::vector<Layer> layers, RobotSearchPath robots);
 
   bool has(const std::string& key) const;
   /// Keys present in any layer, sorted.
@@ -84,7 +114,8 @@ class Config {
   int getInt(const std::string& key, Sign sign = Sign::kAny) const;
   bool getBool(const std::string& key) const;
   std::string getString(const std::string& key) const;
-  /// A robot name: a directory robots_dir/<name>/ containing model.yaml.
+  /// A robot, as written: a name on the search path or a directory path
+  /// (see RobotSearchPath); InputError if it does not resolve.
   std::string getRobot(const std::string& key) const;
   std::vector<double> getDoubles(const std::string& key, Sign sign = Sign::kAny) const;
   std::vector<int> getInts(const std::string& key, Sign sign = Sign::kAny) const;
@@ -104,9 +135,17 @@ class Config {
     fail(keyPath(key) + suffix, what);
   }
 
-  /// Full path of robots_dir/<name>/model.yaml (does not check existence).
-  std::string robotModelFile(const std::string& robot) const;
-  const std::string& robotsDir() const { return shared_->robots_dir; }
+  /// Resolves a robot value (as getRobot returned it); InputError if it
+  /// does not resolve. Every resolved robot is recorded (robotsResolved()).
+  ResolvedRobot resolveRobot(const std::string& robot) const;
+  /// resolveRobot(robot).model_file.
+  std::string robotModelFile(const std::string& robot) const { return resolveRobot(robot).model_file; }
+  /// resolveRobot(robot).name.
+  std::string robotName(const std::string& robot) const { return resolveRobot(robot).name; }
+  /// The robots resolved so far by this Config and its copies and children:
+  /// value as written -> resolution (for provenance).
+  const std::map<std::string, ResolvedRobot>& robotsResolved() const { return shared_->robots_resolved; }
+  const RobotSearchPath& robotSearchPath() const { return shared_->robots; }
   const std::string& file() const { return shared_->file; }
 
   /// Throws InputError for the first key not in `schema`, the first missing
@@ -119,9 +158,10 @@ class Config {
  private:
   struct Shared {
     std::string file;
-    std::string robots_dir;
+    RobotSearchPath robots;
     std::set<std::string> read;    ///< canonical paths read as values ("N", "solver.tol")
     std::set<std::string> opened;  ///< canonical paths of lists read via children()
+    std::map<std::string, ResolvedRobot> robots_resolved;
   };
   struct Found {
     YAML::Node node;
@@ -143,10 +183,11 @@ class Config {
 class ExperimentFile {
  public:
   /// Reads and checks the top-level structure (keys, types, tiers quick and
-  /// full present). `robots_dir` is passed to every Config.
-  static ExperimentFile load(const std::string& path, const std::string& robots_dir);
-  /// Parses YAML text; `path` is used only for messages and the default name.
-  static ExperimentFile parse(const std::string& text, const std::string& path, const std::string& robots_dir);
+  /// full present). `robots` is passed to every Config.
+  static ExperimentFile load(const std::string& path, const RobotSearchPath& robots);
+  /// Parses YAML text; `path` is used for messages, the default name and as
+  /// the base of relative robot paths.
+  static ExperimentFile parse(const std::string& text, const std::string& path, const RobotSearchPath& robots);
 
   const std::string& path() const { return path_; }
   const std::string& text() const { return text_; }
@@ -162,7 +203,8 @@ class ExperimentFile {
   Config tier(const std::string& tier) const;
 
  private:
-  std::string path_, text_, kind_, name_, description_, robots_dir_;
+  std::string path_, text_, kind_, name_, description_;
+  RobotSearchPath robots_{std::vector<std::string>{}};
   bool has_seed_ = false;
   unsigned long long seed_ = 0;
   YAML::Node params_, tiers_;

@@ -3,12 +3,15 @@
 // compared with a SUNDIALS IDA reference over a fixed horizon T, for a sweep
 // of N. Writes convergence.csv (one row per system, method, N) and metrics
 // "<system>.<method>.order" etc.
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "common/error.h"
 #include "dircon/forward_prediction.h"
 #include "experiment/convergence_analysis.h"
+#include "experiment/memory_budget.h"
 #include "experiment/registry.h"
 #include "multibody/dynamics.h"
 #include "reference/ida_reference.h"
@@ -21,8 +24,13 @@ namespace tr = transcription;
 
 const Schema kSchema = {
     ParamSpec("methods", ParamType::kStrings, "transcriptions to compare")
-        .oneOf({"dircon", "naive_hs", "backward_euler", "baumgarte_hs"}),
-    ParamSpec("N", ParamType::kInts, "numbers of segments of the sweep (multiples of input_segments)").positive(),
+        .oneOf({"dircon", "naive_hs", "backward_euler", "baumgarte_hs"})
+        .nonEmpty()
+        .distinct(),
+    ParamSpec("N", ParamType::kInts, "numbers of segments of the sweep (multiples of input_segments)")
+        .positive()
+        .nonEmpty()
+        .distinct(),
     ParamSpec("input_segments", ParamType::kInt, "segments of the first-order-hold input signal").positive(),
     ParamSpec("error_floor", ParamType::kDouble, "errors below this are left out of the order fits").positive(),
     ParamSpec("baumgarte_rate", ParamType::kDouble, "a in α + 2aψ + a²φ for baumgarte_hs").positive(),
@@ -40,13 +48,40 @@ const Schema kSchema = {
                                "also take Ipopt's Solved_To_Acceptable_Level (forward prediction is a "
                                "feasibility problem: constraints still hold to constr_viol_tol)")}),
     ParamSpec("systems", ParamType::kMapList, "systems to predict")
-        .withFields({ParamSpec("name", ParamType::kString, "label in metric names (default: robot)").optional(),
-                     ParamSpec("robot", ParamType::kRobot),
+        .nonEmpty()
+        .distinctBy({"name", "robot"})
+        .withFields({ParamSpec("name", ParamType::kString, "label in metric names (default: the robot's name)")
+                         .optional()
+                         .metricName(),
+                     ParamSpec("robot", ParamType::kRobot, "robot name or directory").metricName(),
                      ParamSpec("contacts", ParamType::kStrings, "contacts held during the horizon"),
                      ParamSpec("horizon", ParamType::kDouble, "T [s]").positive(),
                      ParamSpec("input_amplitude", ParamType::kDouble, "std. dev. of the random input").nonNegative(),
                      ParamSpec("velocity_scale", ParamType::kDouble, "scale of the random v0 in null(J)")
                          .nonNegative()}),
+};
+
+// The table, declared once: CSV header, convergence.schema.json and the
+// plotting script (paper_figures/plot_convergence.py) take the columns from here.
+const std::string kStateUnit = "m|rad (q), m/s|rad/s (v)";
+const std::vector<TableSpec> kTables = {
+    {"convergence",
+     {{"system", "", "system label (its name, else the robot's name)"},
+      {"method", "", "transcription"},
+      {"N", "1", "number of segments"},
+      {"h", "s", "knot spacing T/N"},
+      {"status", "", "ok, or why the sub-run failed (its numbers are then nan)"},
+      {"final_state_error", kStateUnit, "max over the entries of |x_N - x_ref(T)|"},
+      {"max_state_error", kStateUnit, "max over the knots and entries of |x_k - x_ref(t_k)|"},
+      {"force_error", "N|N m", "max over the knots of |lambda_k - lambda_ref(t_k)| (least-norm forces)"},
+      {"phi_knot", "m|rad", "max over the knots of |phi(q_k) - phi(q_0)|"},
+      {"phi_colloc", "m|rad", "max over the collocation points of |phi(q_c) - phi(q_0)|"},
+      {"psi_knot", "m/s|rad/s", "max over the knots of |J(q_k) v_k|"},
+      {"psi_colloc", "m/s|rad/s", "max over the collocation points of |J(q_c) v_c|"},
+      {"iterations", "1", "Ipopt iterations"},
+      {"solve_seconds", "s", "wall time of the solve"},
+      {"ipopt_status", "", "the solver's status"}},
+     "one forward prediction: one system, one method, one N"},
 };
 
 struct System {
@@ -77,10 +112,43 @@ Eigen::VectorXd holdingTorques(const System& s) {
   return cod.solve(C).head(m.nu());
 }
 
-System makeSystem(const Config& c, int input_segments, std::mt19937_64& rng, std::ostream& log) {
+/// The sizes of the sweep, checked by checkSweepSize before anything is allocated.
+struct SweepSize {
+  std::int64_t N_max = 0, input_segments = 0, out_per_seg = 0;
+  std::int64_t outputs() const { return out_per_seg * N_max + 1; }  ///< reference output times
+};
+
+/// Refuses a sweep whose indices overflow an int (Eigen sizes and Ipopt's
+/// indices here are int) or whose estimated memory exceeds kMaxRunBytes:
+/// the input signal, the two IDA runs and the largest NLP (its Jacobian
+/// estimated dense per segment block).
+void checkSweepSize(const Config& cfg, const Config& sys, const mb::Model& m, int d, const SweepSize& z) {
+  const double nx = m.nx(), nu = m.nu(), vars_per_seg = nx + nu + 3.0 * d;
+  const auto refuse = [&](const std::string& key, const std::string& what) {
+    cfg.invalid(key, "", what + " for system " + sys.keyPath("robot") + "; lower it");
+  };
+  if (z.input_segments + 1 > INT_MAX) refuse("input_segments", "too large: input_segments + 1 must fit an int");
+  if (z.outputs() > INT_MAX)
+    refuse("N", "largest N = " + std::to_string(z.N_max) + " is too large: the reference needs " +
+                    std::to_string(z.out_per_seg) + "·N + 1 outputs, more than an int can count");
+  if (static_cast<double>(z.N_max + 1) * vars_per_seg > INT_MAX)
+    refuse("N", "largest N = " + std::to_string(z.N_max) + " is too large: the NLP would have more variables than Ipopt's int index allows");
+  MemoryEstimate mem;
+  mem.add("input signal", static_cast<double>(z.input_segments + 1) * (nu + 1), sizeof(double));
+  mem.add("IDA reference (2 runs)", 2.0 * static_cast<double>(z.outputs()) * (1 + nx + d), sizeof(double));
+  mem.add("NLP at the largest N", static_cast<double>(z.N_max) * (vars_per_seg + (nx + 3.0 * d) * 2 * vars_per_seg),
+          sizeof(double) + 2 * sizeof(int));
+  const std::string excess = mem.excess();
+  if (!excess.empty())
+    refuse(z.input_segments + 1 > z.outputs() ? "input_segments" : "N",
+           "largest N = " + std::to_string(z.N_max) + ", input_segments = " + std::to_string(z.input_segments) + ": the run " + excess);
+}
+
+System makeSystem(const Config& c, const Config& cfg, const SweepSize& sweep, std::mt19937_64& rng, std::ostream& log) {
+  const int input_segments = static_cast<int>(sweep.input_segments);
   System s;
   const std::string robot = c.getRobot("robot");
-  s.name = c.has("name") ? c.getString("name") : robot;
+  s.name = c.has("name") ? c.getString("name") : c.robotName(robot);
   s.model = mb::loadModel(c.robotModelFile(robot));
   s.contacts = c.getStrings("contacts");
   try {
@@ -88,6 +156,7 @@ System makeSystem(const Config& c, int input_segments, std::mt19937_64& rng, std
   } catch (const ArgumentError& e) {
     throw InputError(c.file() + ": systems '" + s.name + "'.contacts: " + e.what());
   }
+  checkSweepSize(cfg, c, s.model, mb::constraintRows(s.model, s.set), sweep);
   s.T = c.getDouble("horizon", Sign::kPositive);
   const double amp = c.getDouble("input_amplitude", Sign::kNonNegative);
   const double vscale = c.getDouble("velocity_scale", Sign::kNonNegative);
@@ -214,21 +283,20 @@ void run(const Config& cfg, RunContext& ctx) {
   fpo.ipopt.max_cpu_time = sc.getDouble("max_cpu_time", Sign::kPositive);
   const bool accept_acceptable = sc.getBool("accept_acceptable");
 
-  Table& table = ctx.table("convergence", {"system", "method", "N", "h", "status", "final_state_error",
-                                           "max_state_error", "force_error", "phi_knot", "phi_colloc", "psi_knot",
-                                           "psi_colloc", "iterations", "solve_seconds", "ipopt_status"});
+  Table& table = ctx.table("convergence");
   const int out_per_seg = 4;  // reference outputs per finest segment: knots, midpoints, stencils
+  const SweepSize sweep{Nmax, segs, out_per_seg};
   // Build every system first, so a bad robot or contact name stops the run
   // before anything is computed. Each system draws from its own stream,
   // seeded from the run's seed and its name, so adding or editing one
   // system does not change the others.
   std::vector<System> systems;
   for (const Config& sys_cfg : cfg.children("systems")) {
-    const std::string label = sys_cfg.has("name") ? sys_cfg.getString("name") : sys_cfg.getRobot("robot");
+    const std::string label = sys_cfg.has("name") ? sys_cfg.getString("name") : sys_cfg.robotName(sys_cfg.getRobot("robot"));
     const std::uint64_t sys_seed = ctx.seed() * 1000003ULL + std::hash<std::string>{}(label) % 1000003ULL;
     std::mt19937_64 rng(sys_seed);
     ctx.log() << "system seed " << sys_seed << "\n";
-    systems.push_back(makeSystem(sys_cfg, segs, rng, ctx.log()));
+    systems.push_back(makeSystem(sys_cfg, cfg, sweep, rng, ctx.log()));
   }
   for (const System& s : systems) {
     const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
@@ -319,6 +387,6 @@ void run(const Config& cfg, RunContext& ctx) {
 
 }  // namespace
 
-DIRCON_REGISTER_EXPERIMENT(convergence_order, kSchema, run);
+DIRCON_REGISTER_EXPERIMENT(convergence_order, kSchema, run, kTables);
 
 }  // namespace dircon::experiment

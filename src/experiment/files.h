@@ -3,6 +3,7 @@
 // the results directory by one rename, and atomic single-file writes.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,14 @@ namespace dircon::experiment {
 /// which the old results are deleted). If commit() is never reached (an
 /// exception), the destructor deletes the staging directory, so neither a
 /// half-written nor a missing-but-expected directory remains.
+///
+/// Signals: while a StagingDir exists, SIGINT, SIGTERM and SIGHUP delete it
+/// (its files and then the directory, with async-signal-safe calls only)
+/// and then terminate the process with the same signal (default action).
+/// Only SIGKILL, a crash or a power cut can leave one behind, and those are
+/// swept at the next start: the constructor deletes every
+/// <parent>/.<any>.tmp-<pid>-<n> directory whose process <pid> no longer
+/// exists (swept() lists them).
 class StagingDir {
  public:
   StagingDir(const std::filesystem::path& parent, const std::string& name);
@@ -23,12 +32,20 @@ class StagingDir {
 
   const std::filesystem::path& path() const { return staging_; }
   const std::filesystem::path& destination() const { return destination_; }
+  /// Stale staging directories of dead processes deleted by the constructor.
+  const std::vector<std::filesystem::path>& swept() const { return swept_; }
   void commit();
 
  private:
   std::filesystem::path staging_, destination_;
+  std::vector<std::filesystem::path> swept_;
+  int signal_slot_ = -1;
   bool committed_ = false;
 };
+
+/// Deletes the <parent>/.<any>.tmp-<pid>-<n>[-old] directories whose process
+/// is gone; returns them.
+std::vector<std::filesystem::path> sweepStaleStagingDirs(const std::filesystem::path& parent);
 
 /// Writes `text` to `path`; std::runtime_error naming the file on failure.
 void writeTextFile(const std::filesystem::path& path, const std::string& text);
@@ -36,7 +53,9 @@ void writeTextFile(const std::filesystem::path& path, const std::string& text);
 void writeTextFileAtomic(const std::filesystem::path& path, const std::string& text);
 /// InputError "<path>: cannot open <what>" if unreadable.
 std::string readTextFile(const std::filesystem::path& path, const std::string& what);
-/// InputError "<path>: malformed JSON: ..." on a parse error.
+/// InputError "<path>: malformed JSON: ..." on a parse error, and
+/// "<path>: <key path>: duplicate key" for an object key given twice
+/// (nlohmann would silently keep the last).
 nlohmann::json readJsonFile(const std::filesystem::path& path, const std::string& what);
 
 }  // namespace dircon::experiment

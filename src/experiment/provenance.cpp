@@ -3,12 +3,19 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
+#include <openssl/evp.h>
+
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 #include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include "experiment/files.h"
 #if __has_include(<coin/IpoptConfig.h>)
 #include <coin/IpoptConfig.h>
 #endif
@@ -74,6 +81,74 @@ nlohmann::json gitState(const std::string& source_dir) {
   if (!ok || commit.size() != 40) return {{"commit", "unknown"}, {"dirty", nullptr}};
   const std::string status = commandOutput(git + "status --porcelain --untracked-files=no 2>/dev/null", &ok);
   return {{"commit", commit}, {"dirty", ok ? nlohmann::json(!status.empty()) : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json fileGitState(const std::string& file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path abs = fs::weakly_canonical(fs::absolute(file), ec);
+  const std::string git = "git -C " + shellQuote(abs.parent_path().string()) + " ";
+  bool ok = false;
+  const std::string top = commandOutput(git + "rev-parse --show-toplevel 2>/dev/null", &ok);
+  if (!ok || top.empty()) return {{"repository", nullptr}, {"tracked", false}, {"unmodified", nullptr}};
+  const std::string name = shellQuote(abs.filename().string());
+  commandOutput(git + "ls-files --error-unmatch -- " + name + " >/dev/null 2>&1", &ok);
+  if (!ok) return {{"repository", top}, {"tracked", false}, {"unmodified", nullptr}};
+  bool clean = false;
+  commandOutput(git + "diff --quiet HEAD -- " + name + " 2>/dev/null", &clean);
+  return {{"repository", top}, {"tracked", true}, {"unmodified", clean}};
+}
+
+std::string sha256Hex(const std::string& bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &n, EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("sha256Hex: OpenSSL EVP_Digest failed");
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < n; ++i) out += {hex[digest[i] >> 4], hex[digest[i] & 15]};
+  return out;
+}
+
+nlohmann::json robotProvenance(const ResolvedRobot& robot) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names = {"model.yaml"};
+  try {
+    const YAML::Node model = YAML::LoadFile(robot.model_file);
+    if (model.IsMap() && model["urdf"] && model["urdf"].IsScalar()) names.push_back(model["urdf"].Scalar());
+  } catch (const YAML::Exception&) {
+    // The loader reports a malformed model file; hash what there is.
+  }
+  nlohmann::json files = nlohmann::json::object();
+  std::string all;
+  for (const auto& name : names) {
+    const fs::path p = fs::path(name).is_absolute() ? fs::path(name) : fs::path(robot.dir) / name;
+    const std::string text = readTextFile(p, "a robot file");
+    files[name] = sha256Hex(text);
+    all += name + '\0' + text + '\0';
+  }
+  return {{"path", robot.dir}, {"model_sha256", sha256Hex(all)}, {"files", files}};
+}
+
+std::vector<std::string> modifiedTreeReasons(const nlohmann::json& p) {
+  std::vector<std::string> why;
+  const auto flag = [&](const char* a, const char* b) {
+    return p.contains(a) && p[a].is_object() && p[a].contains(b) && p[a][b].is_boolean() ? std::optional<bool>(p[a][b].get<bool>())
+                                                                                          : std::nullopt;
+  };
+  const auto text = [&](const char* a, const char* b) {
+    return p.contains(a) && p[a].is_object() && p[a].contains(b) && p[a][b].is_string() ? p[a][b].get<std::string>() : "";
+  };
+  if (flag("git", "dirty").value_or(false)) why.push_back("tracked files of the source tree were modified at run time");
+  if (flag("build", "dirty").value_or(false)) why.push_back("the program was built from a tree with modified tracked files");
+  const std::string built = text("build", "commit"), ran = text("git", "commit");
+  if (!built.empty() && !ran.empty() && built != "unknown" && ran != "unknown" && built != ran)
+    why.push_back("the program was built at commit " + built.substr(0, 12) + " but ran in a tree at " + ran.substr(0, 12));
+  if (p.contains("config_git") && p["config_git"].is_object()) {
+    if (!flag("config_git", "tracked").value_or(true)) why.push_back("the config file is not tracked by git");
+    else if (!flag("config_git", "unmodified").value_or(true)) why.push_back("the config file has uncommitted changes");
+  }
+  return why;
 }
 
 nlohmann::json dependencyVersions() {
@@ -147,14 +222,21 @@ nlohmann::json collectProvenance(const RunInfo& run, const std::string& source_d
   p["seed"] = run.seed;
   p["config_file"] = run.config_file;
   p["config_text"] = run.config_text;
+  p["config_sha256"] = sha256Hex(run.config_text);
+  p["config_git"] = fileGitState(run.config_file);
+  nlohmann::json robots = nlohmann::json::object();
+  for (const auto& [value, robot] : run.robots) robots[value] = robotProvenance(robot);
+  p["robots"] = robots;
   p["invocation"] = run.invocation;
   p["wall_time_s"] = run.wall_time_s;
   p["failures"] = run.failures;
   p["date_utc"] = utcNow();
   p["git"] = gitState(source_dir);
   p["build"] = buildInfo();
+  p["build"].update(buildCommit());
   p["dependencies"] = dependencyVersions();
   p["machine"] = machineInfo();
+  p["modified_tree"] = modifiedTreeReasons(p);
   return p;
 }
 

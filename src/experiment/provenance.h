@@ -3,9 +3,13 @@
 // machine, date, and the exact configuration text. Written by the runner as
 // <results>/provenance.json.
 #include <cstdint>
+#include <map>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "experiment/config.h"
 
 namespace dircon::experiment {
 
@@ -17,6 +21,7 @@ struct RunInfo {
   std::uint64_t seed = 0;
   std::string config_file;  ///< path as given
   std::string config_text;  ///< full text of the config file
+  std::map<std::string, ResolvedRobot> robots;  ///< robot value as written -> where it was found
   std::string invocation;   ///< command line, if run from the CLI
   double wall_time_s = 0;
   std::size_t failures = 0;
@@ -26,6 +31,23 @@ struct RunInfo {
 /// checkout at `source_dir` (dirty = tracked files modified; untracked files
 /// are ignored).
 nlohmann::json gitState(const std::string& source_dir);
+/// The same for the tree this program was built from, recorded at build
+/// time and compiled in (build_info.cpp); "dirty" is null if unknown.
+nlohmann::json buildCommit();
+/// {"repository": its top level or null, "tracked": bool, "unmodified":
+/// bool or null} of one file: whether git tracks it and it has no
+/// uncommitted changes (staged or not).
+nlohmann::json fileGitState(const std::string& file);
+/// Lower-case hexadecimal SHA-256 of `bytes`.
+std::string sha256Hex(const std::string& bytes);
+/// {"path", "model_sha256", "files": {name: sha256}} of a robot: the hash
+/// covers model.yaml and the URDF it names (file names and contents).
+nlohmann::json robotProvenance(const ResolvedRobot& robot);
+/// Why a provenance record is not a committed state: modified tracked
+/// files at run or build time, a build commit other than the run-time one,
+/// a config file that git does not track or that has uncommitted changes.
+/// Empty for a clean run (and for fields an older record lacks).
+std::vector<std::string> modifiedTreeReasons(const nlohmann::json& provenance);
 /// Versions of every dependency, from their headers where they have a
 /// version macro (Eigen, Ipopt, SUNDIALS, nlohmann_json) and from CMake /
 /// pkg-config otherwise (Simbody, urdfdom, yaml-cpp).

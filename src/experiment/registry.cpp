@@ -16,6 +16,12 @@ void Registry::add(Experiment e) {
   for (char c : e.kind) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
   if (!plain) throw ArgumentError("Registry::add: experiment kind '" + e.kind + "' is not a plain identifier");
   if (!e.run) throw ArgumentError("Registry::add: experiment '" + e.kind + "' has no function");
+  for (size_t i = 0; i < e.tables.size(); ++i) {
+    Table check(e.tables[i]);  // validates the columns
+    for (size_t j = 0; j < i; ++j)
+      if (e.tables[j].name == e.tables[i].name)
+        throw ArgumentError("Registry::add: experiment '" + e.kind + "' declares table '" + e.tables[i].name + "' twice");
+  }
   const std::string kind = e.kind;
   if (!experiments_.emplace(kind, std::move(e)).second)
     throw ArgumentError("Registry::add: experiment '" + kind + "' is registered twice");
@@ -32,8 +38,8 @@ std::vector<std::string> Registry::kinds() const {
   return k;
 }
 
-bool registerExperiment(const std::string& kind, Schema schema, ExperimentFn fn) {
-  Registry::global().add(Experiment{kind, std::move(schema), std::move(fn)});
+bool registerExperiment(const std::string& kind, Schema schema, ExperimentFn fn, std::vector<TableSpec> tables) {
+  Registry::global().add(Experiment{kind, std::move(schema), std::move(fn), std::move(tables)});
   return true;
 }
 

@@ -17,7 +17,9 @@
 //     for (const auto& robot : cfg.getRobots("systems")) ... ctx.metric(robot + ".order", p);
 //   }
 //   }  // namespace
-//   DIRCON_REGISTER_EXPERIMENT(convergence_order, kSchema, run);
+//   const std::vector<TableSpec> kTables = {{"sweep", {
+//       {"system", "", "robot"}, {"N", "1", "number of segments"}, {"h", "s", "knot spacing T/N"}}}};
+//   DIRCON_REGISTER_EXPERIMENT(convergence_order, kSchema, run, kTables);
 //   }  // namespace dircon::experiment
 #include <functional>
 #include <map>
@@ -35,13 +37,15 @@ struct Experiment {
   std::string kind;
   Schema schema;  ///< allowed keys of params / every tier
   ExperimentFn run;
+  std::vector<TableSpec> tables;  ///< the tables it may write (RunContext::table)
 };
 
 class Registry {
  public:
   /// The registry the `dircon` executable runs from.
   static Registry& global();
-  /// ArgumentError if the kind is empty, not a plain identifier, or taken.
+  /// ArgumentError if the kind is empty, not a plain identifier, or taken,
+  /// or a table is declared twice.
   void add(Experiment experiment);
   /// nullptr if unknown.
   const Experiment* find(const std::string& kind) const;
@@ -52,9 +56,11 @@ class Registry {
 };
 
 /// Adds to Registry::global(); returns true (for static initialisers).
-bool registerExperiment(const std::string& kind, Schema schema, ExperimentFn fn);
+bool registerExperiment(const std::string& kind, Schema schema, ExperimentFn fn, std::vector<TableSpec> tables = {});
 
 }  // namespace dircon::experiment
 
-#define DIRCON_REGISTER_EXPERIMENT(kind, schema, fn) \
-  static const bool dircon_experiment_registered_##kind = ::dircon::experiment::registerExperiment(#kind, schema, fn)
+/// DIRCON_REGISTER_EXPERIMENT(kind, schema, fn[, tables])
+#define DIRCON_REGISTER_EXPERIMENT(kind, schema, ...) \
+  static const bool dircon_experiment_registered_##kind =  \
+      ::dircon::experiment::registerExperiment(#kind, schema, __VA_ARGS__)

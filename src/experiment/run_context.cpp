@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "common/error.h"
 
 namespace dircon::experiment {
@@ -48,34 +50,49 @@ std::string Cell::csv() const {
 
 // -------------------------------------------------------------- Table ----
 
-Table::Table(std::string name, std::vector<std::string> columns) : name_(std::move(name)), columns_(std::move(columns)) {
-  if (columns_.empty()) throw ArgumentError("table '" + name_ + "': needs at least one column");
-  for (size_t i = 0; i < columns_.size(); ++i) {
-    if (columns_[i].empty()) throw ArgumentError("table '" + name_ + "': column " + std::to_string(i) + " has no name");
+Table::Table(TableSpec spec) : spec_(std::move(spec)) {
+  const auto& cols = spec_.columns;
+  const std::string& name_ = spec_.name;
+  if (cols.empty()) throw ArgumentError("table '" + name_ + "': needs at least one column");
+  for (size_t i = 0; i < cols.size(); ++i) {
+    if (cols[i].name.empty()) throw ArgumentError("table '" + name_ + "': column " + std::to_string(i) + " has no name");
     for (size_t j = 0; j < i; ++j)
-      if (columns_[j] == columns_[i]) throw ArgumentError("table '" + name_ + "': duplicate column '" + columns_[i] + "'");
-    if (columns_[i] == "status") status_column_ = static_cast<int>(i);
+      if (cols[j].name == cols[i].name)
+        throw ArgumentError("table '" + name_ + "': duplicate column '" + cols[i].name + "'");
+    if (cols[i].name == "status") status_column_ = static_cast<int>(i);
   }
 }
 
+std::vector<std::string> Table::columns() const {
+  std::vector<std::string> names;
+  for (const auto& c : spec_.columns) names.push_back(c.name);
+  return names;
+}
+
+std::string Table::schemaJson() const {
+  nlohmann::json cols = nlohmann::json::array();
+  for (const auto& c : spec_.columns) cols.push_back({{"name", c.name}, {"unit", c.unit}, {"meaning", c.meaning}});
+  return nlohmann::json{{"table", spec_.name}, {"meaning", spec_.meaning}, {"columns", cols}}.dump(2) + "\n";
+}
+
 void Table::addRow(std::vector<Cell> row) {
-  const std::string where = "table '" + name_ + "' row " + std::to_string(rows_.size());
-  if (row.size() != columns_.size())
+  const std::string where = "table '" + spec_.name + "' row " + std::to_string(rows_.size());
+  if (row.size() != spec_.columns.size())
     throw ArgumentError(where + ": has " + std::to_string(row.size()) + " cells, expected " +
-                        std::to_string(columns_.size()));
+                        std::to_string(spec_.columns.size()));
   const bool failed_row = status_column_ >= 0 && !(row[status_column_].isString() && row[status_column_].asString() == "ok");
   if (status_column_ >= 0 && !row[status_column_].isString())
     throw ArgumentError(where + ": column 'status' must be a string (\"ok\" or a failure reason)");
   for (size_t i = 0; i < row.size(); ++i)
     if (row[i].isDouble() && !std::isfinite(row[i].asDouble()) && !failed_row)
-      throw ArgumentError(where + ": column '" + columns_[i] +
+      throw ArgumentError(where + ": column '" + spec_.columns[i].name +
                           "' is not finite; mark the row failed (a 'status' column != \"ok\") or record a number");
   rows_.push_back(std::move(row));
 }
 
 std::string Table::csv() const {
   std::string out;
-  for (size_t i = 0; i < columns_.size(); ++i) out += (i ? "," : "") + Cell(columns_[i]).csv();
+  for (size_t i = 0; i < spec_.columns.size(); ++i) out += (i ? "," : "") + Cell(spec_.columns[i].name).csv();
   out += "\n";
   for (const auto& r : rows_) {
     for (size_t i = 0; i < r.size(); ++i) out += (i ? "," : "") + r[i].csv();
@@ -114,14 +131,15 @@ class RunContext::TeeBuf : public std::streambuf {
 };
 
 RunContext::RunContext(std::string name, std::string tier, std::uint64_t seed, std::filesystem::path work_dir,
-                       std::ostream& out)
+                       std::ostream& out, std::vector<TableSpec> tables)
     : name_(std::move(name)),
       tier_(std::move(tier)),
       seed_(seed),
       work_dir_(std::move(work_dir)),
       rng_(seed),
       tee_(std::make_unique<TeeBuf>(out, log_copy_)),
-      log_(tee_.get()) {}
+      log_(tee_.get()),
+      declared_(std::move(tables)) {}
 
 RunContext::~RunContext() { log_.flush(); }
 
@@ -144,20 +162,26 @@ void RunContext::fail(const std::string& name, const std::string& reason) {
   log_ << "FAILED " << name << ": " << reason << std::endl;
 }
 
-Table& RunContext::table(const std::string& name, std::vector<std::string> columns) {
+Table& RunContext::table(const std::string& name) {
   if (!isValidFileStem(name) || name == "metrics" || name == "provenance" || name == "failures")
     throw ArgumentError("table '" + name + "': invalid or reserved name (use letters, digits, _ - .)");
   for (const auto& t : tables_)
     if (t->name() == name) throw ArgumentError("table '" + name + "': created twice");
-  tables_.push_back(std::make_unique<Table>(name, std::move(columns)));
-  return *tables_.back();
+  for (const auto& spec : declared_)
+    if (spec.name == name) {
+      tables_.push_back(std::make_unique<Table>(spec));
+      return *tables_.back();
+    }
+  throw ArgumentError("table '" + name + "': not declared by the experiment (declare it with its columns, units and "
+                      "meanings in DIRCON_REGISTER_EXPERIMENT)");
 }
 
 std::filesystem::path RunContext::filePath(const std::string& file_name) const {
   if (!isValidFileStem(file_name)) throw ArgumentError("filePath('" + file_name + "'): not a plain file name");
   const bool reserved = file_name == "metrics.json" || file_name == "provenance.json" || file_name == "failures.json" ||
                         file_name == "log.txt" ||
-                        (file_name.size() > 4 && file_name.compare(file_name.size() - 4, 4, ".csv") == 0);
+                        (file_name.size() > 4 && file_name.compare(file_name.size() - 4, 4, ".csv") == 0) ||
+                        (file_name.size() > 12 && file_name.compare(file_name.size() - 12, 12, ".schema.json") == 0);
   if (reserved) throw ArgumentError("filePath('" + file_name + "'): reserved for the runner (use table() for CSV)");
   return work_dir_ / file_name;
 }

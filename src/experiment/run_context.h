@@ -40,6 +40,23 @@ class Cell {
   std::string s_;
 };
 
+/// One column of a table: its name (the CSV header), its unit ("s", "m",
+/// "1" for a dimensionless number, "" for text such as a name or a status)
+/// and what it means.
+struct Column {
+  std::string name, unit, meaning;
+};
+
+/// A table's schema, declared once per experiment at registration
+/// (DIRCON_REGISTER_EXPERIMENT's tables argument). The CSV header, the
+/// schema file <results>/<name>.schema.json written beside the CSV, `dircon
+/// list` and the plotting scripts all take the columns from it.
+struct TableSpec {
+  std::string name;  ///< file stem: <name>.csv, <name>.schema.json
+  std::vector<Column> columns;
+  std::string meaning;  ///< one row is ...
+};
+
 /// A named CSV table with fixed columns, written as <results>/<name>.csv.
 ///
 /// A non-finite double is accepted only in a row that is marked failed:
@@ -47,17 +64,20 @@ class Cell {
 /// other NaN/inf is an ArgumentError, so failures never pass as results.
 class Table {
  public:
-  Table(std::string name, std::vector<std::string> columns);
+  /// ArgumentError for no columns, an unnamed or duplicate column.
+  explicit Table(TableSpec spec);
   /// Appends a row; ArgumentError on a wrong cell count or an unmarked NaN/inf.
   void addRow(std::vector<Cell> row);
-  const std::string& name() const { return name_; }
-  const std::vector<std::string>& columns() const { return columns_; }
+  const std::string& name() const { return spec_.name; }
+  const TableSpec& spec() const { return spec_; }
+  std::vector<std::string> columns() const;
   size_t rowCount() const { return rows_.size(); }
   std::string csv() const;
+  /// {"table", "meaning", "columns": [{"name", "unit", "meaning"}, ...]} as JSON text.
+  std::string schemaJson() const;
 
  private:
-  std::string name_;
-  std::vector<std::string> columns_;
+  TableSpec spec_;
   int status_column_ = -1;
   std::vector<std::vector<Cell>> rows_;
 };
@@ -70,9 +90,10 @@ struct Failure {
 
 class RunContext {
  public:
-  /// `work_dir` is where extra files (filePath) go; `out` receives the log.
+  /// `work_dir` is where extra files (filePath) go; `out` receives the log;
+  /// `tables` are the experiment's declared tables (see table()).
   RunContext(std::string name, std::string tier, std::uint64_t seed, std::filesystem::path work_dir,
-             std::ostream& out);
+             std::ostream& out, std::vector<TableSpec> tables = {});
   ~RunContext();
   RunContext(const RunContext&) = delete;
   RunContext& operator=(const RunContext&) = delete;
@@ -93,9 +114,11 @@ class RunContext {
   /// Records that sub-run `name` failed; it is listed in failures.json and
   /// by `dircon check`, and a metric of that name can no longer be recorded.
   void fail(const std::string& name, const std::string& reason);
-  /// Creates table <name>.csv; ArgumentError if the name exists or is not
-  /// a plain file stem. The reference stays valid for the whole run.
-  Table& table(const std::string& name, std::vector<std::string> columns);
+  /// Starts the declared table <name> (written as <name>.csv and
+  /// <name>.schema.json); ArgumentError if it was not declared, was started
+  /// before, or its name is not a plain file stem. The reference stays valid
+  /// for the whole run.
+  Table& table(const std::string& name);
   /// Path for an extra output file inside the results directory.
   std::filesystem::path filePath(const std::string& file_name) const;
 
@@ -115,6 +138,7 @@ class RunContext {
   std::ostream log_;
   std::map<std::string, double> metrics_;
   std::vector<Failure> failures_;
+  std::vector<TableSpec> declared_;
   std::vector<std::unique_ptr<Table>> tables_;
 };
 

@@ -1,6 +1,9 @@
 #include "experiment/runner.h"
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <ostream>
 
 #include "common/error.h"
@@ -16,7 +19,50 @@ namespace fs = std::filesystem;
 
 std::string sourceDir() { return DIRCON_SOURCE_DIR; }
 std::string defaultResultsDir() { return (fs::path(DIRCON_SOURCE_DIR) / "results").string(); }
-std::string defaultRobotsDir() { return DIRCON_ROBOTS_DIR; }
+
+std::string defaultResultsDir(const std::string& config_path) {
+  std::error_code ec;
+  const fs::path config = fs::weakly_canonical(fs::absolute(config_path), ec);
+  const fs::path source = fs::weakly_canonical(DIRCON_SOURCE_DIR, ec);
+  const auto rel = config.lexically_relative(source);
+  const bool inside = !rel.empty() && *rel.begin() != "..";
+  return inside ? defaultResultsDir() : (config.parent_path() / "results").string();
+}
+
+namespace {
+/// <prefix>/share/dircon/<what> if this program runs from <prefix>/bin, else "".
+std::string installedDataDir(const std::string& what) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  const fs::path dir = exe.parent_path().parent_path() / "share" / "dircon" / what;
+  return exe.parent_path().filename() == "bin" && fs::is_directory(dir, ec) ? dir.string() : "";
+}
+}  // namespace
+
+std::string defaultRobotsDir() {
+  const std::string installed = installedDataDir("robots");
+  return installed.empty() ? DIRCON_ROBOTS_DIR : installed;
+}
+
+std::string defaultExperimentsDir() {
+  const std::string installed = installedDataDir("experiments");
+  return installed.empty() ? (fs::path(DIRCON_SOURCE_DIR) / "experiments").string() : installed;
+}
+
+RobotSearchPath robotSearchPath(const std::vector<std::string>& extra) {
+  std::vector<std::string> dirs = extra;
+  if (const char* env = std::getenv("DIRCON_ROBOTS")) {
+    std::string list = env;
+    for (size_t start = 0; start <= list.size();) {
+      const size_t colon = std::min(list.find(':', start), list.size());
+      if (colon > start) dirs.push_back(list.substr(start, colon - start));
+      start = colon + 1;
+    }
+  }
+  dirs.push_back(defaultRobotsDir());
+  return RobotSearchPath(dirs);
+}
 
 namespace {
 const Experiment& findExperiment(const ExperimentFile& file, const Registry& registry) {
@@ -35,14 +81,19 @@ void writeResults(const fs::path& dir, const RunContext& ctx, const RunInfo& inf
   nlohmann::json failures = nlohmann::json::array();
   for (const auto& f : ctx.failures()) failures.push_back({{"name", f.name}, {"reason", f.reason}});
   writeTextFile(dir / "failures.json", failures.dump(2) + "\n");
-  for (const auto& t : ctx.tables()) writeTextFile(dir / (t->name() + ".csv"), t->csv());
+  for (const auto& t : ctx.tables()) {
+    writeTextFile(dir / (t->name() + ".csv"), t->csv());
+    writeTextFile(dir / (t->name() + ".schema.json"), t->schemaJson());
+  }
   writeTextFile(dir / "log.txt", ctx.logText());
   writeTextFile(dir / "provenance.json", collectProvenance(info, sourceDir()).dump(2) + "\n");
 }
 }  // namespace
 
 RunSummary runExperiment(const RunOptions& opt, const Registry& registry, std::ostream& out) {
-  const ExperimentFile file = ExperimentFile::load(opt.config_path, opt.robots_dir);
+  for (const auto& d : opt.robot_dirs)
+    if (!fs::is_directory(d)) throw InputError("--robots " + d + ": not a directory");
+  const ExperimentFile file = ExperimentFile::load(opt.config_path, robotSearchPath(opt.robot_dirs));
   const Experiment& experiment = findExperiment(file, registry);
   const Config cfg = file.tier(opt.tier);  // unknown tier -> InputError
   // Validate every tier, so a quick run also catches mistakes in the full one.
@@ -60,13 +111,16 @@ RunSummary runExperiment(const RunOptions& opt, const Registry& registry, std::o
       << ", seed " << info.seed << (opt.seed ? " (command line)" : file.hasSeed() ? " (config)" : " (default)")
       << std::endl;
 
-  StagingDir stage(opt.out_dir, file.name());
-  RunContext ctx(info.name, info.tier, info.seed, stage.path(), out);
+  StagingDir stage(opt.out_dir ? *opt.out_dir : defaultResultsDir(opt.config_path), file.name());
+  for (const auto& stale : stage.swept())
+    out << "dircon: removed " << stale.string() << " (staging directory of a process that is gone)" << std::endl;
+  RunContext ctx(info.name, info.tier, info.seed, stage.path(), out, experiment.tables);
   const auto start = std::chrono::steady_clock::now();
   experiment.run(cfg, ctx);
   cfg.checkAllUsed();
   info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   info.failures = ctx.failures().size();
+  info.robots = cfg.robotsResolved();
   writeResults(stage.path(), ctx, info);
   stage.commit();
 

@@ -15,6 +15,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "experiment/registry.h"
 
@@ -25,17 +26,29 @@ inline constexpr std::uint64_t kDefaultSeed = 1;
 
 /// <repo>/results (the source tree this program was built from).
 std::string defaultResultsDir();
-/// The robots directory compiled in (DIRCON_ROBOTS_DIR).
+/// Where a run of `config_path` writes by default: the suite's results/
+/// (defaultResultsDir()) for a config inside the source tree this program
+/// was built from, else a results/ directory next to the config file.
+std::string defaultResultsDir(const std::string& config_path);
+/// The suite's own robots: <prefix>/share/dircon/robots of an installed
+/// program, else the source tree's robots/ (DIRCON_ROBOTS_DIR).
 std::string defaultRobotsDir();
+/// The suite's experiment configs, found the same way (share/dircon/experiments
+/// or the source tree's experiments/).
+std::string defaultExperimentsDir();
 /// The source tree this program was built from (for git provenance).
 std::string sourceDir();
+/// Where robot names are looked up: `extra` (the --robots directories) in
+/// order, then the ':'-separated directories of $DIRCON_ROBOTS, then
+/// defaultRobotsDir().
+RobotSearchPath robotSearchPath(const std::vector<std::string>& extra);
 
 struct RunOptions {
   std::string config_path;
   std::string tier = "quick";
   std::optional<std::uint64_t> seed;  ///< overrides the config's seed
-  std::string out_dir = defaultResultsDir();
-  std::string robots_dir = defaultRobotsDir();
+  std::optional<std::string> out_dir;  ///< default: defaultResultsDir(config_path)
+  std::vector<std::string> robot_dirs;  ///< --robots DIR..., searched before $DIRCON_ROBOTS and the suite's
   std::string invocation;             ///< recorded in provenance.json
 };
 

@@ -26,5 +26,18 @@ expect unknown_robot 's/robot: pendulum_maximal/robot: pendulum_minimal/' "pendu
 expect unknown_contact 's/contacts: \[left_toe, left_heel, right_toe, right_heel\]/contacts: [left_toe, left_hand]/' "left_hand" full
 expect N_not_multiple 's/    N: \[8, 16, 32, 64\]/    N: [8, 12, 32, 64]/' "input_segments"
 expect unknown_method 's/    methods: \[dircon, naive_hs, backward_euler\]/    methods: [dircon, rk4]/' "rk4"
+# Empty lists where they make no sense (issue 9): refused, not a run with no metrics.
+expect empty_methods 's/    methods: \[dircon, naive_hs, backward_euler\]/    methods: []/' "tiers.quick.methods: expected a non-empty list"
+expect empty_N 's/    N: \[8, 16, 32, 64\]/    N: []/' "tiers.quick.N: expected a non-empty list"
+expect empty_systems '/^      - /d; s/^    systems:$/    systems: []/' "tiers.quick.systems: expected a non-empty list"
+# Repeated values and names that cannot be part of a metric name, found before any work.
+expect duplicate_method 's/    methods: \[dircon, naive_hs, backward_euler\]/    methods: [dircon, naive_hs, dircon]/' "tiers.quick.methods[2]: duplicate value 'dircon'"
+expect duplicate_N 's/    N: \[8, 16, 32, 64\]/    N: [8, 16, 16, 64]/' "tiers.quick.N[2]: duplicate value 16"
+expect duplicate_system 's/      - {robot: four_bar,/      - {robot: pendulum_maximal,/' "tiers.quick.systems[1]: duplicate entry 'pendulum_maximal'"
+expect bad_metric_name 's/      - {robot: four_bar,/      - {name: "four bar", robot: four_bar,/' "'four bar' is not usable in a metric name"
+# Sizes that overflow an int or exceed the memory bound (64-bit checks, before any allocation).
+expect N_overflows_int 's/    N: \[8, 16, 32, 64\]/    N: [8, 536870912]/' "largest N = 536870912 is too large"
+expect input_segments_near_int_max 's/^  input_segments: 8 .*/  input_segments: 2147483647/; s/    N: \[8, 16, 32, 64\]/    N: [2147483647]/' "largest N = 2147483647 is too large"
+expect N_exceeds_memory 's/    N: \[8, 16, 32, 64\]/    N: [8, 67108864]/' "more than the bound of 4 GiB"
 echo "$failures bad-config case(s) failed"
 exit $((failures > 0))

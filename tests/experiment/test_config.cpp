@@ -107,8 +107,10 @@ TEST(Config, BadTierIsNamed) {
 TEST(Config, UnknownRobotIsNamedWithTheKnownOnes) {
   expectThrowWith([] { validateAll(toyConfig("", "    systems: [pendulum, four_barr]\n")); },
                   {"experiments/x.yaml: tiers.quick.systems[1]: unknown robot 'four_barr'", kRobots, "pendulum"});
-  expectThrowWith([] { validateAll(toyConfig("", "    systems: [../robots/pendulum]\n")); },
-                  {"tiers.quick.systems[0]: unknown robot '../robots/pendulum'"});
+  // A value with a '/' is a directory relative to the config file (here experiments/ of the build dir).
+  expectThrowWith([] { validateAll(toyConfig("", "    systems: [../no_such_robot]\n")); },
+                  {"tiers.quick.systems[0]: unknown robot '../no_such_robot': the directory experiments/../no_such_robot "
+                   "(relative to the config file) has no model.yaml"});
   const Config c = parse(toyConfig()).tier("quick");
   // Cross-key checks by the experiment name the source too.
   EXPECT_EQ(c.keyPath("N"), "tiers.quick.N");

@@ -4,6 +4,7 @@ one failed row) and checks that the PNG and PDF exist, are non-trivial and
 are real images. Fails (does not skip) without matplotlib: it is a declared
 dependency (python3-matplotlib)."""
 import csv
+import json
 import math
 import os
 import subprocess
@@ -22,6 +23,11 @@ def main(script, work):
     table = os.path.join(work, "convergence.csv")
     cols = ["system", "method", "N", "h", "final_state_error", "max_state_error", "force_error",
             "phi_knot", "phi_colloc", "psi_knot", "psi_colloc", "status"]
+    units = {"system": "", "method": "", "status": "", "N": "1", "h": "s"}
+    schema = {"table": "convergence", "meaning": "synthetic",
+              "columns": [{"name": c, "unit": units.get(c, "m"), "meaning": c} for c in cols]}
+    with open(os.path.join(work, "convergence.schema.json"), "w") as f:
+        json.dump(schema, f)
     with open(table, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
@@ -46,12 +52,19 @@ def main(script, work):
     check(len(png) > 10000, f"PNG suspiciously small ({len(png)} bytes)")
     with open(out[:-4] + ".pdf", "rb") as f:
         check(f.read(5) == b"%PDF-", "not a PDF")
-    # A table without a required column is an error naming it.
+    # A table without its schema is an error naming the schema file.
     bad = os.path.join(work, "bad.csv")
     with open(bad, "w") as f:
         f.write("system,method,N,h\nx,y,1,1\n")
     r = subprocess.run([sys.executable, script, bad, os.path.join(work, "bad.png")], capture_output=True, text=True)
-    check(r.returncode != 0 and "final_state_error" in r.stderr, r.stderr)
+    check(r.returncode != 0 and "bad.schema.json" in r.stderr, r.stderr)
+    # A header that differs from the schema is an error; so is an error column the schema lacks.
+    with open(os.path.join(work, "bad.schema.json"), "w") as f:
+        json.dump(schema, f)
+    r = subprocess.run([sys.executable, script, bad, os.path.join(work, "bad.png")], capture_output=True, text=True)
+    check(r.returncode != 0 and "differs from its schema" in r.stderr, r.stderr)
+    r = subprocess.run([sys.executable, script, table, out, "--error", "h"], capture_output=True, text=True)
+    check(r.returncode != 0 and "not an error column" in r.stderr, r.stderr)
     print(f"OK: {out} ({len(png)} bytes)")
     return 0
 

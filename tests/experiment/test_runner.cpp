@@ -43,7 +43,8 @@ TEST(Runner, WritesMetricsTablesFailuresAndLog) {
   EXPECT_EQ(s.results_dir, dir.path() / "results" / "toy_run");
   EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{"toy_run"});  // no staging dir left
   EXPECT_EQ(listDir(s.results_dir),
-            (std::vector<std::string>{"failures.json", "log.txt", "metrics.json", "provenance.json", "sweep.csv"}));
+            (std::vector<std::string>{"failures.json", "log.txt", "metrics.json", "provenance.json", "sweep.csv",
+                                      "sweep.schema.json"}));
   const json m = readJson(s.results_dir / "metrics.json");
   // error = amplitude h^2 = 2 / 16 for N = 4, exactly representable.
   EXPECT_EQ(m.at("pendulum.dircon.error.N=4").get<double>(), 0.125);
@@ -114,22 +115,26 @@ TEST(Runner, ConfigErrorsAndUnreadKeysWriteNothing) {
 TEST(Runner, NonFiniteResultsAreRejectedUnlessMarkedFailed) {
   ScratchDir dir;
   std::ostringstream out;
-  RunContext ctx("n", "quick", 1, dir.path(), out);
+  const std::vector<TableSpec> tables = {{"t", {{"x", "m", "a length"}, {"status", "", "ok or why not"}}, ""},
+                                         {"u", {{"x", "m", "a length"}}, ""},
+                                         {"metrics", {{"y", "1", ""}}, ""}};
+  RunContext ctx("n", "quick", 1, dir.path(), out, tables);
   expectThrowWith<dircon::ArgumentError>([&] { ctx.metric("a.b", std::nan("")); }, {"metric 'a.b'", "not finite"});
   expectThrowWith<dircon::ArgumentError>([&] { ctx.metric("bad name", 1); }, {"invalid name"});
   ctx.metric("a.b", 1);
   expectThrowWith<dircon::ArgumentError>([&] { ctx.metric("a.b", 2); }, {"recorded twice"});
   ctx.fail("a.c", "diverged");
   expectThrowWith<dircon::ArgumentError>([&] { ctx.metric("a.c", 2); }, {"already recorded as failed"});
-  Table& t = ctx.table("t", {"x", "status"});
+  Table& t = ctx.table("t");
   expectThrowWith<dircon::ArgumentError>([&] { t.addRow({INFINITY, "ok"}); }, {"table 't' row 0: column 'x' is not finite"});
   expectThrowWith<dircon::ArgumentError>([&] { t.addRow({1.0}); }, {"has 1 cells, expected 2"});
   t.addRow({INFINITY, "diverged"});
   EXPECT_EQ(t.rowCount(), 1u);
-  Table& u = ctx.table("u", {"x"});  // no status column: never a NaN
+  Table& u = ctx.table("u");  // no status column: never a NaN
   expectThrowWith<dircon::ArgumentError>([&] { u.addRow({std::nan("")}); }, {"not finite"});
-  expectThrowWith<dircon::ArgumentError>([&] { ctx.table("t", {"y"}); }, {"created twice"});
-  expectThrowWith<dircon::ArgumentError>([&] { ctx.table("metrics", {"y"}); }, {"reserved"});
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.table("t"); }, {"created twice"});
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.table("metrics"); }, {"reserved"});
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.table("v"); }, {"table 'v': not declared"});
 }
 
 TEST(Runner, SeedComesFromCommandLineThenConfigAndDrivesTheRng) {

@@ -91,22 +91,35 @@ inline void toyRun(const Config& cfg, RunContext& ctx) {
   }
   const bool throw_midway = cfg.has("throw_midway") && cfg.getBool("throw_midway");
   if (cfg.has("tags")) ctx.log() << cfg.getStrings("tags").size() << " tags\n";
-  Table& t = ctx.table("sweep", {"system", "method", "N", "h", "error", "status"});
-  for (const auto& sys : systems)
+  Table& t = ctx.table("sweep");
+  for (const auto& robot : systems)
     for (int N : Ns) {
+      const std::string sys = cfg.robotName(robot);  // a label, also for a robot given by its path
       const double h = 1.0 / N;
       t.addRow({sys, method, N, h, a * h * h, "ok"});
       ctx.metric(sys + "." + method + ".error.N=" + std::to_string(N), a * h * h);
     }
-  t.addRow({systems[0], method, 1000, 1e-3, std::nan(""), "solver failed"});
-  ctx.fail(systems[0] + "." + method + ".error.N=1000", "solver failed");
+  t.addRow({cfg.robotName(systems[0]), method, 1000, 1e-3, std::nan(""), "solver failed"});
+  ctx.fail(cfg.robotName(systems[0]) + "." + method + ".error.N=1000", "solver failed");
   ctx.metric("toy.random", std::uniform_real_distribution<double>(0, 1)(ctx.rng()));
   if (throw_midway) throw std::runtime_error("toy experiment: simulated crash midway");
 }
 
+/// The toy experiment's one table.
+inline std::vector<TableSpec> toyTables() {
+  return {{"sweep",
+           {{"system", "", "robot"},
+            {"method", "", "method"},
+            {"N", "1", "number of segments"},
+            {"h", "s", "knot spacing 1/N"},
+            {"error", "m", "amplitude h^2"},
+            {"status", "", "ok or the failure"}},
+           "one synthetic sub-run"}};
+}
+
 inline Registry toyRegistry() {
   Registry r;
-  r.add(Experiment{"toy", toySchema(), toyRun});
+  r.add(Experiment{"toy", toySchema(), toyRun, toyTables()});
   return r;
 }
 
