@@ -31,6 +31,7 @@ set(DIRCON_ROBOTS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/robots")
 set(DIRCON_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(src)
+include(cmake/install.cmake)
 
 if(DIRCON_BUILD_TESTS)
   enable_testing()

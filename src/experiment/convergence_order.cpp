@@ -125,7 +125,7 @@ struct SweepSize {
 void checkSweepSize(const Config& cfg, const Config& sys, const mb::Model& m, int d, const SweepSize& z) {
   const double nx = m.nx(), nu = m.nu(), vars_per_seg = nx + nu + 3.0 * d;
   const auto refuse = [&](const std::string& key, const std::string& what) {
-    cfg.invalid(key, "", what + " for system " + sys.keyPath("robot") + "; lower it");
+    cfg.invalid(key, "", what + "; lower it (sized with the robot of " + sys.keyPath("robot") + ")");
   };
   if (z.input_segments + 1 > INT_MAX) refuse("input_segments", "too large: input_segments + 1 must fit an int");
   if (z.outputs() > INT_MAX)

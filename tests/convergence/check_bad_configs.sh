@@ -37,7 +37,7 @@ expect duplicate_system 's/      - {robot: four_bar,/      - {robot: pendulum_ma
 expect bad_metric_name 's/      - {robot: four_bar,/      - {name: "four bar", robot: four_bar,/' "'four bar' is not usable in a metric name"
 # Sizes that overflow an int or exceed the memory bound (64-bit checks, before any allocation).
 expect N_overflows_int 's/    N: \[8, 16, 32, 64\]/    N: [8, 536870912]/' "largest N = 536870912 is too large"
-expect input_segments_near_int_max 's/^  input_segments: 8 .*/  input_segments: 2147483647/; s/    N: \[8, 16, 32, 64\]/    N: [2147483647]/' "largest N = 2147483647 is too large"
+expect input_segments_near_int_max 's/^  input_segments: 8 .*/  input_segments: 2147483647/; s/    N: \[8, 16, 32, 64\]/    N: [2147483647]/' "params.input_segments: too large: input_segments + 1 must fit an int"
 expect N_exceeds_memory 's/    N: \[8, 16, 32, 64\]/    N: [8, 67108864]/' "more than the bound of 4 GiB"
 echo "$failures bad-config case(s) failed"
 exit $((failures > 0))
