@@ -1,7 +1,7 @@
 # A user's own project built against an installed dircon suite:
 #   cmake --install <suite build dir> --prefix <P>
 #   cmake -S examples/my_robot_project -B <b> -DCMAKE_PREFIX_PATH=<P> && cmake --build <b>
-#   <b>/swing_up robot/model.yaml
+#   <b>/swing_up lab_arm/model.yaml
 # It is not part of the suite's own build (CTest test install_and_build_example
 # builds it against a temporary prefix).
 cmake_minimum_required(VERSION 3.22)

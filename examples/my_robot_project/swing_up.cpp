@@ -1,4 +1,4 @@
-// Swing-up of this project's own robot (robot/model.yaml: a 0.5 kg, 0.6 m
+// Swing-up of this project's own robot (lab_arm/model.yaml: a 0.5 kg, 0.6 m
 // arm with |u| <= 5 N m) with the DIRCON transcription of the installed
 // suite: from hanging still (q = 0) to upright still (q = π) in T = 2 s,
 // minimising the effort h Σ u_k² (paper §IV), K = 21 knots.

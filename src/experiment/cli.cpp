@@ -36,8 +36,8 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"run", "<config.yaml>", "run an experiment; writes <out>/<config name>/", true,
        {{"tier", "NAME", "tier of the config to run (default quick)"},
-        {"out", "DIR", "parent of the results directory (default: the suite's results/ for a config in the source "
-                       "tree, else results/ next to the config file; now " + defaultResultsDir() + ")"},
+        {"out", "DIR", "parent of the results directory (default: " + defaultResultsDir() +
+                           " for a config in the suite's experiments/, else results/ next to the config file)"},
         {"seed", "N", "RNG seed, overrides the config's (default: the config's, else 1)"},
         {"robots", "DIR", "look robot names up in DIR first (repeatable; then $DIRCON_ROBOTS, then " +
                               defaultRobotsDir() + ")",
@@ -266,7 +266,9 @@ std::vector<fs::path> sortedEntries(const fs::path& dir) {
   return entries;
 }
 
-void listConfigs(const fs::path& dir, const RobotSearchPath& robots, std::ostream& out) {
+/// Each config's kind, tiers and description, or why it would not run
+/// (every tier is validated against its kind's schema, as `dircon run` does).
+void listConfigs(const fs::path& dir, const Registry& registry, const RobotSearchPath& robots, std::ostream& out) {
   out << "configs in " << dir.string() << ":\n";
   size_t n = 0;
   for (const auto& p : sortedEntries(dir)) {
@@ -274,6 +276,9 @@ void listConfigs(const fs::path& dir, const RobotSearchPath& robots, std::ostrea
     ++n;
     try {
       const ExperimentFile f = ExperimentFile::load(p.string(), robots);
+      const Experiment* kind = registry.find(f.kind());
+      if (!kind) throw InputError(p.string() + ": experiment: unknown experiment kind '" + f.kind() + "'");
+      for (const auto& t : f.tierNames()) f.tier(t).validate(kind->schema, "experiment '" + f.kind() + "'");
       std::string tiers;
       for (const auto& t : f.tierNames()) tiers += (tiers.empty() ? "" : ", ") + t;
       out << "  " << p.filename().string() << ": experiment " << f.kind() << ", tiers " << tiers
@@ -337,7 +342,7 @@ int cmdList(const Parsed& p, const Registry& registry, std::ostream& out) {
       p.has("results") ? fs::path(p.at("results")) : fs::path(defaultResultsDir((configs / "x.yaml").string()));
   const fs::path baselines = p.has("baselines") ? fs::path(p.at("baselines")) : results / "baselines";
   listKinds(registry, out);
-  listConfigs(configs, robotSearchPath({}), out);
+  listConfigs(configs, registry, robotSearchPath({}), out);
   listResults(results, baselines, out);
   return 0;
 }

@@ -109,7 +109,7 @@ bool processExists(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid)
 }  // namespace
 
 std::vector<fs::path> sweepStaleStagingDirs(const fs::path& parent) {
-  static const std::regex staging(R"(\..+\.tmp-([0-9]+)-[0-9]+(-old)?)");
+  static const std::regex staging(R"(\..+\.tmp-([0-9]{1,9})-[0-9]+(-old)?)");  // pids fit in 9 digits
   std::vector<fs::path> swept;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(parent, ec)) {

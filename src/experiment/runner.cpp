@@ -23,8 +23,8 @@ std::string defaultResultsDir() { return (fs::path(DIRCON_SOURCE_DIR) / "results
 std::string defaultResultsDir(const std::string& config_path) {
   std::error_code ec;
   const fs::path config = fs::weakly_canonical(fs::absolute(config_path), ec);
-  const fs::path source = fs::weakly_canonical(DIRCON_SOURCE_DIR, ec);
-  const auto rel = config.lexically_relative(source);
+  const fs::path suite = fs::weakly_canonical(fs::path(DIRCON_SOURCE_DIR) / "experiments", ec);
+  const auto rel = config.parent_path().lexically_relative(suite);
   const bool inside = !rel.empty() && *rel.begin() != "..";
   return inside ? defaultResultsDir() : (config.parent_path() / "results").string();
 }

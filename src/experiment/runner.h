@@ -27,8 +27,9 @@ inline constexpr std::uint64_t kDefaultSeed = 1;
 /// <repo>/results (the source tree this program was built from).
 std::string defaultResultsDir();
 /// Where a run of `config_path` writes by default: the suite's results/
-/// (defaultResultsDir()) for a config inside the source tree this program
-/// was built from, else a results/ directory next to the config file.
+/// (defaultResultsDir()) for a config in (a subdirectory of) the
+/// experiments/ of the source tree this program was built from, else a
+/// results/ directory next to the config file.
 std::string defaultResultsDir(const std::string& config_path);
 /// The suite's own robots: <prefix>/share/dircon/robots of an installed
 /// program, else the source tree's robots/ (DIRCON_ROBOTS_DIR).

@@ -23,14 +23,6 @@ RunOptions options(const ScratchDir& dir, const fs::path& config, std::string ti
   return o;
 }
 
-/// Names in `dir` (including hidden ones), sorted.
-std::vector<std::string> listDir(const fs::path& dir) {
-  std::vector<std::string> names;
-  if (fs::exists(dir))
-    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 json readJson(const fs::path& p) { return readJsonFile(p, "test file"); }
 }  // namespace

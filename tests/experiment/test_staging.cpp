@@ -17,13 +17,6 @@ using namespace dircon::experiment;
 using namespace dircon::experiment::testing;
 
 namespace {
-std::vector<std::string> listDir(const fs::path& dir) {
-  std::vector<std::string> names;
-  if (fs::exists(dir))
-    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 /// An experiment that writes an extra file into its staging directory and
 /// then receives `sig` (as from Ctrl-C or `kill`).

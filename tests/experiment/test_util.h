@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -43,6 +44,15 @@ class ScratchDir {
  private:
   fs::path path_;
 };
+
+/// Names in `dir` (including hidden ones), sorted; empty if it does not exist.
+inline std::vector<std::string> listDir(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (fs::exists(dir))
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 /// Expects `f` to throw E whose message contains every one of `parts`.
 template <class E = InputError>

@@ -106,6 +106,10 @@ TEST(Robots, AUserDirectoryOutsideTheRepositoryRunsWithResultsInIt) {
             0)
       << err;
   const fs::path results = dir.path() / "results" / "study";  // next to the config, not the suite's results/
+  // Only the suite's own experiments/ write to the suite's results/ by default (not, say, a build directory).
+  const std::string src = DIRCON_SOURCE_DIR;
+  EXPECT_EQ(defaultResultsDir(src + "/experiments/convergence_order.yaml"), defaultResultsDir());
+  EXPECT_EQ(fs::path(defaultResultsDir(src + "/build/scratch/x.yaml")), fs::weakly_canonical(src) / "build/scratch/results");
   ASSERT_TRUE(fs::is_regular_file(results / "metrics.json")) << out;
   const json p = readJsonFile(results / "provenance.json", "provenance");
   const json arm = p.at("robots").at("./arm");
@@ -299,6 +303,7 @@ TEST(Cli, ListShowsKindsConfigsAndStoredResultsWithTheirVerdict) {
   fs::create_directories(configs);
   const fs::path cfg = dir.write("study/toy_run.yaml", toyConfig());
   dir.write("study/broken.yaml", "experiment: toy\n");
+  dir.write("study/typo.yaml", toyConfig("  amplitud: 1\n"));
   std::string out, err;
   ASSERT_EQ(cli({"run", cfg.string()}, &out, &err), 0) << err;
   const fs::path results = configs / "results";
@@ -309,7 +314,7 @@ TEST(Cli, ListShowsKindsConfigsAndStoredResultsWithTheirVerdict) {
   ASSERT_EQ(cli({"list", configs.string()}, &out, &err), 0) << err;
   for (const std::string& want : std::vector<std::string>{"experiment kinds", "  toy\n", "amplitude (positive number)", "table sweep.csv",
                                   "h [s]: knot spacing 1/N", "configs in " + configs.string(),
-                                  "toy_run.yaml: experiment toy, tiers quick, full", "broken.yaml: INVALID",
+                                  "toy_run.yaml: experiment toy, tiers quick, full", "broken.yaml: INVALID", "typo.yaml: INVALID: ", "params.amplitud: unknown key",
                                   "results in " + results.string(), "toy_run: toy, tier quick",
                                   "baseline: PASS (toy_run.quick.json: 4/4 within tolerance)",
                                   "modified tree: the config file is not tracked by git"})

@@ -17,14 +17,14 @@ cp -r "$src/examples/my_robot_project" "$project"
 cmake -S "$project" -B "$work/example-build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
       ${launcher:+-DCMAKE_CXX_COMPILER_LAUNCHER="$launcher"} > "$work/configure.log"
 cmake --build "$work/example-build" -j1
-"$work/example-build/swing_up" "$project/robot/model.yaml"
+"$work/example-build/swing_up" "$project/lab_arm/model.yaml"
 # The installed program finds its own robots and configs under share/dircon ...
 "$prefix/bin/dircon" list > "$work/list.txt"
 grep -qF "configs in $prefix/share/dircon/experiments" "$work/list.txt" || { echo "FAIL: dircon list:"; cat "$work/list.txt"; exit 1; }
 # ... and runs the project's own config on the project's own robot, results in the project.
 "$prefix/bin/dircon" run "$project/experiments/lab_convergence.yaml" --tier quick
 results="$project/experiments/results/lab_convergence"
-/usr/bin/python3 - "$results" "$project/robot" <<'PY'
+/usr/bin/python3 - "$results" "$project/lab_arm" <<'PY'
 import json, os, sys
 results, robot = sys.argv[1], sys.argv[2]
 m = json.load(open(os.path.join(results, "metrics.json")))
@@ -32,7 +32,7 @@ p = json.load(open(os.path.join(results, "provenance.json")))
 bad = []
 if not 3.5 <= m.get("lab_arm.dircon.order", 0) <= 4.5:
     bad.append(f"lab_arm.dircon.order = {m.get('lab_arm.dircon.order')} (want about 4)")
-r = p["robots"].get("../robot", {})
+r = p["robots"].get("../lab_arm", {})
 if os.path.realpath(r.get("path", "")) != os.path.realpath(robot):
     bad.append(f"provenance robot path {r.get('path')} != {robot}")
 if len(r.get("model_sha256", "")) != 64:

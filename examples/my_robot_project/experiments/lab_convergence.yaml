@@ -12,7 +12,7 @@ params:
   reference: {rtol: 1.0e-12, check_rtol: 1.0e-10, stop_at_outputs: false}
   solver: {tol: 1.0e-10, constr_viol_tol: 1.0e-10, max_iter: 300, max_cpu_time: 60.0, accept_acceptable: true}
   systems:
-    - {robot: ../robot, contacts: [], horizon: 1.0, input_amplitude: 0.2, velocity_scale: 1.0}
+    - {robot: ../lab_arm, contacts: [], horizon: 1.0, input_amplitude: 0.2, velocity_scale: 1.0}
 tiers:
   quick: {N: [8, 16]}
   full: {}
