@@ -319,6 +319,12 @@ TEST(Cli, ListShowsKindsConfigsAndStoredResultsWithTheirVerdict) {
                                   "baseline: PASS (toy_run.quick.json: 4/4 within tolerance)",
                                   "modified tree: the config file is not tracked by git"})
     EXPECT_TRUE(contains(out, want)) << "missing '" << want << "' in:\n" << out;
+  // `dircon check` says the run is not from a committed state (a note, not a failure).
+  ASSERT_EQ(cli({"check", (results / "toy_run").string(), "--baseline", (results / "baselines" / "toy_run.quick.json").string()},
+                &out, &err),
+            0)
+      << err;
+  EXPECT_TRUE(contains(out, "note: run from a modified tree: the config file is not tracked by git")) << out;
   // A changed result fails its baseline in the listing too.
   json m = readJsonFile(results / "toy_run" / "metrics.json", "m");
   m["toy.random"] = m["toy.random"].get<double>() + 1;
