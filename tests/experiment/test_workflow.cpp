@@ -12,6 +12,7 @@
 #include "experiment/baseline.h"
 #include "experiment/cli.h"
 #include "experiment/files.h"
+#include "experiment/memory_budget.h"
 #include "experiment/provenance.h"
 #include "experiment/runner.h"
 #include "test_util.h"
@@ -331,4 +332,22 @@ TEST(Cli, ListShowsKindsConfigsAndStoredResultsWithTheirVerdict) {
   std::ofstream(results / "toy_run" / "metrics.json") << m.dump();
   ASSERT_EQ(cli({"list", configs.string()}, &out, &err), 0) << err;
   EXPECT_TRUE(contains(out, "baseline: FAIL (toy_run.quick.json: 3/4")) << out;
+}
+
+// ------------------------------------------------------ memory budget ----
+
+TEST(MemoryBudget, SizesBeyondTheBoundSayHowMuchTheyWouldNeed) {
+  EXPECT_EQ(formatBytes(800), "800 B");
+  EXPECT_EQ(formatBytes(1.5 * 1024 * 1024), "1.5 MiB");
+  EXPECT_EQ(formatBytes(kMaxRunBytes), "4 GiB");
+  MemoryEstimate small;
+  small.add("table", 1000, 8);
+  EXPECT_EQ(small.excess(), "");
+  MemoryEstimate big;
+  big.add("reference", 2.0 * 2147483649.0 * 6, 8);  // counts beyond int, summed in double
+  big.add("nlp", 1e9, 16);
+  EXPECT_DOUBLE_EQ(big.bytes(), 2.0 * 2147483649.0 * 6 * 8 + 16e9);
+  const std::string why = big.excess();
+  EXPECT_TRUE(contains(why, "would need about 207 GiB (reference 192 GiB, nlp 14.9 GiB), more than the bound of 4 GiB"))
+      << why;
 }
