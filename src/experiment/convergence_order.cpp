@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/random.h"
 #include "dircon/forward_prediction.h"
 #include "experiment/convergence_analysis.h"
 #include "experiment/memory_budget.h"
@@ -167,7 +168,7 @@ System makeSystem(const Config& c, const Config& cfg, const SweepSize& sweep, st
   const double amp = c.getDouble("input_amplitude", Sign::kNonNegative);
   const double vscale = c.getDouble("velocity_scale", Sign::kNonNegative);
   const mb::Model& m = s.model;
-  std::normal_distribution<double> normal(0.0, 1.0);
+  auto normal = [](std::mt19937_64& g) { return standardNormal(g); };  // portable (common/random.h)
   // x0 = (q_home, v0) with v0 a random vector projected onto null(J(q_home)).
   s.x0 = Eigen::VectorXd::Zero(m.nx());
   s.x0.head(m.nq()) = m.q_home;
@@ -299,7 +300,7 @@ void run(const Config& cfg, RunContext& ctx) {
   std::vector<System> systems;
   for (const Config& sys_cfg : cfg.children("systems")) {
     const std::string label = sys_cfg.has("name") ? sys_cfg.getString("name") : sys_cfg.robotName(sys_cfg.getRobot("robot"));
-    const std::uint64_t sys_seed = ctx.seed() * 1000003ULL + std::hash<std::string>{}(label) % 1000003ULL;
+    const std::uint64_t sys_seed = ctx.seed() * 1000003ULL + fnv1a64(label) % 1000003ULL;
     std::mt19937_64 rng(sys_seed);
     ctx.log() << "system seed " << sys_seed << "\n";
     systems.push_back(makeSystem(sys_cfg, cfg, sweep, rng, ctx.log()));

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "common/error.h"
+#include "experiment/baseline.h"
 #include "experiment/files.h"
 #include "experiment/provenance.h"
 
@@ -18,6 +19,20 @@ namespace dircon::experiment {
 namespace fs = std::filesystem;
 
 std::string sourceDir() { return DIRCON_SOURCE_DIR; }
+
+void refuseTierReplacement(const fs::path& destination, const std::string& tier) {
+  const fs::path prov = destination / "provenance.json";
+  if (!fs::is_regular_file(prov)) return;
+  std::string stored;
+  try {
+    stored = readResults(destination).tier;
+  } catch (const std::exception&) {
+    return;  // unreadable: not a results directory we would protect
+  }
+  if (!stored.empty() && stored != tier)
+    throw InputError(destination.string() + " holds results of the '" + stored + "' tier; this '" + tier +
+                     "' run would replace them. Give --out DIR for it (or remove " + destination.string() + ")");
+}
 std::string defaultResultsDir() { return (fs::path(DIRCON_SOURCE_DIR) / "results").string(); }
 
 std::string defaultResultsDir(const std::string& config_path) {
@@ -111,7 +126,9 @@ RunSummary runExperiment(const RunOptions& opt, const Registry& registry, std::o
       << ", seed " << info.seed << (opt.seed ? " (command line)" : file.hasSeed() ? " (config)" : " (default)")
       << std::endl;
 
-  StagingDir stage(opt.out_dir ? *opt.out_dir : defaultResultsDir(opt.config_path), file.name());
+  const fs::path parent = opt.out_dir ? *opt.out_dir : defaultResultsDir(opt.config_path);
+  refuseTierReplacement(parent / file.name(), opt.tier);
+  StagingDir stage(parent, file.name());
   for (const auto& stale : stage.swept())
     out << "dircon: removed " << stale.string() << " (staging directory of a process that is gone)" << std::endl;
   RunContext ctx(info.name, info.tier, info.seed, stage.path(), out, experiment.tables);

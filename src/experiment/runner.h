@@ -59,6 +59,10 @@ struct RunSummary {
   std::size_t failures = 0;
 };
 
+/// InputError if `destination` holds results of another tier than `tier`
+/// (e.g. a quick run would replace the stored full-tier results).
+void refuseTierReplacement(const std::filesystem::path& destination, const std::string& tier);
+
 /// Loads, validates (every tier against the experiment's schema), runs and
 /// writes. InputError for a bad config; anything the experiment throws is
 /// propagated after the staging directory is removed.

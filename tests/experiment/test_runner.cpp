@@ -80,11 +80,32 @@ TEST(Runner, RerunReplacesResultsAtomically) {
   const Registry reg = toyRegistry();
   std::ostringstream out;
   const fs::path cfg = dir.write("toy_run.yaml", toyConfig());
-  runExperiment(options(dir, cfg), reg, out);
+  runExperiment(options(dir, cfg, "full"), reg, out);
   const RunSummary s = runExperiment(options(dir, cfg, "full"), reg, out);
   EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{"toy_run"});
   EXPECT_EQ(readJson(s.results_dir / "provenance.json")["tier"], "full");
   EXPECT_TRUE(readJson(s.results_dir / "metrics.json").contains("pendulum.dircon.error.N=16"));
+}
+
+TEST(Runner, AnotherTierNeverReplacesStoredResults) {
+  // A quick run into the directory of stored full-tier results is refused
+  // before anything runs; the stored results stay as they were.
+  ScratchDir dir;
+  const Registry reg = toyRegistry();
+  std::ostringstream out;
+  const fs::path cfg = dir.write("toy_run.yaml", toyConfig());
+  const RunSummary full = runExperiment(options(dir, cfg, "full"), reg, out);
+  const std::string before = readJson(full.results_dir / "provenance.json").dump();
+  try {
+    runExperiment(options(dir, cfg, "quick"), reg, out);
+    FAIL() << "a quick run replaced the full-tier results";
+  } catch (const dircon::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("'full' tier"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("--out"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(readJson(full.results_dir / "provenance.json").dump(), before);
+  EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{"toy_run"});
 }
 
 TEST(Runner, ConfigErrorsAndUnreadKeysWriteNothing) {
