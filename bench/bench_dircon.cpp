@@ -19,11 +19,11 @@ struct Fixture {
   Eigen::VectorXd z;
 };
 
-/// One stance mode, 20 knots, effort + acceleration costs, at a seeded
-/// random point near the home pose.
-Fixture& fixture(const std::string& robot) {
-  static std::map<std::string, std::unique_ptr<Fixture>> cache;
-  auto& f = cache[robot];
+/// One stance mode, `knots` knots (20 by default), effort + acceleration
+/// costs, at a seeded random point near the home pose.
+Fixture& fixture(const std::string& robot, int knots = 20) {
+  static std::map<std::pair<std::string, int>, std::unique_ptr<Fixture>> cache;
+  auto& f = cache[{robot, knots}];
   if (f) return *f;
   f = std::make_unique<Fixture>();
   f->model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/model.yaml");
@@ -34,7 +34,7 @@ Fixture& fixture(const std::string& robot) {
   } else {
     mode.contacts = {"left_toe", "left_heel"};
   }
-  mode.num_knots = 20;
+  mode.num_knots = knots;
   mode.h = 0.03;
   mode.q_nominal = f->model.q_home;
   for (const auto& c : mode.contacts) mode.friction[c] = {0.8, FrictionModel::kCone, 4};
@@ -78,6 +78,23 @@ void BM_CostGradient(benchmark::State& state, const std::string& robot) {
   }
 }
 
+/// The sparse Jacobian against the number of knots (issue: one Jacobian must
+/// cost O(N); the per-knot dynamics cache used to scan all N slots per look-up).
+/// Counter us_per_knot should stay flat.
+void BM_JacobianScaling(benchmark::State& state) {
+  const int knots = static_cast<int>(state.range(0));
+  auto& f = fixture("planar_biped", knots);
+  Eigen::VectorXd vals;
+  for (auto _ : state) {
+    f.tr->problem().jacobianValues(f.z, vals);
+    benchmark::DoNotOptimize(vals.data());
+  }
+  state.counters["knots"] = knots;
+  state.counters["us_per_knot"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * knots * 1e-6,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 /// A full solve from the home pose (standing still is feasible). Counters:
 /// total seconds, seconds in our callbacks, and their fraction.
 void BM_FullSolve(benchmark::State& state, const std::string& robot) {
@@ -103,6 +120,7 @@ BENCHMARK_CAPTURE(BM_CostGradient, planar_biped, std::string("planar_biped"))->U
 BENCHMARK_CAPTURE(BM_ConstraintValues, biped3d, std::string("biped3d"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SparseJacobian, biped3d, std::string("biped3d"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_CostGradient, biped3d, std::string("biped3d"))->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JacobianScaling)->Arg(20)->Arg(80)->Arg(320)->Arg(1280)->Arg(5120)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullSolve, planar_biped, std::string("planar_biped"))
     ->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_FullSolve, biped3d, std::string("biped3d"))->Unit(benchmark::kSecond)->Iterations(1);
