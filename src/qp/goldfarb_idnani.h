@@ -1,0 +1,101 @@
+#pragma once
+// Internal pieces of the QP solver (see solver.h for the method):
+// StandardForm, the problem with every constraint one-sided and every row
+// normalised, and GoldfarbIdnani, the dual active-set iteration for a
+// positive definite Hessian.
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "qp/problem.h"
+#include "qp/solver.h"
+#include "qp/status.h"
+
+namespace dircon::qp::detail {
+
+/// One one-sided constraint nᵀx ≥ rhs (or nᵀx = rhs when `equality`), with
+/// n = sign·(row of A_eq or C)/scale, or n = sign·e_index for a bound.
+struct Constraint {
+  enum class Kind : signed char { kEqRow, kRow, kBound };
+  Kind kind;
+  int index;     ///< row of A_eq or C, or variable
+  double sign;   ///< +1 lower side (or equality), −1 upper side
+  double rhs;    ///< normalised right-hand side
+  double scale;  ///< ‖row‖ (1 for bounds): original multiplier = sign·u/scale
+  bool equality;
+};
+
+/// The problem in the solver's form. Equalities come first in `cons`.
+struct StandardForm {
+  int n = 0;
+  Eigen::MatrixXd Ne;  ///< n×m_eq, normalised rows of A_eq as columns
+  Eigen::MatrixXd Nr;  ///< n×m_in, normalised rows of C as columns
+  std::vector<Constraint> cons;
+  int num_equalities = 0;
+  /// cons index of each side (−1 if that side is absent or the row is zero).
+  std::vector<int> row_lower, row_upper, bound_lower, bound_upper;
+  /// Non-empty if a zero row or the data alone already make the problem infeasible.
+  std::string infeasible;
+
+  /// Builds the form from a validated problem.
+  explicit StandardForm(const Problem& p, double feasibility_tol);
+
+  double dot(const Constraint& c, const Eigen::VectorXd& v) const;
+  /// d = Jᵀ n_c.
+  void jacobianTimesNormal(const Constraint& c, const Eigen::MatrixXd& J, Eigen::VectorXd& d) const;
+  /// H + ρ Σ_eq n nᵀ and g − ρ Σ_eq rhs·n over all equalities.
+  void augmentWithEqualities(double rho, Eigen::MatrixXd& H, Eigen::VectorXd& g) const;
+  /// Constraint ids of the active sides of an ActiveSet (kEquality entries are skipped).
+  std::vector<int> idsOf(const ActiveSet& warm) const;
+};
+
+/// The Goldfarb–Idnani iteration on min ½xᵀHx + gᵀx with H ≻ 0 (factored once
+/// by factor(); solve() may then be called for several g, e.g. by the
+/// proximal loop).
+class GoldfarbIdnani {
+ public:
+  GoldfarbIdnani(const StandardForm& form, const Settings& settings);
+
+  /// Cholesky of H; false if it fails or the factor is numerically singular
+  /// (min/max diagonal of L below 1e-7).
+  bool factor(const Eigen::MatrixXd& H);
+
+  /// Runs the iteration from the unconstrained minimiser, warm started with
+  /// the constraint ids `warm`. Fills x(), multipliers(), active().
+  Status solve(const Eigen::VectorXd& g, const std::vector<int>& warm, int max_iterations);
+
+  const Eigen::VectorXd& x() const { return x_; }
+  /// Multiplier of active()[j] (normalised constraint) at position j.
+  double multiplier(int j) const { return u_(j); }
+  const std::vector<int>& active() const { return active_; }
+  std::vector<int> activeInequalities() const;
+  int iterations() const { return iterations_; }
+  int warmStartChanges() const { return warm_changes_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  /// d = Jᵀn_c, z = J₂d₂, r = R⁻¹d₁; returns ‖d₂‖ (0 when n_c is dependent on the active normals).
+  double directions(const Constraint& c);
+  void add(int id, double multiplier);  ///< uses d_ from directions(); rotates it into R
+  void drop(int position);
+  /// x and u of the minimiser on the current active face (after a release).
+  void faceMinimiser(const Eigen::VectorXd& g);
+
+  const StandardForm& form_;
+  const Settings& settings_;
+  int n_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::MatrixXd H_, J0_;  ///< H and L⁻ᵀ
+  Eigen::MatrixXd J_, R_;
+  Eigen::VectorXd x_, u_, d_, z_, r_;
+  std::vector<int> active_;
+  std::vector<char> is_active_;
+  int q_ = 0;
+  double d_norm_ = 0.0;
+  int iterations_ = 0, warm_changes_ = 0;
+  std::string message_;
+};
+
+}  // namespace dircon::qp::detail

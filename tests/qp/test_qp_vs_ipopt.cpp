@@ -1,0 +1,95 @@
+// Validation of the dense QP solver against Ipopt (through the project's NLP
+// layer) on seeded random QPs: same optimum (x and objective) to 1e-8, same
+// verdict on infeasibility. The seed is printed.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "ipopt_oracle.h"
+#include "qp/solver.h"
+#include "random_qp.h"
+
+namespace dircon::qp {
+namespace {
+
+constexpr std::uint64_t kSeed = 20261216;
+using transcription::SolverStatus;
+
+struct Case {
+  const char* name;
+  testing::RandomQpOptions options;
+};
+
+void compareWithIpopt(const Case& c, int count) {
+  std::printf("%s: seeds %llu..%llu\n", c.name, static_cast<unsigned long long>(kSeed),
+              static_cast<unsigned long long>(kSeed + count - 1));
+  for (int k = 0; k < count; ++k) {
+    const auto qp = testing::randomQp(c.options, kSeed + k);
+    const Result ours = solve(qp.problem);
+    const auto ipopt = testing::solveWithIpopt(qp.problem);
+    SCOPED_TRACE(std::string(c.name) + " seed " + std::to_string(kSeed + k));
+    if (c.options.infeasible) {
+      EXPECT_EQ(ours.status, Status::kInfeasible) << ours.message;
+      EXPECT_EQ(ipopt.status, SolverStatus::kInfeasible) << ipopt.message;
+      continue;
+    }
+    ASSERT_EQ(ours.status, Status::kOptimal) << ours.message;
+    ASSERT_TRUE(transcription::isSuccess(ipopt.status)) << ipopt.message;
+    const double x_scale = 1 + qp.x_star.cwiseAbs().maxCoeff();
+    const double dx = (ours.x - ipopt.z).cwiseAbs().maxCoeff();
+    std::printf("  seed %llu: |x - x_ipopt| = %.2e, |f - f_ipopt| = %.2e, |x - x*| = %.2e, %d iterations (Ipopt %d)\n",
+                static_cast<unsigned long long>(kSeed + k), dx, std::abs(ours.objective - ipopt.cost),
+                (ours.x - qp.x_star).cwiseAbs().maxCoeff(), ours.iterations, ipopt.iterations);
+    EXPECT_LE(dx, 1e-8 * x_scale);
+    EXPECT_NEAR(ours.objective, ipopt.cost, 1e-8 * (1 + std::abs(ipopt.cost)));
+    EXPECT_LE((ours.x - qp.x_star).cwiseAbs().maxCoeff(), 1e-9 * x_scale);
+  }
+}
+
+TEST(QpVsIpopt, Feasible) {
+  testing::RandomQpOptions o;
+  o.n = 20;
+  o.m_eq = 4;
+  o.m_in = 20;
+  compareWithIpopt({"feasible", o}, 5);
+}
+
+TEST(QpVsIpopt, RedundantEqualities) {
+  testing::RandomQpOptions o;
+  o.n = 20;
+  o.m_eq = 5;
+  o.m_redundant = 3;
+  o.m_in = 15;
+  compareWithIpopt({"redundant equalities", o}, 5);
+}
+
+TEST(QpVsIpopt, Degenerate) {
+  testing::RandomQpOptions o;
+  o.n = 15;
+  o.m_eq = 2;
+  o.m_in = 15;
+  o.m_degenerate = 4;
+  o.p_weak = 0.3;
+  compareWithIpopt({"degenerate", o}, 5);
+}
+
+TEST(QpVsIpopt, ManyActiveBounds) {
+  testing::RandomQpOptions o;
+  o.n = 30;
+  o.m_eq = 3;
+  o.m_in = 5;
+  o.p_active = 0.7;
+  compareWithIpopt({"active bounds", o}, 5);
+}
+
+TEST(QpVsIpopt, Infeasible) {
+  testing::RandomQpOptions o;
+  o.n = 15;
+  o.m_eq = 2;
+  o.m_in = 15;
+  o.infeasible = true;
+  compareWithIpopt({"infeasible", o}, 5);
+}
+
+}  // namespace
+}  // namespace dircon::qp
