@@ -69,7 +69,9 @@ struct Settings {
   int max_iterations = 0;
   /// Proximal weight ε = prox_weight·max(1, λ_max(H)) for semidefinite H.
   double prox_weight = 1e-4;
-  double prox_tol = 1e-12;
+  /// Proximal rounds stop when ‖x_{k+1} − x_k‖∞ ≤ prox_tol·(1 + ‖x‖∞); the
+  /// stationarity residual of the original problem is then ε‖x_{k+1} − x_k‖.
+  double prox_tol = 1e-10;
   int max_prox_iterations = 2000;
 };
 

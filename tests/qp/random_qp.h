@@ -32,6 +32,9 @@ struct RandomQpOptions {
   /// Make it infeasible: a row that is a positive combination of active lower
   /// rows and of equalities, bounded above below what they imply (Farkas).
   bool infeasible = false;
+  /// Make it infeasible by shifting b_eq of the last redundant equality by 0.5.
+  bool inconsistent_equalities = false;
+  bool isInfeasible() const { return infeasible || (inconsistent_equalities && m_redundant > 0); }
 };
 
 struct RandomQp {
@@ -163,6 +166,7 @@ inline RandomQp randomQp(const RandomQpOptions& o, std::uint64_t seed) {
     p.c_lo(i) = -inf;
     p.c_hi(i) = bound - 0.5;
   }
+  if (o.inconsistent_equalities && o.m_redundant > 0) p.b_eq(m_eq - 1) += 0.5;
   out.f_star = p.objective(x);
   return out;
 }

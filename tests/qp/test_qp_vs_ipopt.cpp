@@ -1,6 +1,12 @@
 // Validation of the dense QP solver against Ipopt (through the project's NLP
 // layer) on seeded random QPs: same optimum (x and objective) to 1e-8, same
 // verdict on infeasibility. The seed is printed.
+//
+// Weakly active constraints (active with a zero multiplier: the degenerate
+// case) are the exception for x: an interior-point method approaches them
+// only like √μ, so Ipopt's x is good to ~1e-6 there while its objective is
+// still good to 1e-11. There x is compared with the known optimum x* of the
+// generator (to 1e-9) and with Ipopt to 1e-5; the objective to 1e-8.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -18,6 +24,7 @@ using transcription::SolverStatus;
 struct Case {
   const char* name;
   testing::RandomQpOptions options;
+  double x_tol_ipopt = 1e-8;  ///< |x − x_ipopt|∞ / (1 + |x*|∞)
 };
 
 void compareWithIpopt(const Case& c, int count) {
@@ -28,7 +35,7 @@ void compareWithIpopt(const Case& c, int count) {
     const Result ours = solve(qp.problem);
     const auto ipopt = testing::solveWithIpopt(qp.problem);
     SCOPED_TRACE(std::string(c.name) + " seed " + std::to_string(kSeed + k));
-    if (c.options.infeasible) {
+    if (c.options.isInfeasible()) {
       EXPECT_EQ(ours.status, Status::kInfeasible) << ours.message;
       EXPECT_EQ(ipopt.status, SolverStatus::kInfeasible) << ipopt.message;
       continue;
@@ -40,7 +47,7 @@ void compareWithIpopt(const Case& c, int count) {
     std::printf("  seed %llu: |x - x_ipopt| = %.2e, |f - f_ipopt| = %.2e, |x - x*| = %.2e, %d iterations (Ipopt %d)\n",
                 static_cast<unsigned long long>(kSeed + k), dx, std::abs(ours.objective - ipopt.cost),
                 (ours.x - qp.x_star).cwiseAbs().maxCoeff(), ours.iterations, ipopt.iterations);
-    EXPECT_LE(dx, 1e-8 * x_scale);
+    EXPECT_LE(dx, c.x_tol_ipopt * x_scale);
     EXPECT_NEAR(ours.objective, ipopt.cost, 1e-8 * (1 + std::abs(ipopt.cost)));
     EXPECT_LE((ours.x - qp.x_star).cwiseAbs().maxCoeff(), 1e-9 * x_scale);
   }
@@ -51,6 +58,7 @@ TEST(QpVsIpopt, Feasible) {
   o.n = 20;
   o.m_eq = 4;
   o.m_in = 20;
+  o.p_weak = 0.0;
   compareWithIpopt({"feasible", o}, 5);
 }
 
@@ -60,6 +68,7 @@ TEST(QpVsIpopt, RedundantEqualities) {
   o.m_eq = 5;
   o.m_redundant = 3;
   o.m_in = 15;
+  o.p_weak = 0.0;
   compareWithIpopt({"redundant equalities", o}, 5);
 }
 
@@ -70,7 +79,7 @@ TEST(QpVsIpopt, Degenerate) {
   o.m_in = 15;
   o.m_degenerate = 4;
   o.p_weak = 0.3;
-  compareWithIpopt({"degenerate", o}, 5);
+  compareWithIpopt({"degenerate", o, 1e-5}, 5);
 }
 
 TEST(QpVsIpopt, ManyActiveBounds) {
@@ -79,7 +88,20 @@ TEST(QpVsIpopt, ManyActiveBounds) {
   o.m_eq = 3;
   o.m_in = 5;
   o.p_active = 0.7;
+  o.p_weak = 0.0;
   compareWithIpopt({"active bounds", o}, 5);
+}
+
+TEST(QpVsIpopt, SemidefiniteHessian) {
+  // rank(H) = 12 of 20 with 3 equalities: H + ρA_eqᵀA_eq is still singular,
+  // so this runs the proximal-point path.
+  testing::RandomQpOptions o;
+  o.n = 20;
+  o.h_rank = 12;
+  o.m_eq = 3;
+  o.m_in = 20;
+  o.p_weak = 0.0;
+  compareWithIpopt({"semidefinite H", o}, 5);
 }
 
 TEST(QpVsIpopt, Infeasible) {
@@ -89,6 +111,16 @@ TEST(QpVsIpopt, Infeasible) {
   o.m_in = 15;
   o.infeasible = true;
   compareWithIpopt({"infeasible", o}, 5);
+}
+
+TEST(QpVsIpopt, InconsistentRedundantEqualities) {
+  testing::RandomQpOptions o;
+  o.n = 15;
+  o.m_eq = 4;
+  o.m_redundant = 2;
+  o.m_in = 10;
+  o.inconsistent_equalities = true;
+  compareWithIpopt({"inconsistent redundant equalities", o}, 3);
 }
 
 }  // namespace
