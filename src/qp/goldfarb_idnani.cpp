@@ -1,9 +1,11 @@
 #include "qp/goldfarb_idnani.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
+#include <Eigen/Householder>
 #include <Eigen/Jacobi>
 
 namespace dircon::qp::detail {
@@ -29,7 +31,8 @@ std::string describe(const Constraint& c) {
 
 // ---------------------------------------------------------------- StandardForm
 
-StandardForm::StandardForm(const Problem& p, double tol) : n(p.numVariables()) {
+void StandardForm::assign(const Problem& p, double tol) {
+  n = p.numVariables();
   const int m_eq = p.numEqualities(), m_in = p.numInequalities();
   Ne.resize(n, m_eq);
   Nr.resize(n, m_in);
@@ -37,7 +40,10 @@ StandardForm::StandardForm(const Problem& p, double tol) : n(p.numVariables()) {
   row_upper.assign(m_in, -1);
   bound_lower.assign(p.hasBounds() ? n : 0, -1);
   bound_upper.assign(p.hasBounds() ? n : 0, -1);
-  std::vector<Constraint> ineq;
+  cons.clear();
+  infeasible.clear();
+  ineq_.clear();
+  std::vector<Constraint>& ineq = ineq_;
   auto push = [&](Constraint c, std::vector<int>* lower_id, std::vector<int>* upper_id) {
     auto& list = c.equality ? cons : ineq;
     list.push_back(c);
@@ -154,22 +160,26 @@ std::vector<int> StandardForm::idsOf(const ActiveSet& warm) const {
 
 // ---------------------------------------------------------------- GoldfarbIdnani
 
-GoldfarbIdnani::GoldfarbIdnani(const StandardForm& form, const Settings& settings)
-    : form_(form), settings_(settings), n_(form.n) {}
+void GoldfarbIdnani::bind(const StandardForm& form, const Settings& settings) {
+  form_ = &form;
+  settings_ = &settings;
+  n_ = form.n;
+}
 
 bool GoldfarbIdnani::factor(const Eigen::MatrixXd& H) {
   llt_.compute(H);
   if (llt_.info() != Eigen::Success) return false;
-  const Eigen::VectorXd diag = llt_.matrixLLT().diagonal();
+  const auto diag = llt_.matrixLLT().diagonal();
   if (!(diag.minCoeff() > 1e-7 * diag.maxCoeff())) return false;
-  H_ = H;
-  // J₀ = L⁻ᵀ: solve Lᵀ J₀ = I.
-  J0_ = llt_.matrixU().solve(Eigen::MatrixXd::Identity(n_, n_));
+  H_ = &H;
+  // J₀ = L⁻ᵀ: solve Lᵀ J₀ = I in place.
+  J0_.setIdentity(n_, n_);
+  llt_.matrixU().solveInPlace(J0_);
   return true;
 }
 
 double GoldfarbIdnani::directions(const Constraint& c) {
-  form_.jacobianTimesNormal(c, J_, d_);
+  form_->jacobianTimesNormal(c, J_, d_);
   const int m = n_ - q_;
   z_.noalias() = J_.rightCols(m) * d_.tail(m);
   r_ = R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solve(d_.head(q_));
@@ -178,14 +188,18 @@ double GoldfarbIdnani::directions(const Constraint& c) {
 }
 
 void GoldfarbIdnani::add(int id, double multiplier) {
-  Eigen::JacobiRotation<double> G;
-  for (int j = n_ - 1; j > q_; --j) {
-    if (d_(j) == 0.0) continue;
-    double rr;
-    G.makeGivens(d_(j - 1), d_(j), &rr);
-    d_(j - 1) = rr;
-    d_(j) = 0.0;
-    J_.applyOnTheRight(j - 1, j, G);
+  // One Householder reflection P (m×m, m = n − q) with P d₂ = β e₁; then
+  // J₂ ← J₂P keeps JᵀHJ = I and makes J₂ᵀn_p = β e₁, the new column of R.
+  const int m = n_ - q_;
+  if (m > 1) {
+    double tau, beta;
+    Eigen::VectorXd& essential = householder_essential_;
+    essential.resize(m - 1);
+    d_.tail(m).makeHouseholder(essential, tau, beta);
+    householder_workspace_.resize(n_);
+    J_.rightCols(m).applyHouseholderOnTheRight(essential, tau, householder_workspace_.data());
+    d_(q_) = beta;
+    d_.tail(m - 1).setZero();
   }
   R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
   u_(q_) = multiplier;
@@ -217,27 +231,27 @@ void GoldfarbIdnani::drop(int l) {
 void GoldfarbIdnani::faceMinimiser(const Eigen::VectorXd& g) {
   // x = J₁R⁻ᵀb_A − J₂J₂ᵀg,  u = R⁻¹J₁ᵀ(Hx + g).
   Eigen::VectorXd b(q_);
-  for (int j = 0; j < q_; ++j) b(j) = form_.cons[active_[j]].rhs;
+  for (int j = 0; j < q_; ++j) b(j) = form_->cons[active_[j]].rhs;
   const auto R = R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>();
   const int m = n_ - q_;
   const Eigen::VectorXd a = R.transpose().solve(b);
   x_.noalias() = J_.leftCols(q_) * a;
   x_.noalias() -= J_.rightCols(m) * (J_.rightCols(m).transpose() * g);
   Eigen::VectorXd grad = g;
-  grad.noalias() += H_ * x_;
+  grad.noalias() += *H_ * x_;
   u_.head(q_) = R.solve(J_.leftCols(q_).transpose() * grad);
 }
 
 std::vector<int> GoldfarbIdnani::activeInequalities() const {
   std::vector<int> ids;
   for (int id : active_)
-    if (!form_.cons[id].equality) ids.push_back(id);
+    if (!form_->cons[id].equality) ids.push_back(id);
   return ids;
 }
 
 Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& warm, int max_iterations) {
-  const auto& cons = form_.cons;
-  const double ftol = settings_.feasibility_tol, dtol = settings_.dependency_tol;
+  const auto& cons = form_->cons;
+  const double ftol = settings_->feasibility_tol, dtol = settings_->dependency_tol;
   J_ = J0_;
   R_.setZero(n_, n_);
   u_.setZero(n_);
@@ -254,16 +268,16 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
     const Constraint& c = cons[id];
     const double d2 = directions(c);
     if (!(d2 > dtol * d_norm_)) return false;
-    const double t = -(form_.dot(c, x_) - c.rhs) / (d2 * d2);
+    const double t = -(form_->dot(c, x_) - c.rhs) / (d2 * d2);
     x_ += t * z_;
     u_.head(q_) -= t * r_;
     add(id, t);
     return true;
   };
-  for (int id = 0; id < form_.num_equalities; ++id) {
+  for (int id = 0; id < form_->num_equalities; ++id) {
     if (addAsEquality(id)) continue;
     const Constraint& c = cons[id];
-    const double residual = form_.dot(c, x_) - c.rhs;
+    const double residual = form_->dot(c, x_) - c.rhs;
     if (std::abs(residual) > ftol * (1 + std::abs(c.rhs))) {
       std::ostringstream os;
       os << "the equalities are inconsistent: " << describe(c)
@@ -273,7 +287,7 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
     }
   }
   for (int id : warm) {
-    if (id < form_.num_equalities || id >= static_cast<int>(cons.size()) || is_active_[id]) continue;
+    if (id < form_->num_equalities || id >= static_cast<int>(cons.size()) || is_active_[id]) continue;
     if (addAsEquality(id)) ++warm_changes_;
   }
   // Release warm-start constraints with negative multipliers, most negative first.
@@ -289,16 +303,16 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
   }
 
   // 2. Main loop: add the most violated inequality until none is violated.
-  const int m_in = static_cast<int>(form_.Nr.cols());
-  Eigen::VectorXd Nr_x(m_in);
+  const int m_in = static_cast<int>(form_->Nr.cols());
+  Nr_x_.resize(m_in);
   for (;;) {
-    Nr_x.noalias() = form_.Nr.transpose() * x_;
+    Nr_x_.noalias() = form_->Nr.transpose() * x_;
     int p = -1;
     double most_violated = 0.0;
-    for (int id = form_.num_equalities; id < static_cast<int>(cons.size()); ++id) {
+    for (int id = form_->num_equalities; id < static_cast<int>(cons.size()); ++id) {
       if (is_active_[id]) continue;
       const Constraint& c = cons[id];
-      const double nx = c.kind == Constraint::Kind::kRow ? c.sign * Nr_x(c.index) : c.sign * x_(c.index);
+      const double nx = c.kind == Constraint::Kind::kRow ? c.sign * Nr_x_(c.index) : c.sign * x_(c.index);
       const double s = nx - c.rhs;
       if (s < -ftol * (1 + std::abs(c.rhs)) && s < most_violated) {
         most_violated = s;
@@ -321,7 +335,7 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
       const double r_tol = 1e-14 * std::max(1.0, q_ > 0 ? r_.cwiseAbs().maxCoeff() : 0.0);
       for (int j = 0; j < q_; ++j) {
         if (cons[active_[j]].equality || !(r_(j) > r_tol)) continue;
-        const double t = u_(j) / r_(j);
+        const double t = std::max(0.0, u_(j)) / r_(j);  // u_j ≥ 0 up to round-off
         if (t < t1) {
           t1 = t;
           l = j;
@@ -342,7 +356,7 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
         ++iterations_;
         continue;
       }
-      const double s = form_.dot(cp, x_) - cp.rhs;
+      const double s = form_->dot(cp, x_) - cp.rhs;
       const double t2 = -s / (d2 * d2);
       const double t = std::min(t1, t2);
       x_ += t * z_;

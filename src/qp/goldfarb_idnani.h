@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Householder>
 #include <Eigen/Core>
 
 #include "qp/problem.h"
@@ -39,8 +40,8 @@ struct StandardForm {
   /// Non-empty if a zero row or the data alone already make the problem infeasible.
   std::string infeasible;
 
-  /// Builds the form from a validated problem.
-  explicit StandardForm(const Problem& p, double feasibility_tol);
+  /// Builds the form from a validated problem (reusing this object's storage).
+  void assign(const Problem& p, double feasibility_tol);
 
   double dot(const Constraint& c, const Eigen::VectorXd& v) const;
   /// d = Jᵀ n_c.
@@ -49,17 +50,22 @@ struct StandardForm {
   void augmentWithEqualities(double rho, Eigen::MatrixXd& H, Eigen::VectorXd& g) const;
   /// Constraint ids of the active sides of an ActiveSet (kEquality entries are skipped).
   std::vector<int> idsOf(const ActiveSet& warm) const;
+
+ private:
+  std::vector<Constraint> ineq_;  ///< scratch of assign()
 };
 
 /// The Goldfarb–Idnani iteration on min ½xᵀHx + gᵀx with H ≻ 0 (factored once
 /// by factor(); solve() may then be called for several g, e.g. by the
-/// proximal loop).
+/// proximal loop). The object is reusable scratch: its matrices keep their
+/// storage from one problem to the next of the same size.
 class GoldfarbIdnani {
  public:
-  GoldfarbIdnani(const StandardForm& form, const Settings& settings);
+  /// The form and settings must outlive the following factor() / solve() calls.
+  void bind(const StandardForm& form, const Settings& settings);
 
   /// Cholesky of H; false if it fails or the factor is numerically singular
-  /// (min/max diagonal of L below 1e-7).
+  /// (min/max diagonal of L below 1e-7). H must outlive the solve() calls.
   bool factor(const Eigen::MatrixXd& H);
 
   /// Runs the iteration from the unconstrained minimiser, warm started with
@@ -83,13 +89,15 @@ class GoldfarbIdnani {
   /// x and u of the minimiser on the current active face (after a release).
   void faceMinimiser(const Eigen::VectorXd& g);
 
-  const StandardForm& form_;
-  const Settings& settings_;
-  int n_;
+  const StandardForm* form_ = nullptr;
+  const Settings* settings_ = nullptr;
+  int n_ = 0;
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::MatrixXd H_, J0_;  ///< H and L⁻ᵀ
+  const Eigen::MatrixXd* H_ = nullptr;
+  Eigen::MatrixXd J0_;  ///< L⁻ᵀ
   Eigen::MatrixXd J_, R_;
-  Eigen::VectorXd x_, u_, d_, z_, r_;
+  Eigen::VectorXd x_, u_, d_, z_, r_, Nr_x_;
+  Eigen::VectorXd householder_essential_, householder_workspace_;
   std::vector<int> active_;
   std::vector<char> is_active_;
   int q_ = 0;

@@ -34,8 +34,9 @@ using detail::StandardForm;
 
 /// Smallest and largest eigenvalue estimates of a symmetric H: LDLᵀ with
 /// diagonal pivoting (exact inertia when it succeeds), else the eigensolver.
-void eigenRange(const Eigen::MatrixXd& H, double& lambda_min, double& lambda_max) {
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+void eigenRange(const Eigen::MatrixXd& H, Eigen::LDLT<Eigen::MatrixXd>& ldlt, double& lambda_min,
+                double& lambda_max) {
+  ldlt.compute(H);
   if (ldlt.info() == Eigen::Success) {
     lambda_min = ldlt.vectorD().minCoeff();
     lambda_max = ldlt.vectorD().cwiseAbs().maxCoeff();
@@ -97,7 +98,25 @@ void fillSolution(const Problem& p, const StandardForm& form, const GoldfarbIdna
 
 }  // namespace
 
+struct Workspace::Impl {
+  StandardForm form;
+  GoldfarbIdnani gi;
+  Eigen::MatrixXd H_aug, H_prox;
+  Eigen::VectorXd g_aug, g_k, x_k, step;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+};
+
+Workspace::Workspace() : impl_(std::make_unique<Impl>()) {}
+Workspace::~Workspace() = default;
+Workspace::Workspace(Workspace&&) noexcept = default;
+Workspace& Workspace::operator=(Workspace&&) noexcept = default;
+
 Result solve(const Problem& p, const Settings& settings, const ActiveSet* warm) {
+  Workspace ws;
+  return solve(p, settings, warm, ws);
+}
+
+Result solve(const Problem& p, const Settings& settings, const ActiveSet* warm, Workspace& ws) {
   Result out;
   if (std::string m = validate(p); !m.empty()) {
     out.status = Status::kInvalidInput;
@@ -111,7 +130,9 @@ Result solve(const Problem& p, const Settings& settings, const ActiveSet* warm) 
       return out;
     }
   }
-  const StandardForm form(p, settings.feasibility_tol);
+  Workspace::Impl& w = *ws.impl_;
+  StandardForm& form = w.form;
+  form.assign(p, settings.feasibility_tol);
   if (!form.infeasible.empty()) {
     out.status = Status::kInfeasible;
     out.message = form.infeasible;
@@ -122,7 +143,8 @@ Result solve(const Problem& p, const Settings& settings, const ActiveSet* warm) 
       settings.max_iterations > 0 ? settings.max_iterations : 10 * (n + static_cast<int>(form.cons.size())) + 100;
   const std::vector<int> warm_ids = warm ? form.idsOf(*warm) : std::vector<int>{};
 
-  GoldfarbIdnani gi(form, settings);
+  GoldfarbIdnani& gi = w.gi;
+  gi.bind(form, settings);
   auto finish = [&](Status s, int prox_rounds) {
     out.status = s;
     out.iterations += gi.iterations();
@@ -141,7 +163,7 @@ Result solve(const Problem& p, const Settings& settings, const ActiveSet* warm) 
 
   // Semidefinite or indefinite H.
   double lambda_min = 0.0, lambda_max = 0.0;
-  eigenRange(p.H, lambda_min, lambda_max);
+  eigenRange(p.H, w.ldlt, lambda_min, lambda_max);
   if (lambda_min < -settings.nonconvex_tol * std::max(lambda_max, std::numeric_limits<double>::min())) {
     std::ostringstream os;
     os << "H is not positive semidefinite: smallest eigenvalue " << lambda_min << " (largest |eigenvalue| "
@@ -152,14 +174,17 @@ Result solve(const Problem& p, const Settings& settings, const ActiveSet* warm) 
   }
   // H + ρ Σ n nᵀ over the equalities: same minimisers on the feasible set.
   const double rho = std::max(1.0, lambda_max);
-  Eigen::MatrixXd H_aug = p.H;
-  Eigen::VectorXd g_aug = p.g;
+  Eigen::MatrixXd& H_aug = w.H_aug;
+  Eigen::VectorXd& g_aug = w.g_aug;
+  H_aug = p.H;
+  g_aug = p.g;
   form.augmentWithEqualities(rho, H_aug, g_aug);
   if (form.num_equalities > 0 && gi.factor(H_aug)) return finish(gi.solve(g_aug, warm_ids, max_iterations), 0);
 
   // Proximal point: x_{k+1} = argmin f + (ε/2)‖x − x_k‖², warm started.
   const double eps = settings.prox_weight * std::max(1.0, H_aug.diagonal().maxCoeff());
-  Eigen::MatrixXd H_prox = H_aug;
+  Eigen::MatrixXd& H_prox = w.H_prox;
+  H_prox = H_aug;
   H_prox.diagonal().array() += eps;
   if (!gi.factor(H_prox)) {
     out.status = Status::kNumericalError;
@@ -167,12 +192,15 @@ Result solve(const Problem& p, const Settings& settings, const ActiveSet* warm) 
     return out;
   }
   const double h_scale = std::max(1.0, lambda_max);
-  Eigen::VectorXd x_k = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd& x_k = w.x_k;
+  Eigen::VectorXd& step = w.step;
+  x_k.setZero(n);
   std::vector<int> ids = warm_ids;
   for (int k = 1; k <= settings.max_prox_iterations; ++k) {
-    const Status s = gi.solve(g_aug - eps * x_k, ids, max_iterations);
+    w.g_k = g_aug - eps * x_k;
+    const Status s = gi.solve(w.g_k, ids, max_iterations);
     if (s != Status::kOptimal) return finish(s, k);
-    const Eigen::VectorXd step = gi.x() - x_k;
+    step = gi.x() - x_k;
     x_k = gi.x();
     ids = gi.activeInequalities();
     if (step.cwiseAbs().maxCoeff() <= settings.prox_tol * (1.0 + x_k.cwiseAbs().maxCoeff()))

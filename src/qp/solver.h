@@ -90,9 +90,28 @@ struct Result {
   double max_violation = 0.0;  ///< Problem::maxViolation(x), unscaled
 };
 
+/// Mutable scratch of the solver (factorisations, J, R, the standard form),
+/// kept from one solve to the next so that a control loop solving QPs of one
+/// size does not allocate (Model / Data style: one Workspace per thread or
+/// per controller; solves on different workspaces may run in parallel).
+class Workspace {
+ public:
+  Workspace();
+  ~Workspace();
+  Workspace(Workspace&&) noexcept;
+  Workspace& operator=(Workspace&&) noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  friend Result solve(const Problem&, const Settings&, const ActiveSet*, Workspace&);
+};
+
 /// Solves the QP. Never throws on bad input or solver failure: the status
 /// and message say it. `warm` (may be null) is the active set of a previous,
 /// similar problem; entries that are dependent or not satisfiable are dropped.
+Result solve(const Problem& problem, const Settings& settings, const ActiveSet* warm, Workspace& workspace);
+/// The same with a temporary Workspace (allocates its matrices on every call).
 Result solve(const Problem& problem, const Settings& settings = {}, const ActiveSet* warm = nullptr);
 
 }  // namespace dircon::qp

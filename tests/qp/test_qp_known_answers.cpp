@@ -316,6 +316,29 @@ TEST(QpWarmStart, WrongGuessStillOptimal) {
   EXPECT_LE((warm.x - cold.x).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+TEST(QpWorkspace, ReuseAcrossSizesAndPaths) {
+  // One workspace through problems of different sizes and both Hessian paths
+  // gives bit-for-bit the answers of fresh workspaces.
+  std::printf("QpWorkspace seed %llu\n", static_cast<unsigned long long>(kSeed));
+  std::vector<Problem> problems;
+  for (int k = 0; k < 4; ++k) {
+    testing::RandomQpOptions o;
+    o.n = k % 2 == 0 ? 30 : 12;
+    o.h_rank = k == 3 ? 6 : -1;
+    problems.push_back(testing::randomQp(o, kSeed + 500 + k).problem);
+  }
+  Workspace ws;
+  for (int round = 0; round < 2; ++round)
+    for (const Problem& p : problems) {
+      const Result fresh = solve(p);
+      const Result reused = solve(p, {}, nullptr, ws);
+      ASSERT_EQ(fresh.status, Status::kOptimal) << fresh.message;
+      ASSERT_EQ(reused.status, Status::kOptimal) << reused.message;
+      EXPECT_EQ((fresh.x - reused.x).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ(fresh.iterations, reused.iterations);
+    }
+}
+
 TEST(QpLimits, MaxIterations) {
   testing::RandomQpOptions o;
   o.n = 30;
