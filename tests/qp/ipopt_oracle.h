@@ -1,11 +1,12 @@
 #pragma once
 // The independent oracle for the QP tests and benchmark: the same QP as a
-// dircon::transcription::Problem (one quadratic cost term, one linear term
-// per constraint group) solved by the project's Ipopt adapter. The adapter
+// dircon::transcription::Problem (one quadratic cost term, one
+// transcription::LinearTerm per constraint group) solved by the project's Ipopt adapter. The adapter
 // offers only Ipopt's limited-memory Hessian, so Ipopt does not see H
 // directly; tolerances are tightened to make its optimum good to ~1e-10.
 #include <memory>
 
+#include "dircon/costs.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/problem.h"
 #include "qp/problem.h"
@@ -31,22 +32,6 @@ class QuadraticCostTerm : public transcription::Term {
   Eigen::VectorXd g_;
 };
 
-/// M x as a constraint term.
-class LinearTerm : public transcription::Term {
- public:
-  explicit LinearTerm(Eigen::MatrixXd M) : M_(std::move(M)) {}
-  std::string name() const override { return "qp_linear"; }
-  int rows() const override { return static_cast<int>(M_.rows()); }
-  int vars() const override { return static_cast<int>(M_.cols()); }
-  void evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override {
-    value = M_ * x;
-    if (jac) *jac = M_;
-  }
-
- private:
-  Eigen::MatrixXd M_;
-};
-
 inline transcription::Problem toNlp(const Problem& qp) {
   const int n = qp.numVariables();
   const double inf = std::numeric_limits<double>::infinity();
@@ -65,8 +50,8 @@ inline transcription::Problem toNlp(const Problem& qp) {
   for (int i = 0; i < n; ++i) vars[i] = i;
   nlp.addCost(std::make_shared<QuadraticCostTerm>(qp.H, qp.g), vars, "qp_cost");
   if (qp.numEqualities() > 0)
-    nlp.addConstraint(std::make_shared<LinearTerm>(qp.A_eq), vars, qp.b_eq, qp.b_eq, "A_eq");
-  if (qp.numInequalities() > 0) nlp.addConstraint(std::make_shared<LinearTerm>(qp.C), vars, qp.c_lo, qp.c_hi, "C");
+    nlp.addConstraint(std::make_shared<transcription::LinearTerm>(qp.A_eq, "A_eq"), vars, qp.b_eq, qp.b_eq, "A_eq");
+  if (qp.numInequalities() > 0) nlp.addConstraint(std::make_shared<transcription::LinearTerm>(qp.C, "C"), vars, qp.c_lo, qp.c_hi, "C");
   return nlp;
 }
 

@@ -24,6 +24,17 @@ Problem twoVariables(const Eigen::Matrix2d& H, const Eigen::Vector2d& g) {
   return p;
 }
 
+void setRows(Problem& p, const Eigen::MatrixXd& C, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  p.C = C;
+  p.c_lo = lo;
+  p.c_hi = hi;
+}
+
+void setBounds(Problem& p, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  p.x_lo = lo;
+  p.x_hi = hi;
+}
+
 void expectOptimal(const Result& r, const Eigen::VectorXd& x, double f, double tol = 1e-12) {
   ASSERT_EQ(r.status, Status::kOptimal) << r.message;
   EXPECT_LE((r.x - x).cwiseAbs().maxCoeff(), tol) << "x = " << r.x.transpose() << ", expected " << x.transpose();
@@ -77,8 +88,7 @@ TEST(QpKnownAnswers, EqualityConstrained) {
 TEST(QpKnownAnswers, ActiveUpperBounds) {
   // min ½‖x − (2, 2)‖² with x ≤ 1: x = (1, 1), w = Hx + g = (−1, −1).
   Problem p = twoVariables(Eigen::Matrix2d::Identity(), Eigen::Vector2d(-2, -2));
-  p.x_lo = Eigen::Vector2d::Constant(-kInf);
-  p.x_hi = Eigen::Vector2d::Constant(1.0);
+  setBounds(p, Eigen::Vector2d::Constant(-kInf), Eigen::Vector2d::Constant(1.0));
   const Result r = solve(p);
   expectOptimal(r, Eigen::Vector2d(1, 1), -3.0);
   EXPECT_NEAR(r.w(0), -1.0, 1e-12);
@@ -90,9 +100,7 @@ TEST(QpKnownAnswers, ActiveUpperBounds) {
 TEST(QpKnownAnswers, TwoSidedRowBothSides) {
   // min ½‖x‖² with 2 ≤ x1 + x2 ≤ 3: lower side active, x = (1, 1), z = 1.
   Problem p = twoVariables(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero());
-  p.C = Eigen::RowVector2d(1, 1);
-  p.c_lo = Eigen::VectorXd::Constant(1, 2.0);
-  p.c_hi = Eigen::VectorXd::Constant(1, 3.0);
+  setRows(p, Eigen::RowVector2d(1, 1), Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Constant(1, 3.0));
   Result r = solve(p);
   expectOptimal(r, Eigen::Vector2d(1, 1), 1.0);
   EXPECT_NEAR(r.z(0), 1.0, 1e-12);
@@ -132,8 +140,7 @@ TEST(QpKnownAnswers, InfeasibleBoxAndEquality) {
   Problem p = twoVariables(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero());
   p.A_eq = Eigen::RowVector2d(1, 1);
   p.b_eq = Eigen::VectorXd::Constant(1, 3.0);
-  p.x_lo = Eigen::Vector2d::Zero();
-  p.x_hi = Eigen::Vector2d::Ones();
+  setBounds(p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
   const Result r = solve(p);
   EXPECT_EQ(r.status, Status::kInfeasible) << r.message;
   EXPECT_FALSE(r.message.empty());
@@ -141,9 +148,7 @@ TEST(QpKnownAnswers, InfeasibleBoxAndEquality) {
 
 TEST(QpKnownAnswers, ZeroRowInconsistent) {
   Problem p = twoVariables(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero());
-  p.C = Eigen::RowVector2d(0, 0);
-  p.c_lo = Eigen::VectorXd::Constant(1, 1.0);
-  p.c_hi = Eigen::VectorXd::Constant(1, kInf);
+  setRows(p, Eigen::RowVector2d(0, 0), Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, kInf));
   const Result r = solve(p);
   EXPECT_EQ(r.status, Status::kInfeasible);
   EXPECT_NE(r.message.find("row 0 of C is zero"), std::string::npos) << r.message;
@@ -157,8 +162,7 @@ TEST(QpKnownAnswers, DegenerateVertex) {
   p.C << 1, 1, 1, -1;
   p.c_lo = Eigen::Vector2d::Zero();
   p.c_hi = Eigen::Vector2d::Constant(kInf);
-  p.x_lo = Eigen::Vector2d::Zero();
-  p.x_hi = Eigen::Vector2d::Constant(kInf);
+  setBounds(p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Constant(kInf));
   const Result r = solve(p);
   expectOptimal(r, Eigen::Vector2d::Zero(), 0.0);
   expectKkt(p, r, 1e-12);
@@ -167,11 +171,8 @@ TEST(QpKnownAnswers, DegenerateVertex) {
 TEST(QpKnownAnswers, LinearProgramByProximalPoint) {
   // H = 0: min −x1 − 2x2 with 0 ≤ x ≤ 1 and x1 + x2 ≤ 1.5: x = (0.5, 1), f = −2.5.
   Problem p = twoVariables(Eigen::Matrix2d::Zero(), Eigen::Vector2d(-1, -2));
-  p.C = Eigen::RowVector2d(1, 1);
-  p.c_lo = Eigen::VectorXd::Constant(1, -kInf);
-  p.c_hi = Eigen::VectorXd::Constant(1, 1.5);
-  p.x_lo = Eigen::Vector2d::Zero();
-  p.x_hi = Eigen::Vector2d::Ones();
+  setRows(p, Eigen::RowVector2d(1, 1), Eigen::VectorXd::Constant(1, -kInf), Eigen::VectorXd::Constant(1, 1.5));
+  setBounds(p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
   const Result r = solve(p);
   expectOptimal(r, Eigen::Vector2d(0.5, 1.0), -2.5, 1e-10);
   EXPECT_GT(r.prox_iterations, 0);
@@ -191,11 +192,8 @@ TEST(QpKnownAnswers, SemidefiniteMadeDefiniteByEquality) {
 TEST(QpKnownAnswers, SemidefiniteNonUniqueMinimiser) {
   // H = 0, min −x1 − x2 with x ≥ 0 and x1 + x2 ≤ 1: f* = −1 on a whole edge.
   Problem p = twoVariables(Eigen::Matrix2d::Zero(), Eigen::Vector2d(-1, -1));
-  p.C = Eigen::RowVector2d(1, 1);
-  p.c_lo = Eigen::VectorXd::Constant(1, -kInf);
-  p.c_hi = Eigen::VectorXd::Constant(1, 1.0);
-  p.x_lo = Eigen::Vector2d::Zero();
-  p.x_hi = Eigen::Vector2d::Constant(kInf);
+  setRows(p, Eigen::RowVector2d(1, 1), Eigen::VectorXd::Constant(1, -kInf), Eigen::VectorXd::Constant(1, 1.0));
+  setBounds(p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Constant(kInf));
   const Result r = solve(p);
   ASSERT_EQ(r.status, Status::kOptimal) << r.message;
   EXPECT_NEAR(r.objective, -1.0, 1e-10);
@@ -205,8 +203,7 @@ TEST(QpKnownAnswers, SemidefiniteNonUniqueMinimiser) {
 TEST(QpKnownAnswers, Unbounded) {
   // min ½x1² − x2 with x1 ≥ 0 only: x2 → ∞.
   Problem p = twoVariables(Eigen::Vector2d(1, 0).asDiagonal(), Eigen::Vector2d(0, -1));
-  p.x_lo = Eigen::Vector2d(0, -kInf);
-  p.x_hi = Eigen::Vector2d::Constant(kInf);
+  setBounds(p, Eigen::Vector2d(0, -kInf), Eigen::Vector2d::Constant(kInf));
   const Result r = solve(p);
   EXPECT_EQ(r.status, Status::kUnbounded) << r.message;
   // Bounded once x2 ≤ 3: x = (0, 3).

@@ -53,72 +53,54 @@ void compareWithIpopt(const Case& c, int count) {
   }
 }
 
-TEST(QpVsIpopt, Feasible) {
+/// n variables, m_eq equalities, m_in rows, bounds, no weakly active constraint.
+testing::RandomQpOptions options(int n, int m_eq, int m_in) {
   testing::RandomQpOptions o;
-  o.n = 20;
-  o.m_eq = 4;
-  o.m_in = 20;
+  o.n = n;
+  o.m_eq = m_eq;
+  o.m_in = m_in;
   o.p_weak = 0.0;
-  compareWithIpopt({"feasible", o}, 5);
+  return o;
 }
 
+TEST(QpVsIpopt, Feasible) { compareWithIpopt({"feasible", options(20, 4, 20)}, 5); }
+
 TEST(QpVsIpopt, RedundantEqualities) {
-  testing::RandomQpOptions o;
-  o.n = 20;
-  o.m_eq = 5;
+  auto o = options(20, 5, 15);
   o.m_redundant = 3;
-  o.m_in = 15;
-  o.p_weak = 0.0;
   compareWithIpopt({"redundant equalities", o}, 5);
 }
 
 TEST(QpVsIpopt, Degenerate) {
-  testing::RandomQpOptions o;
-  o.n = 15;
-  o.m_eq = 2;
-  o.m_in = 15;
+  auto o = options(15, 2, 15);
   o.m_degenerate = 4;
   o.p_weak = 0.3;
   compareWithIpopt({"degenerate", o, 1e-5}, 5);
 }
 
 TEST(QpVsIpopt, ManyActiveBounds) {
-  testing::RandomQpOptions o;
-  o.n = 30;
-  o.m_eq = 3;
-  o.m_in = 5;
+  auto o = options(30, 3, 5);
   o.p_active = 0.7;
-  o.p_weak = 0.0;
   compareWithIpopt({"active bounds", o}, 5);
 }
 
 TEST(QpVsIpopt, SemidefiniteHessian) {
   // rank(H) = 12 of 20 with 3 equalities: H + ρA_eqᵀA_eq is still singular,
   // so this runs the proximal-point path.
-  testing::RandomQpOptions o;
-  o.n = 20;
+  auto o = options(20, 3, 20);
   o.h_rank = 12;
-  o.m_eq = 3;
-  o.m_in = 20;
-  o.p_weak = 0.0;
   compareWithIpopt({"semidefinite H", o}, 5);
 }
 
 TEST(QpVsIpopt, Infeasible) {
-  testing::RandomQpOptions o;
-  o.n = 15;
-  o.m_eq = 2;
-  o.m_in = 15;
+  auto o = options(15, 2, 15);
   o.infeasible = true;
   compareWithIpopt({"infeasible", o}, 5);
 }
 
 TEST(QpVsIpopt, InconsistentRedundantEqualities) {
-  testing::RandomQpOptions o;
-  o.n = 15;
-  o.m_eq = 4;
+  auto o = options(15, 4, 10);
   o.m_redundant = 2;
-  o.m_in = 10;
   o.inconsistent_equalities = true;
   compareWithIpopt({"inconsistent redundant equalities", o}, 3);
 }
