@@ -53,7 +53,8 @@ const Sequence& sequence(int n, const std::string& kind) {
     for (int i = 0; i < p.b_eq.size(); ++i) p.b_eq(i) += 1e-3 * normal(rng);
     const Result r = solve(p);
     if (r.status != Status::kOptimal) {
-      std::fprintf(stderr, "bench_qp: QP %d of n = %d is %s: %s\n", k, n, toString(r.status).c_str(), r.message.c_str());
+      std::fprintf(stderr, "bench_qp: QP %d of n = %d is %s: %s\n", k, n, toString(r.status).c_str(),
+                   r.message.c_str());
       std::abort();
     }
     s.qps.push_back(p);
@@ -116,9 +117,21 @@ void BM_QpIpopt(benchmark::State& state, const std::string& kind) {
   state.counters["ipopt_iterations"] = iterations / std::max(1.0, solves);
 }
 
-BENCHMARK_CAPTURE(BM_QpCold, definite, std::string("definite"))->Arg(30)->Arg(60)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_QpWarm, definite, std::string("definite"))->Arg(30)->Arg(60)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_QpIpopt, definite, std::string("definite"))->Arg(30)->Arg(60)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_QpCold, definite, std::string("definite"))
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(100)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_QpWarm, definite, std::string("definite"))
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(100)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_QpIpopt, definite, std::string("definite"))
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(100)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_QpCold, semidefinite, std::string("semidefinite"))->Arg(60)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_QpWarm, semidefinite, std::string("semidefinite"))->Arg(60)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_QpIpopt, semidefinite, std::string("semidefinite"))->Arg(60)->Unit(benchmark::kMicrosecond);

@@ -97,7 +97,8 @@ std::string validateWarmStart(const Problem& p, const ActiveSet& w) {
   };
   if (auto m = check(w.rows, p.c_lo, p.c_hi, "rows"); !m.empty()) return m;
   if (p.hasBounds()) return check(w.bounds, p.x_lo, p.x_hi, "bounds");
-  if (!w.bounds.empty()) return concat("warm start 'bounds' has size ", w.bounds.size(), " but the problem has no bounds");
+  if (!w.bounds.empty())
+    return concat("warm start 'bounds' has size ", w.bounds.size(), " but the problem has no bounds");
   return {};
 }
 

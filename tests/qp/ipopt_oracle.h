@@ -50,8 +50,10 @@ inline transcription::Problem toNlp(const Problem& qp) {
   for (int i = 0; i < n; ++i) vars[i] = i;
   nlp.addCost(std::make_shared<QuadraticCostTerm>(qp.H, qp.g), vars, "qp_cost");
   if (qp.numEqualities() > 0)
-    nlp.addConstraint(std::make_shared<transcription::LinearTerm>(qp.A_eq, "A_eq"), vars, qp.b_eq, qp.b_eq, "A_eq");
-  if (qp.numInequalities() > 0) nlp.addConstraint(std::make_shared<transcription::LinearTerm>(qp.C, "C"), vars, qp.c_lo, qp.c_hi, "C");
+    nlp.addConstraint(std::make_shared<transcription::LinearTerm>(qp.A_eq, "A_eq"), vars, qp.b_eq, qp.b_eq,
+                      "A_eq");
+  if (qp.numInequalities() > 0)
+    nlp.addConstraint(std::make_shared<transcription::LinearTerm>(qp.C, "C"), vars, qp.c_lo, qp.c_hi, "C");
   return nlp;
 }
 

@@ -171,4 +171,60 @@ inline RandomQp randomQp(const RandomQpOptions& o, std::uint64_t seed) {
   return out;
 }
 
+/// A QP with the structure of the paper's controller (eq. 24), planar:
+/// x = (v̇ ∈ ℝ^nv, u ∈ ℝ^nu, β ∈ ℝ^{2·contacts}, η ∈ ℝ^{2·contacts});
+///   minimize  uᵀRu + 2cᵀ(v̇, u) + w_η‖η‖²    (the 2x̃ᵀS(Ax̃ + Bũ) term is linear in v̇ and u)
+///   s.t.      M v̇ − B u − Jᵀ W β = −c_bias     (dynamics, forces on the friction-polygon generators W)
+///             J v̇ − η = −J̇v                   (softened no-slip)
+///             u_min ≤ u ≤ u_max,  β ≥ 0.
+/// H = diag(0, 2R, 0, 2w_η) is only semidefinite; H + ρA_eqᵀA_eq is definite
+/// when J has full row rank. M is a random SPD matrix, J random; the optimum
+/// is not known in closed form (x_star is empty).
+inline RandomQp controllerQp(int nv, int nu, int contacts, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  auto randn = [&](int r, int c) {
+    Eigen::MatrixXd m(r, c);
+    for (int j = 0; j < c; ++j)
+      for (int i = 0; i < r; ++i) m(i, j) = normal(rng);
+    return m;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  const int nc = 2 * contacts, nb = 2 * contacts, n = nv + nu + nb + nc;
+  const Eigen::MatrixXd G = randn(nv, nv);
+  const Eigen::MatrixXd M = G * G.transpose() / nv + Eigen::MatrixXd::Identity(nv, nv);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Identity(nv, nu);  // the last nv − nu joints are unactuated
+  const Eigen::MatrixXd J = randn(nc, nv);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(nc, nb);  // per contact: generators n ± μ d in (tangent, normal)
+  const double mu = 0.7;
+  for (int k = 0; k < contacts; ++k) {
+    W.block(2 * k, 2 * k, 2, 2) << mu, -mu, 1.0, 1.0;
+  }
+  RandomQp out;
+  Problem& p = out.problem;
+  p.H = Eigen::MatrixXd::Zero(n, n);
+  p.H.block(nv, nv, nu, nu) = 2 * 0.01 * Eigen::MatrixXd::Identity(nu, nu);
+  p.H.block(nv + nu + nb, nv + nu + nb, nc, nc) = 2 * 100.0 * Eigen::MatrixXd::Identity(nc, nc);
+  p.g = Eigen::VectorXd::Zero(n);
+  p.g.head(nv + nu) = randn(nv + nu, 1);
+  p.A_eq = Eigen::MatrixXd::Zero(nv + nc, n);
+  p.A_eq.block(0, 0, nv, nv) = M;
+  p.A_eq.block(0, nv, nv, nu) = -B;
+  p.A_eq.block(0, nv + nu, nv, nb) = -J.transpose() * W;
+  p.A_eq.block(nv, 0, nc, nv) = J;
+  p.A_eq.block(nv, nv + nu + nb, nc, nc) = -Eigen::MatrixXd::Identity(nc, nc);
+  p.b_eq.resize(nv + nc);
+  p.b_eq.head(nv) = -5.0 * randn(nv, 1);
+  p.b_eq.tail(nc) = -randn(nc, 1);
+  p.C.resize(0, n);
+  p.c_lo.resize(0);
+  p.c_hi.resize(0);
+  p.x_lo = Eigen::VectorXd::Constant(n, -inf);
+  p.x_hi = Eigen::VectorXd::Constant(n, inf);
+  p.x_lo.segment(nv, nu).setConstant(-2.0);
+  p.x_hi.segment(nv, nu).setConstant(2.0);
+  p.x_lo.segment(nv + nu, nb).setZero();
+  return out;
+}
+
 }  // namespace dircon::qp::testing

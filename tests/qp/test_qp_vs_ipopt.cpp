@@ -53,6 +53,31 @@ void compareWithIpopt(const Case& c, int count) {
   }
 }
 
+TEST(QpVsIpopt, ControllerShaped) {
+  // Eq. (24)-shaped QPs (planar: 7 velocities, 4 torques, 2 contacts): H is
+  // only semidefinite, torque limits and β ≥ 0 are bounds.
+  std::printf("controller-shaped: seeds %llu..%llu\n", static_cast<unsigned long long>(kSeed),
+              static_cast<unsigned long long>(kSeed + 4));
+  int active_bounds = 0;
+  for (int k = 0; k < 5; ++k) {
+    const auto qp = testing::controllerQp(7, 4, 2, kSeed + k);
+    SCOPED_TRACE("controller-shaped seed " + std::to_string(kSeed + k));
+    const Result ours = solve(qp.problem);
+    const auto ipopt = testing::solveWithIpopt(qp.problem);
+    ASSERT_EQ(ours.status, Status::kOptimal) << ours.message;
+    ASSERT_TRUE(transcription::isSuccess(ipopt.status)) << ipopt.message;
+    const double x_scale = 1 + ours.x.cwiseAbs().maxCoeff();
+    const double dx = (ours.x - ipopt.z).cwiseAbs().maxCoeff();
+    std::printf("  seed %llu: |x - x_ipopt| = %.2e, |f - f_ipopt| = %.2e, %d active bounds\n",
+                static_cast<unsigned long long>(kSeed + k), dx, std::abs(ours.objective - ipopt.cost),
+                ours.active_set.size());
+    EXPECT_LE(dx, 1e-8 * x_scale);
+    EXPECT_NEAR(ours.objective, ipopt.cost, 1e-8 * (1 + std::abs(ipopt.cost)));
+    active_bounds += ours.active_set.size();
+  }
+  EXPECT_GT(active_bounds, 0) << "the cases should exercise the torque limits or β ≥ 0";
+}
+
 /// n variables, m_eq equalities, m_in rows, bounds, no weakly active constraint.
 testing::RandomQpOptions options(int n, int m_eq, int m_in) {
   testing::RandomQpOptions o;
