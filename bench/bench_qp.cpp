@@ -27,10 +27,14 @@ constexpr int kSequence = 16;
 struct Sequence {
   std::vector<Problem> qps;
   std::vector<ActiveSet> active;  ///< optimal active set of each QP (cold solve)
-  double cold_iterations = 0, warm_iterations = 0, warm_install = 0;
+  // Per solve: main-loop active-set changes, and changes while installing a
+  // warm start (the given one, or in later proximal rounds the previous round's).
+  double cold_iterations = 0, cold_install = 0, warm_iterations = 0, warm_install = 0;
 };
 
-/// kind: "definite" (H ≻ 0) or "semidefinite" (rank n − m_eq/2, made definite by the equalities, as in eq. 24).
+/// kind: "definite" (H ≻ 0), "semidefinite" (rank n − m_eq/2, made definite by
+/// the equalities), or "controller" (testing::controllerQp, the planar eq. 24
+/// structure of eq. 24).
 const Sequence& sequence(int n, const std::string& kind) {
   static std::map<std::pair<int, std::string>, Sequence> cache;
   auto it = cache.find({n, kind});
@@ -45,7 +49,9 @@ const Sequence& sequence(int n, const std::string& kind) {
   const std::uint64_t seed = kSeed + n;
   std::printf("bench_qp: n = %d (%s), seed %llu\n", n, kind.c_str(), static_cast<unsigned long long>(seed));
   Sequence s;
-  Problem p = testing::randomQp(o, seed).problem;
+  // "controller": 7 velocities, 4 torques and (n − 11)/4 planar contacts (n = 27: 4 contacts, double support).
+  Problem p = kind == "controller" ? testing::controllerQp(7, 4, (n - 11) / 4, seed).problem
+                                   : testing::randomQp(o, seed).problem;
   std::mt19937_64 rng(seed + 1);
   std::normal_distribution<double> normal;
   for (int k = 0; k < kSequence; ++k) {
@@ -61,12 +67,15 @@ const Sequence& sequence(int n, const std::string& kind) {
     s.active.push_back(r.active_set);
   }
   for (int k = 1; k < kSequence; ++k) {
-    s.cold_iterations += solve(s.qps[k]).iterations;
+    const Result c = solve(s.qps[k]);
+    s.cold_iterations += c.iterations;
+    s.cold_install += c.warm_start_changes;
     const Result w = solve(s.qps[k], {}, &s.active[k - 1]);
     s.warm_iterations += w.iterations;
     s.warm_install += w.warm_start_changes;
   }
   s.cold_iterations /= kSequence - 1;
+  s.cold_install /= kSequence - 1;
   s.warm_iterations /= kSequence - 1;
   s.warm_install /= kSequence - 1;
   return cache[{n, kind}] = std::move(s);
@@ -83,6 +92,7 @@ void BM_QpCold(benchmark::State& state, const std::string& kind) {
     k = k + 1 < kSequence ? k + 1 : 1;
   }
   state.counters["active_set_changes"] = s.cold_iterations;
+  state.counters["warm_start_changes"] = s.cold_install;  // proximal rounds after the first only
 }
 
 void BM_QpWarm(benchmark::State& state, const std::string& kind) {
@@ -135,6 +145,9 @@ BENCHMARK_CAPTURE(BM_QpIpopt, definite, std::string("definite"))
 BENCHMARK_CAPTURE(BM_QpCold, semidefinite, std::string("semidefinite"))->Arg(60)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_QpWarm, semidefinite, std::string("semidefinite"))->Arg(60)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_QpIpopt, semidefinite, std::string("semidefinite"))->Arg(60)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_QpCold, controller, std::string("controller"))->Arg(27)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_QpWarm, controller, std::string("controller"))->Arg(27)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_QpIpopt, controller, std::string("controller"))->Arg(27)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
