@@ -246,6 +246,28 @@ TEST(QpRandom, KktAndKnownOptimum) {
   }
 }
 
+TEST(QpRandom, ControllerSizes) {
+  // n = 60 and 100 (the controller's range): known optimum, and the infeasible variant.
+  std::printf("QpRandom seed %llu\n", static_cast<unsigned long long>(kSeed));
+  for (int k = 0; k < 6; ++k) {
+    testing::RandomQpOptions o;
+    o.n = k < 3 ? 60 : 100;
+    o.m_eq = o.n / 3;
+    o.m_redundant = 2;
+    o.m_in = o.n / 2;
+    o.m_degenerate = 2;
+    const auto qp = testing::randomQp(o, kSeed + 600 + k);
+    const Result r = solve(qp.problem);
+    ASSERT_EQ(r.status, Status::kOptimal) << "case " << k << ": " << r.message;
+    EXPECT_LE((r.x - qp.x_star).cwiseAbs().maxCoeff(), 1e-9 * (1 + qp.x_star.cwiseAbs().maxCoeff())) << "case " << k;
+    expectKkt(qp.problem, r, 1e-9);
+    o.infeasible = true;
+    const Result bad = solve(testing::randomQp(o, kSeed + 600 + k).problem);
+    EXPECT_EQ(bad.status, Status::kInfeasible) << "case " << k << ": " << bad.message;
+    EXPECT_EQ(bad.x.size(), 0);
+  }
+}
+
 TEST(QpRandom, SemidefiniteHessian) {
   std::printf("QpRandom seed %llu\n", static_cast<unsigned long long>(kSeed));
   for (int k = 0; k < 10; ++k) {
