@@ -85,7 +85,9 @@ struct Result {
   Eigen::VectorXd w;  ///< n (0 without bounds), multipliers of the bounds
   ActiveSet active_set;  ///< pass to the next solve as its warm start
   int iterations = 0;        ///< active-set changes (adds + drops) in step 2, all proximal rounds
-  int warm_start_changes = 0;  ///< constraints added and released while installing the warm start
+  /// Constraints added and released while installing the warm start (on the
+  /// proximal path also each round's start from the previous round's active set).
+  int warm_start_changes = 0;
   int prox_iterations = 0;   ///< proximal rounds (0 when H, or H + ρA_eqᵀA_eq, is definite)
   double max_violation = 0.0;  ///< Problem::maxViolation(x), unscaled
 };
