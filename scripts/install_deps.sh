@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages this project needs, if any is missing.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config git
-      libeigen3-dev coinor-libipopt-dev libsundials-dev libsimbody-dev liburdfdom-dev
+      libeigen3-dev coinor-libipopt-dev libsundials-dev libsimbody-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
       libyaml-cpp-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
       python3-matplotlib)
 missing=()

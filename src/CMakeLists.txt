@@ -1,11 +1,16 @@
 # One library per concern; dependencies point one way:
 # multibody -> dircon -> lqr -> control, with reference/ and sim/ beside.
+# urdfdom parses with TinyXML and logs through console_bridge; the loader uses
+# both directly (raw <limit> attributes, urdfdom's reasons in the error text).
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 add_library(dircon_multibody
   multibody/model_loader.cpp
+  multibody/model_file.cpp
   multibody/constraints.cpp
   multibody/derivatives.cpp)
 target_include_directories(dircon_multibody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(dircon_multibody PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} yaml-cpp)
+target_link_libraries(dircon_multibody PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE yaml-cpp)
 target_compile_definitions(dircon_multibody PUBLIC DIRCON_ROBOTS_DIR="${DIRCON_ROBOTS_DIR}")
 
 foreach(sub reference dircon experiment)

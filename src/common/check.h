@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -19,16 +20,21 @@ inline void checkSize(const char* where, const char* name, Eigen::Index got, Eig
   }
 }
 
-/// Throws ArgumentError naming the first non-finite entry of a double vector.
+/// Throws ArgumentError naming the first non-finite entry of a double vector
+/// or matrix (column-major index); any Eigen expression. One allFinite()
+/// pass when all is well; no-op for other scalars (autodiff).
 template <class Derived>
 void checkFinite(const char* where, const char* name, const Eigen::MatrixBase<Derived>& x) {
   using Scalar = typename Derived::Scalar;
   if constexpr (std::is_same_v<Scalar, double>) {
-    for (Eigen::Index i = 0; i < x.size(); ++i) {
-      if (!std::isfinite(x.derived().data()[i])) {
-        std::ostringstream os;
-        os << where << ": argument '" << name << "' has a non-finite entry at index " << i;
-        throw ArgumentError(os.str());
+    if (x.allFinite()) return;
+    for (Eigen::Index j = 0; j < x.cols(); ++j) {
+      for (Eigen::Index i = 0; i < x.rows(); ++i) {
+        if (!std::isfinite(x(i, j))) {
+          std::ostringstream os;
+          os << where << ": argument '" << name << "' has a non-finite entry at index " << i + j * x.rows();
+          throw ArgumentError(os.str());
+        }
       }
     }
   }

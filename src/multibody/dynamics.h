@@ -88,14 +88,25 @@ inline void checkDynamicsArgs(const char* where, const Model& model, Eigen::Inde
   checkSize(where, "u", nu, model.nu());
 }
 
+/// Sizes and finiteness (double inputs; one allFinite each) of q, v, u.
+template <class DQ, class DV, class DU>
+void checkDynamicsInputs(const char* where, const Model& model, const Eigen::MatrixBase<DQ>& q,
+                         const Eigen::MatrixBase<DV>& v, const Eigen::MatrixBase<DU>& u) {
+  checkDynamicsArgs(where, model, q.size(), v.size(), u.size());
+  checkFinite(where, "q", q);
+  checkFinite(where, "v", v);
+  checkFinite(where, "u", u);
+}
+
 /// Explicit dynamics with given constraint forces (paper eq. 2):
 ///   f̄(q, v, u, λ) = H⁻¹ (B u + Jᵀ λ - C),   λ has constraintRows(set) rows.
 template <class S, class DQ, class DV, class DU, class DL>
 VecX<S> forwardDynamics(const Model& model, Data<S>& data, const ConstraintSet& set, const Eigen::MatrixBase<DQ>& q,
                         const Eigen::MatrixBase<DV>& v, const Eigen::MatrixBase<DU>& u,
                         const Eigen::MatrixBase<DL>& lambda) {
-  checkDynamicsArgs("forwardDynamics", model, q.size(), v.size(), u.size());
+  checkDynamicsInputs("forwardDynamics", model, q, v, u);
   checkSize("forwardDynamics", "lambda", lambda.size(), constraintRows(model, set));
+  checkFinite("forwardDynamics", "lambda", lambda);
   forwardKinematics(model, data, q, v);
   VecX<S> rhs = model.B.template cast<S>() * u - biasForces(model, data, q, v);
   if (lambda.size() > 0) {
@@ -161,7 +172,7 @@ template <class S, class DQ, class DV, class DU>
 ConstrainedAccel<S> constrainedForwardDynamics(const Model& model, Data<S>& data, const ConstraintSet& set,
                                                const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DV>& v,
                                                const Eigen::MatrixBase<DU>& u) {
-  checkDynamicsArgs("constrainedForwardDynamics", model, q.size(), v.size(), u.size());
+  checkDynamicsInputs("constrainedForwardDynamics", model, q, v, u);
   forwardKinematics(model, data, q, v);
   const VecX<S> tau = model.B.template cast<S>() * u - biasForces(model, data, q, v);
   massMatrix(model, data);

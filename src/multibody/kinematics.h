@@ -117,11 +117,13 @@ Vec3<S> pointBiasAcceleration(const Data<S>& data, const PointOnBody& C) {
   return A.template tail<3>() + A.template head<3>().cross(p) + V.template head<3>().cross(pdot);
 }
 
-/// Centre of mass p_WCm. Needs forwardKinematics(q).
+/// Centre of mass p_WCm, including the links welded to the world
+/// (bodies[0], fixed in W). Needs forwardKinematics(q).
 template <class S>
 Vec3<S> centerOfMass(const Model& model, const Data<S>& data) {
-  Vec3<S> h = Vec3<S>::Zero();
-  S m(0.0);
+  const Body& welded = model.bodies[0];
+  Vec3<S> h = (welded.mass * welded.com_B).template cast<S>();
+  S m(welded.mass);
   for (size_t b = 1; b < model.bodies.size(); ++b) {
     h += data.I_W[b].h;
     m += data.I_W[b].m;
@@ -137,11 +139,13 @@ S kineticEnergy(const Model& model, const Data<S>& data) {
   return T;
 }
 
-/// Gravitational plus spring potential energy, -Σ m_b gᵀ c_b + ½ Σ k_i (q_i - q_rest,i)².
-/// Needs forwardKinematics(q).
+/// Gravitational plus spring potential energy, -Σ m_b gᵀ c_b + ½ Σ k_i (q_i - q_rest,i)²,
+/// the sum over every body including the links welded to the world
+/// (bodies[0]: a constant). Needs forwardKinematics(q).
 template <class S, class DerivedQ>
 S potentialEnergy(const Model& model, const Data<S>& data, const Eigen::MatrixBase<DerivedQ>& q) {
-  S U(0.0);
+  const Body& welded = model.bodies[0];
+  S U(-welded.mass * model.gravity_W.dot(welded.com_B));
   const Vec3<S> g = model.gravity_W.template cast<S>();
   for (size_t b = 1; b < model.bodies.size(); ++b) U -= g.dot(data.I_W[b].h);
   for (int i = 0; i < model.nq(); ++i) {

@@ -65,7 +65,11 @@ struct LoopConstraint {
 struct Model {
   std::string name;
   std::string source;  ///< file the model was loaded from (for error messages)
-  std::vector<Body> bodies;  ///< bodies[0] is the world
+  /// bodies[0] is the world. With a fixed base it carries the links welded
+  /// to the world (the URDF root and its fixed children): their mass, COM
+  /// and inertia in world coordinates count in totalMass(), centerOfMass()
+  /// and potentialEnergy(), never in H or C (they do not move).
+  std::vector<Body> bodies;
   std::map<std::string, Frame> frames;
   FloatingBase floating_base = FloatingBase::kNone;
   /// World axes a point constraint acts along: {0, 2} (x, z) for planar
@@ -101,7 +105,7 @@ struct Model {
   int bodyIndex(const std::string& body) const;
   /// Joint names, one per generalized coordinate.
   std::vector<std::string> coordinateNames() const;
-  /// Total mass.
+  /// Total mass, including the links welded to the world (bodies[0]).
   double totalMass() const;
 };
 
@@ -112,7 +116,10 @@ Model loadModel(const std::string& model_file);
 /// Builds a model from URDF text plus the model-file options, for tests.
 struct ModelOptions {
   FloatingBase floating_base = FloatingBase::kNone;
-  bool planar = false;
+  bool planar = false;  ///< implied by FloatingBase::kPlanar; refused with kSpatial
+  /// Load URDF joints with <dynamics friction> != 0 without the friction
+  /// (Coulomb friction is not modelled); otherwise they are refused.
+  bool ignore_joint_friction = false;
   std::vector<std::string> actuated;
   std::map<std::string, double> torque_limits;
   struct Spring { double stiffness = 0, damping = 0, rest = 0; };

@@ -1,22 +1,29 @@
-// Builds a Model from URDF (urdfdom) plus the model file (yaml-cpp).
-// Every rejection names the file and the URDF element or YAML key.
+// Builds a Model from URDF (urdfdom) plus the model-file options
+// (ModelOptions; the YAML side is model_file.cpp). Every rejection names the
+// file and the URDF element or option. The URDF tree is walked with an
+// explicit stack, so a chain of any length loads without deep recursion.
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
+#include <iostream>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
+#include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
-#include <yaml-cpp/yaml.h>
 
 #include "common/error.h"
 #include "multibody/model.h"
 
 namespace dircon::multibody {
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void fail(const std::string& source, const std::string& what) {
   throw InputError(source + ": " + what);
@@ -30,6 +37,68 @@ Eigen::Matrix3d toEigen(const urdf::Rotation& r) {
   return Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
 }
 
+// ------------------------------------------------------------ parsing ----
+
+/// urdfdom reports why it rejects or skips an element through console_bridge
+/// (to stderr by default). This handler collects those messages while one
+/// URDF is parsed, so that the reason reaches the exception text (and a run's
+/// log), not only the terminal. console_bridge's handler is process-global:
+/// parses are serialised by a mutex.
+class UrdfdomLog : public console_bridge::OutputHandler {
+ public:
+  UrdfdomLog() { console_bridge::useOutputHandler(this); }
+  ~UrdfdomLog() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfdomLog(const UrdfdomLog&) = delete;
+  UrdfdomLog& operator=(const UrdfdomLog&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    auto& to = level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR ? errors : warnings;
+    to += (to.empty() ? "" : "; ") + text;
+  }
+  std::string errors, warnings;
+};
+
+/// Which of lower/upper a joint's <limit> spells out. urdfdom reads an absent
+/// attribute as 0, so an explicit [0, 0] range cannot be told from none
+/// without the XML itself.
+struct LimitAttributes {
+  bool lower = false, upper = false;
+};
+
+std::map<std::string, LimitAttributes> limitAttributes(const std::string& urdf_xml) {
+  std::map<std::string, LimitAttributes> out;
+  TiXmlDocument doc;
+  doc.Parse(urdf_xml.c_str());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return out;
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    const TiXmlElement* limit = j->FirstChildElement("limit");
+    if (name && limit) out[name] = {limit->Attribute("lower") != nullptr, limit->Attribute("upper") != nullptr};
+  }
+  return out;
+}
+
+urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& urdf_xml, const std::string& source) {
+  static std::mutex console_bridge_mutex;
+  const std::lock_guard<std::mutex> lock(console_bridge_mutex);
+  UrdfdomLog log;
+  urdf::ModelInterfaceSharedPtr urdf;
+  try {
+    urdf = urdf::parseURDF(urdf_xml);
+  } catch (const std::exception& e) {
+    fail(source, std::string("URDF could not be parsed: ") + e.what());
+  }
+  // urdfdom logs some errors (a NaN mass or inertia entry) and still returns
+  // a model with zeros in their place: any error it logs is fatal here.
+  if (!urdf || !log.errors.empty())
+    fail(source, "URDF could not be parsed: urdfdom reports: " +
+                     (log.errors.empty() ? std::string("no reason given") : log.errors));
+  if (!log.warnings.empty()) std::cerr << source << ": urdfdom warns: " << log.warnings << "\n";
+  return urdf;
+}
+
+// ------------------------------------------------------ mass properties ----
+
 /// Mass properties of one link or a lump of links, in some body frame B.
 struct MassProps {
   double m = 0.0;
@@ -40,7 +109,10 @@ struct MassProps {
 MassProps combine(const MassProps& a, const MassProps& b) {
   MassProps r;
   r.m = a.m + b.m;
-  if (r.m <= 0.0) return r;
+  if (r.m <= 0.0) {
+    r.Ic = a.Ic + b.Ic;  // massless lumps: keep any (invalid) inertia for the body check
+    return r;
+  }
   r.c = (a.m * a.c + b.m * b.c) / r.m;
   auto shift = [&](const MassProps& p) {
     const Eigen::Vector3d d = p.c - r.c;
@@ -50,83 +122,98 @@ MassProps combine(const MassProps& a, const MassProps& b) {
   return r;
 }
 
+/// Checks the principal moments of a symmetric inertia: positive (or, for a
+/// single link, which may be massless or a point mass, non-negative) and the
+/// triangle inequality, which every physical inertia satisfies.
+void checkInertia(const Eigen::Matrix3d& I, bool definite, const std::string& source, const std::string& where) {
+  const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  const double tol = 1e-12 * std::max(1.0, e.cwiseAbs().maxCoeff());
+  std::ostringstream os;
+  if (definite ? !(e.minCoeff() > 0.0) : e.minCoeff() < -tol) {
+    os << where << ": inertia is not positive " << (definite ? "definite" : "semi-definite")
+       << " (principal moments " << e.transpose() << ")";
+    if (definite) os << "; a moving body needs a non-singular <inertial>";
+    fail(source, os.str());
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (e(i) > e((i + 1) % 3) + e((i + 2) % 3) + tol) {
+      os << where << ": inertia violates the triangle inequality (principal moments " << e.transpose() << ")";
+      fail(source, os.str());
+    }
+  }
+}
+
 /// Checks and converts a link's <inertial>, expressed in the link frame L.
+/// A single link may be massless or a point mass (sensor and tool frames):
+/// it needs a mass >= 0 and a positive semi-definite inertia. Whether the
+/// body it is merged into can move is checked on the whole body (finish()).
 MassProps linkMassProps(const std::string& source, const urdf::Link& link) {
   const auto& in = link.inertial;
   const std::string where = "link '" + link.name + "' <inertial>";
-  if (!std::isfinite(in->mass) || in->mass <= 0.0) {
+  if (!std::isfinite(in->mass) || in->mass < 0.0) {
     std::ostringstream os;
-    os << where << ": mass must be positive and finite, got " << in->mass;
+    os << where << ": mass must be non-negative and finite, got " << in->mass;
     fail(source, os.str());
   }
   Eigen::Matrix3d I;
   I << in->ixx, in->ixy, in->ixz, in->ixy, in->iyy, in->iyz, in->ixz, in->iyz, in->izz;
   if (!I.allFinite()) fail(source, where + ": inertia has a non-finite entry");
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
-  const Eigen::Vector3d e = es.eigenvalues();
-  const double tol = 1e-12 * std::max(1.0, e.cwiseAbs().maxCoeff());
-  if (e.minCoeff() <= 0.0) {
-    std::ostringstream os;
-    os << where << ": inertia is not positive definite (principal moments " << e.transpose() << ")";
-    fail(source, os.str());
-  }
-  for (int i = 0; i < 3; ++i) {
-    if (e(i) > e((i + 1) % 3) + e((i + 2) % 3) + tol) {
-      std::ostringstream os;
-      os << where << ": inertia violates the triangle inequality (principal moments " << e.transpose()
-         << ")";
-      fail(source, os.str());
-    }
-  }
+  checkInertia(I, /*definite=*/false, source, where);
+  const Eigen::Vector3d c = toEigen(in->origin.position);
+  if (!c.allFinite()) fail(source, where + " <origin>: non-finite coordinate");
   const Eigen::Matrix3d R = toEigen(in->origin.rotation);
   MassProps p;
   p.m = in->mass;
-  p.c = toEigen(in->origin.position);
+  p.c = c;
   p.Ic = R * I * R.transpose();
   return p;
 }
 
+// ------------------------------------------------------------ builder ----
+
 class Builder {
  public:
-  Builder(const std::string& source, const ModelOptions& opt) : source_(source), opt_(opt) {}
+  Builder(const std::string& source, const ModelOptions& opt, std::map<std::string, LimitAttributes> limit_attrs)
+      : source_(source), opt_(opt), limit_attrs_(std::move(limit_attrs)) {}
 
   Model build(const urdf::ModelInterface& urdf) {
+    if (opt_.floating_base == FloatingBase::kSpatial && opt_.planar)
+      fail(source_, "planar: true with floating_base: spatial: a spatial base moves out of the x-z plane, so "
+                    "planar (2-row) contacts would drop forces; use floating_base: planar or planar: false");
     model_.name = urdf.getName();
     model_.source = source_;
     Body world;
     world.name = "world";
     model_.bodies.push_back(world);
     props_.push_back({});
+    body_link_.push_back("");
     auto root = urdf.getRoot();
     if (!root) fail(source_, "URDF has no root link");
 
-    int root_parent = 0;
-    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    int root_body = 0;
     switch (opt_.floating_base) {
       case FloatingBase::kNone:
         break;
       case FloatingBase::kPlanar:
-        root_parent = addVirtual("base_x", JointType::kPrismatic, Eigen::Vector3d::UnitX(), 0);
-        root_parent = addVirtual("base_z", JointType::kPrismatic, Eigen::Vector3d::UnitZ(), root_parent);
-        root_parent = addVirtual("base_pitch", JointType::kRevolute, Eigen::Vector3d::UnitY(), root_parent);
+        root_body = addVirtual("base_x", JointType::kPrismatic, Eigen::Vector3d::UnitX(), 0);
+        root_body = addVirtual("base_z", JointType::kPrismatic, Eigen::Vector3d::UnitZ(), root_body);
+        root_body = addVirtual("base_pitch", JointType::kRevolute, Eigen::Vector3d::UnitY(), root_body);
         break;
       case FloatingBase::kSpatial:
-        root_parent = addVirtual("base_x", JointType::kPrismatic, Eigen::Vector3d::UnitX(), 0);
-        root_parent = addVirtual("base_y", JointType::kPrismatic, Eigen::Vector3d::UnitY(), root_parent);
-        root_parent = addVirtual("base_z", JointType::kPrismatic, Eigen::Vector3d::UnitZ(), root_parent);
-        root_parent = addVirtual("base_roll", JointType::kRevolute, Eigen::Vector3d::UnitX(), root_parent);
-        root_parent = addVirtual("base_pitch", JointType::kRevolute, Eigen::Vector3d::UnitY(), root_parent);
-        root_parent = addVirtual("base_yaw", JointType::kRevolute, Eigen::Vector3d::UnitZ(), root_parent);
+        root_body = addVirtual("base_x", JointType::kPrismatic, Eigen::Vector3d::UnitX(), 0);
+        root_body = addVirtual("base_y", JointType::kPrismatic, Eigen::Vector3d::UnitY(), root_body);
+        root_body = addVirtual("base_z", JointType::kPrismatic, Eigen::Vector3d::UnitZ(), root_body);
+        root_body = addVirtual("base_roll", JointType::kRevolute, Eigen::Vector3d::UnitX(), root_body);
+        root_body = addVirtual("base_pitch", JointType::kRevolute, Eigen::Vector3d::UnitY(), root_body);
+        root_body = addVirtual("base_yaw", JointType::kRevolute, Eigen::Vector3d::UnitZ(), root_body);
         break;
     }
-    if (opt_.floating_base != FloatingBase::kNone) {
+    if (root_body > 0) {
       // The root link is the last virtual body itself: it carries the root's mass.
-      model_.bodies[root_parent].name = root->name;
-      attachLink(*root, root_parent, R, p, /*is_root=*/true);
-    } else {
-      attachLink(*root, 0, R, p, /*is_root=*/true);
+      model_.bodies[root_body].name = root->name;
+      body_link_[root_body] = root->name;
     }
+    walkTree(*root, root_body);
     finish();
     return std::move(model_);
   }
@@ -141,97 +228,223 @@ class Builder {
     b.axis_J = axis;
     model_.bodies.push_back(b);
     props_.push_back({});
-    limits_.push_back({-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()});
+    body_link_.push_back("");  // virtual: massless by design
+    limits_.push_back({-kInf, kInf});
     efforts_.push_back(0.0);
     damping_urdf_.push_back(0.0);
     return static_cast<int>(model_.bodies.size()) - 1;
   }
 
-  // Adds `link` to body `body` at pose (R_BL, p_BL), then recurses into its children.
-  void attachLink(const urdf::Link& link, int body, const Eigen::Matrix3d& R_BL, const Eigen::Vector3d& p_BL,
-                  bool is_root) {
-    if (model_.frames.count(link.name)) fail(source_, "link '" + link.name + "' appears twice");
-    model_.frames[link.name] = Frame{body, R_BL, p_BL};
-    if (link.inertial) {
-      MassProps mp = linkMassProps(source_, link);
-      mp.c = p_BL + R_BL * mp.c;
-      mp.Ic = R_BL * mp.Ic * R_BL.transpose();
-      props_[body] = combine(props_[body], mp);
-    } else if (!(is_root && opt_.floating_base == FloatingBase::kNone) && !fixed_child_) {
-      fail(source_, "link '" + link.name + "' has no <inertial> element (missing mass)");
-    }
-    for (const auto& joint : link.child_joints) {
-      std::shared_ptr<urdf::Link> child_link;
-      for (const auto& c : link.child_links)
-        if (c->name == joint->child_link_name) child_link = c;
-      if (!child_link) fail(source_, "joint '" + joint->name + "' names a missing child link");
-      const Eigen::Matrix3d R_LJ = toEigen(joint->parent_to_joint_origin_transform.rotation);
-      const Eigen::Vector3d p_LJ = toEigen(joint->parent_to_joint_origin_transform.position);
-      const Eigen::Matrix3d R_BJ = R_BL * R_LJ;
-      const Eigen::Vector3d p_BJ = p_BL + R_BL * p_LJ;
-      switch (joint->type) {
-        case urdf::Joint::FIXED: {
-          const bool outer = fixed_child_;
-          fixed_child_ = true;
-          attachLink(*child_link, body, R_BJ, p_BJ, false);
-          fixed_child_ = outer;
-          break;
-        }
-        case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS:
-        case urdf::Joint::PRISMATIC: {
-          Body b;
-          b.name = child_link->name;
-          b.joint_name = joint->name;
-          b.joint_type = joint->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
-          b.parent = body;
-          b.R_PJ = R_BJ;
-          b.p_PJ = p_BJ;
-          Eigen::Vector3d axis = toEigen(joint->axis);
-          if (!axis.allFinite() || axis.norm() < 1e-12)
-            fail(source_, "joint '" + joint->name + "' <axis>: must be a non-zero vector");
-          b.axis_J = axis.normalized();
-          double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
-          double effort = 0.0;
-          if (joint->type != urdf::Joint::CONTINUOUS && joint->limits) {
-            lo = joint->limits->lower;
-            hi = joint->limits->upper;
-            if (lo > hi) {
-              std::ostringstream os;
-              os << "joint '" << joint->name << "' <limit>: lower " << lo << " is above upper " << hi;
-              fail(source_, os.str());
-            }
-            if (lo == 0.0 && hi == 0.0) {  // urdfdom's default when lower/upper are absent
-              lo = -std::numeric_limits<double>::infinity();
-              hi = std::numeric_limits<double>::infinity();
-            }
-          }
-          if (joint->limits) effort = joint->limits->effort;
-          model_.bodies.push_back(b);
-          props_.push_back({});
-          limits_.push_back({lo, hi});
-          efforts_.push_back(effort);
-          damping_urdf_.push_back(joint->dynamics ? joint->dynamics->damping : 0.0);
-          const int idx = static_cast<int>(model_.bodies.size()) - 1;
-          // A moving link needs its own mass even below a fixed joint.
-          const bool outer = fixed_child_;
-          fixed_child_ = false;
-          attachLink(*child_link, idx, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), false);
-          fixed_child_ = outer;
-          break;
-        }
-        default:
-          fail(source_, "joint '" + joint->name +
-                            "' has a type this project does not support (only revolute, continuous, "
-                            "prismatic and fixed; floating bases are chosen in the model file)");
+  /// A link waiting to be attached: `joint` (null for the root) connects it
+  /// to body `parent_body`, whose frame holds the joint frame at (R_BJ, p_BJ).
+  struct Pending {
+    const urdf::Link* link;
+    const urdf::Joint* joint;
+    int parent_body;
+    Eigen::Matrix3d R_BJ;
+    Eigen::Vector3d p_BJ;
+  };
+
+  /// Depth-first walk with an explicit stack, children pushed in reverse so
+  /// that bodies are numbered in the same pre-order as urdfdom's child order
+  /// (the coordinate order of robots/README.md). A fixed joint merges its
+  /// child into the parent's body; a moving one starts a new body.
+  void walkTree(const urdf::Link& root, int root_body) {
+    std::vector<Pending> stack{{&root, nullptr, root_body, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()}};
+    while (!stack.empty()) {
+      const Pending item = stack.back();
+      stack.pop_back();
+      int body = item.parent_body;
+      Eigen::Matrix3d R_BL = item.R_BJ;
+      Eigen::Vector3d p_BL = item.p_BJ;
+      if (item.joint && item.joint->type != urdf::Joint::FIXED) {
+        body = addJointBody(*item.joint, *item.link, item.parent_body, item.R_BJ, item.p_BJ);
+        R_BL.setIdentity();
+        p_BL.setZero();
+      }
+      attachLink(*item.link, body, R_BL, p_BL);
+      const auto& joints = item.link->child_joints;
+      for (auto it = joints.rbegin(); it != joints.rend(); ++it) {
+        const urdf::Joint& joint = **it;
+        const urdf::Link* child = nullptr;
+        for (const auto& c : item.link->child_links)
+          if (c->name == joint.child_link_name) child = c.get();
+        if (!child) fail(source_, "joint '" + joint.name + "' names a missing child link");
+        const Eigen::Matrix3d R_LJ = toEigen(joint.parent_to_joint_origin_transform.rotation);
+        const Eigen::Vector3d p_LJ = toEigen(joint.parent_to_joint_origin_transform.position);
+        if (!p_LJ.allFinite() || !R_LJ.allFinite())
+          fail(source_, "joint '" + joint.name + "' <origin>: non-finite value");
+        stack.push_back({child, &joint, body, R_BL * R_LJ, p_BL + R_BL * p_LJ});
       }
     }
   }
 
-  int bodyOfLink(const std::string& link, const std::string& what) const {
-    auto it = model_.frames.find(link);
-    if (it == model_.frames.end()) fail(source_, what + ": link '" + link + "' does not exist in the URDF");
-    return it->second.body;
+  /// Adds `link` to body `body` at pose (R_BL, p_BL).
+  void attachLink(const urdf::Link& link, int body, const Eigen::Matrix3d& R_BL, const Eigen::Vector3d& p_BL) {
+    if (model_.frames.count(link.name)) fail(source_, "link '" + link.name + "' appears twice");
+    model_.frames[link.name] = Frame{body, R_BL, p_BL};
+    if (!link.inertial) return;  // massless: fine if its body gets mass elsewhere (checked in finish)
+    MassProps mp = linkMassProps(source_, link);
+    mp.c = p_BL + R_BL * mp.c;
+    mp.Ic = R_BL * mp.Ic * R_BL.transpose();
+    props_[body] = combine(props_[body], mp);
+  }
+
+  /// The body moved by a revolute, continuous or prismatic joint.
+  int addJointBody(const urdf::Joint& joint, const urdf::Link& child, int parent, const Eigen::Matrix3d& R_BJ,
+                   const Eigen::Vector3d& p_BJ) {
+    const std::string where = "joint '" + joint.name + "'";
+    if (joint.type != urdf::Joint::REVOLUTE && joint.type != urdf::Joint::CONTINUOUS &&
+        joint.type != urdf::Joint::PRISMATIC)
+      fail(source_, where +
+                        " has a type this project does not support (only revolute, continuous, "
+                        "prismatic and fixed; floating bases are chosen in the model file)");
+    if (joint.mimic)
+      fail(source_, where + " <mimic joint='" + joint.mimic->joint_name +
+                        "'>: mimic joints are not supported (the coupling q = multiplier * q_" +
+                        joint.mimic->joint_name +
+                        " + offset would be lost); remove <mimic> to make it an independent joint");
+    Body b;
+    b.name = child.name;
+    b.joint_name = joint.name;
+    b.joint_type = joint.type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+    b.parent = parent;
+    b.R_PJ = R_BJ;
+    b.p_PJ = p_BJ;
+    const Eigen::Vector3d axis = toEigen(joint.axis);
+    if (!axis.allFinite() || axis.norm() < 1e-12) fail(source_, where + " <axis>: must be a non-zero vector");
+    b.axis_J = axis.normalized();
+    double lo = -kInf, hi = kInf, effort = 0.0;
+    if (joint.limits) {
+      std::ostringstream os;
+      const auto& L = *joint.limits;
+      if (std::isnan(L.lower) || std::isnan(L.upper) || !std::isfinite(L.effort)) {
+        os << where << " <limit>: lower, upper and effort must be numbers (effort finite)";
+        fail(source_, os.str());
+      }
+      if (L.effort < 0.0) {
+        os << where << " <limit>: effort " << L.effort << " is negative (0 means no torque limit)";
+        fail(source_, os.str());
+      }
+      effort = L.effort;
+      if (joint.type != urdf::Joint::CONTINUOUS) {
+        lo = L.lower;
+        hi = L.upper;
+        if (lo > hi) {
+          os << where << " <limit>: lower " << lo << " is above upper " << hi;
+          fail(source_, os.str());
+        }
+        const LimitAttributes given = limit_attrs_[joint.name];
+        if (lo == hi && (given.lower || given.upper)) {
+          os << where << " <limit>: lower = upper = " << lo
+             << ": the joint cannot move; make it a fixed joint (or omit lower and upper for no position limit)";
+          fail(source_, os.str());
+        }
+        if (!given.lower && !given.upper) {  // urdfdom's 0, 0: no position limit (see robots/README.md)
+          lo = -kInf;
+          hi = kInf;
+        }
+      }
+    }
+    double damping = 0.0;
+    if (joint.dynamics) {
+      damping = joint.dynamics->damping;
+      if (!std::isfinite(damping) || damping < 0.0)
+        fail(source_, where + " <dynamics damping>: must be finite and >= 0");
+      if (joint.dynamics->friction != 0.0 && !opt_.ignore_joint_friction) {
+        std::ostringstream os;
+        os << where << " <dynamics friction=\"" << joint.dynamics->friction
+           << "\">: Coulomb joint friction is not modelled; set it to 0, or load the URDF without it "
+              "(model file: ignore_joint_friction: true)";
+        fail(source_, os.str());
+      }
+    }
+    model_.bodies.push_back(b);
+    props_.push_back({});
+    body_link_.push_back(child.name);
+    limits_.push_back({lo, hi});
+    efforts_.push_back(effort);
+    damping_urdf_.push_back(damping);
+    return static_cast<int>(model_.bodies.size()) - 1;
+  }
+
+  std::string bodyWhere(int b) const {
+    return "link '" + body_link_[b] + "' (moved by joint '" + model_.bodies[b].joint_name + "')";
+  }
+
+  /// Every body that moves needs positive mass and a positive-definite
+  /// inertia (else H is singular); links merged into it may have neither.
+  void checkBodyMass(int b) const {
+    const MassProps& p = props_[b];
+    if (!(p.m > 0.0))
+      fail(source_, bodyWhere(b) +
+                        " has no mass: neither it nor a link fixed to it has an <inertial> with positive mass");
+    checkInertia(p.Ic, /*definite=*/true, source_, bodyWhere(b) + " with its fixed links");
+  }
+
+  /// A planar model moves in the x-z plane: at q = 0 (and so at every q,
+  /// since rotations about y keep y) each revolute axis must be ±y in the
+  /// world and each prismatic axis must lie in the x-z plane; otherwise the
+  /// 2-row contact Jacobians lose rank.
+  void checkPlanarAxes() const {
+    const int nb = static_cast<int>(model_.bodies.size());
+    std::vector<Eigen::Matrix3d> R_WB(nb, Eigen::Matrix3d::Identity());
+    for (int b = 1; b < nb; ++b) {
+      const Body& body = model_.bodies[b];
+      R_WB[b] = R_WB[body.parent] * body.R_PJ;
+      const Eigen::Vector3d a_W = R_WB[b] * body.axis_J;
+      const bool ok = body.joint_type == JointType::kRevolute ? std::abs(std::abs(a_W.y()) - 1.0) < 1e-9
+                                                              : std::abs(a_W.y()) < 1e-9;
+      if (!ok) {
+        std::ostringstream os;
+        os << "joint '" << body.joint_name << "' <axis>: the model is planar (x-z plane), but the "
+           << (body.joint_type == JointType::kRevolute ? "revolute" : "prismatic") << " axis in the world at q = 0 is ("
+           << a_W.transpose() << "); it must be "
+           << (body.joint_type == JointType::kRevolute ? "along y" : "in the x-z plane");
+        fail(source_, os.str());
+      }
+    }
+  }
+
+  /// Upper bounds, at q_home, on |p_WB| (the reach r) and on the diagonal of
+  /// H (composite m (1 + r)^2 + |I| times (1 + r)^2). A model whose numbers
+  /// overflow them (an <origin> at 1e200) would give a non-finite H that a
+  /// Cholesky factorisation does not detect, so it is refused here, naming
+  /// the first body (or point) where the bound overflows.
+  void checkMagnitudes() const {
+    const int nb = static_cast<int>(model_.bodies.size());
+    std::vector<double> reach(nb, 0.0), composite(nb, 0.0);
+    for (int b = 1; b < nb; ++b) {
+      const Body& body = model_.bodies[b];
+      reach[b] = reach[body.parent] + body.p_PJ.stableNorm() +
+                 (body.joint_type == JointType::kPrismatic ? std::abs(model_.q_home(b - 1)) : 0.0);
+      const double r = 1.0 + reach[b] + body.com_B.stableNorm();
+      composite[b] = body.mass * r * r + body.I_Bcm.norm();
+      if (!std::isfinite(composite[b])) {
+        std::ostringstream os;
+        os << bodyWhere(b) << ": its joint origins, inertial origin, mass or inertia are too large (reach "
+           << reach[b] << " m, mass " << body.mass << " kg): the mass matrix would overflow";
+        fail(source_, os.str());
+      }
+    }
+    for (int b = nb - 1; b >= 1; --b) {
+      const int p = model_.bodies[b].parent;
+      const double r = 1.0 + reach[b];
+      if (!std::isfinite(composite[b] * r * r))
+        fail(source_, "joint '" + model_.bodies[b].joint_name +
+                          "': the bodies it carries are too large or too far out: the mass matrix would overflow");
+      if (p > 0) composite[p] += composite[b];
+    }
+    auto checkPoint = [&](const PointOnBody& c, const std::string& what) {
+      const double r = reach[c.body] + c.p_BC.stableNorm();
+      if (!std::isfinite(r * r))
+        fail(source_, what + ": point '" + c.name + "' is too far out: its Jacobian would overflow");
+    };
+    for (const auto& c : model_.contacts) checkPoint(c, "contacts");
+    for (const auto& l : model_.loops) {
+      checkPoint(l.a, "loops: '" + l.name + "'");
+      if (l.kind == LoopConstraint::Kind::kPointToPoint) checkPoint(l.b, "loops: '" + l.name + "' (b)");
+    }
   }
 
   PointOnBody point(const ModelOptions::PointSpec& s, const std::string& what) const {
@@ -247,8 +460,9 @@ class Builder {
 
   void finish() {
     const int n = model_.nq();
-    for (int b = 1; b <= n; ++b) {
-      auto& body = model_.bodies[b];
+    for (int b = 0; b <= n; ++b) {
+      if (b > 0 && !body_link_[b].empty()) checkBodyMass(b);
+      auto& body = model_.bodies[b];  // world: the links welded to it (fixed base), see model.h
       body.mass = props_[b].m;
       body.com_B = props_[b].c;
       body.I_Bcm = props_[b].Ic;
@@ -258,6 +472,7 @@ class Builder {
     const bool planar = opt_.planar || opt_.floating_base == FloatingBase::kPlanar;
     model_.constraint_axes = planar ? std::vector<int>{0, 2} : std::vector<int>{0, 1, 2};
     model_.floating_base = opt_.floating_base;
+    if (planar) checkPlanarAxes();
 
     model_.q_lower.resize(n);
     model_.q_upper.resize(n);
@@ -269,7 +484,7 @@ class Builder {
     const int nu = static_cast<int>(opt_.actuated.size());
     model_.actuated = opt_.actuated;
     model_.B = Eigen::MatrixXd::Zero(n, nu);
-    model_.torque_limit = Eigen::VectorXd::Constant(nu, std::numeric_limits<double>::infinity());
+    model_.torque_limit = Eigen::VectorXd::Constant(nu, kInf);
     std::set<std::string> seen;
     for (int k = 0; k < nu; ++k) {
       const std::string& j = opt_.actuated[k];
@@ -310,26 +525,35 @@ class Builder {
       }
       model_.q_home(i) = value;
     }
-    // Points and loop constraints.
+    // Points and loop constraints. A point on the world (a link welded to
+    // it) has J = 0: as a contact or as the only moving side of a loop it
+    // would add rows that constrain nothing.
     std::set<std::string> names;
     for (const auto& c : opt_.contacts) {
       if (c.name.empty()) fail(source_, "contacts: a contact has no name");
       if (!names.insert(c.name).second) fail(source_, "contacts: name '" + c.name + "' is used twice");
-      model_.contacts.push_back(point(c, "contacts: '" + c.name + "'"));
+      const std::string what = "contacts: '" + c.name + "'";
+      model_.contacts.push_back(point(c, what));
+      if (model_.contacts.back().body == 0)
+        fail(source_, what + ": link '" + c.link + "' is fixed to the world, so the contact can never move");
     }
     for (const auto& l : opt_.loops) {
       if (!names.insert(l.name).second) fail(source_, "loops: name '" + l.name + "' is used twice");
       LoopConstraint lc;
       lc.name = l.name;
       lc.kind = l.kind;
-      lc.a = point(l.a, "loops: '" + l.name + "'");
-      if (l.kind == LoopConstraint::Kind::kPointToPoint) lc.b = point(l.b, "loops: '" + l.name + "' (b)");
+      const std::string what = "loops: '" + l.name + "'";
+      lc.a = point(l.a, what);
+      if (l.kind == LoopConstraint::Kind::kPointToPoint) lc.b = point(l.b, what + " (b)");
+      if (lc.a.body == 0 && (l.kind != LoopConstraint::Kind::kPointToPoint || lc.b.body == 0))
+        fail(source_, what + ": every point of the loop is fixed to the world, so it constrains nothing");
       lc.anchor_W = l.anchor_W;
       lc.length = l.length;
       if (l.kind == LoopConstraint::Kind::kDistance && !(l.length > 0.0))
-        fail(source_, "loops: '" + l.name + "' needs a positive length");
+        fail(source_, what + " needs a positive length");
       model_.loops.push_back(lc);
     }
+    checkMagnitudes();
   }
 
   int jointIndexOrFail(const std::string& joint, const std::string& key) const {
@@ -340,168 +564,20 @@ class Builder {
 
   std::string source_;
   const ModelOptions& opt_;
+  std::map<std::string, LimitAttributes> limit_attrs_;
   Model model_;
-  std::vector<MassProps> props_;
+  std::vector<MassProps> props_;        ///< per body, in the body frame
+  std::vector<std::string> body_link_;  ///< per body, the link that starts it ("" for world and virtual)
   std::vector<std::pair<double, double>> limits_;
   std::vector<double> efforts_;
   std::vector<double> damping_urdf_;
-  bool fixed_child_ = false;
 };
-
-// ---------------------------------------------------------------- YAML ----
-
-void checkKeys(const YAML::Node& node, const std::set<std::string>& allowed, const std::string& file,
-               const std::string& where) {
-  if (!node.IsMap()) fail(file, where + ": expected a mapping");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!allowed.count(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(file, (where.empty() ? "" : where + ": ") + "unknown key '" + key + "' (allowed: " + list + ")");
-    }
-  }
-}
-
-template <class T>
-T get(const YAML::Node& node, const std::string& key, const std::string& file, const std::string& where) {
-  try {
-    return node[key].as<T>();
-  } catch (const YAML::Exception&) {
-    fail(file, where + key + ": has the wrong type");
-  }
-}
-
-double getFinite(const YAML::Node& node, const std::string& key, const std::string& file,
-                 const std::string& where) {
-  const double v = get<double>(node, key, file, where);
-  if (!std::isfinite(v)) fail(file, where + key + ": must be a finite number");
-  return v;
-}
-
-Eigen::Vector3d getVec3(const YAML::Node& node, const std::string& key, const std::string& file,
-                        const std::string& where) {
-  const auto v = get<std::vector<double>>(node, key, file, where);
-  if (v.size() != 3) fail(file, where + key + ": expected 3 numbers");
-  Eigen::Vector3d r(v[0], v[1], v[2]);
-  if (!r.allFinite()) fail(file, where + key + ": must be finite");
-  return r;
-}
-
-ModelOptions::PointSpec pointSpec(const YAML::Node& n, const std::string& link_key, const std::string& point_key,
-                                  const std::string& file, const std::string& where) {
-  ModelOptions::PointSpec s;
-  if (!n[link_key]) fail(file, where + ": missing key '" + link_key + "'");
-  s.link = get<std::string>(n, link_key, file, where + ".");
-  if (n[point_key]) s.p_LC = getVec3(n, point_key, file, where + ".");
-  return s;
-}
 
 }  // namespace
 
 Model buildModel(const std::string& urdf_xml, const ModelOptions& options, const std::string& source_name) {
-  urdf::ModelInterfaceSharedPtr urdf;
-  try {
-    urdf = urdf::parseURDF(urdf_xml);
-  } catch (const std::exception& e) {
-    fail(source_name, std::string("URDF could not be parsed: ") + e.what());
-  }
-  if (!urdf) fail(source_name, "URDF could not be parsed (urdfdom rejected it; its reason is printed above)");
-  return Builder(source_name, options).build(*urdf);
-}
-
-Model loadModel(const std::string& model_file) {
-  namespace fs = std::filesystem;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(model_file);
-  } catch (const YAML::BadFile&) {
-    fail(model_file, "cannot open the model file");
-  } catch (const YAML::Exception& e) {
-    fail(model_file, std::string("malformed YAML: ") + e.what());
-  }
-  checkKeys(root,
-            {"name", "urdf", "floating_base", "planar", "gravity", "actuated", "torque_limits", "springs",
-             "contacts", "loops", "home", "description"},
-            model_file, "");
-  if (!root["urdf"]) fail(model_file, "missing key 'urdf'");
-  ModelOptions opt;
-  const std::string fb = root["floating_base"] ? get<std::string>(root, "floating_base", model_file, "") : "none";
-  if (fb == "none") opt.floating_base = FloatingBase::kNone;
-  else if (fb == "planar") opt.floating_base = FloatingBase::kPlanar;
-  else if (fb == "spatial" || fb == "3d") opt.floating_base = FloatingBase::kSpatial;
-  else fail(model_file, "floating_base: '" + fb + "' is not one of none, planar, spatial");
-  if (root["planar"]) opt.planar = get<bool>(root, "planar", model_file, "");
-  if (root["gravity"]) opt.gravity_W = getVec3(root, "gravity", model_file, "");
-  if (root["actuated"]) opt.actuated = get<std::vector<std::string>>(root, "actuated", model_file, "");
-  if (root["torque_limits"]) {
-    for (const auto& kv : root["torque_limits"])
-      opt.torque_limits[kv.first.as<std::string>()] =
-          getFinite(root["torque_limits"], kv.first.as<std::string>(), model_file, "torque_limits.");
-  }
-  if (root["springs"]) {
-    for (const auto& kv : root["springs"]) {
-      const std::string j = kv.first.as<std::string>();
-      const std::string where = "springs." + j;
-      checkKeys(kv.second, {"stiffness", "damping", "rest"}, model_file, where);
-      ModelOptions::Spring s;
-      if (kv.second["stiffness"]) s.stiffness = getFinite(kv.second, "stiffness", model_file, where + ".");
-      if (kv.second["damping"]) s.damping = getFinite(kv.second, "damping", model_file, where + ".");
-      if (kv.second["rest"]) s.rest = getFinite(kv.second, "rest", model_file, where + ".");
-      opt.springs[j] = s;
-    }
-  }
-  if (root["contacts"]) {
-    int i = 0;
-    for (const auto& c : root["contacts"]) {
-      const std::string where = "contacts[" + std::to_string(i++) + "]";
-      checkKeys(c, {"name", "link", "point"}, model_file, where);
-      auto s = pointSpec(c, "link", "point", model_file, where);
-      if (!c["name"]) fail(model_file, where + ": missing key 'name'");
-      s.name = get<std::string>(c, "name", model_file, where + ".");
-      opt.contacts.push_back(s);
-    }
-  }
-  if (root["loops"]) {
-    int i = 0;
-    for (const auto& c : root["loops"]) {
-      const std::string where = "loops[" + std::to_string(i++) + "]";
-      checkKeys(c, {"name", "kind", "link", "point", "link_b", "point_b", "anchor", "length"}, model_file, where);
-      ModelOptions::LoopSpec l;
-      if (!c["name"] || !c["kind"]) fail(model_file, where + ": needs 'name' and 'kind'");
-      l.name = get<std::string>(c, "name", model_file, where + ".");
-      const std::string kind = get<std::string>(c, "kind", model_file, where + ".");
-      if (kind == "point_to_world") l.kind = LoopConstraint::Kind::kPointToWorld;
-      else if (kind == "point_to_point") l.kind = LoopConstraint::Kind::kPointToPoint;
-      else if (kind == "distance") l.kind = LoopConstraint::Kind::kDistance;
-      else fail(model_file, where + ".kind: '" + kind + "' is not point_to_world, point_to_point or distance");
-      l.a = pointSpec(c, "link", "point", model_file, where);
-      l.a.name = l.name;
-      if (l.kind == LoopConstraint::Kind::kPointToPoint) l.b = pointSpec(c, "link_b", "point_b", model_file, where);
-      if (c["anchor"]) l.anchor_W = getVec3(c, "anchor", model_file, where + ".");
-      if (c["length"]) l.length = getFinite(c, "length", model_file, where + ".");
-      opt.loops.push_back(l);
-    }
-  }
-  if (root["home"]) {
-    if (!root["home"].IsMap()) fail(model_file, "home: expected a mapping joint -> value");
-    for (const auto& kv : root["home"])
-      opt.home[kv.first.as<std::string>()] = getFinite(root["home"], kv.first.as<std::string>(), model_file, "home.");
-  }
-  const fs::path urdf_path = fs::path(model_file).parent_path() / get<std::string>(root, "urdf", model_file, "");
-  std::ifstream in(urdf_path);
-  if (!in) fail(model_file, "urdf: cannot open '" + urdf_path.string() + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Model m;
-  try {
-    m = buildModel(ss.str(), opt, urdf_path.string());
-  } catch (const InputError& e) {  // keys such as home/springs come from the model file: name it too
-    fail(model_file, e.what());
-  }
-  if (root["name"]) m.name = get<std::string>(root, "name", model_file, "");
-  m.source = model_file;
-  return m;
+  const urdf::ModelInterfaceSharedPtr urdf = parseUrdf(urdf_xml, source_name);
+  return Builder(source_name, options, limitAttributes(urdf_xml)).build(*urdf);
 }
 
 // ------------------------------------------------------------ lookups ----

@@ -171,7 +171,7 @@ TEST_F(BadInput, InertiaNotPositiveDefinite) {
   u.lower_inertial = inertial("1", R"(ixx="0.1" ixy="0" ixz="0" iyy="-0.1" iyz="0" izz="0.1")");
   const std::string f = writeArm(u.text());
   EXPECT_TRUE(
-      throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "link 'lower'", "not positive definite"}));
+      throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "link 'lower'", "not positive semi-definite"}));
 }
 
 TEST_F(BadInput, InertiaViolatesTriangleInequality) {
@@ -187,6 +187,83 @@ TEST_F(BadInput, JointLimitLowerAboveUpper) {
   u.elbow_limit = R"(<limit lower="1" upper="-1" effort="10" velocity="5"/>)";
   const std::string f = writeArm(u.text());
   EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "joint 'j2'", "lower"}));
+}
+
+TEST_F(BadInput, NegativeEffort) {
+  ArmUrdf u;
+  u.elbow_limit = R"(<limit lower="-2" upper="2" effort="-5" velocity="5"/>)";
+  const std::string f = writeArm(u.text());
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "joint 'j2'", "effort", "negative"}));
+}
+
+// The arm's model file says planar: an elbow about x leaves the x-z plane.
+TEST_F(BadInput, JointAxisOutOfThePlane) {
+  std::string text = ArmUrdf{}.text();
+  const std::string axis = R"(<origin xyz="0 0 -1"/><axis xyz="0 1 0"/>)";
+  text.replace(text.find(axis), axis.size(), R"(<origin xyz="0 0 -1"/><axis xyz="1 0 0"/>)");
+  const std::string f = writeArm(text);
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "joint 'j2'", "<axis>", "planar"}));
+}
+
+TEST_F(BadInput, PointMassAloneOnAMovingJoint) {
+  ArmUrdf u;  // a singular inertia on a moving body stays refused
+  u.lower_inertial = inertial("1", R"(ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0")");
+  const std::string f = writeArm(u.text());
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "link 'lower'", "not positive definite"}));
+}
+
+// urdfdom logs why it skips an entry and returns zeros; its reason must be
+// in the error text, not only on stderr.
+TEST_F(BadInput, UrdfdomReasonIsInTheMessage) {
+  ArmUrdf u;
+  u.lower_inertial = inertial("nan", R"(ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1")");
+  std::string f = writeArm(u.text());
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "urdfdom reports", "mass [nan]", "Link [lower]"}));
+  u = ArmUrdf{};
+  u.elbow_limit = R"(<limit lower="-2" upper="2" velocity="5"/>)";
+  f = writeArm(u.text());
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "no effort", "joint [j2]"}));
+}
+
+// Finite but absurd numbers would give a non-finite H that a Cholesky
+// factorisation reports as a success.
+TEST_F(BadInput, AbsurdMagnitudes) {
+  std::string text = ArmUrdf{}.text();
+  const std::string origin = R"(<origin xyz="0 0 -1"/>)";
+  text.replace(text.find(origin), origin.size(), R"(<origin xyz="0 0 -1e200"/>)");
+  std::string f = writeArm(text);
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"arm.urdf", "link 'lower'", "joint 'j2'", "overflow"}));
+  f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\ncontacts:\n  - {name: tip, link: lower, point: [0, 0, -1e200]}\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"contacts", "'tip'", "overflow"}));
+}
+
+TEST_F(BadInput, ContactOnALinkFixedToTheWorld) {
+  const std::string f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\ncontacts:\n  - {name: foot, link: base, point: [0, 0, 0]}\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"contacts", "'foot'", "link 'base'", "fixed to the world"}));
+  const std::string g = writeArm(ArmUrdf{}.text(),
+                                 "urdf: arm.urdf\nloops:\n  - {name: pin, kind: point_to_world, link: base, "
+                                 "point: [0, 0, 0], anchor: [0, 0, 0]}\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(g); }, {"loops", "'pin'", "fixed to the world"}));
+}
+
+// A 10 000-link chain: the loader walks the tree without recursion. (The
+// model is not evaluated: H alone would take 800 MB.)
+TEST_F(BadInput, TenThousandLinkChainLoads) {
+  constexpr int kLinks = 10000;
+  std::string urdf = "<robot name='chain'><link name='l0'/>\n";
+  for (int i = 1; i <= kLinks; ++i) {
+    const std::string l = "l" + std::to_string(i), p = "l" + std::to_string(i - 1);
+    urdf += "<link name='" + l + "'>" +
+            inertial("0.1", R"(ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001")") + "</link>" +
+            "<joint name='j" + std::to_string(i) + "' type='continuous'><parent link='" + p + "'/><child link='" + l +
+            "'/><origin xyz='0 0 -0.01'/><axis xyz='0 1 0'/></joint>\n";
+  }
+  urdf += "</robot>\n";
+  const Model m = loadModel(writeArm(urdf, "urdf: arm.urdf\nplanar: true\n"));
+  ASSERT_EQ(m.nq(), kLinks);
+  EXPECT_NEAR(m.totalMass(), 0.1 * kLinks, 1e-9);
+  for (int b = 1; b <= kLinks; ++b) ASSERT_EQ(m.bodies[b].parent, b - 1) << b;
+  EXPECT_EQ(m.bodies[kLinks].joint_name, "j" + std::to_string(kLinks));
 }
 
 // ------------------------------------------------------- model file ----
@@ -222,6 +299,74 @@ TEST_F(BadInput, MissingModelFile) {
 TEST_F(BadInput, ActuatedJointMissing) {
   const std::string f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\nactuated: [j1, wrist]\n");
   EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"actuated", "joint 'wrist'"}));
+}
+
+TEST_F(BadInput, DuplicateKeysInTheModelFile) {
+  std::string f = writeArm(ArmUrdf{}.text(), std::string(kGoodModel) + "actuated: [j1]\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "actuated", "duplicate key"}));
+  f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\ncontacts:\n  - {name: a, link: lower, point: [0, 0, 0], name: b}\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "contacts[0].name", "duplicate key"}));
+}
+
+// A scalar where a list or mapping belongs must not load as "none" (the
+// paper's ankle springs would vanish without a word).
+TEST_F(BadInput, ScalarWhereAListOrMappingBelongs) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"contacts: 5", "expected a list"},       {"springs: 5", "expected a mapping"},
+      {"loops: 5", "expected a list"},          {"actuated: j1", "expected a list"},
+      {"torque_limits: 5", "expected a mapping"}, {"home: 5", "expected a mapping"},
+      {"torque_limits: [1, 2]", "expected a mapping"}, {"contacts: [5]", "expected a mapping"}};
+  for (const auto& [line, needle] : cases) {
+    const std::string key = line.substr(0, line.find(':'));
+    const std::string f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\nactuated: [j1, j2]\n" + line + "\n");
+    if (key == "actuated") {
+      const std::string g = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\n" + line + "\n");
+      EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(g); }, {"model.yaml", key, needle})) << line;
+      continue;
+    }
+    EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", key, needle})) << line;
+  }
+}
+
+// yaml-cpp's own exceptions (wrong node kinds, non-scalar keys) come out as
+// InputError with the file and the key path.
+TEST_F(BadInput, WrongNodeKindsNameTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"actuated: [j1, j2]\ntorque_limits: {j1: [1, 2]}", "torque_limits.j1"},
+      {"contacts:\n  - {name: [x], link: lower, point: [0, 0, 0]}", "contacts[0].name"},
+      {"contacts:\n  - {name: tip, link: lower, point: 5}", "contacts[0].point"},
+      {"springs: {j2: 5}", "springs.j2"},
+      {"home: {[j1]: 1}", "home: keys must be plain strings"},
+      {"planar: maybe", "planar"},
+      {"actuated: [[j1]]", "actuated[0]"}};
+  for (const auto& [text, needle] : cases) {
+    const std::string f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\n" + text + "\n");
+    EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", needle})) << text;
+  }
+}
+
+TEST_F(BadInput, ContactWithoutPoint) {
+  const std::string f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\ncontacts:\n  - {name: tip, link: lower}\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "contacts[0]", "missing key 'point'"}));
+}
+
+TEST_F(BadInput, LoopKeysMissingOrMisplaced) {
+  std::string f = writeArm(ArmUrdf{}.text(),
+                           "urdf: arm.urdf\nloops:\n  - {name: pin, kind: point_to_world, link: lower, point: [0, 0, 0]}\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "loops[0]", "missing key 'anchor'"}));
+  f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\nloops:\n  - {name: pin, kind: point_to_world, link: lower, "
+                                 "point: [0, 0, 0], anchor: [0, 0, 0], length: 1}\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "loops[0].length", "does not apply"}));
+}
+
+TEST_F(BadInput, PlanarFalseWithAPlanarBase) {
+  const std::string f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\nfloating_base: planar\nplanar: false\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "planar: false", "floating_base: planar"}));
+}
+
+TEST_F(BadInput, SpatialBaseWithPlanarContacts) {
+  const std::string f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\nfloating_base: spatial\nplanar: true\n");
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "planar: true", "floating_base: spatial"}));
 }
 
 // -------------------------------------------------------------- API ----
@@ -302,6 +447,36 @@ TEST_F(BadArguments, NonFiniteInputsToDerivatives) {
   EXPECT_TRUE(throwsNaming<ArgumentError>(
       [&] { forwardDynamicsDerivatives(model_, ws, set_, q2, v2, u2, lam_inf, fdd); },
       {"forwardDynamicsDerivatives", "'lambda'", "index 0"}));
+}
+
+// The public dynamics entry points refuse a NaN or infinite state, input or
+// force instead of returning NaN (or a plausible λ of zeros).
+TEST_F(BadArguments, NonFiniteInputsToDynamics) {
+  Data<double> d(model_);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd qnan = q2, vinf = v2, unan = u2, lnan = lam2;
+  qnan(1) = nan;
+  vinf(0) = -inf;
+  unan(1) = nan;
+  lnan(1) = nan;
+  EXPECT_TRUE(throwsNaming<ArgumentError>([&] { forwardDynamics(model_, d, set_, qnan, v2, u2, lam2); },
+                                          {"forwardDynamics", "'q'", "index 1"}));
+  EXPECT_TRUE(throwsNaming<ArgumentError>([&] { forwardDynamics(model_, d, set_, q2, vinf, u2, lam2); },
+                                          {"forwardDynamics", "'v'", "index 0"}));
+  EXPECT_TRUE(throwsNaming<ArgumentError>([&] { forwardDynamics(model_, d, set_, q2, v2, unan, lam2); },
+                                          {"forwardDynamics", "'u'", "index 1"}));
+  EXPECT_TRUE(throwsNaming<ArgumentError>([&] { forwardDynamics(model_, d, set_, q2, v2, u2, lnan); },
+                                          {"forwardDynamics", "'lambda'", "index 1"}));
+  EXPECT_TRUE(throwsNaming<ArgumentError>([&] { constrainedForwardDynamics(model_, d, set_, qnan, v2, u2); },
+                                          {"constrainedForwardDynamics", "'q'", "index 1"}));
+  EXPECT_TRUE(throwsNaming<ArgumentError>([&] { constrainedForwardDynamics(model_, d, set_, q2, vinf, u2); },
+                                          {"constrainedForwardDynamics", "'v'", "index 0"}));
+  EXPECT_TRUE(throwsNaming<ArgumentError>([&] { constrainedForwardDynamics(model_, d, set_, q2, v2, unan); },
+                                          {"constrainedForwardDynamics", "'u'", "index 1"}));
+  // Expressions are checked too (no .data() needed).
+  EXPECT_TRUE(throwsNaming<ArgumentError>(
+      [&] { constrainedForwardDynamics(model_, d, set_, q2 + 0.0 * qnan, v2, u2); },
+      {"constrainedForwardDynamics", "'q'"}));
 }
 
 TEST_F(BadArguments, UnknownContactName) {

@@ -1,0 +1,2 @@
+urdf: joint_friction.urdf
+ignore_joint_friction: true

@@ -1,0 +1,3 @@
+urdf: welded_to_world.urdf
+planar: true
+actuated: [shoulder]

@@ -1,0 +1,1 @@
+urdf: zero_range_limit.urdf
