@@ -6,8 +6,10 @@
 # A second command beside scripts/test.sh, not part of .ci/run (it costs a
 # full extra build at -O1 plus a slower test run; see README.md).
 #
-#   bash scripts/sanitize.sh                 # build, then every test
+#   bash scripts/sanitize.sh                 # build everything, then every test
 #   bash scripts/sanitize.sh -R BadInput     # extra arguments go to ctest
+#   TARGETS="test_multibody_bad_input" bash scripts/sanitize.sh -R BadInput
+#                                            # build only these targets
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -20,7 +22,8 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize "${launcher[@]}" \
       -DCMAKE_CXX_FLAGS_SANITIZE="$flags" -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="-fsanitize=address,undefined" \
       -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="-fsanitize=address,undefined" -DDIRCON_BUILD_BENCH=OFF
-cmake --build "$BUILD_DIR" -j "$JOBS"
+# shellcheck disable=SC2086  # TARGETS is a list
+cmake --build "$BUILD_DIR" -j "$JOBS" ${TARGETS:+--target $TARGETS}
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=1:strict_init_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/scripts/sanitize/lsan.supp:print_suppressions=1"
