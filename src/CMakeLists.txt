@@ -3,7 +3,10 @@
 add_library(dircon_multibody
   multibody/model_loader.cpp
   multibody/constraints.cpp
-  multibody/derivatives.cpp)
+  multibody/derivatives.cpp
+  multibody/rnea_derivatives.cpp
+  multibody/constraint_derivatives.cpp
+  multibody/analytic_derivatives.cpp)
 target_include_directories(dircon_multibody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(dircon_multibody PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} yaml-cpp)
 target_compile_definitions(dircon_multibody PUBLIC DIRCON_ROBOTS_DIR="${DIRCON_ROBOTS_DIR}")

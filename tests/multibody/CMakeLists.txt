@@ -1,3 +1,4 @@
 dircon_add_test(test_multibody_known_answers test_known_answers.cpp LIBS dircon_multibody)
 dircon_add_test(test_multibody_derivatives test_derivatives.cpp LIBS dircon_multibody)
 dircon_add_test(test_multibody_bad_input test_bad_input.cpp LIBS dircon_multibody)
+dircon_add_test(test_multibody_analytic_derivatives test_analytic_derivatives.cpp LIBS dircon_multibody)

@@ -32,23 +32,40 @@ Eigen::MatrixXd centralDifference(const G& g, const Eigen::VectorXd& z, double r
   return D;
 }
 
+/// Success iff `A` and `R` have the same shape and max_ij |A_ij − R_ij| ≤ tol · scale.
+/// On failure the message names `what`, the worst entry and both values.
+inline ::testing::AssertionResult matricesAgreeScaled(const std::string& what, const Eigen::MatrixXd& A,
+                                                      const Eigen::MatrixXd& R, double tol, double scale,
+                                                      const char* reference = "finite difference") {
+  if (A.rows() != R.rows() || A.cols() != R.cols())
+    return ::testing::AssertionFailure() << what << ": shape " << A.rows() << "x" << A.cols() << " vs "
+                                         << reference << " " << R.rows() << "x" << R.cols();
+  if (R.size() == 0) return ::testing::AssertionSuccess();
+  if (!A.allFinite()) return ::testing::AssertionFailure() << what << ": non-finite entry";
+  Eigen::Index i, j;
+  const double err = (A - R).cwiseAbs().maxCoeff(&i, &j);
+  if (err <= tol * scale) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << what << ": entry (" << i << ", " << j << ") " << A(i, j) << " vs "
+                                       << reference << " " << R(i, j) << ", |error| " << err << " > tol " << tol
+                                       << " * scale " << scale;
+}
+
 /// Success iff `analytic` and `fd` have the same shape and
 /// max_ij |A_ij − F_ij| ≤ tol · max(1, max_ij |F_ij|). On failure the message
 /// names `what`, the worst entry and both values.
 inline ::testing::AssertionResult matricesAgree(const std::string& what, const Eigen::MatrixXd& analytic,
                                                 const Eigen::MatrixXd& fd, double tol = kFdTolerance) {
-  if (analytic.rows() != fd.rows() || analytic.cols() != fd.cols())
-    return ::testing::AssertionFailure() << what << ": shape " << analytic.rows() << "x" << analytic.cols()
-                                         << " vs finite-difference " << fd.rows() << "x" << fd.cols();
-  if (fd.size() == 0) return ::testing::AssertionSuccess();
-  if (!analytic.allFinite()) return ::testing::AssertionFailure() << what << ": non-finite analytic entry";
-  const double scale = std::max(1.0, fd.cwiseAbs().maxCoeff());
-  Eigen::Index i, j;
-  const double err = (analytic - fd).cwiseAbs().maxCoeff(&i, &j);
-  if (err <= tol * scale) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << what << ": entry (" << i << ", " << j << ") analytic " << analytic(i, j)
-                                       << " vs finite difference " << fd(i, j) << ", |error| " << err
-                                       << " > tol " << tol << " * scale " << scale;
+  const double scale = fd.size() ? std::max(1.0, fd.cwiseAbs().maxCoeff()) : 1.0;
+  return matricesAgreeScaled(what, analytic, fd, tol, scale);
+}
+
+/// Relative agreement with a reference (e.g. autodiff):
+/// max_ij |A_ij − R_ij| ≤ tol · max_ij |R_ij| (an all-zero R needs max|A| ≤ tol · 1e-300).
+inline ::testing::AssertionResult matricesAgreeRelative(const std::string& what, const Eigen::MatrixXd& A,
+                                                        const Eigen::MatrixXd& R, double tol,
+                                                        const char* reference = "autodiff") {
+  const double scale = R.size() ? std::max(R.cwiseAbs().maxCoeff(), 1e-300) : 1.0;
+  return matricesAgreeScaled(what, A, R, tol, scale, reference);
 }
 
 }  // namespace dircon::multibody::testing
