@@ -6,6 +6,9 @@
 // (seeds printed, see robot_cases.h).
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "derivative_check.h"
 #include "multibody/analytic_derivatives.h"
 #include "multibody/jacobian.h"
@@ -262,5 +265,68 @@ TEST(AnalyticDerivatives, WrongTermsAreDetected) {
     const Eigen::Index i = row(rng), j = col(rng);
     wrong(i, j) += 1e-8 * R->cwiseAbs().maxCoeff();
     EXPECT_FALSE(matricesAgreeRelative("perturbed block", wrong, *R, kAdTolerance)) << "entry " << i << ", " << j;
+  }
+}
+
+// Loop kinds the robots/ files do not use (a point-to-point loop between the
+// feet, and a distance loop, on the 3D and the planar biped), with the
+// contacts of one foot: analytic against autodiff.
+TEST(AnalyticDerivatives, AllLoopKindsMatchAutodiff) {
+  for (const bool planar : {false, true}) {
+    const std::string robot = planar ? "planar_biped" : "biped3d";
+    const std::string urdf_file = std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/" + robot + ".urdf";
+    std::ifstream in(urdf_file);
+    ASSERT_TRUE(in) << urdf_file;
+    const std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ModelOptions options;
+    options.planar = planar;
+    options.floating_base = planar ? FloatingBase::kPlanar : FloatingBase::kSpatial;
+    ModelOptions::LoopSpec feet;
+    feet.name = "feet";
+    feet.kind = LoopConstraint::Kind::kPointToPoint;
+    feet.a = {"a", "left_foot", Eigen::Vector3d(0.1, 0.02, -0.05)};
+    feet.b = {"b", "right_foot", Eigen::Vector3d(-0.05, -0.02, -0.05)};
+    ModelOptions::LoopSpec rod;
+    rod.name = "rod";
+    rod.kind = LoopConstraint::Kind::kDistance;
+    rod.a = {"c", "torso", Eigen::Vector3d(0.0, 0.0, 0.3)};
+    rod.anchor_W = Eigen::Vector3d(0.4, 0.0, 1.5);
+    rod.length = 0.8;
+    options.loops = {feet, rod};
+    options.contacts = {{"toe", "left_foot", Eigen::Vector3d(0.15, 0.05, -0.07)},
+                        {"heel", "left_foot", Eigen::Vector3d(-0.08, -0.05, -0.07)}};
+    options.home = {{"base_z", 0.9}};
+    const Model model = buildModel(urdf, options, robot + "_with_loops");
+    const ConstraintSet set = makeConstraintSet(model, {"toe", "heel"});
+    const unsigned seed = caseSeed(robot + "/all_loop_kinds");
+    std::cout << "[ case ] " << robot << " with point-to-point and distance loops, seed " << seed << "\n";
+    std::mt19937 rng(seed);
+    for (int k = 0; k < kStatesPerSet; ++k) {
+      SCOPED_TRACE(robot + " seed " + std::to_string(seed) + " state " + std::to_string(k));
+      const SampleState s = sampleState(model, set, rng);
+      const int n = model.nv(), dr = static_cast<int>(s.lambda.size());
+      const VectorXd a = randomVector(n, 3.0, rng), w = randomVector(n, 1.0, rng);
+      Data<double> d(model);
+      forwardKinematics(model, d, s.q, s.v);
+      inverseDynamics(model, d, a);
+      MatrixXd dJTl, dJw, dalpha_dq, dalpha_dv;
+      constraintForceDerivative(model, d, set, s.lambda, dJTl);
+      constraintVelocityDerivative(model, d, set, w, dJw);
+      constraintAccelerationDerivatives(model, d, set, dalpha_dq, dalpha_dv);
+      Data<AD> dad(model);
+      MatrixXd G;
+      autodiffJacobian(ConstraintTermsOfState{model, dad, set, s.lambda, a, w}, stack(s.q, s.v), nullptr, G);
+      EXPECT_TRUE(matricesAgreeRelative("d(J^T lambda)/dq", dJTl, G.block(0, 0, n, n), kAdTolerance));
+      EXPECT_TRUE(matricesAgreeRelative("d(J a + Jdot v)/dq", dalpha_dq, G.block(n, 0, dr, n), kAdTolerance));
+      EXPECT_TRUE(matricesAgreeRelative("d(J a + Jdot v)/dv", dalpha_dv, G.block(n, n, dr, n), kAdTolerance));
+      EXPECT_TRUE(matricesAgreeRelative("d(J w)/dq", dJw, G.block(n + dr, 0, dr, n), kAdTolerance));
+      DerivativeWorkspace ws(model);
+      ConstrainedDynamicsDerivatives an, ad;
+      constrainedForwardDynamicsDerivativesAnalytic(model, ws, set, s.q, s.v, s.u, an);
+      constrainedForwardDynamicsDerivatives(model, ws, set, s.q, s.v, s.u, ad);
+      EXPECT_TRUE(matricesAgreeRelative("dvdot/dq", an.dvdot_dq, ad.dvdot_dq, kAdTolerance));
+      EXPECT_TRUE(matricesAgreeRelative("dlambda/dq", an.dlambda_dq, ad.dlambda_dq, kAdTolerance));
+      EXPECT_TRUE(matricesAgreeRelative("dlambda/dv", an.dlambda_dv, ad.dlambda_dv, kAdTolerance));
+    }
   }
 }
