@@ -67,30 +67,106 @@ void forwardDynamicsDerivativesAnalytic(const Model& model, DerivativeWorkspace&
 void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, DerivativeWorkspace& ws,
                                                    const ConstraintSet& set, const VectorXd& q, const VectorXd& v,
                                                    const VectorXd& u, ConstrainedDynamicsDerivatives& out) {
-  const int n = model.nv();
-  implicitConstrainedDerivatives(
-      model, ws, set, q, v, u,
-      [&](const VectorXd& vdot, const VectorXd& lambda, const VectorXd& w, MatrixXd& G) {
-        const int d = static_cast<int>(lambda.size());
-        Data<double>& data = ws.d;  // holds forwardKinematics(q, v) and the composite inertias
-        inverseDynamics(model, data, vdot);
-        inverseDynamicsDerivativesFromData(model, data, ws.rnea);
-        G.setZero(2 * n + 2 * d, 2 * n);
-        G.topLeftCorner(n, n) = ws.rnea.dtau_dq;
-        G.topRightCorner(n, n) = ws.rnea.dtau_dv;
-        if (d == 0) return;
-        MatrixXd block, block_v;
-        constraintForceDerivative(model, data, set, lambda, block);
-        G.block(n, 0, n, n) = block;
-        constraintAccelerationDerivatives(model, data, set, block, block_v);
-        G.block(2 * n, 0, d, n) = block;
-        G.block(2 * n, n, d, n) = block_v;
-        if (!w.isZero(0.0)) {  // w = 0 at full rank
-          constraintVelocityDerivative(model, data, set, w, block);
-          G.block(2 * n + d, 0, d, n) = block;
-        }
-      },
-      out);
+  const char* where = "constrainedForwardDynamicsDerivativesAnalytic";
+  checkDynamicsArgs(where, model, q.size(), v.size(), u.size());
+  checkFinite(where, "q", q);
+  checkFinite(where, "v", v);
+  checkFinite(where, "u", u);
+  const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
+  // Values; this leaves ws.d with the kinematics at (q, v) and H.
+  const auto val = constrainedForwardDynamics(model, ws.d, set, q, v, u);
+  out.vdot = val.vdot;
+  out.lambda = val.lambda;
+  out.rank = val.rank;
+  const int d = static_cast<int>(val.lambda.size());
+  Data<double>& data = ws.d;
+  const Eigen::LLT<MatrixXd> Hllt(data.H);
+  // R1 = −∂(τ − Jᵀλ)/∂(q, v) + B du at a = v̇ (nv x nz), then X = L⁻¹ R1.
+  inverseDynamics(model, data, val.vdot);
+  inverseDynamicsDerivativesFromData(model, data, ws.rnea);
+  MatrixXd X(n, nz);
+  X.leftCols(n) = -ws.rnea.dtau_dq;
+  X.middleCols(n, n) = -ws.rnea.dtau_dv;
+  X.rightCols(m) = model.B;
+  MatrixXd dlambda(d, nz);
+  if (d > 0) {
+    MatrixXd J, block, block_v;
+    constraintKinematics<double>(model, data, set, nullptr, &J, nullptr);
+    constraintForceDerivative(model, data, set, val.lambda, block);
+    X.leftCols(n) += block;
+    std::vector<int> rows;
+    const int r = independentRows(J, rows);
+    // R2 = −∂_r(J v̇ + J̇v)/∂(q, v) on the independent rows (r x nz).
+    constraintAccelerationDerivatives(model, data, set, block, block_v);
+    MatrixXd Jr(r, n), dmu = MatrixXd::Zero(r, nz);
+    for (int i = 0; i < r; ++i) {
+      Jr.row(i) = J.row(rows[i]);
+      dmu.row(i).head(n) = -block.row(rows[i]);
+      dmu.row(i).segment(n, n) = -block_v.row(rows[i]);
+    }
+    // With H = L Lᵀ, X = L⁻¹R1 and Z = L⁻¹J_rᵀ:
+    //   (ZᵀZ) dμ = R2 − Zᵀ X,   dv̇ = L⁻ᵀ (X + Z dμ).
+    Hllt.matrixL().solveInPlace(X);
+    MatrixXd Z = Jr.transpose();
+    Hllt.matrixL().solveInPlace(Z);
+    dmu.noalias() -= Z.transpose() * X;
+    MatrixXd ZtZ(r, r);
+    ZtZ.noalias() = Z.transpose() * Z;
+    ZtZ.llt().solveInPlace(dmu);
+    X.noalias() += Z * dmu;
+    Hllt.matrixU().solveInPlace(X);
+    if (r == d) {
+      dlambda = dmu;  // λ = μ
+    } else {
+      // J = T J_r with T the identity on the selected rows and T_o = J_o J_rᵀ(J_r J_rᵀ)⁻¹ on the
+      // others (d − r); with M = (TᵀT)⁻¹, TᵀT = 1 + T_oᵀT_o:
+      //   dλ = T M dμ + N ∂(J w)/∂q,  w = Pᵀλ,  P = T M (J_r J_rᵀ)⁻¹ J_r,  N = 1 − P Jᵀ.
+      std::vector<int> others;
+      for (int i = 0, k = 0; i < d; ++i) {
+        if (k < r && rows[k] == i) ++k;
+        else others.push_back(i);
+      }
+      const int o = d - r;
+      MatrixXd Jo(o, n);
+      for (int k = 0; k < o; ++k) Jo.row(k) = J.row(others[k]);
+      MatrixXd JrJrT(r, r);
+      JrJrT.noalias() = Jr * Jr.transpose();
+      const Eigen::LLT<MatrixXd> JrJrT_llt(JrJrT);
+      MatrixXd To = Jr * Jo.transpose();
+      JrJrT_llt.solveInPlace(To);
+      To.transposeInPlace();  // o x r
+      MatrixXd TtT = MatrixXd::Identity(r, r);
+      TtT.noalias() += To.transpose() * To;
+      const Eigen::LLT<MatrixXd> TtT_llt(TtT);
+      MatrixXd Pr = Jr;  // P on the selected rows: M (J_r J_rᵀ)⁻¹ J_r (r x n)
+      JrJrT_llt.solveInPlace(Pr);
+      TtT_llt.solveInPlace(Pr);
+      MatrixXd P(d, n);
+      TtT_llt.solveInPlace(dmu);  // M dμ
+      for (int i = 0; i < r; ++i) {
+        P.row(rows[i]) = Pr.row(i);
+        dlambda.row(rows[i]) = dmu.row(i);
+      }
+      for (int k = 0; k < o; ++k) {
+        P.row(others[k]).noalias() = To.row(k) * Pr;
+        dlambda.row(others[k]).noalias() = To.row(k) * dmu;
+      }
+      const VectorXd w = P.transpose() * val.lambda;
+      constraintVelocityDerivative(model, data, set, w, block);  // ∂(J w)/∂q, d x n
+      MatrixXd JtB(n, n);
+      JtB.noalias() = J.transpose() * block;
+      block.noalias() -= P * JtB;  // N ∂(J w)/∂q
+      dlambda.leftCols(n) += block;
+    }
+  } else {
+    Hllt.solveInPlace(X);
+  }
+  out.dvdot_dq = X.leftCols(n);
+  out.dvdot_dv = X.middleCols(n, n);
+  out.dvdot_du = X.rightCols(m);
+  out.dlambda_dq = dlambda.leftCols(n);
+  out.dlambda_dv = dlambda.middleCols(n, n);
+  out.dlambda_du = dlambda.rightCols(m);
 }
 
 void dynamicsPointDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,

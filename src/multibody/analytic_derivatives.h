@@ -23,9 +23,13 @@ void forwardDynamicsDerivativesAnalytic(const Model& model, DerivativeWorkspace&
                                         const Eigen::VectorXd& lambda, ForwardDynamicsDerivatives& out);
 
 /// Constrained forward dynamics (v̇, least-norm λ) and derivatives w.r.t.
-/// q, v, u; same as constrainedForwardDynamicsDerivatives (the same implicit
-/// differentiation, implicitConstrainedDerivatives) with the (q, v) Jacobian
-/// G of [τ(q, v, v̇); Jᵀλ; J v̇ + J̇v; J w] formed analytically.
+/// q, v, u; same outputs as constrainedForwardDynamicsDerivatives, by the same
+/// implicit differentiation of H v̇ + C − Bu − Jᵀλ = 0, J v̇ + J̇v = 0 on the
+/// independent rows J_r (derivatives.cpp), with the q, v derivatives of
+/// τ(q, v, v̇), Jᵀλ, J v̇ + J̇v and J w formed analytically, and the linear
+/// algebra on the half-solves X = L⁻¹R1, Z = L⁻¹J_rᵀ of H = L Lᵀ:
+///   (ZᵀZ) dμ = R2 − Zᵀ X,   dv̇ = L⁻ᵀ (X + Z dμ),
+///   dλ = T (TᵀT)⁻¹ dμ + (1 − P Jᵀ) ∂(J w)/∂q   (dλ = dμ at full rank).
 void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, DerivativeWorkspace& ws,
                                                    const ConstraintSet& set, const Eigen::VectorXd& q,
                                                    const Eigen::VectorXd& v, const Eigen::VectorXd& u,

@@ -128,22 +128,6 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
                                            const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                            const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out) {
   checkArgs("constrainedForwardDynamicsDerivatives", model, set, q, v, u);
-  // One AD pass over z = (q, v): G = ∂/∂z [ID − τ_p; Jᵀλ; J v̇ + J̇v; J w].
-  Eigen::VectorXd z(2 * model.nv());
-  z << q, v;
-  implicitConstrainedDerivatives(
-      model, ws, set, q, v, u,
-      [&](const Eigen::VectorXd& vdot, const Eigen::VectorXd& lambda, const Eigen::VectorXd& w, Eigen::MatrixXd& G) {
-        autodiffJacobian(ConstrainedResidual{model, ws.ad, set, vdot, lambda, w}, z, nullptr, G);
-      },
-      out);
-}
-
-void implicitConstrainedDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,
-                                    const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& u,
-                                    const ConstrainedResidualJacobian& residual_jacobian,
-                                    ConstrainedDynamicsDerivatives& out) {
-  checkArgs("implicitConstrainedDerivatives", model, set, q, v, u);
   const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
   // Values (double). This leaves ws.d with the kinematics and H at (q, v).
   const auto val = constrainedForwardDynamics(model, ws.d, set, q, v, u);
@@ -171,8 +155,11 @@ void implicitConstrainedDerivatives(const Model& model, DerivativeWorkspace& ws,
     N = Eigen::MatrixXd::Identity(d, d) - P * J.transpose();
   }
   const Eigen::VectorXd w = r == d ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(P.transpose() * val.lambda);
+  // One AD pass over z = (q, v): G = ∂/∂z [ID − τ_p; Jᵀλ; J v̇ + J̇v; J w].
+  Eigen::VectorXd z(2 * n);
+  z << q, v;
   Eigen::MatrixXd G;
-  residual_jacobian(val.vdot, val.lambda, w, G);
+  autodiffJacobian(ConstrainedResidual{model, ws.ad, set, val.vdot, val.lambda, w}, z, nullptr, G);
   // Implicit differentiation over all directions (q, v, u), nv x nz each:
   //   H dv̇ − J_rᵀ dμ = R1 := −∂(ID − τ_p − Jᵀλ) + B du,   J_r dv̇ = R2 := −∂_r(J v̇ + J̇v),
   //   dv̇ = H⁻¹(R1 + J_rᵀ dμ),   (J_r H⁻¹ J_rᵀ) dμ = R2 − J_r H⁻¹ R1.

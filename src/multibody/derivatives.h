@@ -1,7 +1,6 @@
 #pragma once
 // Exact first derivatives of the dynamics, from forward-mode autodiff
 // through the same templated code that gives the values.
-#include <functional>
 #include <memory>
 
 #include "multibody/dynamics.h"
@@ -52,19 +51,5 @@ struct ConstrainedDynamicsDerivatives {
 void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,
                                            const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                            const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out);
-
-/// G(v̇, λ, w) = ∂/∂(q, v) of the stack [ID(q, v, v̇) − τ_p; J(q)ᵀλ; J v̇ + J̇v; J(q) w]
-/// at fixed v̇, λ, w: (2nv + 2d) x 2nv, written into the last argument. It
-/// is called once, with ws.d holding forwardKinematics(q, v) and massMatrix.
-using ConstrainedResidualJacobian = std::function<void(const Eigen::VectorXd& vdot, const Eigen::VectorXd& lambda,
-                                                       const Eigen::VectorXd& w, Eigen::MatrixXd& G)>;
-
-/// The implicit differentiation of constrainedForwardDynamicsDerivatives with
-/// G supplied by the caller (autodiff there, analytic in
-/// analytic_derivatives.h); the values come from constrainedForwardDynamics.
-void implicitConstrainedDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,
-                                    const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& u,
-                                    const ConstrainedResidualJacobian& residual_jacobian,
-                                    ConstrainedDynamicsDerivatives& out);
 
 }  // namespace dircon::multibody

@@ -39,7 +39,7 @@ Mat3<S> axisAngle(const Eigen::Vector3d& a, const S& theta) {
 
 /// Spatial motion cross product: (V x) M.
 template <class S>
-Vec6<S> crossMotion(const Vec6<S>& V, const Vec6<S>& M) {
+inline Vec6<S> crossMotion(const Vec6<S>& V, const Vec6<S>& M) {
   Vec6<S> r;
   const auto w = V.template head<3>();
   const auto vo = V.template tail<3>();
@@ -50,7 +50,7 @@ Vec6<S> crossMotion(const Vec6<S>& V, const Vec6<S>& M) {
 
 /// Spatial force cross product: (V x*) F.
 template <class S>
-Vec6<S> crossForce(const Vec6<S>& V, const Vec6<S>& F) {
+inline Vec6<S> crossForce(const Vec6<S>& V, const Vec6<S>& F) {
   Vec6<S> r;
   const auto w = V.template head<3>();
   const auto vo = V.template tail<3>();

@@ -60,11 +60,13 @@ inline ::testing::AssertionResult matricesAgree(const std::string& what, const E
 }
 
 /// Relative agreement with a reference (e.g. autodiff):
-/// max_ij |A_ij − R_ij| ≤ tol · max_ij |R_ij| (an all-zero R needs max|A| ≤ tol · 1e-300).
+/// max_ij |A_ij − R_ij| ≤ tol · max(max_ij |R_ij|, floor). The floor keeps a
+/// block that is structurally zero (its entries pure round-off, e.g. v̇ of a
+/// pendulum whose bob is held) from demanding agreement of round-off.
 inline ::testing::AssertionResult matricesAgreeRelative(const std::string& what, const Eigen::MatrixXd& A,
                                                         const Eigen::MatrixXd& R, double tol,
-                                                        const char* reference = "autodiff") {
-  const double scale = R.size() ? std::max(R.cwiseAbs().maxCoeff(), 1e-300) : 1.0;
+                                                        const char* reference = "autodiff", double floor = 1e-3) {
+  const double scale = R.size() ? std::max(R.cwiseAbs().maxCoeff(), floor) : 1.0;
   return matricesAgreeScaled(what, A, R, tol, scale, reference);
 }
 
