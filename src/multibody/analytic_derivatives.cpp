@@ -8,18 +8,24 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+/// Dimensions and finiteness of (q, v, u).
+void checkState(const char* where, const Model& model, const Eigen::Ref<const VectorXd>& q,
+                const Eigen::Ref<const VectorXd>& v, const Eigen::Ref<const VectorXd>& u) {
+  checkDynamicsArgs(where, model, q.size(), v.size(), u.size());
+  checkFinite(where, "q", q);
+  checkFinite(where, "v", v);
+  checkFinite(where, "u", u);
+}
+
 /// f̄, J and D = ∂f̄/∂(q, v, u, λ) (nv x (2nv + nu + d)) from one factorisation
 /// of H. Leaves ws.d with forwardKinematics(q, v), H and inverseDynamics(f̄).
 void explicitDynamicsDerivatives(const char* where, const Model& model, DerivativeWorkspace& ws,
                                  const ConstraintSet& set, const Eigen::Ref<const VectorXd>& q,
                                  const Eigen::Ref<const VectorXd>& v, const Eigen::Ref<const VectorXd>& u,
                                  const Eigen::Ref<const VectorXd>& lambda, VectorXd& vdot, MatrixXd& J, MatrixXd& D) {
-  checkDynamicsArgs(where, model, q.size(), v.size(), u.size());
+  checkState(where, model, q, v, u);
   const int n = model.nv(), m = model.nu(), d = constraintRows(model, set);
   checkSize(where, "lambda", lambda.size(), d);
-  checkFinite(where, "q", q);
-  checkFinite(where, "v", v);
-  checkFinite(where, "u", u);
   checkFinite(where, "lambda", lambda);
   Data<double>& data = ws.d;
   // Values, in the order of forwardDynamics: f̄ = H⁻¹(Bu − C + Jᵀλ).
@@ -67,11 +73,7 @@ void forwardDynamicsDerivativesAnalytic(const Model& model, DerivativeWorkspace&
 void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, DerivativeWorkspace& ws,
                                                    const ConstraintSet& set, const VectorXd& q, const VectorXd& v,
                                                    const VectorXd& u, ConstrainedDynamicsDerivatives& out) {
-  const char* where = "constrainedForwardDynamicsDerivativesAnalytic";
-  checkDynamicsArgs(where, model, q.size(), v.size(), u.size());
-  checkFinite(where, "q", q);
-  checkFinite(where, "v", v);
-  checkFinite(where, "u", u);
+  checkState("constrainedForwardDynamicsDerivativesAnalytic", model, q, v, u);
   const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
   // Values; this leaves ws.d with the kinematics at (q, v) and H.
   const auto val = constrainedForwardDynamics(model, ws.d, set, q, v, u);

@@ -76,6 +76,15 @@ std::mt19937 extraRng(const Model& model, const SampleState& s) {
   return std::mt19937(caseSeed(model.name) ^ static_cast<unsigned>(1e6 * std::abs(s.q(0))));
 }
 
+/// Analytic ∂τ/∂(q, v) into rd and the autodiff one into G (nv x 2nv) at s and a.
+void tauDerivatives(const Model& model, const SampleState& s, const VectorXd& a, RneaDerivativeData& rd,
+                    MatrixXd& G) {
+  Data<double> d(model);
+  inverseDynamicsDerivatives(model, d, rd, s.q, s.v, a);
+  Data<AD> dad(model);
+  autodiffJacobian(TauOfState{model, dad, a}, stack(s.q, s.v), nullptr, G);
+}
+
 }  // namespace
 
 TEST(AnalyticDerivatives, InverseDynamicsMatchesAutodiffAndFiniteDifferences) {
@@ -83,12 +92,9 @@ TEST(AnalyticDerivatives, InverseDynamicsMatchesAutodiffAndFiniteDifferences) {
     const int n = model.nv();
     std::mt19937 rng = extraRng(model, s);
     const VectorXd a = randomVector(n, 3.0, rng);
-    Data<double> d(model);
     RneaDerivativeData rd(model);
-    inverseDynamicsDerivatives(model, d, rd, s.q, s.v, a);
-    Data<AD> dad(model);
     MatrixXd G;
-    autodiffJacobian(TauOfState{model, dad, a}, stack(s.q, s.v), nullptr, G);
+    tauDerivatives(model, s, a, rd, G);
     EXPECT_TRUE(matricesAgreeRelative("dtau/dq", rd.dtau_dq, G.leftCols(n), kAdTolerance));
     EXPECT_TRUE(matricesAgreeRelative("dtau/dv", rd.dtau_dv, G.rightCols(n), kAdTolerance));
     const MatrixXd F = centralDifference([&](const VectorXd& z) {
@@ -238,12 +244,9 @@ TEST(AnalyticDerivatives, WrongTermsAreDetected) {
   const SampleState s = sampleState(model, all.set, rng);
   const int n = model.nv();
   const VectorXd a = randomVector(n, 3.0, rng);
-  Data<double> d(model);
   RneaDerivativeData rd(model);
-  inverseDynamicsDerivatives(model, d, rd, s.q, s.v, a);
-  Data<AD> dad(model);
   MatrixXd G;
-  autodiffJacobian(TauOfState{model, dad, a}, stack(s.q, s.v), nullptr, G);
+  tauDerivatives(model, s, a, rd, G);
   ASSERT_TRUE(matricesAgreeRelative("dtau/dq", rd.dtau_dq, G.leftCols(n), kAdTolerance));
   MatrixXd no_spring = rd.dtau_dq, no_damper = rd.dtau_dv;
   no_spring.diagonal() -= model.stiffness;
