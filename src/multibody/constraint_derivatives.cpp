@@ -24,12 +24,19 @@ void forEachConstraint(const Model& model, const ConstraintSet& set, const OnPoi
   const int pd = model.pointDim();
   if (set.loops) {
     for (const auto& L : model.loops) {
-      if (L.kind == LoopConstraint::Kind::kDistance) {
-        distance(row, L);
-        row += 1;
-      } else {
-        point(row, L.a, L.kind == LoopConstraint::Kind::kPointToPoint ? &L.b : nullptr);
-        row += pd;
+      switch (L.kind) {  // no default: a new kind must be handled here (-Wswitch)
+        case LoopConstraint::Kind::kPointToWorld:
+          point(row, L.a, nullptr);
+          row += pd;
+          break;
+        case LoopConstraint::Kind::kPointToPoint:
+          point(row, L.a, &L.b);
+          row += pd;
+          break;
+        case LoopConstraint::Kind::kDistance:
+          distance(row, L);
+          row += 1;
+          break;
       }
     }
   }
