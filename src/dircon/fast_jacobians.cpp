@@ -12,54 +12,6 @@ using Eigen::VectorXd;
 
 namespace {
 
-/// Σ_i J_ij x_i (Jᵀx) and Σ_j J_ij x_j (J x) for an AD matrix and a constant
-/// x: one multiply per direction per entry.
-mb::AD dotColumn(const mb::MatX<mb::AD>& J, Eigen::Index j, const VectorXd& x) {
-  mb::AD s(0.0);
-  for (Eigen::Index i = 0; i < J.rows(); ++i) s += J(i, j) * x(i);
-  return s;
-}
-mb::AD dotRow(const mb::MatX<mb::AD>& J, Eigen::Index i, const VectorXd& x) {
-  mb::AD s(0.0);
-  for (Eigen::Index j = 0; j < J.cols(); ++j) s += J(i, j) * x(j);
-  return s;
-}
-
-/// The stacked residual of KnotDynamics over z = (q, v), with a, λ, γ fixed:
-///   [ID(q, v, a) − τ_p − Jᵀλ (n);  J̇v + J a (d);  J v (d);  Jᵀγ (n, if γ)].
-struct KnotResidual {
-  const mb::Model& model;
-  mb::Data<mb::AD>& data;
-  const mb::ConstraintSet& set;
-  const VectorXd& a;
-  const VectorXd& lambda;
-  const VectorXd* gamma;
-  bool rates;  ///< with the J̇v + J a and J v rows
-  template <class S>
-  void operator()(const mb::VecX<S>& z, mb::VecX<S>& out) const {
-    const int n = model.nv();
-    const int d = static_cast<int>(lambda.size());
-    const auto q = z.head(n);
-    const auto v = z.tail(n);
-    mb::forwardKinematics(model, data, q, v);
-    const int nr = rates ? d : 0;
-    out.resize(n + 2 * nr + (gamma ? n : 0));
-    out.head(n) = mb::inverseDynamics(model, data, a);
-    out.head(n) -= mb::passiveForces<mb::AD>(model, q, v);
-    if (d == 0) return;
-    mb::MatX<mb::AD> J;
-    mb::VecX<mb::AD> Jdotv;
-    mb::constraintKinematics<mb::AD>(model, data, set, nullptr, &J, rates ? &Jdotv : nullptr);
-    for (int j = 0; j < n; ++j) out(j) -= dotColumn(J, j, lambda);
-    for (int i = 0; i < nr; ++i) {
-      out(n + i) = Jdotv(i) + dotRow(J, i, a);
-      out(n + d + i) = J.row(i).dot(v);
-    }
-    if (gamma)
-      for (int j = 0; j < n; ++j) out(n + 2 * nr + j) = dotColumn(J, j, *gamma);
-  }
-};
-
 /// ∂ẋ/∂(x, u, λ) = [0 I 0 0; D] added, times `scale`, into `out` at column `col`.
 void addSlopeJacobian(const KnotDynamics& kd, int n, double scale, int col, MatrixXd& out) {
   for (int i = 0; i < n; ++i) out(i, col + n + i) += scale;
@@ -81,35 +33,7 @@ MatrixXd KnotDynamics::accelerationResidualJacobian(double alpha) const {
 void knotDynamics(const mb::Model& model, mb::DerivativeWorkspace& ws, const mb::ConstraintSet& set,
                   const Eigen::Ref<const VectorXd>& z_knot, const VectorXd* gamma, bool rates,
                   KnotDynamics& out) {
-  const int n = model.nv(), m = model.nu(), d = mb::constraintRows(model, set);
-  checkSize("knotDynamics", "z_knot", z_knot.size(), 2 * n + m + d);
-  const VectorXd q = z_knot.head(n), v = z_knot.segment(n, n), lambda = z_knot.tail(d);
-  // Values in double: f̄ = H⁻¹(Bu − C + Jᵀλ).
-  mb::forwardKinematics(model, ws.d, q, v);
-  VectorXd rhs = model.B * z_knot.segment(2 * n, m) - mb::biasForces(model, ws.d, q, v);
-  if (d > 0) {
-    mb::constraintKinematics<double>(model, ws.d, set, nullptr, &out.J, nullptr);
-    rhs.noalias() += out.J.transpose() * lambda;
-  } else {
-    out.J.resize(0, n);
-  }
-  mb::massMatrix(model, ws.d);
-  const Eigen::LLT<MatrixXd> llt(ws.d.H);
-  out.vdot = llt.solve(rhs);
-  // One AD pass over (q, v).
-  VectorXd x(2 * n);
-  x << q, v;
-  MatrixXd G;
-  mb::autodiffJacobian(KnotResidual{model, ws.ad, set, out.vdot, lambda, d > 0 ? gamma : nullptr, rates}, x, nullptr, G);
-  out.D.resize(n, 2 * n + m + d);
-  out.D.leftCols(2 * n) = -llt.solve(G.topRows(n));
-  out.D.middleCols(2 * n, m) = llt.solve(model.B);
-  if (d > 0) out.D.rightCols(d) = llt.solve(out.J.transpose());
-  const int nr = rates ? d : 0;
-  out.dalpha_dx = G.middleRows(n, nr);
-  out.dpsi_dq = G.block(n + nr, 0, nr, n);
-  if (gamma && d > 0) out.dJTgamma_dq = G.block(n + 2 * nr, 0, n, n);
-  else out.dJTgamma_dq = MatrixXd::Zero(n, n);
+  mb::dynamicsPointDerivatives(model, ws, set, z_knot, gamma, rates, out);
 }
 
 KnotDynamicsCache::KnotDynamicsCache(int capacity, int prefix_size)

@@ -3,11 +3,10 @@
 // (collocation defects, acceleration / velocity / position constraints,
 // acceleration cost). They replace one forward-mode AD pass over all of a
 // term's local variables (2(2n+m+d)+2d+1 directions for a DIRCON segment) by,
-// at each point where f̄ is needed, one double evaluation and one AD pass
-// over (q, v) only (2n directions), the same implicit differentiation as
-// multibody::forwardDynamicsDerivatives but fused with the kinematic
-// quantities the terms need (J̇v + J a, J v, J(q)ᵀγ), so that each point costs
-// one pass; the per-knot results are shared between terms through a cache.
+// at each point where f̄ is needed, the analytic rigid-body derivatives of
+// multibody/analytic_derivatives.h fused with the kinematic quantities the
+// terms need (J̇v + J a, J v, J(q)ᵀγ); the per-knot results are shared between
+// terms through a cache.
 // They are composed through the Hermite–Simpson interpolation (eqs. 6, 8).
 // The templated eval<S>() of each term stays the reference for the values and
 // for the AD Jacobian (AutoDiffTerm::evaluateAutodiff; tests/dircon/
@@ -19,22 +18,17 @@
 
 #include <Eigen/Core>
 
+#include "multibody/analytic_derivatives.h"
 #include "multibody/derivatives.h"
 
 namespace dircon::transcription {
 
-/// Everything the dynamics terms need at one point (q, v, u, λ), from one
-/// double pass and one AD pass over (q, v) (2n directions) of the stacked
-///   [ID(q, v, a) − τ_p(q, v) − J(q)ᵀλ ;  J̇v + J a ;  J v ;  J(q)ᵀγ (optional)]
-/// at a = f̄ held fixed. Implicit differentiation of H f̄ + C − Bu − Jᵀλ = 0:
-///   ∂f̄/∂(q,v) = −H⁻¹ ∂[ID − τ_p − Jᵀλ]/∂(q,v),  ∂f̄/∂u = H⁻¹B,  ∂f̄/∂λ = H⁻¹Jᵀ.
-struct KnotDynamics {
-  Eigen::VectorXd vdot;         ///< f̄ (nv)
-  Eigen::MatrixXd D;            ///< ∂f̄/∂(q, v, u, λ), nv x (2n + m + d), knot-variable order
-  Eigen::MatrixXd J;            ///< J(q), d x nv
-  Eigen::MatrixXd dalpha_dx;    ///< ∂(J̇v + J a)/∂(q, v) at fixed a = f̄, d x 2n (eq. 5)
-  Eigen::MatrixXd dpsi_dq;      ///< ∂(J v)/∂q at fixed v, d x n (eq. 4; ∂/∂v is J)
-  Eigen::MatrixXd dJTgamma_dq;  ///< ∂(J(q)ᵀγ)/∂q, n x n (only when γ is given)
+/// Everything the dynamics terms need at one point (q, v, u, λ): f̄ (eq. 2),
+/// ∂f̄/∂(q, v, u, λ), J, ∂(J̇v + J a)/∂(q, v) at fixed a = f̄ (eq. 5),
+/// ∂(J v)/∂q (eq. 4) and ∂(J(q)ᵀγ)/∂q, from the analytic recursive
+/// derivatives of multibody/analytic_derivatives.h (one factorisation of H;
+/// implicit differentiation of H f̄ + C − Bu − Jᵀλ = 0).
+struct KnotDynamics : multibody::DynamicsPointDerivatives {
   /// ∂r/∂(q, v) (d x 2n) of the acceleration residual r = J̇v + J a + 2α J v + α² φ
   /// at fixed a (Baumgarte-stabilised eq. 5 when α > 0).
   Eigen::MatrixXd accelerationResidualJacobian(double alpha) const;

@@ -112,7 +112,7 @@ void forwardDynamicsDerivatives(const Model& model, DerivativeWorkspace& ws, con
   massMatrix(model, ws.d);
   const Eigen::LLT<Eigen::MatrixXd> llt(ws.d.H);
   out.vdot = llt.solve(rhs);
-  out.dvdot_du = llt.solve(model.B);
+  out.dvdot_du = model.nu() > 0 ? Eigen::MatrixXd(llt.solve(model.B)) : Eigen::MatrixXd(n, 0);  // Eigen reads B(0,0) of an empty B
   out.dvdot_dlambda = d > 0 ? Eigen::MatrixXd(llt.solve(J.transpose())) : Eigen::MatrixXd(n, 0);
   // q, v derivatives by implicit differentiation.
   Eigen::VectorXd z(2 * n);

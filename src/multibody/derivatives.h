@@ -4,14 +4,17 @@
 #include <memory>
 
 #include "multibody/dynamics.h"
+#include "multibody/rnea_derivatives.h"
 
 namespace dircon::multibody {
 
-/// Reusable workspace: one Data<double>, one Data<AD>.
+/// Reusable workspace: one Data<double>, one Data<AD>, and the workspace of
+/// the analytic derivatives (analytic_derivatives.h).
 struct DerivativeWorkspace {
-  explicit DerivativeWorkspace(const Model& model) : d(model), ad(model) {}
+  explicit DerivativeWorkspace(const Model& model) : d(model), ad(model), rnea(model) {}
   Data<double> d;
   Data<AD> ad;
+  RneaDerivativeData rnea;
 };
 
 /// v̇ = f̄(q, v, u, λ) (eq. 2) and its partial derivatives.
