@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(DIRCON_BUILD_TESTS "Build the unit and cross-validation tests" ON)
 option(DIRCON_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(DIRCON_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (clang only; see scripts/fuzz.sh)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
