@@ -18,6 +18,8 @@ seconds="${FUZZ_SECONDS:-60}"
 fuzzers="${FUZZERS:-fuzz_model_loader fuzz_experiment_config}"
 work="${FUZZ_WORK:-$build/fuzz-runs}"
 
+# clang and libFuzzer's runtime are only needed here, not by the main build or CI.
+DIRCON_EXTRA_PACKAGES="clang libclang-rt-14-dev" bash "$repo/scripts/install_deps.sh"
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get install clang)" >&2; exit 2; }
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)

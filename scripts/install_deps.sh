@@ -4,8 +4,7 @@ set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config git
       libeigen3-dev coinor-libipopt-dev libsundials-dev libsimbody-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
       libyaml-cpp-dev nlohmann-json3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
-      python3-matplotlib
-      clang libclang-rt-14-dev)  # clang + libFuzzer: scripts/fuzz.sh only
+      python3-matplotlib ${DIRCON_EXTRA_PACKAGES:-})
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
