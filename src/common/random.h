@@ -10,9 +10,10 @@
 
 namespace dircon {
 
-/// FNV-1a, 64 bit: a fixed hash for seeds derived from names.
-constexpr std::uint64_t fnv1a64(std::string_view s) {
-  std::uint64_t h = 14695981039346656037ULL;
+/// FNV-1a, 64 bit: a fixed hash for seeds derived from names (and for exact
+/// byte keys). `h` continues a hash over several pieces.
+constexpr std::uint64_t kFnv1a64Offset = 14695981039346656037ULL;
+constexpr std::uint64_t fnv1a64(std::string_view s, std::uint64_t h = kFnv1a64Offset) {
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
   return h;
 }

@@ -2,8 +2,9 @@
 
 #include <cstdint>
 #include <cstring>
+#include <string_view>
 
-#include "multibody/jacobian.h"
+#include "common/random.h"
 
 namespace dircon::transcription {
 namespace mb = multibody;
@@ -46,12 +47,12 @@ KnotDynamicsCache::KnotDynamicsCache(int capacity, int prefix_size)
 
 std::size_t KnotDynamicsCache::hashOf(const Eigen::Ref<const VectorXd>& v) {
   // FNV-1a over the bytes of the values (exact keys: no tolerance).
-  std::uint64_t h = 1469598103934665603ULL;
+  std::uint64_t h = kFnv1a64Offset;
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     const double x = v(i) == 0.0 ? 0.0 : v(i);  // −0 and +0 compare equal: hash them alike
-    unsigned char bytes[sizeof(double)];
+    char bytes[sizeof(double)];
     std::memcpy(bytes, &x, sizeof(double));
-    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
+    h = fnv1a64(std::string_view(bytes, sizeof(double)), h);
   }
   return static_cast<std::size_t>(h);
 }
@@ -68,8 +69,8 @@ void KnotDynamicsCache::forget(int slot) {
         return;
       }
   };
-  erase(by_key_, hashOf(s.key));
-  if (prefix_size_ >= 0 && s.key.size() >= prefix_size_) erase(by_prefix_, hashOf(s.key.head(prefix_size_)));
+  erase(by_key_, s.key_hash);
+  if (hasPrefix(s.key.size())) erase(by_prefix_, s.prefix_hash);
   s.used = false;
 }
 
@@ -90,8 +91,12 @@ const KnotDynamics& KnotDynamicsCache::get(const mb::Model& model, mb::Derivativ
   knotDynamics(model, ws, set, z_knot, nullptr, true, s.value);
   s.key = z_knot;
   s.used = true;
+  s.key_hash = h;
   by_key_.emplace(h, victim);
-  if (prefix_size_ >= 0 && z_knot.size() >= prefix_size_) by_prefix_.emplace(hashOf(z_knot.head(prefix_size_)), victim);
+  if (hasPrefix(z_knot.size())) {
+    s.prefix_hash = hashOf(z_knot.head(prefix_size_));
+    by_prefix_.emplace(s.prefix_hash, victim);
+  }
   touch(victim);
   return s.value;
 }

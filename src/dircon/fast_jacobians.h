@@ -65,8 +65,10 @@ class KnotDynamicsCache {
     Eigen::VectorXd key;
     KnotDynamics value;
     bool used = false;
+    std::size_t key_hash = 0, prefix_hash = 0;  ///< hashOf(key), hashOf(key.head(prefix_size_))
     std::list<int>::iterator lru;  ///< position in lru_ (front: most recent)
   };
+  bool hasPrefix(Eigen::Index key_size) const { return prefix_size_ >= 0 && key_size >= prefix_size_; }
   static std::size_t hashOf(const Eigen::Ref<const Eigen::VectorXd>& v);
   void touch(int slot);
   void forget(int slot);

@@ -80,11 +80,15 @@ std::vector<int> Transcription::range(int start, int size) const {
   return r;
 }
 
-std::vector<int> Transcription::segmentVars(const ModeLayout& L, int k, bool with_gamma) const {
-  const int knot = 2 * L.n + L.m + L.d;
-  std::vector<int> v = range(L.x[k], knot);
-  const auto v1 = range(L.x[k + 1], knot);
+std::vector<int> Transcription::knotPair(const std::vector<int>& starts, int k, int size) const {
+  std::vector<int> v = range(starts[k], size);
+  const auto v1 = range(starts[k + 1], size);
   v.insert(v.end(), v1.begin(), v1.end());
+  return v;
+}
+
+std::vector<int> Transcription::segmentVars(const ModeLayout& L, int k, bool with_gamma) const {
+  std::vector<int> v = knotPair(L.x, k, 2 * L.n + L.m + L.d);  // (x, u, λ) of knots k and k + 1
   if (L.lambda_c[k] >= 0) {
     const auto lc = range(L.lambda_c[k], L.d);
     v.insert(v.end(), lc.begin(), lc.end());
@@ -121,16 +125,16 @@ void Transcription::buildMode(int j) {
     return multibody::independentRows(J_nom, rows);  // the same choice as the constrained dynamics
   };
   std::vector<int> home_rows;
-  const int rank_home = rankAt(model_.q_home, home_rows);
+  const int rank_home = s.q_nominal.size() ? rankAt(model_.q_home, home_rows) : -1;
   const int rank = rankAt(q_nom, L.selected_rows);
-  if (L.d > 0 && (rank == 0 || rank < rank_home)) {
+  if (L.d > 0 && (rank == 0 || rank < rank_home)) {  // rank_home −1: q_nom is the home pose
     std::ostringstream msg;
     msg << "mode '" << s.name << "' (contacts: [";
     for (size_t i = 0; i < s.contacts.size(); ++i) msg << (i ? ", " : "") << s.contacts[i];
     msg << "], loops: [";
     for (size_t i = 0; i < model_.loops.size(); ++i) msg << (i ? ", " : "") << model_.loops[i].name;
     msg << "]): the constraint Jacobian has rank " << rank << " of " << L.d << " rows at "
-        << (s.q_nominal.size() ? "q_nominal" : "the home pose") << " (rank " << rank_home
+        << (s.q_nominal.size() ? "q_nominal" : "the home pose") << " (rank " << std::max(rank, rank_home)
         << " at the home pose); choosing rows there would silently drop manifold constraints. "
         << "Give a q_nominal where the active set has its full rank.";
     throw ArgumentError(msg.str());
@@ -327,9 +331,7 @@ void Transcription::addEffortCost(const Eigen::VectorXd& R_diag, double weight) 
     auto cost = std::make_shared<QuadraticSegmentCost>("effort", R_diag, quadrature(), false, L.h >= 0,
                                                        modes_[j].h, weight);
     for (int k = 0; k + 1 < L.K; ++k) {
-      auto v = range(L.u[k], L.m);
-      const auto v1 = range(L.u[k + 1], L.m);
-      v.insert(v.end(), v1.begin(), v1.end());
+      auto v = knotPair(L.u, k, L.m);
       if (L.h >= 0) v.push_back(L.h);
       problem_.addCost(cost, v, "effort[" + std::to_string(k) + "]");
     }
@@ -343,9 +345,7 @@ void Transcription::addAccelerationCost(double weight) {
                                                    L.knot_cache);
     const int knot = 2 * L.n + L.m + L.d;
     for (int k = 0; k + 1 < L.K; ++k) {
-      auto v = range(L.x[k], knot);
-      const auto v1 = range(L.x[k + 1], knot);
-      v.insert(v.end(), v1.begin(), v1.end());
+      auto v = knotPair(L.x, k, knot);  // x_k starts each knot's contiguous (x, u, λ)
       if (L.h >= 0) v.push_back(L.h);
       problem_.addCost(cost, v, "acceleration[" + std::to_string(k) + "]");
     }
@@ -361,9 +361,7 @@ void Transcription::addForceRegularization(double weight) {
     auto cost = std::make_shared<QuadraticSegmentCost>("force_regularization", Eigen::VectorXd::Ones(L.d), rule, mid,
                                                        L.h >= 0, modes_[j].h, weight);
     for (int k = 0; k + 1 < L.K; ++k) {
-      auto v = range(L.lambda[k], L.d);
-      const auto v1 = range(L.lambda[k + 1], L.d);
-      v.insert(v.end(), v1.begin(), v1.end());
+      auto v = knotPair(L.lambda, k, L.d);
       if (mid) {
         const auto vc = range(L.lambda_c[k], L.d);
         v.insert(v.end(), vc.begin(), vc.end());

@@ -146,6 +146,8 @@ class Transcription {
  private:
   void buildMode(int j);
   std::vector<int> range(int start, int size) const;
+  /// range(starts[k], size) followed by range(starts[k + 1], size).
+  std::vector<int> knotPair(const std::vector<int>& starts, int k, int size) const;
   std::vector<int> segmentVars(const ModeLayout& L, int k, bool with_gamma) const;
 
   const multibody::Model& model_;

@@ -120,8 +120,7 @@ namespace {
 /// at rest on the manifold with the constrained-dynamics force, so that every
 /// knot row holds: the path between knots 1 and 2 passes through the pivot
 /// (the collocation point of DIRCON, the chord midpoint of backward Euler).
-Eigen::VectorXd jumpPlan(const Transcription& tr, const mb::Model& model, int K, int jump) {
-  Transcription& t = const_cast<Transcription&>(tr);
+Eigen::VectorXd jumpPlan(Transcription& t, const mb::Model& model, int K, int jump) {
   const auto set = mb::makeConstraintSet(model, {});
   mb::Data<double> data(model);
   for (int k = 0; k < K; ++k) {
@@ -131,7 +130,7 @@ Eigen::VectorXd jumpPlan(const Transcription& tr, const mb::Model& model, int K,
     t.setForceGuess(0, k,
                     mb::constrainedForwardDynamics(model, data, set, x.head(3), x.tail(3), VectorXd::Zero(1)).lambda);
   }
-  return tr.problem().initialGuess();
+  return t.problem().initialGuess();
 }
 
 ModeSpec restMode(int K) {
