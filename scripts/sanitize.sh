@@ -3,6 +3,8 @@
 # into ./build-asan (or $ASAN_BUILD_DIR) and run with ctest, leak check on.
 # Third-party leaks (urdfdom) are suppressed by name in
 # scripts/sanitize/lsan.supp; every other report fails the test it occurs in.
+# -g1 (line tables only) is enough for file:line in the reports; full -g
+# debug info made the assembler a large part of each Eigen-heavy object.
 # A second command beside scripts/test.sh, not part of .ci/run (it costs a
 # full extra build at -O1 plus a slower test run; see README.md).
 #
@@ -16,7 +18,7 @@ root=$(pwd)
 bash scripts/install_deps.sh
 BUILD_DIR=${ASAN_BUILD_DIR:-build-asan}
 JOBS=${JOBS:-$(nproc)}
-flags="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+flags="-O1 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize "${launcher[@]}" \
