@@ -2,8 +2,10 @@
 // High-accuracy reference integration of the constrained dynamics with
 // SUNDIALS 6.4 IDA (variable-order BDF for DAEs).
 //
-// Formulation: the stabilised index-2 (Gear-Gupta-Leimkuhler, GGL) DAE of the
-// constrained dynamics (paper eqs. 1-5), unknowns y = (q, v, μ, λ_r):
+// Formulation and IDA set-up: the stabilised index-2 GGL DAE of the
+// constrained dynamics (paper eqs. 1-5) as integrated by IdaStepper
+// (ida_stepper.h), here with every row of the set held (no sliding
+// contacts), so W = G = J_r:
 //
 //   F_q = q̇ - v - J_r(q)ᵀ μ                   = 0   (nq)    differential
 //   F_v = H(q) v̇ + C(q, v) - B u(t) - J_r(q)ᵀ λ_r = 0   (nv)    differential
@@ -26,21 +28,16 @@
 // constrainedForwardDynamics (so it is as accurate as (q, v), not as the
 // un-error-controlled algebraic component of y).
 //
-// IDA setup: exact dense Jacobian ∂F/∂y + c_j ∂F/∂ẏ with ∂F/∂y by forward
-// autodiff (autodiffJacobian, jacobian.h) through the same templated residual
-// and ∂F/∂ẏ = blockdiag(I, H(q), 0, 0) (IdaJacobian::kAutodiff, the default);
-// IDA's internal difference quotients are available for cross-checks
-// (IdaJacobian::kDifferenceQuotient). μ, λ_r are flagged algebraic (IDASetId)
-// and excluded from the local error test (IDASetSuppressAlg). u(t) is a
-// first-order hold whose derivative jumps at its knots, so the integration
-// stops exactly at every knot (IDASetStopTime) and restarts there
-// (IDAReInit, order 1, fresh history) from the state reached, first projected
-// back onto φ_r = φ_r0, J_r v = 0 (least-norm Gauss-Newton; removes the
-// Newton-tolerance-sized residue), with ẏ made consistent again and the first
-// step set to the step IDA would have tried next (IDA's own ~rtol-sized h0
-// after a restart made the biped fail at knots: at h ~ 1e-19 the index-2
-// Newton matrix, condition ~ 1/h², cannot converge). It also stops at every
-// output time (IdaOptions::stop_at_outputs, no restart). The drift |φ - φ0|∞ and |J v|∞ is checked after every
+// u(t) is a first-order hold whose derivative jumps at its knots, so the
+// integration stops exactly at every knot (IDASetStopTime) and restarts there
+// (IdaStepper::restart: IDAReInit, order 1, fresh history) from the state
+// reached, first projected back onto φ_r = φ_r0, J_r v = 0 (least-norm
+// Gauss-Newton; removes the Newton-tolerance-sized residue), with ẏ made
+// consistent again and the first step set to the step IDA would have tried
+// next (IDA's own ~rtol-sized h0 after a restart made the biped fail at
+// knots: at h ~ 1e-19 the index-2 Newton matrix, condition ~ 1/h², cannot
+// converge). It also stops at every output time (IdaOptions::stop_at_outputs,
+// no restart). The drift |φ - φ0|∞ and |J v|∞ is checked after every
 // internal step.
 //
 // Consistent initial values: x0 = (q0, v0) must lie on the manifold, i.e.
@@ -91,7 +88,6 @@
 // configuration where it changes (e.g. the double-stance biped straightening
 // its knees, rank 6 -> 5), J_r becomes singular and the run ends with
 // kConvergenceFailure; it is never returned as a result.
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -99,66 +95,20 @@
 
 #include "multibody/constraints.h"
 #include "multibody/model.h"
+#include "reference/ida_stepper.h"
 #include "reference/input_signal.h"
 
 namespace dircon::reference {
 
-/// Outcome of an integration; every IDA return flag maps to one of these.
-enum class IntegratorStatus {
-  kSuccess,             ///< IDA_SUCCESS, IDA_TSTOP_RETURN
-  kTooMuchWork,         ///< IDA_TOO_MUCH_WORK, or IdaOptions::max_steps exceeded
-  kTooMuchAccuracy,     ///< IDA_TOO_MUCH_ACC
-  kErrorTestFailure,    ///< IDA_ERR_FAIL
-  kConvergenceFailure,  ///< IDA_CONV_FAIL, IDA_NLS_*_FAIL, IDA_LINESEARCH_FAIL, IDA_NO_RECOVERY
-  kLinearSolverFailure, ///< IDA_LINIT_FAIL, IDA_LSETUP_FAIL, IDA_LSOLVE_FAIL, any IDALS_* failure
-  kResidualFailure,     ///< IDA_RES_FAIL, IDA_REP_RES_ERR, IDA_FIRST_RES_FAIL
-  kIllegalInput,        ///< IDA_ILL_INPUT, IDA_BAD_EWT, IDA_BAD_K, IDA_BAD_T, IDA_BAD_DKY, IDA_MEM_NULL, IDA_NO_MALLOC
-  kOther,               ///< everything else (memory, vector ops, context, unrecognised, unexpected returns)
-};
-
-/// "success", "too much work", …
-const char* toString(IntegratorStatus status);
-
-/// Maps a return flag of IDA's main module (ida.h: IDA_*) to a status.
-IntegratorStatus statusFromIdaFlag(int flag);
-/// Maps a return flag of IDA's linear-solver interface (ida_ls.h: IDALS_*).
-IntegratorStatus statusFromIdaLsFlag(int flag);
-
-/// Thrown by IdaResult::orThrow() on a failed integration.
-class IntegrationError : public std::runtime_error {
- public:
-  IntegrationError(IntegratorStatus status, const std::string& message)
-      : std::runtime_error(message), status_(status) {}
-  IntegratorStatus status() const { return status_; }
-
- private:
-  IntegratorStatus status_;
-};
-
-enum class IdaJacobian {
-  kAutodiff,            ///< exact, forward-mode AD of the residual (default)
-  kDifferenceQuotient,  ///< IDA's internal dense difference quotients
-};
-
-struct IdaOptions {
-  double rtol = 1e-12;  ///< relative tolerance (see the accuracy note above)
-  /// Absolute tolerance for q (rad or m) and v (rad/s or m/s); <= 0 means
-  /// atol = rtol (states are O(1) in SI units).
-  double atol = 0.0;
-  /// Total number of internal steps allowed over the whole run (all knot
-  /// intervals together); exceeding it gives kTooMuchWork.
-  long max_steps = 1000000;
-  double max_step_size = 0.0;  ///< 0: no limit
-  double initial_step = 0.0;   ///< 0: IDA's own estimate
+/// Options of the reference run: the stepper's tolerances and limits
+/// (IdaStepperOptions: rtol, atol, max_steps over the whole run,
+/// max_step_size, initial_step, algebraic_atol, jacobian) plus these.
+struct IdaOptions : IdaStepperOptions {
   /// Also stop exactly at every output time (no restart there) instead of
   /// interpolating IDA's history polynomial to it.
   bool stop_at_outputs = true;
-  /// Absolute tolerance of the algebraic variables μ, λ_r in IDA's Newton
-  /// convergence test (they are not in the error test).
-  double algebraic_atol = 1.0;
   /// Largest allowed |φ_loops(q0)|∞ and |J(q0) v0|∞ of the initial state.
   double manifold_tolerance = 1e-9;
-  IdaJacobian jacobian = IdaJacobian::kAutodiff;
 };
 
 /// The reference trajectory. Callers must check ok() (or call orThrow()):

@@ -414,7 +414,7 @@ TEST(IdaReference, EveryIdaFlagHasAStatus) {
       {IDA_LSOLVE_FAIL, S::kLinearSolverFailure},
       {IDA_RES_FAIL, S::kResidualFailure},
       {IDA_REP_RES_ERR, S::kResidualFailure},
-      {IDA_RTFUNC_FAIL, S::kOther},
+      {IDA_RTFUNC_FAIL, S::kRootFunctionFailure},
       {IDA_CONSTR_FAIL, S::kOther},
       {IDA_FIRST_RES_FAIL, S::kResidualFailure},
       {IDA_LINESEARCH_FAIL, S::kConvergenceFailure},
