@@ -52,7 +52,7 @@ function(dircon_make_installable target export_name)
 endfunction()
 
 set(dircon_installed_targets "")
-foreach(pair multibody:dircon_multibody qp:dircon_qp transcription:dircon_transcription reference:dircon_reference
+foreach(pair multibody:dircon_multibody qp:dircon_qp transcription:dircon_transcription reference:dircon_reference sim:dircon_sim
              experiment:dircon_experiment all:dircon_all)
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 export_name)

@@ -398,4 +398,56 @@ SimbodyConstrainedAccel SimbodyModel::constrainedDynamics(const multibody::Const
   return out;
 }
 
+Eigen::MatrixXd SimbodyModel::simulate(const multibody::ConstraintSet& set, const Eigen::VectorXd& u,
+                                       const Eigen::VectorXd& x0, const Eigen::VectorXd& times, double accuracy) {
+  Impl& m = *impl_;
+  const char* where = "SimbodyModel::simulate";
+  if (m.model.floating_base == FloatingBase::kSpatial)
+    throw ArgumentError(std::string(where) + ": model '" + m.model.name + "' has a spatial floating base");
+  checkSize(where, "u", u.size(), m.model.nu());
+  checkSize(where, "x0", x0.size(), m.model.nx());
+  checkFinite(where, "u", u);
+  checkFinite(where, "x0", x0);
+  checkFinite(where, "times", times);
+  if (!(accuracy > 0.0)) throw ArgumentError(std::string(where) + ": argument 'accuracy' must be positive");
+  for (Eigen::Index k = 0; k < times.size(); ++k)
+    if (times(k) < 0.0 || (k > 0 && times(k) < times(k - 1)))
+      throw ArgumentError(std::string(where) + ": argument 'times' must be non-negative and non-decreasing");
+  multibody::constraintRows(m.model, set);  // validates the contact indices
+  const int n = m.model.nq();
+  setState(x0.head(n), x0.tail(n));
+  SimTK::State s = m.state;
+  const Eigen::VectorXd f_sim = m.N_lu.transpose().solve(m.model.B * u);  // τ = B u = Nᵀ f (N constant here)
+  m.inputs.setAllMobilityForces(s, toSim(f_sim));
+  if (set.loops)
+    for (const auto& pieces : m.loop_pieces)
+      for (const auto& p : pieces) p.constraint.enable(s);
+  for (int c : set.contacts)
+    for (const auto& p : m.contact_pieces[c]) p.constraint.enable(s);
+  m.system.realize(s, SimTK::Stage::Acceleration);
+  SimTK::RungeKuttaMersonIntegrator integ(m.system);
+  integ.setAccuracy(accuracy);
+  integ.setConstraintTolerance(accuracy / 10);
+  integ.initialize(s);
+  Eigen::MatrixXd out(2 * n, times.size());
+  for (Eigen::Index k = 0; k < times.size(); ++k) {
+    // stepTo may return early (e.g. the first call reports the start).
+    for (int guard = 0; integ.getTime() < times(k); ++guard) {
+      if (guard > 1000000)
+        throw std::runtime_error(std::string(where) + ": Simbody's integrator did not reach t = " +
+                                 std::to_string(times(k)));
+      integ.stepTo(times(k));
+    }
+    const SimTK::State& sk = integ.getState();
+    Eigen::VectorXd uk(n);
+    for (int i = 0; i < n; ++i) {
+      const auto [mb, which] = m.coordinate(i);
+      out(i, k) = mb.getOneQ(sk, which);
+    }
+    for (int i = 0; i < n; ++i) uk(i) = sk.getU()[i];
+    out.col(k).tail(n) = m.N_lu.solve(uk);  // N is a constant permutation without a spatial base
+  }
+  return out;
+}
+
 }  // namespace dircon::reference

@@ -105,6 +105,20 @@ class SimbodyModel {
   /// are held wherever they are: only their acceleration matters.
   SimbodyConstrainedAccel constrainedDynamics(const multibody::ConstraintSet& set, const Eigen::VectorXd& u) const;
 
+  /// Integrates the set's constrained dynamics with Simbody's own
+  /// integrator (SimTK::RungeKuttaMersonIntegrator at `accuracy`, its
+  /// constraint projection at `accuracy`/10) under the constant input u
+  /// (nu), from x0 = (q0; v0) at t = 0, and returns our x = (q; v) at each of
+  /// `times` (non-decreasing, ≥ 0), nx x nt. Contacts are held on the world
+  /// planes through the origin (x = 0, z = 0, y = 0 for spatial models), so
+  /// hold only contacts that are there; loops as in constrainedDynamics.
+  /// Models with a spatial floating base are refused (ArgumentError: their
+  /// quaternion state has no 1:1 map to our Euler angles here). Throws
+  /// ArgumentError on bad sizes or non-finite values; a failed Simbody step
+  /// propagates its exception (std::exception).
+  Eigen::MatrixXd simulate(const multibody::ConstraintSet& set, const Eigen::VectorXd& u, const Eigen::VectorXd& x0,
+                           const Eigen::VectorXd& times, double accuracy = 1e-10);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
