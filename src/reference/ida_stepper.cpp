@@ -248,15 +248,23 @@ ModeAccel modeDynamics(const Model& model, Data<double>& data, const StepperMode
   const HeldRows held = heldRows(model, mode, J, &Jdotv);
   const HeldSolution sol = solveHeld(data.H, held, tau, -held.Gdotv);
   out.vdot = sol.x;
-  out.lambda = Eigen::VectorXd::Zero(J.rows());
-  for (size_t i = 0; i < held.rows.size(); ++i) out.lambda(held.rows[i]) = sol.force(static_cast<Eigen::Index>(i));
+  out.lambda = fullForces(model, mode, held, sol.force);
+  return out;
+}
+
+Eigen::VectorXd fullForces(const Model& model, const StepperMode& mode, const HeldRows& held,
+                           const Eigen::VectorXd& held_force) {
+  checkSize("fullForces", "held_force", held_force.size(), static_cast<Eigen::Index>(held.rows.size()));
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(multibody::constraintRows(model, mode.set));
+  for (size_t i = 0; i < held.rows.size(); ++i) lambda(held.rows[i]) = held_force(static_cast<Eigen::Index>(i));
+  if (mode.sliding.empty()) return lambda;
   const int nrow = normalAxisRow(model);
   for (const SlidingContact& s : mode.sliding) {
     const int off = multibody::contactRowOffset(model, mode.set, s.k);
     for (int a = 0; a < model.pointDim(); ++a)
-      if (a != nrow) out.lambda(off + a) = s.t_W(model.constraint_axes[a]) * out.lambda(off + nrow);
+      if (a != nrow) lambda(off + a) = s.t_W(model.constraint_axes[a]) * lambda(off + nrow);
   }
-  return out;
+  return lambda;
 }
 
 // ---------------------------------------------------------------- RAII ----

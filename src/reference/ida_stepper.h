@@ -161,6 +161,12 @@ struct HeldSolution {
 HeldSolution solveHeld(const Eigen::MatrixXd& H, const HeldRows& held, const Eigen::VectorXd& f,
                        const Eigen::VectorXd& b);
 
+/// The set's d-row force λ from forces on the held rows (held.rows order):
+/// the held rows carry them, the tangential rows of a sliding contact carry
+/// t_W(axis) λ_n, the rest is zero.
+Eigen::VectorXd fullForces(const multibody::Model& model, const StepperMode& mode, const HeldRows& held,
+                           const Eigen::VectorXd& held_force);
+
 /// Constrained dynamics of a mode (sticking and sliding contacts):
 /// H v̇ + C = B u + Wᵀ Λ, G v̇ + Ġ v = 0. λ has the set's d rows: the held
 /// rows carry Λ; the tangential rows of a sliding contact carry t_W(axis) λ_n.

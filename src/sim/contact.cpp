@@ -126,6 +126,11 @@ bool enumerate(const std::vector<std::vector<Option>>& options, Visit visit) {
   }
 }
 
+/// f_n ≥ -tol and ‖f_t‖ ≤ μ f_n + tol: a force (or impulse) in the cone.
+bool inCone(const Model& model, const Eigen::Vector3d& f_W, double mu, double tol) {
+  return f_W.z() >= -tol && tangential(model, f_W).norm() <= mu * f_W.z() + tol;
+}
+
 double weightScale(const Model& model) { return model.totalMass() * std::max(model.gravity_W.norm(), 1.0); }
 
 void refuseTooMany(const char* where, const Model& model, size_t k) {
@@ -204,22 +209,13 @@ ImpactResult solveImpact(const Model& model, Data<double>& data, const ContactOp
     multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
     const reference::HeldRows held = reference::heldRows(model, sm, J);
     const reference::HeldSolution sol = reference::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
-    // The full λ of the set (sliding tangential rows = t λ_n), then per contact.
-    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(J.rows());
-    for (size_t i = 0; i < held.rows.size(); ++i) lambda(held.rows[i]) = sol.force(static_cast<Eigen::Index>(i));
-    const int nrow = reference::normalAxisRow(model);
-    for (const auto& s : sm.sliding) {
-      const int o = multibody::contactRowOffset(model, sm.set, s.k);
-      for (int a = 0; a < model.pointDim(); ++a)
-        if (a != nrow) lambda(o + a) = s.t_W(model.constraint_axes[a]) * lambda(o + nrow);
-    }
-    const std::vector<Eigen::Vector3d> P = contactForces(model, m, lambda);
+    const std::vector<Eigen::Vector3d> P = contactForces(model, m, reference::fullForces(model, sm, held, sol.force));
     for (size_t i = 0; i < cand.size(); ++i) {
       const Eigen::Vector3d vc = Jc[i] * sol.x;
       const Eigen::Vector3d& Pc = P[cand[i]];
       switch (choice[i]->state) {
         case ContactState::kStick:
-          if (Pc.z() < -tol || tangential(model, Pc).norm() > mu * Pc.z() + tol) return false;
+          if (!inCone(model, Pc, mu, tol)) return false;
           break;
         case ContactState::kSlide:
           if (Pc.z() < -tol || tangential(model, vc).dot(choice[i]->e) < -vtol) return false;
@@ -308,7 +304,7 @@ ModeChoice chooseMode(const Model& model, Data<double>& data, const ContactOptio
       const Eigen::Vector3d& Fc = F[cand[i]];
       switch (choice[i]->state) {
         case ContactState::kStick:
-          if (Fc.z() < -ftol || tangential(model, Fc).norm() > mu * Fc.z() + ftol) return false;
+          if (!inCone(model, Fc, mu, ftol)) return false;
           break;
         case ContactState::kSlide:
           if (Fc.z() < -ftol) return false;

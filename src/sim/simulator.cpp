@@ -108,6 +108,7 @@ struct Run {
   struct RootSpec {
     int contact;
     RootKind kind;
+    double offset = 0.0;  ///< added to g (kGap of a point that starts the phase touching)
   };
   std::vector<RootSpec> roots;
 
@@ -170,7 +171,7 @@ struct Run {
     for (size_t i = 0; i < roots.size(); ++i) {
       const int c = roots[i].contact;
       switch (roots[i].kind) {
-        case RootKind::kGap: g(i) = ps[c].gap; break;
+        case RootKind::kGap: g(i) = ps[c].gap + roots[i].offset; break;
         case RootKind::kNormal: g(i) = F[c].z(); break;
         case RootKind::kCone: g(i) = opt.contact.mu * F[c].z() - tangential(model, F[c]).norm(); break;
         case RootKind::kSlip: g(i) = tangential(model, ps[c].v_W).dot(mode[c].slip_W); break;
@@ -180,10 +181,18 @@ struct Run {
 
   bool startPhase() {
     roots.clear();
+    const int n = model.nq();
+    const auto ps = pointStates(model, data, opt.contact, x.head(n), x.tail(n));
     for (size_t c = 0; c < mode.size(); ++c) {
       const int ci = static_cast<int>(c);
       switch (mode[c].state) {
-        case ContactState::kOff: roots.push_back({ci, RootKind::kGap}); break;
+        case ContactState::kOff:
+          // A point that leaves (or grazes) the terrain starts at g ≈ 0: its
+          // touchdown root waits for half the gap tolerance of penetration,
+          // so round-off at the start is not taken for a new touchdown.
+          roots.push_back({ci, RootKind::kGap,
+                           ps[c].gap <= opt.contact.gap_tolerance ? 0.5 * opt.contact.gap_tolerance : 0.0});
+          break;
         case ContactState::kStick:
           roots.push_back({ci, RootKind::kNormal});
           roots.push_back({ci, RootKind::kCone});

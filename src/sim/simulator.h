@@ -10,7 +10,8 @@
 //   H v̇ + C = B u_k + Wᵀ Λ,  G v̇ + Ġ v = 0   (held rows, ida_stepper.h)
 // with u_k = controller(t_k, x(t_k)) held on [t_k, t_k + 1/rate). Root
 // functions, per contact and mode (directions: all decreasing through 0):
-//   off    g = gap (touchdown);
+//   off    g = gap (touchdown; g = gap + gap_tolerance/2 for a point that
+//          starts the phase touching, so its round-off is no new touchdown);
 //   stick  g = λ_n (lift-off) and g = μ λ_n - ‖λ_t‖ (the force leaves the cone);
 //   slide  g = λ_n (lift-off) and g = v_t · e (the slip stops or reverses);
 // with λ from reference::modeDynamics at the root's (q, v), not from IDA's

@@ -351,3 +351,40 @@ TEST(Simulator, IntegratorFailureIsReported) {
   EXPECT_EQ(r.integrator_status, reference::IntegratorStatus::kTooMuchWork) << r.message;
   EXPECT_FALSE(r.message.empty());
 }
+
+// The planar biped dropped 2 cm onto both feet under a joint PD controller
+// around its home pose (plus the holding torques): after the impacts of toes
+// and heels it stands on four sticking points (rank 6 of 8 rows).
+TEST(Simulator, PlanarBipedLandsAndStandsOnRedundantContacts) {
+  const Model m = robot("planar_biped");
+  multibody::Data<double> data(m);
+  const auto set = multibody::makeConstraintSet(m, {"left_toe", "left_heel", "right_toe", "right_heel"});
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv());
+  multibody::forwardKinematics(m, data, m.q_home, zero);
+  const Eigen::VectorXd C = multibody::biasForces(m, data, m.q_home, zero);
+  Eigen::MatrixXd J;
+  multibody::constraintKinematics<double>(m, data, set, nullptr, &J, nullptr);
+  Eigen::MatrixXd A(m.nv(), m.nu() + J.rows());
+  A << m.B, J.transpose();
+  const Eigen::VectorXd hold = A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(C).head(m.nu());
+  const Controller pd = [&](double, const Eigen::VectorXd& x) {
+    Eigen::VectorXd u = hold;
+    for (int i = 0; i < m.nu(); ++i) {
+      const int j = m.jointIndex(m.actuated[i]);
+      u(i) += -2000.0 * (x(j) - m.q_home(j)) - 100.0 * x(m.nq() + j);
+    }
+    return u;
+  };
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(m.nx());
+  x0.head(m.nq()) = m.q_home;
+  x0(1) += 0.02;
+  const SimResult r = Simulator(m).run(x0, 0.0, 0.3, pd);
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  int touchdowns = 0;
+  for (const auto& e : r.events) touchdowns += e.kind == EventKind::kTouchdown;
+  EXPECT_GE(touchdowns, 2);
+  const Eigen::Index last = r.t.size() - 1;
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(r.modes[last][c].state, ContactState::kStick) << m.contacts[c].name;
+  EXPECT_NEAR(r.x(1, last), m.q_home(1), 0.02) << "base height";
+  EXPECT_LT(r.x.col(last).tail(m.nv()).cwiseAbs().maxCoeff(), 0.5) << "settling";
+}
