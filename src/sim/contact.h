@@ -48,9 +48,13 @@
 //
 // Limitations: sticking forces of redundant sets (rank-deficient G, e.g.
 // toe and heel of a planar foot) are the least-norm ones, so the friction
-// test sees one admissible distribution, not all; enumeration is 3^k over the
-// k touching contacts (fine for the few points of these robots; refused
-// above kMaxCandidates).
+// test sees one admissible distribution, not all (subsets of the points are
+// enumerated as well); the spatial sliding directions are single guesses (the
+// pre-impact slip, or against the sticking force), so a spatial impact or
+// mode may find no consistent choice and is then reported (kNoConsistent*),
+// not invented; enumeration is up to 4^k (planar: stick, slide ±x, off) over the k
+// touching contacts (fine for the few points of these robots; refused above
+// kMaxCandidates).
 #include <string>
 #include <vector>
 

@@ -23,7 +23,9 @@
 // at the body's centre of mass, τ = J_COMᵀ p) is an impact with the touching
 // contacts (so it respects them: held points do not move, none pulls), then
 // chooseMode. After an event with a new mode the stepper starts afresh at
-// the event's state; an unchanged mode continues the integration. More than
+// the event's state; an unchanged mode continues the integration. A spatial
+// sliding contact keeps the slip direction of its phase start; the mode
+// choice at every controller sample refreshes it (a new phase). More than
 // max_events_at_one_time events without time advancing by 1e-12 s is Zeno
 // and reported (kZeno), as is any event with no consistent choice.
 //
@@ -69,7 +71,8 @@ const char* toString(SimStatus status);
 using Controller = std::function<Eigen::VectorXd(double t, const Eigen::VectorXd& x)>;
 
 /// An impulse p_W (N·s, world) on a named body at time t, applied at the
-/// body's centre of mass.
+/// body's centre of mass. Impulses outside [t0, t_end] of a run are not
+/// applied; several at one time are applied in their given order.
 struct Impulse {
   double t = 0.0;
   std::string body;
