@@ -691,28 +691,29 @@ IntegratorStatus IdaStepper::start(double t0, const Eigen::VectorXd& x, const St
   view(p.atol.get()).tail(2 * p.r).setConstant(o.algebraic_atol);
 
   void* mem = p.mem.get();
-  IntegratorStatus s;
-  if ((s = p.check(IDAInit(mem, residualCallback, t0, p.yy.get(), p.yp.get()), "IDAInit")) != IntegratorStatus::kSuccess) return s;
-  if ((s = p.check(IDASetErrHandlerFn(mem, errorHandler, &p), "IDASetErrHandlerFn")) != IntegratorStatus::kSuccess) return s;
-  if ((s = p.check(IDASVtolerances(mem, o.rtol, p.atol.get()), "IDASVtolerances")) != IntegratorStatus::kSuccess) return s;
-  if ((s = p.check(IDASetUserData(mem, &p), "IDASetUserData")) != IntegratorStatus::kSuccess) return s;
-  if ((s = p.check(IDASetLinearSolver(mem, p.LS.get(), p.A.get()), "IDASetLinearSolver", true)) != IntegratorStatus::kSuccess) return s;
-  if (p.autodiff() && (s = p.check(IDASetJacFn(mem, jacobianCallback), "IDASetJacFn", true)) != IntegratorStatus::kSuccess) return s;
-  if ((s = p.check(IDASetId(mem, p.id.get()), "IDASetId")) != IntegratorStatus::kSuccess) return s;
-  if ((s = p.check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg")) != IntegratorStatus::kSuccess) return s;
-  if ((s = p.check(IDASetMaxNumSteps(mem, o.max_steps), "IDASetMaxNumSteps")) != IntegratorStatus::kSuccess) return s;
+  IntegratorStatus s = IntegratorStatus::kSuccess;
+  // Each set-up call in turn; the first failure's status is returned.
+  const auto ok = [&](int flag, const char* call, bool linear_solver = false) {
+    s = p.check(flag, call, linear_solver);
+    return s == IntegratorStatus::kSuccess;
+  };
+  if (!ok(IDAInit(mem, residualCallback, t0, p.yy.get(), p.yp.get()), "IDAInit")) return s;
+  if (!ok(IDASetErrHandlerFn(mem, errorHandler, &p), "IDASetErrHandlerFn")) return s;
+  if (!ok(IDASVtolerances(mem, o.rtol, p.atol.get()), "IDASVtolerances")) return s;
+  if (!ok(IDASetUserData(mem, &p), "IDASetUserData")) return s;
+  if (!ok(IDASetLinearSolver(mem, p.LS.get(), p.A.get()), "IDASetLinearSolver", true)) return s;
+  if (p.autodiff() && !ok(IDASetJacFn(mem, jacobianCallback), "IDASetJacFn", true)) return s;
+  if (!ok(IDASetId(mem, p.id.get()), "IDASetId")) return s;
+  if (!ok(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg")) return s;
+  if (!ok(IDASetMaxNumSteps(mem, o.max_steps), "IDASetMaxNumSteps")) return s;
   const double h0 = initial_step > 0.0 ? initial_step : o.initial_step;
-  if (h0 > 0.0 && (s = p.check(IDASetInitStep(mem, h0), "IDASetInitStep")) != IntegratorStatus::kSuccess) return s;
-  if (o.max_step_size > 0.0 && (s = p.check(IDASetMaxStep(mem, o.max_step_size), "IDASetMaxStep")) != IntegratorStatus::kSuccess)
-    return s;
+  if (h0 > 0.0 && !ok(IDASetInitStep(mem, h0), "IDASetInitStep")) return s;
+  if (o.max_step_size > 0.0 && !ok(IDASetMaxStep(mem, o.max_step_size), "IDASetMaxStep")) return s;
   if (n_roots > 0) {
     p.root_x.resize(2 * n);
-    if ((s = p.check(IDARootInit(mem, n_roots, rootCallback), "IDARootInit")) != IntegratorStatus::kSuccess) return s;
-    if (!directions.empty()) {
-      std::vector<int> dir = directions;
-      if ((s = p.check(IDASetRootDirection(mem, dir.data()), "IDASetRootDirection")) != IntegratorStatus::kSuccess)
-        return s;
-    }
+    if (!ok(IDARootInit(mem, n_roots, rootCallback), "IDARootInit")) return s;
+    std::vector<int> dir = directions;
+    if (!dir.empty() && !ok(IDASetRootDirection(mem, dir.data()), "IDASetRootDirection")) return s;
   }
   return IntegratorStatus::kSuccess;
 }
@@ -729,11 +730,11 @@ IntegratorStatus IdaStepper::restart() {
   sunrealtype h_next = 0.0;
   IDAGetCurrentStep(p.mem.get(), &h_next);
   p.bankCounters();
-  IntegratorStatus s;
-  if ((s = p.check(IDAReInit(p.mem.get(), p.t, p.yy.get(), p.yp.get()), "IDAReInit")) != IntegratorStatus::kSuccess)
-    return s;
+  IntegratorStatus s = p.check(IDAReInit(p.mem.get(), p.t, p.yy.get(), p.yp.get()), "IDAReInit");
+  if (s != IntegratorStatus::kSuccess) return s;
   const double h_restart = p.options.initial_step > 0.0 ? p.options.initial_step : h_next;
-  if (h_restart > 0.0 && (s = p.check(IDASetInitStep(p.mem.get(), h_restart), "IDASetInitStep")) != IntegratorStatus::kSuccess)
+  if (h_restart > 0.0 && (s = p.check(IDASetInitStep(p.mem.get(), h_restart), "IDASetInitStep")) !=
+                             IntegratorStatus::kSuccess)
     return s;
   ++p.done.restarts;
   return IntegratorStatus::kSuccess;
