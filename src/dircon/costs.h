@@ -25,6 +25,9 @@ class QuadraticSegmentCost : public Term {
   int vars() const override { return static_cast<int>(R_.size()) * (explicit_mid_ ? 3 : 2) + (free_h_ ? 1 : 0); }
   /// Value and its exact gradient (a quadratic form: no AD needed).
   void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
+  /// The constant Hessian of the quadratic form, and with a free h the
+  /// mixed ∂²c/∂h∂y = (∂c/∂y)/h (c is linear in h); ∂²c/∂h² = 0.
+  void hessian(const Eigen::VectorXd& z, const Eigen::VectorXd& w, Eigen::MatrixXd& H) const override;
 
  private:
   std::string name_;
@@ -94,6 +97,7 @@ class LinearTerm : public Term {
     value = A_ * z;
     if (jac) *jac = A_;
   }
+  bool hessianIsZero() const override { return true; }
 
  private:
   Eigen::MatrixXd A_;

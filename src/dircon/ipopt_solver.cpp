@@ -14,6 +14,8 @@
 #include <coin/IpIpoptData.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include "dircon/hessian.h"
+
 namespace dircon::transcription {
 namespace {
 
@@ -21,14 +23,15 @@ using Clock = std::chrono::steady_clock;
 
 class ProblemTNLP : public Ipopt::TNLP {
  public:
-  explicit ProblemTNLP(const Problem& p) : p_(p) {}
+  ProblemTNLP(const Problem& p, bool exact_hessian)
+      : p_(p), hess_(exact_hessian ? std::make_unique<LagrangianHessian>(p) : nullptr) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = p_.numVariables();
     m = p_.numConstraints();
     nnz_jac_g = p_.jacobianNonzeros();
-    nnz_h_lag = 0;
+    nnz_h_lag = hess_ ? hess_->nonzeros() : 0;
     index_style = C_STYLE;
     return true;
   }
@@ -92,6 +95,23 @@ class ProblemTNLP : public Ipopt::TNLP {
     tick(t0);
     return true;
   }
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index m,
+              const Ipopt::Number* lambda, bool, Ipopt::Index nele, Ipopt::Index* iRow, Ipopt::Index* jCol,
+              Ipopt::Number* values) override {
+    if (!hess_) return false;
+    const auto t0 = Clock::now();
+    if (!values) {
+      std::copy(hess_->rows().begin(), hess_->rows().end(), iRow);
+      std::copy(hess_->cols().begin(), hess_->cols().end(), jCol);
+      tick(t0);
+      return true;
+    }
+    hess_->values(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, Eigen::Map<const Eigen::VectorXd>(lambda, m),
+                  buf_);
+    Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
+    tick(t0);
+    return buf_.allFinite();
+  }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
                          Ipopt::Number obj, const Ipopt::IpoptData* ip_data, Ipopt::IpoptCalculatedQuantities*) override {
@@ -108,6 +128,7 @@ class ProblemTNLP : public Ipopt::TNLP {
  private:
   void tick(Clock::time_point t0) { callback_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count(); }
   const Problem& p_;
+  std::unique_ptr<LagrangianHessian> hess_;  ///< only with hessian_approximation "exact"
   Eigen::VectorXd buf_;
   Eigen::VectorXd z_;
   double obj_ = 0.0;
@@ -174,7 +195,8 @@ void parseDerivativeTest(const std::string& file, SolveResult& r) {
     if (line.find("No errors detected by derivative checker") != std::string::npos) r.derivative_errors = 0;
     if (std::regex_search(line, m, detected)) r.derivative_errors = std::stoi(m[1]);
     if (line.find("* grad_f[") != std::string::npos || line.find("* jac_g ") != std::string::npos ||
-        line.find("jac_g [") != std::string::npos)
+        line.find("jac_g [") != std::string::npos || line.find("obj_hess[") != std::string::npos ||
+        line.find("constr_hess[") != std::string::npos)
       report << line << "\n";
   }
   r.derivative_report = report.str();
@@ -213,6 +235,17 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   // Unique per process and call: parallel test processes and threads never share a log.
   static std::atomic<long> log_counter{0};
   SolveResult r;
+  if (o.hessian_approximation != "exact" && o.hessian_approximation != "limited-memory") {
+    r.status = SolverStatus::kInvalidProblem;
+    r.message = "IpoptOptions::hessian_approximation must be 'exact' or 'limited-memory'; got '" +
+                o.hessian_approximation + "'";
+    return r;
+  }
+  if (o.derivative_test && o.derivative_test_second_order && o.hessian_approximation != "exact") {
+    r.status = SolverStatus::kInvalidProblem;
+    r.message = "IpoptOptions::derivative_test_second_order needs hessian_approximation 'exact'";
+    return r;
+  }
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", o.tol);
   app->Options()->SetNumericValue("constr_viol_tol", o.constr_viol_tol);
@@ -229,7 +262,7 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   std::string out_file = o.output_file;
   std::filesystem::path tmp;
   if (o.derivative_test) {
-    app->Options()->SetStringValue("derivative_test", "first-order");
+    app->Options()->SetStringValue("derivative_test", o.derivative_test_second_order ? "second-order" : "first-order");
     app->Options()->SetNumericValue("derivative_test_tol", o.derivative_test_tol);
     app->Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
     if (out_file.empty()) {
@@ -248,7 +281,7 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
     r.message = "Ipopt failed to initialize (" + ipoptName(st) + ")";
     return r;
   }
-  Ipopt::SmartPtr<ProblemTNLP> nlp = new ProblemTNLP(problem);
+  Ipopt::SmartPtr<ProblemTNLP> nlp = new ProblemTNLP(problem, o.hessian_approximation == "exact");
   const auto t0 = Clock::now();
   try {
     st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));

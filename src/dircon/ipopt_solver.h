@@ -1,6 +1,7 @@
 #pragma once
 // Solves a Problem with Ipopt (exact sparse constraint Jacobian from the
-// terms; Hessian by Ipopt's limited-memory quasi-Newton by default).
+// terms; Hessian of the Lagrangian by Ipopt's limited-memory quasi-Newton by
+// default, or exact from the terms' second derivatives: hessian.h).
 #include <string>
 
 #include "dircon/problem.h"
@@ -15,6 +16,7 @@ struct IpoptOptions {
   int max_iter = 3000;
   double max_cpu_time = 600.0;
   int print_level = 0;
+  /// "limited-memory" (L-BFGS) or "exact" (LagrangianHessian, hessian.h).
   std::string hessian_approximation = "limited-memory";
   /// L-BFGS memory (Ipopt's default 6).
   int limited_memory_max_history = 6;
@@ -27,6 +29,9 @@ struct IpoptOptions {
   /// Run Ipopt's first-order derivative checker; its findings are parsed
   /// into SolveResult::derivative_errors (Ipopt itself only prints them).
   bool derivative_test = false;
+  /// With derivative_test: also check the Hessian (Ipopt's "second-order"
+  /// test, which needs hessian_approximation "exact").
+  bool derivative_test_second_order = false;
   double derivative_test_tol = 1e-5;
   double derivative_test_perturbation = 1e-7;
   /// If non-empty Ipopt's output also goes to this file.
@@ -42,7 +47,7 @@ struct SolveResult {
   std::string worst_constraint;
   int iterations = 0;
   double seconds_total = 0.0;      ///< wall time of the whole Ipopt call
-  double seconds_callbacks = 0.0;  ///< wall time inside our f, ∇f, g, ∂g callbacks
+  double seconds_callbacks = 0.0;  ///< wall time inside our f, ∇f, g, ∂g (and ∇²L) callbacks
   int derivative_errors = -1;      ///< -1 if the derivative test was not run
   std::string derivative_report;   ///< Ipopt's derivative-checker lines
 };

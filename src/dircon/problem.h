@@ -70,9 +70,10 @@ class Problem {
   void jacobianValues(const Eigen::VectorXd& z, Eigen::VectorXd& values) const;
   /// Max constraint violation (bounds on g and z) and the worst binding's label.
   double maxViolation(const Eigen::VectorXd& z, std::string* worst = nullptr) const;
+  /// A binding's local variables z[b.vars].
+  Eigen::VectorXd gather(const Binding& b, const Eigen::VectorXd& z) const;
 
  private:
-  Eigen::VectorXd gather(const Binding& b, const Eigen::VectorXd& z) const;
   void checkBinding(const Term& term, const std::vector<int>& vars, const std::string& label) const;
 
   std::vector<VariableBlock> blocks_;

@@ -2,7 +2,9 @@
 // One cost or constraint kind (Drake / ifopt style): created once, bound to
 // the decision variables of every knot it applies to. A term sees only its
 // local variable vector z_local (the bound variables, in binding order) and
-// gives its values and the dense Jacobian block ∂value/∂z_local.
+// gives its values, the dense Jacobian block ∂value/∂z_local and, for the
+// exact Hessian of the Lagrangian (hessian.h), the dense block
+// Σ_r w_r ∂²value_r/∂z_local².
 #include <memory>
 #include <string>
 
@@ -21,6 +23,12 @@ class Term {
   virtual int vars() const = 0;
   /// value (rows) and, if jac is non-null, ∂value/∂z_local (rows x vars).
   virtual void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const = 0;
+  /// H = Σ_r w_r ∇²value_r(z_local) (vars x vars, symmetric; w has rows()
+  /// entries). The default throws std::logic_error naming the term: a term
+  /// used with the exact Hessian must override it (or hessianIsZero()).
+  virtual void hessian(const Eigen::VectorXd& z_local, const Eigen::VectorXd& w, Eigen::MatrixXd& H) const;
+  /// True if every value row is affine in z_local (no Hessian block at all).
+  virtual bool hessianIsZero() const { return false; }
 };
 
 /// A term whose values come from one templated function
@@ -47,6 +55,9 @@ class AutoDiffTerm : public Term {
     }
     multibody::autodiffJacobian(EvalFn{self}, z_local, &value, *jac);
   }
+  /// Forward-over-forward AD of eval<AD2> (hessian.h); defined and
+  /// instantiated for the project's terms in term_hessians.cpp.
+  void hessian(const Eigen::VectorXd& z_local, const Eigen::VectorXd& w, Eigen::MatrixXd& H) const override;
   /// The reference: values from eval<double>, Jacobian by AD over all of
   /// z_local, whatever evaluate() a Derived overrides it with.
   void evaluateAutodiff(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const {

@@ -47,6 +47,11 @@ const Schema kSchema = {
                      ParamSpec("constr_viol_tol", ParamType::kDouble).positive(),
                      ParamSpec("max_iter", ParamType::kInt).positive(),
                      ParamSpec("max_cpu_time", ParamType::kDouble).positive(),
+                     ParamSpec("hessian", ParamType::kString,
+                               "Hessian of the Lagrangian: Ipopt's L-BFGS (default) or exact from the terms' "
+                               "second derivatives (dircon/hessian.h)")
+                         .oneOf({"limited_memory", "exact"})
+                         .optional(),
                      ParamSpec("accept_acceptable", ParamType::kBool,
                                "also take Ipopt's Solved_To_Acceptable_Level (forward prediction is a "
                                "feasibility problem: constraints still hold to constr_viol_tol)")}),
@@ -288,6 +293,8 @@ void run(const Config& cfg, RunContext& ctx) {
   fpo.ipopt.constr_viol_tol = sc.getDouble("constr_viol_tol", Sign::kPositive);
   fpo.ipopt.max_iter = sc.getInt("max_iter", Sign::kPositive);
   fpo.ipopt.max_cpu_time = sc.getDouble("max_cpu_time", Sign::kPositive);
+  if (sc.has("hessian"))
+    fpo.ipopt.hessian_approximation = sc.getString("hessian") == "exact" ? "exact" : "limited-memory";
   const bool accept_acceptable = sc.getBool("accept_acceptable");
 
   Table& table = ctx.table("convergence");

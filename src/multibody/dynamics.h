@@ -98,6 +98,41 @@ void checkDynamicsInputs(const char* where, const Model& model, const Eigen::Mat
   checkFinite(where, "u", u);
 }
 
+/// x = A⁻¹ b for a symmetric positive definite A: Eigen's LLT for double and
+/// AD; for other scalars (the nested AD of dircon's exact Hessian,
+/// dircon/hessian.h, for which Eigen's blocked LLT does not compile) a plain
+/// unblocked Cholesky A = L Lᵀ and two triangular solves.
+template <class S>
+VecX<S> solveSpd(const MatX<S>& A, const VecX<S>& b) {
+  if constexpr (std::is_same_v<S, double> || std::is_same_v<S, AD>) {
+    return A.llt().solve(b);
+  } else {
+    using std::sqrt;
+    const Eigen::Index n = A.rows();
+    MatX<S> L = MatX<S>::Zero(n, n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      S djj = A(j, j);
+      for (Eigen::Index k = 0; k < j; ++k) djj -= L(j, k) * L(j, k);
+      L(j, j) = sqrt(djj);
+      for (Eigen::Index i = j + 1; i < n; ++i) {
+        S lij = A(i, j);
+        for (Eigen::Index k = 0; k < j; ++k) lij -= L(i, k) * L(j, k);
+        L(i, j) = lij / L(j, j);
+      }
+    }
+    VecX<S> x = b;
+    for (Eigen::Index i = 0; i < n; ++i) {  // L y = b
+      for (Eigen::Index k = 0; k < i; ++k) x(i) -= L(i, k) * x(k);
+      x(i) /= L(i, i);
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {  // Lᵀ x = y
+      for (Eigen::Index k = i + 1; k < n; ++k) x(i) -= L(k, i) * x(k);
+      x(i) /= L(i, i);
+    }
+    return x;
+  }
+}
+
 /// Explicit dynamics with given constraint forces (paper eq. 2):
 ///   f̄(q, v, u, λ) = H⁻¹ (B u + Jᵀ λ - C),   λ has constraintRows(set) rows.
 template <class S, class DQ, class DV, class DU, class DL>
@@ -115,7 +150,7 @@ VecX<S> forwardDynamics(const Model& model, Data<S>& data, const ConstraintSet& 
     rhs += J.transpose() * lambda;
   }
   massMatrix(model, data);
-  return data.H.llt().solve(rhs);
+  return solveSpd<S>(data.H, rhs);
 }
 
 /// Result of the constrained forward dynamics.

@@ -26,6 +26,7 @@ expect unknown_robot 's/robot: pendulum_maximal/robot: pendulum_minimal/' "pendu
 expect unknown_contact 's/contacts: \[left_toe, left_heel, right_toe, right_heel\]/contacts: [left_toe, left_hand]/' "left_hand" full
 expect N_not_multiple 's/    N: \[8, 16, 32, 64\]/    N: [8, 12, 32, 64]/' "input_segments"
 expect unknown_method 's/    methods: \[dircon, naive_hs, backward_euler\]/    methods: [dircon, rk4]/' "rk4"
+expect unknown_hessian 's/accept_acceptable: true}/accept_acceptable: true, hessian: newton}/' "params.solver.hessian: expected one of limited_memory, exact; got 'newton'"
 # Empty lists where they make no sense (issue 9): refused, not a run with no metrics.
 expect empty_methods 's/    methods: \[dircon, naive_hs, backward_euler\]/    methods: []/' "tiers.quick.methods: expected a non-empty list"
 expect empty_N 's/    N: \[8, 16, 32, 64\]/    N: []/' "tiers.quick.N: expected a non-empty list"

@@ -1,6 +1,7 @@
 // Runs Ipopt's first-order derivative checker on every cost and constraint
 // kind, at a seeded random point, and fails if it reports any error (Ipopt
-// itself only prints and carries on).
+// itself only prints and carries on); then its second-order checker on the
+// exact Hessian of the Lagrangian (hessian.h) of the same problems.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -30,10 +31,14 @@ void randomiseGuess(Problem& p, unsigned seed) {
   }
 }
 
-SolveResult checkDerivatives(const Problem& p, double perturbation = 1e-7) {
+SolveResult checkDerivatives(const Problem& p, double perturbation = 1e-7, bool second_order = false) {
   IpoptOptions o;
   o.derivative_test_perturbation = perturbation;
   o.derivative_test = true;
+  if (second_order) {
+    o.derivative_test_second_order = true;
+    o.hessian_approximation = "exact";
+  }
   o.max_iter = 0;  // the checker runs at the starting point, before any iteration
   o.derivative_test_tol = 1e-4;
   return solveWithIpopt(p, o);
@@ -41,14 +46,10 @@ SolveResult checkDerivatives(const Problem& p, double perturbation = 1e-7) {
 
 class DerivativeChecker : public ::testing::TestWithParam<Method> {};
 
-// Ipopt's checker uses one-sided differences with a fixed relative
-// perturbation; on the Atlas-like robots (cond H ~ 1e4, forces ~ 1e3 N) its
-// own round-off exceeds any useful tolerance, so it runs here on a small,
-// well-conditioned robot that exercises the same term kinds. The Atlas-like
-// robots are checked by central differences in test_problem_jacobian.cpp.
-TEST_P(DerivativeChecker, EveryTermKind) {
-  std::cout << "seed " << kSeed << "\n";
-  const mb::Model model = dircon::testing::boxWithLeg();
+/// Every cost and constraint kind of `method` on the box with a leg (three
+/// contacts, both friction models, a free time step, a linear term), at a
+/// seeded random guess.
+std::unique_ptr<Transcription> everyTermKind(const mb::Model& model, Method method) {
   ModeSpec mode;
   mode.contacts = {"foot", "corner_front", "corner_back"};
   mode.num_knots = 3;
@@ -58,20 +59,43 @@ TEST_P(DerivativeChecker, EveryTermKind) {
   mode.friction["foot"] = {0.8, FrictionModel::kCone, 4};
   mode.friction["corner_back"] = {0.8, FrictionModel::kPolyhedral, 4};
   TranscriptionOptions opt;
-  opt.method = GetParam();
-  Transcription tr(model, {mode}, opt);
-  tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
-  tr.addAccelerationCost(1e-2);
-  tr.addForceRegularization(1e-3);
+  opt.method = method;
+  auto tr = std::make_unique<Transcription>(model, std::vector<ModeSpec>{mode}, opt);
+  tr->addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+  tr->addAccelerationCost(1e-2);
+  tr->addForceRegularization(1e-3);
   Eigen::MatrixXd A = Eigen::MatrixXd::Identity(2, 2 * model.nv());
   A(1, 3) = 2.0;
-  tr.problem().addConstraint(std::make_shared<LinearTerm>(A, "linear"), [&] {
+  tr->problem().addConstraint(std::make_shared<LinearTerm>(A, "linear"), [&] {
     std::vector<int> v;
-    for (int i = 0; i < 2 * model.nv(); ++i) v.push_back(tr.layout(0).x[2] + i);
+    for (int i = 0; i < 2 * model.nv(); ++i) v.push_back(tr->layout(0).x[2] + i);
     return v;
   }(), Eigen::VectorXd::Constant(2, -1.0), Eigen::VectorXd::Constant(2, 1.0), "linear");
-  randomiseGuess(tr.problem(), kSeed);
-  const SolveResult r = checkDerivatives(tr.problem());
+  randomiseGuess(tr->problem(), kSeed);
+  return tr;
+}
+
+// Ipopt's checker uses one-sided differences with a fixed relative
+// perturbation; on the Atlas-like robots (cond H ~ 1e4, forces ~ 1e3 N) its
+// own round-off exceeds any useful tolerance, so it runs here on a small,
+// well-conditioned robot that exercises the same term kinds. The Atlas-like
+// robots are checked by central differences in test_problem_jacobian.cpp.
+TEST_P(DerivativeChecker, EveryTermKind) {
+  std::cout << "seed " << kSeed << "\n";
+  const mb::Model model = dircon::testing::boxWithLeg();
+  const auto tr = everyTermKind(model, GetParam());
+  const SolveResult r = checkDerivatives(tr->problem());
+  EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
+}
+
+// The second-order checker compares eval_h, with obj_factor 1 and each
+// multiplier in turn, against one-sided differences of the gradient and of
+// the constraint Jacobian rows.
+TEST_P(DerivativeChecker, SecondOrderEveryTermKind) {
+  std::cout << "seed " << kSeed << "\n";
+  const mb::Model model = dircon::testing::boxWithLeg();
+  const auto tr = everyTermKind(model, GetParam());
+  const SolveResult r = checkDerivatives(tr->problem(), 1e-7, true);
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
@@ -133,6 +157,41 @@ class WrongJacobian : public Term {
     }
   }
 };
+
+/// A term whose Hessian is deliberately wrong (its Jacobian is right): the
+/// second-order checker must catch it.
+class WrongHessian : public Term {
+ public:
+  std::string name() const override { return "wrong_hessian"; }
+  int rows() const override { return 1; }
+  int vars() const override { return 2; }
+  void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override {
+    value.resize(1);
+    value(0) = z(0) * z(0) * z(1);
+    if (jac) {
+      jac->resize(1, 2);
+      (*jac)(0, 0) = 2.0 * z(0) * z(1);
+      (*jac)(0, 1) = z(0) * z(0);
+    }
+  }
+  void hessian(const Eigen::VectorXd& z, const Eigen::VectorXd& w, Eigen::MatrixXd& H) const override {
+    H.resize(2, 2);
+    H << 2.0 * z(1), 1.0 * z(0), 1.0 * z(0), 0.0;  // wrong: the mixed entry is 2 z0
+    H *= w(0);
+  }
+};
+
+TEST(DerivativeChecker, SecondOrderCatchesAWrongHessian) {
+  Problem p;
+  p.addVariables("z", 2, Eigen::VectorXd::Constant(2, -5), Eigen::VectorXd::Constant(2, 5),
+                 Eigen::Vector2d(0.3, 0.4));
+  p.addConstraint(std::make_shared<WrongHessian>(), {0, 1}, Eigen::VectorXd::Constant(1, -1),
+                  Eigen::VectorXd::Constant(1, 1), "wrong");
+  const SolveResult ok = checkDerivatives(p);  // first order only: the Jacobian is right
+  EXPECT_EQ(ok.derivative_errors, 0) << ok.derivative_report;
+  const SolveResult r = checkDerivatives(p, 1e-7, true);
+  EXPECT_GT(r.derivative_errors, 0) << r.derivative_report;
+}
 
 TEST(DerivativeChecker, CatchesAWrongJacobian) {
   Problem p;

@@ -13,6 +13,7 @@
 #include "dircon/manifold_check.h"
 #include "dircon/transcription.h"
 #include "multibody/dynamics.h"
+#include "swing_up.h"
 #include "test_systems.h"
 
 using namespace dircon::transcription;
@@ -21,62 +22,11 @@ using Eigen::VectorXd;
 
 namespace {
 
-constexpr double kT = 2.0;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kPendulumArm() { return dircon::testing::kPendulumArm; }
 
-struct SwingUp {
-  SolveResult solve;
-  ManifoldCheck check;
-  ModeTrajectory traj;
-};
-
-VectorXd stateAt(bool maximal, double theta, double theta_dot) {
-  if (maximal) return dircon::testing::pendulumMaximalState(theta, theta_dot);
-  VectorXd x(2);
-  x << theta, theta_dot;
-  return x;
-}
-
-/// Solves the swing-up with N segments. The guess is the straight line in θ
-/// at constant rate, u = 0, and (maximal coordinates) the least-norm pin
-/// force of the constrained dynamics at each guessed knot.
-SwingUp swingUp(const mb::Model& model, bool maximal, int N, Method method, int jump_guess = -1) {
-  ModeSpec mode;
-  mode.name = maximal ? "maximal" : "minimal";
-  mode.num_knots = N + 1;
-  mode.h = kT / N;
-  TranscriptionOptions opt;
-  opt.method = method;
-  Transcription tr(model, {mode}, opt);
-  tr.addEffortCost(VectorXd::Ones(1));
-  const auto set = mb::makeConstraintSet(model, {});
-  mb::Data<double> data(model);
-  for (int k = 0; k <= N; ++k) {
-    const double s = static_cast<double>(k) / N;
-    // The straight line, or (jump_guess >= 0) hanging up to that knot and upright after it, at rest.
-    const VectorXd x = jump_guess < 0 ? stateAt(maximal, kPi * s, kPi / kT)
-                                      : stateAt(maximal, k <= jump_guess ? 0.0 : kPi, 0.0);
-    tr.setStateGuess(0, k, x);
-    if (maximal) {
-      const auto acc = mb::constrainedForwardDynamics(model, data, set, x.head(3), x.tail(3), VectorXd::Zero(1));
-      tr.setForceGuess(0, k, acc.lambda);
-    }
-  }
-  tr.fixState(0, 0, stateAt(maximal, 0.0, 0.0));
-  tr.fixState(0, N, stateAt(maximal, kPi, 0.0));
-  IpoptOptions io;
-  io.tol = 1e-10;
-  io.constr_viol_tol = 1e-10;
-  io.max_iter = 1000;
-  // With Ipopt's default L-BFGS memory (6) the maximal-coordinate solves stall
-  // at the acceptable level (dual infeasibility ~1e-9): see the README.
-  io.limited_memory_max_history = 20;
-  SwingUp out;
-  out.solve = solveAndCheck(tr, io, {}, &out.check);
-  out.traj = tr.extract(0, out.solve.z);
-  return out;
-}
+using dircon::testing::SwingUp;
+using dircon::testing::swingUp;
 
 }  // namespace
 

@@ -1,0 +1,98 @@
+// Google Benchmark of the exact Hessian of the Lagrangian (src/dircon/
+// hessian.h, issue 7): one evaluation of ∇²L beside one of the sparse
+// constraint Jacobian on the convergence experiment's systems (DIRCON, 32
+// segments), and the maximal-coordinate swing-up of
+// tests/dircon/test_two_coordinates.cpp solved with the exact Hessian and
+// with L-BFGS (memory 6, Ipopt's default, and 20). Counters: Ipopt
+// iterations, solved (1 only for Solve_Succeeded, not the acceptable level)
+// and the Hessian's nonzeros. Tables in README.md ("Known answer: one swing-up").
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "../tests/dircon/swing_up.h"
+#include "dircon/hessian.h"
+
+namespace {
+using namespace dircon::transcription;
+namespace mb = dircon::multibody;
+
+struct Fixture {
+  mb::Model model;
+  std::unique_ptr<Transcription> tr;
+  Eigen::VectorXd z, lambda;
+};
+
+/// A DIRCON mode of `robot` (no contacts: its loops only) with 33 knots, an
+/// effort cost and an acceleration cost, at a seeded random point and random
+/// multipliers.
+Fixture& fixture(const std::string& robot) {
+  static std::map<std::string, std::unique_ptr<Fixture>> cache;
+  auto& f = cache[robot];
+  if (f) return *f;
+  f = std::make_unique<Fixture>();
+  f->model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/model.yaml");
+  ModeSpec mode;
+  mode.num_knots = 33;
+  mode.h = 1.0 / 32;
+  f->tr = std::make_unique<Transcription>(f->model, std::vector<ModeSpec>{mode}, TranscriptionOptions{});
+  if (f->model.nu() > 0) f->tr->addEffortCost(Eigen::VectorXd::Ones(f->model.nu()));
+  f->tr->addAccelerationCost(1e-2);
+  std::mt19937 rng(42);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  f->z = f->tr->problem().initialGuess();
+  for (int i = 0; i < f->z.size(); ++i) f->z(i) += noise(rng);
+  f->lambda.resize(f->tr->problem().numConstraints());
+  for (int i = 0; i < f->lambda.size(); ++i) f->lambda(i) = noise(rng);
+  return *f;
+}
+
+void BM_LagrangianHessian(benchmark::State& state, const std::string& robot) {
+  auto& f = fixture(robot);
+  const LagrangianHessian lag(f.tr->problem());
+  Eigen::VectorXd values;
+  for (auto _ : state) {
+    lag.values(f.z, 1.0, f.lambda, values);
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.counters["nonzeros"] = lag.nonzeros();
+}
+
+void BM_SparseJacobian(benchmark::State& state, const std::string& robot) {
+  auto& f = fixture(robot);
+  Eigen::VectorXd values;
+  for (auto _ : state) {
+    f.tr->problem().jacobianValues(f.z, values);
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.counters["nonzeros"] = f.tr->problem().jacobianNonzeros();
+}
+
+/// The maximal-coordinate swing-up with N = state.range(0) segments;
+/// `memory` 0 is the exact Hessian, otherwise L-BFGS with that many pairs.
+void BM_SwingUpMaximal(benchmark::State& state, int memory) {
+  const mb::Model model = dircon::testing::pendulumMaximal();
+  IpoptOptions io = dircon::testing::swingUpIpoptOptions();
+  io.hessian_approximation = memory == 0 ? "exact" : "limited-memory";
+  if (memory > 0) io.limited_memory_max_history = memory;
+  for (auto _ : state) {
+    const auto s = dircon::testing::swingUp(model, true, static_cast<int>(state.range(0)), Method::kDircon, -1, io);
+    state.counters["iterations"] = s.solve.iterations;
+    state.counters["solved"] = s.solve.status == SolverStatus::kSolved ? 1 : 0;
+    state.counters["cost"] = s.solve.cost;
+  }
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_LagrangianHessian, pendulum_maximal, std::string("pendulum_maximal"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SparseJacobian, pendulum_maximal, std::string("pendulum_maximal"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LagrangianHessian, four_bar, std::string("four_bar"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SparseJacobian, four_bar, std::string("four_bar"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SwingUpMaximal, exact, 0)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SwingUpMaximal, lbfgs6, 6)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SwingUpMaximal, lbfgs20, 20)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
