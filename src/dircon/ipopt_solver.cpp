@@ -106,8 +106,14 @@ class ProblemTNLP : public Ipopt::TNLP {
       tick(t0);
       return true;
     }
-    hess_->values(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, Eigen::Map<const Eigen::VectorXd>(lambda, m),
-                  buf_);
+    try {
+      hess_->values(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor,
+                    Eigen::Map<const Eigen::VectorXd>(lambda, m), buf_);
+    } catch (const std::exception& e) {  // Ipopt would only say "non-Ipopt exception"
+      hessian_error_ = e.what();
+      tick(t0);
+      return false;
+    }
     Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
     tick(t0);
     return buf_.allFinite();
@@ -121,6 +127,7 @@ class ProblemTNLP : public Ipopt::TNLP {
   }
 
   double callbackSeconds() const { return callback_seconds_; }
+  const std::string& hessianError() const { return hessian_error_; }
   const Eigen::VectorXd& z() const { return z_; }
   double objective() const { return obj_; }
   int iterations() const { return iterations_; }
@@ -129,6 +136,7 @@ class ProblemTNLP : public Ipopt::TNLP {
   void tick(Clock::time_point t0) { callback_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count(); }
   const Problem& p_;
   std::unique_ptr<LagrangianHessian> hess_;  ///< only with hessian_approximation "exact"
+  std::string hessian_error_;                ///< what a throwing Hessian block said
   Eigen::VectorXd buf_;
   Eigen::VectorXd z_;
   double obj_ = 0.0;
@@ -300,6 +308,10 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   std::ostringstream msg;
   msg << "Ipopt returned " << ipoptName(st) << " after " << r.iterations << " iterations; max violation "
       << r.max_violation << (r.worst_constraint.empty() ? "" : " at " + r.worst_constraint);
+  if (!nlp->hessianError().empty()) {  // a failing callback: never a result
+    r.status = SolverStatus::kInternalError;
+    msg << "; the exact Hessian failed: " << nlp->hessianError();
+  }
   r.message = msg.str();
   if (o.derivative_test) {
     parseDerivativeTest(out_file, r);

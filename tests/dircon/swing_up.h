@@ -26,17 +26,16 @@ inline Eigen::VectorXd swingUpState(bool maximal, double theta, double theta_dot
 }
 
 /// Ipopt options of the swing-up: tolerances 1e-10, at most 1000 iterations,
-/// and the exact Hessian of the Lagrangian. With the limited-memory one, the
-/// maximal-coordinate solves stall near the optimum (dual infeasibility
-/// oscillating between 1e-5 and 1e-9: Solved_To_Acceptable_Level with
-/// Ipopt's default memory of 6 pairs) and take 2-5x the iterations and CPU
-/// time even with 20 pairs: README, "Known answer: one swing-up".
+/// L-BFGS with 20 pairs. With Ipopt's default memory (6) the maximal-
+/// coordinate solves stall at the acceptable level (dual infeasibility
+/// ~1e-9); the exact Hessian (hessian_approximation "exact") needs 4x fewer
+/// iterations but 3-6x the CPU time: README, "Known answer: one swing-up".
 inline transcription::IpoptOptions swingUpIpoptOptions() {
   transcription::IpoptOptions io;
   io.tol = 1e-10;
   io.constr_viol_tol = 1e-10;
   io.max_iter = 1000;
-  io.hessian_approximation = "exact";
+  io.limited_memory_max_history = 20;
   return io;
 }
 

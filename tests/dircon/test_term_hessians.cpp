@@ -14,6 +14,7 @@
 #include "dircon/costs.h"
 #include "dircon/friction.h"
 #include "dircon/hessian.h"
+#include "dircon/ipopt_solver.h"
 #include "dircon/manifold_constraints.h"
 #include "dircon/transcription.h"
 #include "test_systems.h"
@@ -195,7 +196,8 @@ TEST(TermHessians, KinematicTermsMatchDifferencedJacobians) {
   printSeed(kSeed + 2);
   std::mt19937 rng(kSeed + 2);
   for (const RobotCase& s : robots()) {
-    std::vector<RowTarget> targets = {{0, -1, 0.1}, {1, 0, 0.0}};
+    std::vector<RowTarget> targets = {{0, -1, 0.1}};
+    if (s.d > 1) targets.push_back({1, 0, 0.0});  // row 1 held at the anchor variable
     const PositionConstraint position(s.model, s.set, targets, 1);
     VectorXd zp(s.n + 1);
     zp << randomKnot(s, rng).head(s.n), 0.3;
@@ -311,4 +313,43 @@ TEST(TermHessians, AssembledLagrangianHessianMatchesDifferencedGradient) {
   const Mismatch m = compare(H, ref);
   std::cout << "assembled: " << lag.nonzeros() << " nonzeros, worst relative error " << m.worst << "\n";
   EXPECT_LT(m.worst, kTolerance) << "worst at " << p.variableName(m.row) << ", " << p.variableName(m.col);
+}
+
+namespace {
+/// A term with a Jacobian and no Hessian (Term's default).
+class NoHessian : public Term {
+ public:
+  std::string name() const override { return "no_hessian"; }
+  int rows() const override { return 1; }
+  int vars() const override { return 1; }
+  void evaluate(const VectorXd& z, VectorXd& value, MatrixXd* jac) const override {
+    value = VectorXd::Constant(1, z(0) * z(0));
+    if (jac) *jac = MatrixXd::Constant(1, 1, 2.0 * z(0));
+  }
+};
+}  // namespace
+
+TEST(TermHessians, BadHessianOptionsAndTermsWithoutHessianAreReported) {
+  Problem p;
+  p.addVariables("z", 1, VectorXd::Constant(1, -1), VectorXd::Constant(1, 1), VectorXd::Constant(1, 0.5));
+  p.addCost(std::make_shared<NoHessian>(), {0}, "no_hessian");
+  IpoptOptions o;
+  o.hessian_approximation = "newton";
+  SolveResult r = solveWithIpopt(p, o);
+  EXPECT_EQ(r.status, SolverStatus::kInvalidProblem);
+  EXPECT_NE(r.message.find("hessian_approximation"), std::string::npos) << r.message;
+  o.hessian_approximation = "limited-memory";
+  o.derivative_test = o.derivative_test_second_order = true;
+  r = solveWithIpopt(p, o);
+  EXPECT_EQ(r.status, SolverStatus::kInvalidProblem);
+  EXPECT_NE(r.message.find("derivative_test_second_order"), std::string::npos) << r.message;
+  // The exact Hessian on a term that has none: a failed solve naming the term.
+  o = IpoptOptions{};
+  o.hessian_approximation = "exact";
+  r = solveWithIpopt(p, o);
+  EXPECT_FALSE(isSuccess(r.status, true));
+  EXPECT_NE(r.message.find("no_hessian"), std::string::npos) << r.message;
+  o.hessian_approximation = "limited-memory";
+  r = solveWithIpopt(p, o);
+  EXPECT_TRUE(isSuccess(r.status)) << r.message;
 }

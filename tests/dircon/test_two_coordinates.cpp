@@ -64,6 +64,23 @@ TEST(TwoCoordinates, SwingUpCostsConvergeToOneValue) {
   }
 }
 
+TEST(TwoCoordinates, ExactHessianSolvesTheMaximalSwingUp) {
+  // Ipopt on the exact Hessian of the Lagrangian (dircon/hessian.h) reaches
+  // Solve_Succeeded (not only the acceptable level) at the optimum L-BFGS
+  // finds, in fewer iterations (README: 15 against 57 at N = 10).
+  const mb::Model maximal = dircon::testing::pendulumMaximal();
+  IpoptOptions exact = dircon::testing::swingUpIpoptOptions();
+  exact.hessian_approximation = "exact";
+  const SwingUp e = swingUp(maximal, true, 10, Method::kDircon, -1, exact);
+  const SwingUp l = swingUp(maximal, true, 10, Method::kDircon);
+  std::cout << "exact: " << e.solve.iterations << " it, cost " << e.solve.cost << "; L-BFGS: " << l.solve.iterations
+            << " it, cost " << l.solve.cost << "\n";
+  ASSERT_EQ(e.solve.status, SolverStatus::kSolved) << e.solve.message;
+  ASSERT_TRUE(isSuccess(l.solve.status)) << l.solve.message;
+  EXPECT_NEAR(e.solve.cost, l.solve.cost, 1e-7 * l.solve.cost);
+  EXPECT_LT((e.traj.u - l.traj.u).cwiseAbs().maxCoeff(), 1e-4 * l.traj.u.cwiseAbs().maxCoeff());
+}
+
 namespace {
 
 /// A plan that jumps from hanging to upright within one segment, every knot
