@@ -1,6 +1,6 @@
 // Google Benchmark of the exact Hessian of the Lagrangian (src/dircon/
-// hessian.h, issue 7): one evaluation of ∇²L beside one of the sparse
-// constraint Jacobian on the convergence experiment's systems (DIRCON, 32
+// hessian.h, issue 7): one evaluation of ∇²L (and, as a counter, of the
+// sparse constraint Jacobian) on the convergence experiment's systems (DIRCON, 32
 // segments), and the maximal-coordinate swing-up of
 // tests/dircon/test_two_coordinates.cpp solved with the exact Hessian and
 // with L-BFGS (memory 6, Ipopt's default, and 20). Counters: Ipopt
@@ -8,6 +8,7 @@
 // and the Hessian's nonzeros. Tables in README.md ("Known answer: one swing-up").
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <random>
 
 #include "../tests/dircon/swing_up.h"
@@ -47,25 +48,21 @@ Fixture& fixture(const std::string& robot) {
   return *f;
 }
 
+/// One ∇²L; counters: its nonzeros and, for scale, the CPU time of one sparse
+/// constraint Jacobian of the same problem (mean of 100, std::clock).
 void BM_LagrangianHessian(benchmark::State& state, const std::string& robot) {
   auto& f = fixture(robot);
-  const LagrangianHessian lag(f.tr->problem());
+  const Problem& p = f.tr->problem();
+  const LagrangianHessian lag(p);
   Eigen::VectorXd values;
   for (auto _ : state) {
     lag.values(f.z, 1.0, f.lambda, values);
     benchmark::DoNotOptimize(values.data());
   }
   state.counters["nonzeros"] = lag.nonzeros();
-}
-
-void BM_SparseJacobian(benchmark::State& state, const std::string& robot) {
-  auto& f = fixture(robot);
-  Eigen::VectorXd values;
-  for (auto _ : state) {
-    f.tr->problem().jacobianValues(f.z, values);
-    benchmark::DoNotOptimize(values.data());
-  }
-  state.counters["nonzeros"] = f.tr->problem().jacobianNonzeros();
+  const std::clock_t c0 = std::clock();
+  for (int i = 0; i < 100; ++i) p.jacobianValues(f.z, values);
+  state.counters["jacobian_cpu_ms"] = 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC / 100;
 }
 
 /// The maximal-coordinate swing-up with N = state.range(0) segments;
@@ -87,10 +84,7 @@ void BM_SwingUpMaximal(benchmark::State& state, int memory) {
 
 BENCHMARK_CAPTURE(BM_LagrangianHessian, pendulum_maximal, std::string("pendulum_maximal"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SparseJacobian, pendulum_maximal, std::string("pendulum_maximal"))
-    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LagrangianHessian, four_bar, std::string("four_bar"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SparseJacobian, four_bar, std::string("four_bar"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SwingUpMaximal, exact, 0)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SwingUpMaximal, lbfgs6, 6)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SwingUpMaximal, lbfgs20, 20)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);

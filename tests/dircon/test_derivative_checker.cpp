@@ -50,14 +50,7 @@ class DerivativeChecker : public ::testing::TestWithParam<Method> {};
 /// contacts, both friction models, a free time step, a linear term), at a
 /// seeded random guess.
 std::unique_ptr<Transcription> everyTermKind(const mb::Model& model, Method method) {
-  ModeSpec mode;
-  mode.contacts = {"foot", "corner_front", "corner_back"};
-  mode.num_knots = 3;
-  mode.h = 0.1;
-  mode.free_time_step = true;
-  mode.q_nominal = Eigen::Vector4d(0.0, 0.2, 0.0, 0.0);
-  mode.friction["foot"] = {0.8, FrictionModel::kCone, 4};
-  mode.friction["corner_back"] = {0.8, FrictionModel::kPolyhedral, 4};
+  const ModeSpec mode = dircon::testing::boxWithLegMode();
   TranscriptionOptions opt;
   opt.method = method;
   auto tr = std::make_unique<Transcription>(model, std::vector<ModeSpec>{mode}, opt);

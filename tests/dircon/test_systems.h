@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "dircon/transcription.h"
 #include "multibody/model.h"
 
 namespace dircon::testing {
@@ -40,6 +41,21 @@ inline multibody::Model boxWithLeg() {
                   {"corner_front", "box", Eigen::Vector3d(0.3, 0, -0.2)},
                   {"corner_back", "box", Eigen::Vector3d(-0.3, 0, -0.2)}};
   return multibody::buildModel(urdf, opt, "box_with_leg.urdf");
+}
+
+/// A mode of boxWithLeg() exercising every term kind: the foot and both
+/// corners held, 3 knots, a free time step, a Coulomb cone on the foot and a
+/// polyhedral one on the back corner; rows chosen at a tilted pose.
+inline transcription::ModeSpec boxWithLegMode() {
+  transcription::ModeSpec mode;
+  mode.contacts = {"foot", "corner_front", "corner_back"};
+  mode.num_knots = 3;
+  mode.h = 0.1;
+  mode.free_time_step = true;
+  mode.q_nominal = Eigen::Vector4d(0.0, 0.2, 0.0, 0.0);
+  mode.friction["foot"] = {0.8, transcription::FrictionModel::kCone, 4};
+  mode.friction["corner_back"] = {0.8, transcription::FrictionModel::kPolyhedral, 4};
+  return mode;
 }
 
 }  // namespace dircon::testing

@@ -263,14 +263,7 @@ TEST(TermHessians, AssembledLagrangianHessianMatchesDifferencedGradient) {
   printSeed(kSeed + 5);
   std::mt19937 rng(kSeed + 5);
   const mb::Model model = dircon::testing::boxWithLeg();
-  ModeSpec mode;
-  mode.contacts = {"foot", "corner_front", "corner_back"};
-  mode.num_knots = 3;
-  mode.h = 0.1;
-  mode.free_time_step = true;
-  mode.q_nominal = Eigen::Vector4d(0.0, 0.2, 0.0, 0.0);
-  mode.friction["foot"] = {0.8, FrictionModel::kCone, 4};
-  Transcription tr(model, {mode}, TranscriptionOptions{});
+  Transcription tr(model, {dircon::testing::boxWithLegMode()}, TranscriptionOptions{});
   tr.addEffortCost(VectorXd::Ones(model.nu()));
   tr.addAccelerationCost(1e-2);
   tr.addForceRegularization(1e-3);
