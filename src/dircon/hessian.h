@@ -12,12 +12,15 @@
 //
 // A term gives its block through Term::hessian (term.h). The dynamics terms
 // (AutoDiffTerm) take it by forward-over-forward autodiff of their templated
-// eval<S>() with S = AD2 below (term_hessians.cpp); the quadratic costs are
+// eval<S>() with S = AD2 (workspace.h; term_hessians.cpp); the quadratic costs are
 // analytic and the linear terms have none.
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "common/error.h"
 #include "dircon/problem.h"
 #include "dircon/workspace.h"
 
@@ -52,8 +55,8 @@ void autodiffWeightedHessian(const F& f, const Eigen::VectorXd& z, const Eigen::
       }
       f(zad, out);
       if (out.size() != w.size())
-        throw std::invalid_argument("autodiffWeightedHessian: " + std::to_string(w.size()) + " weights for " +
-                                    std::to_string(out.size()) + " rows");
+        throw ArgumentError("autodiffWeightedHessian: " + std::to_string(w.size()) + " weights for " +
+                            std::to_string(out.size()) + " rows");
       for (Eigen::Index r = 0; r < out.size(); ++r) {
         if (w(r) == 0.0) continue;
         for (int b = 0; b < wj; ++b)
