@@ -3,7 +3,7 @@
 #   P/include/dircon/<folder>/*.h       the headers (#include "multibody/model.h")
 #   P/lib/libdircon_*.a                 the libraries
 #   P/lib/cmake/dircon/                 the package: find_package(dircon) gives
-#                                       dircon::multibody, dircon::qp, dircon::transcription,
+#                                       dircon::multibody, dircon::trajectory, dircon::qp, dircon::lqr, dircon::transcription,
 #                                       dircon::reference, dircon::experiment, dircon::all
 #   P/bin/dircon                        the experiment program
 #   P/share/dircon/robots/, experiments/   the suite's robots and configs (an
@@ -52,8 +52,8 @@ function(dircon_make_installable target export_name)
 endfunction()
 
 set(dircon_installed_targets "")
-foreach(pair multibody:dircon_multibody qp:dircon_qp transcription:dircon_transcription reference:dircon_reference
-             experiment:dircon_experiment all:dircon_all)
+foreach(pair multibody:dircon_multibody trajectory:dircon_trajectory qp:dircon_qp transcription:dircon_transcription reference:dircon_reference
+             lqr:dircon_lqr experiment:dircon_experiment all:dircon_all)
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 export_name)
   list(GET pair 1 target)

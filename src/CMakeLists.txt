@@ -1,5 +1,5 @@
 # One library per concern; dependencies point one way:
-# multibody -> dircon -> lqr -> control, with qp/ below control (Eigen only)
+# multibody -> trajectory -> dircon -> lqr -> control, with qp/ below control (Eigen only)
 # and reference/ and sim/ beside.
 # urdfdom parses with TinyXML and logs through console_bridge; the loader uses
 # both directly (raw <limit> attributes, urdfdom's reasons in the error text).
@@ -17,7 +17,7 @@ target_include_directories(dircon_multibody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} $
 target_link_libraries(dircon_multibody PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE yaml-cpp)
 target_compile_definitions(dircon_multibody PUBLIC DIRCON_ROBOTS_DIR="${DIRCON_ROBOTS_DIR}")
 
-foreach(sub qp reference dircon experiment)
+foreach(sub trajectory qp reference dircon lqr experiment)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
@@ -26,7 +26,7 @@ endforeach()
 # Convenience target for tools, benchmarks and examples.
 add_library(dircon_all INTERFACE)
 target_link_libraries(dircon_all INTERFACE dircon_multibody)
-foreach(lib dircon_qp dircon_reference dircon_transcription dircon_experiment)
+foreach(lib dircon_trajectory dircon_qp dircon_reference dircon_transcription dircon_lqr dircon_experiment)
   if(TARGET ${lib})
     target_link_libraries(dircon_all INTERFACE ${lib})
   endif()

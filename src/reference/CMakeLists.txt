@@ -9,7 +9,7 @@ if(reference_sources)
   # with the shared SUNDIALS 6.4 those would be bound first at run time (IDA then
   # fails with nonsense vectors, e.g. SUNLinSol_Dense returns NULL). Static
   # archives placed first resolve every SUNDIALS symbol inside the executable.
-  target_link_libraries(dircon_reference PUBLIC dircon_multibody
+  target_link_libraries(dircon_reference PUBLIC dircon_multibody dircon_trajectory
     SUNDIALS::ida_static SUNDIALS::nvecserial_static SUNDIALS::sunlinsoldense_static SUNDIALS::sunmatrixdense_static
     ${Simbody_LIBRARIES})
 endif()

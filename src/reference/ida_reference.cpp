@@ -16,8 +16,10 @@
 
 #include "common/check.h"
 #include "common/error.h"
+#include "common/sundials.h"
 #include "multibody/dynamics.h"
 #include "multibody/jacobian.h"
+#include "trajectory/trajectory.h"
 
 namespace dircon::reference {
 
@@ -121,12 +123,9 @@ const IdaResult& IdaResult::orThrow() const {
 namespace {
 
 // ---------------------------------------------------------------- RAII ----
-struct ContextDeleter {
-  void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
-};
-struct VectorDeleter {
-  void operator()(_generic_N_Vector* v) const { N_VDestroy(v); }
-};
+using sundials::ContextPtr;
+using sundials::VectorPtr;
+using sundials::view;
 struct MatrixDeleter {
   void operator()(_generic_SUNMatrix* A) const { SUNMatDestroy(A); }
 };
@@ -136,15 +135,10 @@ struct LinearSolverDeleter {
 struct IdaDeleter {
   void operator()(void* mem) const { IDAFree(&mem); }
 };
-using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
-using VectorPtr = std::unique_ptr<_generic_N_Vector, VectorDeleter>;
 using MatrixPtr = std::unique_ptr<_generic_SUNMatrix, MatrixDeleter>;
 using LinearSolverPtr = std::unique_ptr<_generic_SUNLinearSolver, LinearSolverDeleter>;
 using IdaPtr = std::unique_ptr<void, IdaDeleter>;
 
-Eigen::Map<Eigen::VectorXd> view(N_Vector v) {
-  return {N_VGetArrayPointer(v), static_cast<Eigen::Index>(N_VGetLength(v))};
-}
 
 std::string flagName(long flag, bool linear_solver) {
   char* name = linear_solver ? IDAGetLinReturnFlagName(flag) : IDAGetReturnFlagName(flag);
@@ -578,6 +572,14 @@ IdaResult integrateIda(const Model& model, const ConstraintSet& set, const First
   if (next_out < nt) return fail(IntegratorStatus::kOther, "integration ended before the last output time", t);
   result.status = IntegratorStatus::kSuccess;
   return result;
+}
+
+IdaResult replayMode(const Model& model, const trajectory::Trajectory& plan, int mode,
+                     const Eigen::VectorXd& output_times, const IdaOptions& options) {
+  plan.checkModel("replayMode", model);
+  const trajectory::Mode& M = plan.mode(mode);
+  const ConstraintSet set = multibody::makeConstraintSet(model, M.contacts);
+  return integrateIda(model, set, M.input, M.state.value(M.startTime()), output_times, options);
 }
 
 }  // namespace dircon::reference

@@ -99,9 +99,16 @@
 
 #include "multibody/constraints.h"
 #include "multibody/model.h"
-#include "reference/input_signal.h"
+#include "trajectory/first_order_hold.h"
+
+namespace dircon::trajectory {
+class Trajectory;
+}
 
 namespace dircon::reference {
+
+/// The input signal the reference integrates (trajectory/first_order_hold.h).
+using trajectory::FirstOrderHold;
 
 /// Outcome of an integration; every IDA return flag maps to one of these.
 enum class IntegratorStatus {
@@ -200,5 +207,15 @@ struct IdaResult {
 IdaResult integrateIda(const multibody::Model& model, const multibody::ConstraintSet& set,
                        const FirstOrderHold& input, const Eigen::VectorXd& x0, const Eigen::VectorXd& output_times,
                        const IdaOptions& options = {});
+
+/// Open-loop replay of one mode of a plan (issue 6's accuracy check): IDA
+/// from the mode's first state x(t_start), under the plan's first-order-hold
+/// input, with the mode's contacts held and the model's loops, reporting the
+/// state at `output_times` (inside the mode's span). The plan's forces are
+/// not used: the reference computes its own from the constrained dynamics.
+/// Throws ArgumentError if the plan is not one of `model`
+/// (Trajectory::checkModel) or `mode` is not a mode index, then as integrateIda.
+IdaResult replayMode(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
+                     const Eigen::VectorXd& output_times, const IdaOptions& options = {});
 
 }  // namespace dircon::reference

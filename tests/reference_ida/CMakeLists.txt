@@ -1,2 +1,1 @@
-dircon_add_test(test_reference_input_signal test_input_signal.cpp LIBS dircon_reference)
 dircon_add_test(test_reference_ida test_ida_reference.cpp LIBS dircon_reference)

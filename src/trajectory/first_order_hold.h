@@ -1,8 +1,8 @@
 #pragma once
-// Input signals u(t) for the reference integrators.
+// First-order hold u(t): the input of a plan between its knots.
 #include <Eigen/Core>
 
-namespace dircon::reference {
+namespace dircon::trajectory {
 
 /// First-order hold: u(t) linear between knots (the DIRCON control
 /// parametrisation, paper §III-A: u is interpolated linearly between
@@ -39,4 +39,4 @@ class FirstOrderHold {
   Eigen::MatrixXd values_;  ///< nu x (N + 1)
 };
 
-}  // namespace dircon::reference
+}  // namespace dircon::trajectory

@@ -1,24 +1,20 @@
-// FirstOrderHold: interpolation and argument validation.
+// FirstOrderHold (src/trajectory): interpolation and argument validation.
 #include <gtest/gtest.h>
 
 #include <limits>
 
 #include "common/error.h"
-#include "reference/input_signal.h"
+#include "expect_argument_error.h"
+#include "trajectory/first_order_hold.h"
 
 using dircon::ArgumentError;
-using dircon::reference::FirstOrderHold;
+using dircon::trajectory::FirstOrderHold;
 
 namespace {
 /// Expects ArgumentError whose message names `argument`.
 template <class F>
 void expectArgumentError(F&& f, const std::string& argument) {
-  try {
-    f();
-    ADD_FAILURE() << "no ArgumentError thrown";
-  } catch (const ArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("'" + argument + "'"), std::string::npos) << e.what();
-  }
+  dircon::trajectory_testing::expectArgumentError(f, "'" + argument + "'");
 }
 }  // namespace
 

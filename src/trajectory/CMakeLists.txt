@@ -1,0 +1,5 @@
+# The plan as functions of time (state spline, first-order-hold input,
+# forces, hybrid mode list), below the transcription and the reference.
+add_library(dircon_trajectory samples.cpp first_order_hold.cpp cubic_hermite.cpp trajectory.cpp)
+target_include_directories(dircon_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dircon_trajectory PUBLIC dircon_multibody)
