@@ -1,5 +1,6 @@
 // A DIRCON solution as a plan (dircon::transcription::planTrajectory) and its
-// open-loop replay by the IDA reference (reference::replayMode): the spline
+// open-loop replay by the IDA reference (reference::replayMode) and the
+// constrained TVLQR along it (lqr::solveConstrainedTvlqr): the spline
 // passes through the knots and collocation points, its slope at the
 // collocation point is eq. (8)'s projected slope, and the reference
 // integrated under the plan's first-order hold stays close to the plan.
@@ -9,10 +10,13 @@
 #include <iostream>
 #include <memory>
 
+#include <Eigen/Eigenvalues>
+
 #include "../dircon/test_systems.h"
 #include "common/error.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/plan_trajectory.h"
+#include "lqr/tvlqr.h"
 #include "multibody/dynamics.h"
 #include "reference/ida_reference.h"
 
@@ -122,4 +126,24 @@ TEST(PlanTrajectory, BackwardEulerHasKnotsOnlyAndAnotherRobotIsRefused) {
   } catch (const ArgumentError& e) {
     EXPECT_NE(std::string(e.what()).find("does not belong to model"), std::string::npos) << e.what();
   }
+}
+
+TEST(PlanTrajectory, ConstrainedTvlqrRunsAlongADirconPlan) {
+  const Solved s = solvePendulum(Method::kDircon);
+  ASSERT_TRUE(isSuccess(s.solve.status)) << s.solve.message;
+  const trajectory::Trajectory plan = planTrajectory(*s.tr, s.solve.z);
+  const lqr::TvlqrSolution sol = lqr::solveConstrainedTvlqr(s.model, plan, 0);
+  ASSERT_TRUE(sol.ok()) << sol.message;
+  EXPECT_LT(sol.orthonormality_error.maxCoeff(), 1e-7);
+  EXPECT_LT(sol.nullspace_error.maxCoeff(), 1e-7);
+  // S(0) is positive definite on the 2-dimensional null space of F and
+  // annihilates nothing else it should not: S Fᵀ = 0 (S = PᵀS_yP).
+  lqr::ModeLinearization lin(s.model, plan, 0);
+  Eigen::MatrixXd F;
+  lin.manifold(0.0, F);
+  const Eigen::MatrixXd S = sol.costToGoMatrix(0.0);
+  EXPECT_LT((S * F.transpose()).norm(), 1e-7 * S.norm());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+  EXPECT_GT(eig.eigenvalues()(4), 1e-3 * eig.eigenvalues()(5));  // two positive eigenvalues
+  EXPECT_LT(std::abs(eig.eigenvalues()(3)), 1e-7 * eig.eigenvalues()(5));
 }

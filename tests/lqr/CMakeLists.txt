@@ -1,0 +1,2 @@
+dircon_add_test(test_lqr_linearization test_linearization.cpp LIBS dircon_lqr dircon_reference)
+dircon_add_test(test_lqr_tvlqr test_tvlqr.cpp LIBS dircon_lqr dircon_reference)
