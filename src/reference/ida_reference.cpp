@@ -6,6 +6,7 @@
 #include "common/check.h"
 #include "common/error.h"
 #include "multibody/dynamics.h"
+#include "trajectory/trajectory.h"
 
 namespace dircon::reference {
 
@@ -185,6 +186,14 @@ IdaResult integrateIda(const Model& model, const ConstraintSet& set, const First
   }
   result.status = IntegratorStatus::kSuccess;
   return result;
+}
+
+IdaResult replayMode(const Model& model, const trajectory::Trajectory& plan, int mode,
+                     const Eigen::VectorXd& output_times, const IdaOptions& options) {
+  plan.checkModel("replayMode", model);
+  const trajectory::Mode& M = plan.mode(mode);
+  const ConstraintSet set = multibody::makeConstraintSet(model, M.contacts);
+  return integrateIda(model, set, M.input, M.state.value(M.startTime()), output_times, options);
 }
 
 }  // namespace dircon::reference

@@ -17,6 +17,7 @@
 
 #include "common/check.h"
 #include "common/error.h"
+#include "common/sundials.h"
 #include "multibody/dynamics.h"
 #include "multibody/jacobian.h"
 
@@ -270,12 +271,9 @@ Eigen::VectorXd fullForces(const Model& model, const StepperMode& mode, const He
 // ---------------------------------------------------------------- RAII ----
 namespace {
 
-struct ContextDeleter {
-  void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
-};
-struct VectorDeleter {
-  void operator()(_generic_N_Vector* v) const { N_VDestroy(v); }
-};
+using sundials::ContextPtr;
+using sundials::VectorPtr;
+using sundials::view;
 struct MatrixDeleter {
   void operator()(_generic_SUNMatrix* A) const { SUNMatDestroy(A); }
 };
@@ -285,15 +283,9 @@ struct LinearSolverDeleter {
 struct IdaDeleter {
   void operator()(void* mem) const { IDAFree(&mem); }
 };
-using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
-using VectorPtr = std::unique_ptr<_generic_N_Vector, VectorDeleter>;
 using MatrixPtr = std::unique_ptr<_generic_SUNMatrix, MatrixDeleter>;
 using LinearSolverPtr = std::unique_ptr<_generic_SUNLinearSolver, LinearSolverDeleter>;
 using IdaPtr = std::unique_ptr<void, IdaDeleter>;
-
-Eigen::Map<Eigen::VectorXd> view(N_Vector v) {
-  return {N_VGetArrayPointer(v), static_cast<Eigen::Index>(N_VGetLength(v))};
-}
 
 std::string flagName(long flag, bool linear_solver) {
   char* name = linear_solver ? IDAGetLinReturnFlagName(flag) : IDAGetReturnFlagName(flag);
