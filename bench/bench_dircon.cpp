@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "bench_context.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
 
@@ -31,9 +32,9 @@ Fixture& fixture(const std::string& robot, int knots = 20) {
   if (robot == "biped3d") {
     for (const auto& c : f->model.contacts)
       if (c.name.rfind("left", 0) == 0) mode.contacts.push_back(c.name);  // left foot: 4 corners
-  } else {
+  } else if (robot == "planar_biped") {
     mode.contacts = {"left_toe", "left_heel"};
-  }
+  }  // pendulum: swinging freely, no contact
   mode.num_knots = knots;
   mode.h = 0.03;
   mode.q_nominal = f->model.q_home;
@@ -95,21 +96,70 @@ void BM_JacobianScaling(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-/// A full solve from the home pose (standing still is feasible). Counters:
-/// total seconds, seconds in our callbacks, and their fraction.
+/// The Jacobian against the number of knots and the robot (the scaling
+/// table of bench/README.md): args robot index (0 pendulum, 1 planar_biped,
+/// 2 biped3d) and N. Counter us_per_knot should stay flat in N.
+const std::vector<std::string> kScalingRobots = {"pendulum", "planar_biped", "biped3d"};
+
+void BM_JacobianScalingRobot(benchmark::State& state) {
+  const std::string& robot = kScalingRobots.at(state.range(0));
+  const int knots = static_cast<int>(state.range(1));
+  auto& f = fixture(robot, knots);
+  Eigen::VectorXd vals;
+  for (auto _ : state) {
+    f.tr->problem().jacobianValues(f.z, vals);
+    benchmark::DoNotOptimize(vals.data());
+  }
+  state.SetLabel(robot);
+  state.counters["knots"] = knots;
+  state.counters["us_per_knot"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * knots * 1e-6,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+/// Counters of one solve: status, iterations and the measured split of its
+/// CPU time between our callbacks, Ipopt's linear solver (MUMPS) and the rest
+/// of Ipopt (SolveResult::cpu_*), plus the wall-clock totals.
+void solveCounters(benchmark::State& state, const SolveResult& r) {
+  state.counters["status_solved"] = isSuccess(r.status, true) ? 1 : 0;
+  state.counters["iterations"] = r.iterations;
+  state.counters["total_s"] = r.seconds_total;
+  state.counters["callbacks_s"] = r.seconds_callbacks;
+  state.counters["cpu_total_s"] = r.cpu_total;
+  state.counters["cpu_callbacks_s"] = r.cpu_callbacks;
+  state.counters["cpu_linear_solver_s"] = r.cpu_linear_solver;
+  state.counters["callback_fraction"] = r.cpu_callbacks / r.cpu_total;
+  state.counters["linear_solver_fraction"] = r.cpu_linear_solver / r.cpu_total;
+  state.counters["ipopt_rest_fraction"] = (r.cpu_total - r.cpu_callbacks - r.cpu_linear_solver) / r.cpu_total;
+  state.counters["ms_per_iteration"] = 1e3 * r.cpu_total / std::max(1, r.iterations);
+}
+
+/// A full solve from the home pose (standing still is feasible), 200
+/// iterations at most.
 void BM_FullSolve(benchmark::State& state, const std::string& robot) {
   auto& f = fixture(robot);
   for (auto _ : state) {
     IpoptOptions o;
     o.max_iter = 200;
     o.tol = 1e-6;
-    const SolveResult r = solveWithIpopt(f.tr->problem(), o);
-    state.counters["status_solved"] = isSuccess(r.status, true) ? 1 : 0;
-    state.counters["iterations"] = r.iterations;
-    state.counters["total_s"] = r.seconds_total;
-    state.counters["callbacks_s"] = r.seconds_callbacks;
-    state.counters["callback_fraction"] = r.seconds_callbacks / r.seconds_total;
+    solveCounters(state, solveWithIpopt(f.tr->problem(), o));
   }
+}
+
+/// CPU time per Ipopt iteration against N and the robot: 30 iterations of
+/// the same problem (args as BM_JacobianScalingRobot). Counter
+/// ms_per_iteration should grow linearly in N.
+void BM_IterationScaling(benchmark::State& state) {
+  const std::string& robot = kScalingRobots.at(state.range(0));
+  auto& f = fixture(robot, static_cast<int>(state.range(1)));
+  for (auto _ : state) {
+    IpoptOptions o;
+    o.max_iter = 30;
+    o.tol = 1e-6;
+    solveCounters(state, solveWithIpopt(f.tr->problem(), o));
+  }
+  state.SetLabel(robot);
+  state.counters["knots"] = static_cast<double>(state.range(1));
 }
 
 }  // namespace
@@ -121,8 +171,17 @@ BENCHMARK_CAPTURE(BM_ConstraintValues, biped3d, std::string("biped3d"))->Unit(be
 BENCHMARK_CAPTURE(BM_SparseJacobian, biped3d, std::string("biped3d"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_CostGradient, biped3d, std::string("biped3d"))->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_JacobianScaling)->Arg(20)->Arg(80)->Arg(320)->Arg(1280)->Arg(5120)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JacobianScalingRobot)
+    ->ArgsProduct({{0, 1, 2}, {20, 40, 80}})
+    ->ArgNames({"robot", "N"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IterationScaling)
+    ->ArgsProduct({{0, 1, 2}, {20, 40, 80}})
+    ->ArgNames({"robot", "N"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_FullSolve, planar_biped, std::string("planar_biped"))
     ->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_FullSolve, biped3d, std::string("biped3d"))->Unit(benchmark::kSecond)->Iterations(1);
 
-BENCHMARK_MAIN();
+DIRCON_BENCHMARK_MAIN()

@@ -14,6 +14,7 @@
 #include <map>
 #include <random>
 
+#include "bench_context.h"
 #include "../tests/qp/ipopt_oracle.h"
 #include "../tests/qp/random_qp.h"
 #include "qp/solver.h"
@@ -151,4 +152,4 @@ BENCHMARK_CAPTURE(BM_QpIpopt, controller, std::string("controller"))->Arg(27)->U
 
 }  // namespace
 
-BENCHMARK_MAIN();
+DIRCON_BENCHMARK_MAIN()

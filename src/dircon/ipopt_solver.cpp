@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,12 +13,33 @@
 
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpIpoptData.hpp>
+#include <coin/IpTimingStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 
 namespace dircon::transcription {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// CPU time (user + system) of the calling thread, in seconds.
+double threadCpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// One callback's wall and CPU time, added to the totals when it ends.
+struct CallbackTimer {
+  CallbackTimer(double& wall, double& cpu) : wall_(wall), cpu_(cpu) {}
+  ~CallbackTimer() {
+    wall_ += std::chrono::duration<double>(Clock::now() - t0_).count();
+    cpu_ += threadCpuSeconds() - c0_;
+  }
+  double& wall_;
+  double& cpu_;
+  Clock::time_point t0_ = Clock::now();
+  double c0_ = threadCpuSeconds();
+};
 
 class ProblemTNLP : public Ipopt::TNLP {
  public:
@@ -54,43 +76,35 @@ class ProblemTNLP : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& obj) override {
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     obj = p_.cost(Eigen::Map<const Eigen::VectorXd>(x, n));
-    tick(t0);
     return std::isfinite(obj);
   }
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     p_.costGradient(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
     Eigen::Map<Eigen::VectorXd>(grad, n) = buf_;
-    tick(t0);
     return buf_.allFinite();
   }
   bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     p_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
     Eigen::Map<Eigen::VectorXd>(g, m) = buf_;
-    tick(t0);
     return buf_.allFinite();
   }
   bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele,
                   Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     if (!values) {
       std::vector<int> r, c;
       p_.jacobianStructure(r, c);
       std::copy(r.begin(), r.end(), iRow);
       std::copy(c.begin(), c.end(), jCol);
-    } else {
-      p_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
-      Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
-      if (!buf_.allFinite()) {
-        tick(t0);
-        return false;
-      }
+      return true;
     }
-    tick(t0);
-    return true;
+    p_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
+    Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
+    return buf_.allFinite();
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
@@ -101,18 +115,20 @@ class ProblemTNLP : public Ipopt::TNLP {
   }
 
   double callbackSeconds() const { return callback_seconds_; }
+  double callbackCpuSeconds() const { return callback_cpu_seconds_; }
   const Eigen::VectorXd& z() const { return z_; }
   double objective() const { return obj_; }
   int iterations() const { return iterations_; }
 
  private:
-  void tick(Clock::time_point t0) { callback_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count(); }
+  CallbackTimer time() { return CallbackTimer(callback_seconds_, callback_cpu_seconds_); }
   const Problem& p_;
   Eigen::VectorXd buf_;
   Eigen::VectorXd z_;
   double obj_ = 0.0;
   int iterations_ = 0;
   double callback_seconds_ = 0.0;
+  double callback_cpu_seconds_ = 0.0;
 };
 
 SolverStatus mapStatus(Ipopt::ApplicationReturnStatus s) {
@@ -160,6 +176,18 @@ std::string ipoptName(Ipopt::ApplicationReturnStatus s) {
     case A::Insufficient_Memory: return "Insufficient_Memory";
     default: return "Internal_Error";
   }
+}
+
+/// CPU time (user + system) Ipopt's timing statistics attribute to the
+/// linear solver: scaling, structure conversion, symbolic and numeric
+/// factorisation and back-solves (disjoint tasks of TSymLinearSolver).
+double linearSolverCpuSeconds(Ipopt::TimingStatistics& t) {
+  double s = 0.0;
+  for (const Ipopt::TimedTask* task :
+       {&t.LinearSystemScaling(), &t.LinearSystemStructureConverter(), &t.LinearSystemStructureConverterInit(),
+        &t.LinearSystemSymbolicFactorization(), &t.LinearSystemFactorization(), &t.LinearSystemBackSolve()})
+    s += task->TotalCpuTime() + task->TotalSysTime();
+  return s;
 }
 
 /// Reads Ipopt's derivative-checker report out of its output file.
@@ -223,6 +251,12 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   app->Options()->SetStringValue("hessian_approximation", o.hessian_approximation);
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_max_history);
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
+  if (o.linear_solver == "mumps") {
+    app->Options()->SetIntegerValue("mumps_mem_percent", o.mumps_mem_percent);
+    app->Options()->SetIntegerValue("mumps_pivot_order", o.mumps_pivot_order);
+    app->Options()->SetIntegerValue("mumps_permuting_scaling", o.mumps_permuting_scaling);
+    app->Options()->SetIntegerValue("mumps_scaling", o.mumps_scaling);
+  }
   app->Options()->SetStringValue("nlp_scaling_method", o.nlp_scaling_method);
   app->Options()->SetNumericValue("bound_relax_factor", o.bound_relax_factor);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -250,6 +284,7 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   }
   Ipopt::SmartPtr<ProblemTNLP> nlp = new ProblemTNLP(problem);
   const auto t0 = Clock::now();
+  const double cpu0 = threadCpuSeconds();
   try {
     st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   } catch (const std::exception& e) {
@@ -259,6 +294,9 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   }
   r.seconds_total = std::chrono::duration<double>(Clock::now() - t0).count();
   r.seconds_callbacks = nlp->callbackSeconds();
+  r.cpu_total = threadCpuSeconds() - cpu0;
+  r.cpu_callbacks = nlp->callbackCpuSeconds();
+  r.cpu_linear_solver = linearSolverCpuSeconds(app->IpoptDataObject()->TimingStats());
   r.status = mapStatus(st);
   r.z = nlp->z().size() == problem.numVariables() ? nlp->z() : problem.initialGuess();
   r.cost = nlp->objective();

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include <Eigen/Core>
@@ -174,6 +175,26 @@ nlohmann::json dependencyVersions() {
   return d;
 }
 
+nlohmann::json linearAlgebraLibraries() {
+  std::set<std::string> blas, lapack, mumps;
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    const auto slash = line.find('/');
+    if (slash == std::string::npos) continue;
+    const std::string path = line.substr(slash);
+    const std::string name = std::filesystem::path(path).filename().string();
+    if (name.find(".so") == std::string::npos) continue;
+    if (name.find("lapack") != std::string::npos)
+      lapack.insert(path);
+    else if (name.find("blas") != std::string::npos || name.find("blis") != std::string::npos)
+      blas.insert(path);
+    else if (name.find("mumps") != std::string::npos)
+      mumps.insert(path);
+  }
+  auto list = [](const std::set<std::string>& s) { return nlohmann::json(std::vector<std::string>(s.begin(), s.end())); };
+  return {{"blas", list(blas)}, {"lapack", list(lapack)}, {"mumps", list(mumps)}};
+}
+
 nlohmann::json buildInfo() {
 #ifdef NDEBUG
   const bool ndebug = true;
@@ -235,6 +256,7 @@ nlohmann::json collectProvenance(const RunInfo& run, const std::string& source_d
   p["build"] = buildInfo();
   p["build"].update(buildCommit());
   p["dependencies"] = dependencyVersions();
+  p["linear_algebra"] = linearAlgebraLibraries();
   p["machine"] = machineInfo();
   p["modified_tree"] = modifiedTreeReasons(p);
   return p;

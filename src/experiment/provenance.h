@@ -52,6 +52,12 @@ std::vector<std::string> modifiedTreeReasons(const nlohmann::json& provenance);
 /// version macro (Eigen, Ipopt, SUNDIALS, nlohmann_json) and from CMake /
 /// pkg-config otherwise (Simbody, urdfdom, yaml-cpp).
 nlohmann::json dependencyVersions();
+/// The BLAS, LAPACK and MUMPS shared libraries mapped into this process, read
+/// from /proc/self/maps, i.e. what the dynamic loader actually chose through
+/// Debian's libblas.so.3 / liblapack.so.3 alternatives (or LD_LIBRARY_PATH):
+/// {"blas": [paths], "lapack": [paths], "mumps": [paths]}, each list sorted,
+/// empty if no such library is loaded (e.g. a program without Ipopt).
+nlohmann::json linearAlgebraLibraries();
 /// {"id", "version"} of the compiler and the build type / NDEBUG flag.
 nlohmann::json buildInfo();
 /// {"hostname", "cpu_model", "cores", "os"}.

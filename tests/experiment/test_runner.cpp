@@ -1,6 +1,7 @@
 // Runner: results layout, atomic writing, seeding, provenance, CLI errors.
 #include "experiment/runner.h"
 
+#include <filesystem>
 #include <regex>
 #include <sstream>
 
@@ -201,7 +202,15 @@ TEST(Provenance, HasEveryField) {
   EXPECT_FALSE(p["machine"]["hostname"].get<std::string>().empty());
   EXPECT_NE(p["machine"]["cpu_model"].get<std::string>(), "");
   EXPECT_GE(p["machine"]["cores"].get<int>(), 1);
-  std::cout << p["dependencies"].dump() << "\n" << p["machine"].dump() << "\n";
+  // Ipopt, linked through the runner, brings a BLAS, a LAPACK and MUMPS: the
+  // record names the files the loader actually mapped.
+  for (const char* kind : {"blas", "lapack", "mumps"}) {
+    ASSERT_TRUE(p["linear_algebra"].contains(kind)) << p["linear_algebra"];
+    EXPECT_FALSE(p["linear_algebra"][kind].empty()) << kind << ": " << p["linear_algebra"];
+    for (const auto& path : p["linear_algebra"][kind])
+      EXPECT_TRUE(std::filesystem::exists(path.get<std::string>())) << kind << ": " << path;
+  }
+  std::cout << p["dependencies"].dump() << "\n" << p["linear_algebra"].dump() << "\n" << p["machine"].dump() << "\n";
 }
 
 TEST(Cli, UsageErrorsAreClear) {
