@@ -1,6 +1,7 @@
-// Chain-rule evaluate() of the dynamics terms. Values always come from the
-// templated eval<double>() (the reference); only the Jacobian is assembled
-// here from the blocks of fast_jacobians.h. Notation: n = nv, K = 2n + m + d
+// Chain-rule evaluate() of the dynamics terms. Values come from the
+// templated eval<double>() (the reference), except the acceleration cost's
+// alongside its Jacobian, which reuses the cached f̄ of its two knots; the
+// Jacobian is assembled here from the blocks of fast_jacobians.h. Notation: n = nv, K = 2n + m + d
 // knot variables, z the term's local variables.
 #include "dircon/collocation_defect.h"
 #include "dircon/costs.h"
@@ -91,19 +92,25 @@ void AccelerationConstraint::evaluate(const VectorXd& z, VectorXd& value, Matrix
 }
 
 void AccelerationCost::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* jac) const {
-  multibody::VecX<double> out;
-  eval(z, out);
-  value = out;
-  if (!jac) return;
+  if (!jac) {
+    multibody::VecX<double> out;
+    eval(z, out);
+    value = out;
+    return;
+  }
   // c = w h (w0 |a0|² + wc |a_c|² + w1 |a1|²), a_c = 3/(2h)(v1 − v0) − ¼(a0 + a1):
   //   ∂a_i/∂z_i = D_i,  ∂a_c/∂z_k = −3/(2h) E_v − ¼ D_0,  ∂a_c/∂z_{k+1} = 3/(2h) E_v − ¼ D_1,
   //   ∂a_c/∂h = −3/(2h²)(v1 − v0)   (E_v selects v from a knot's variables).
+  // The value is formed from the knots' f̄ of the cache (the same f̄ as
+  // eval's forwardDynamics, computed once instead of twice more).
   const int n = model_.nv(), K = knotVars();
   const KnotDynamics& k0 = knots_->get(model_, ws_.deriv, set_, z.head(K));
   const KnotDynamics& k1 = knots_->get(model_, ws_.deriv, set_, z.segment(K, K));
   const double h = free_h_ ? z(2 * K) : h_;
   const VectorXd dv = z.segment(K + n, n) - z.segment(n, n);
   const VectorXd ac = (1.5 / h) * dv - 0.25 * (k0.vdot + k1.vdot);
+  value.resize(1);
+  value(0) = w_ * h * (rule_.w0 * k0.vdot.squaredNorm() + rule_.wc * ac.squaredNorm() + rule_.w1 * k1.vdot.squaredNorm());
   const double s = w_ * h;
   jac->setZero(1, vars());
   // gradient of Σ w_i |a_i|² wrt the a's, then through the chain.

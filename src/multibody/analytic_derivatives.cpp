@@ -64,18 +64,16 @@ void forwardDynamicsDerivativesAnalytic(const Model& model, DerivativeWorkspace&
 void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, DerivativeWorkspace& ws,
                                                    const ConstraintSet& set, const VectorXd& q, const VectorXd& v,
                                                    const VectorXd& u, ConstrainedDynamicsDerivatives& out) {
-  checkDynamicsInputs("constrainedForwardDynamicsDerivativesAnalytic", model, q, v, u);
+  // Values; this leaves ws.d with the kinematics at (q, v) and H, and
+  // ws.factors with L, J, the row choice, Z and the least-norm factors.
+  constrainedDynamicsValues("constrainedForwardDynamicsDerivativesAnalytic", model, ws, set, q, v, u, out);
+  const ConstrainedFactors<double>& f = ws.factors;
   const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
-  // Values; this leaves ws.d with the kinematics at (q, v) and H.
-  const auto val = constrainedForwardDynamics(model, ws.d, set, q, v, u);
-  out.vdot = val.vdot;
-  out.lambda = val.lambda;
-  out.rank = val.rank;
-  const int d = static_cast<int>(val.lambda.size());
+  const int d = static_cast<int>(out.lambda.size()), r = out.rank;
   Data<double>& data = ws.d;
-  const Eigen::LLT<MatrixXd> Hllt(data.H);
+  const Eigen::LLT<MatrixXd>& Hllt = f.H_llt;
   // R1 = −∂(τ − Jᵀλ)/∂(q, v) + B du at a = v̇ (nv x nz), then X = L⁻¹ R1.
-  inverseDynamics(model, data, val.vdot);
+  inverseDynamics(model, data, out.vdot);
   inverseDynamicsDerivativesFromData(model, data, ws.rnea);
   MatrixXd X(n, nz);
   X.leftCols(n) = -ws.rnea.dtau_dq;
@@ -83,30 +81,24 @@ void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, Derivativ
   X.rightCols(m) = model.B;
   MatrixXd dlambda(d, nz);
   if (d > 0) {
-    MatrixXd J, block, block_v;
-    constraintKinematics<double>(model, data, set, nullptr, &J, nullptr);
-    constraintForceDerivative(model, data, set, val.lambda, block);
+    const MatrixXd& J = f.J;
+    const std::vector<int>& rows = f.rows;
+    MatrixXd block, block_v;
+    constraintForceDerivative(model, data, set, out.lambda, block);
     X.leftCols(n) += block;
-    std::vector<int> rows;
-    const int r = independentRows(J, rows);
     // R2 = −∂_r(J v̇ + J̇v)/∂(q, v) on the independent rows (r x nz).
     constraintAccelerationDerivatives(model, data, set, block, block_v);
-    MatrixXd Jr(r, n), dmu = MatrixXd::Zero(r, nz);
+    MatrixXd dmu = MatrixXd::Zero(r, nz);
     for (int i = 0; i < r; ++i) {
-      Jr.row(i) = J.row(rows[i]);
       dmu.row(i).head(n) = -block.row(rows[i]);
       dmu.row(i).segment(n, n) = -block_v.row(rows[i]);
     }
-    // With H = L Lᵀ, X = L⁻¹R1 and Z = L⁻¹J_rᵀ:
+    // With H = L Lᵀ, X = L⁻¹R1 and Z = L⁻¹J_rᵀ (from the values):
     //   (ZᵀZ) dμ = R2 − Zᵀ X,   dv̇ = L⁻ᵀ (X + Z dμ).
     Hllt.matrixL().solveInPlace(X);
-    MatrixXd Z = Jr.transpose();
-    Hllt.matrixL().solveInPlace(Z);
-    dmu.noalias() -= Z.transpose() * X;
-    MatrixXd ZtZ(r, r);
-    ZtZ.noalias() = Z.transpose() * Z;
-    ZtZ.llt().solveInPlace(dmu);
-    X.noalias() += Z * dmu;
+    dmu.noalias() -= f.Z.transpose() * X;
+    f.ZtZ_llt.solveInPlace(dmu);
+    X.noalias() += f.Z * dmu;
     Hllt.matrixU().solveInPlace(X);
     if (r == d) {
       dlambda = dmu;  // λ = μ
@@ -114,37 +106,22 @@ void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, Derivativ
       // J = T J_r with T the identity on the selected rows and T_o = J_o J_rᵀ(J_r J_rᵀ)⁻¹ on the
       // others (d − r); with M = (TᵀT)⁻¹, TᵀT = 1 + T_oᵀT_o:
       //   dλ = T M dμ + N ∂(J w)/∂q,  w = Pᵀλ,  P = T M (J_r J_rᵀ)⁻¹ J_r,  N = 1 − P Jᵀ.
-      std::vector<int> others;
-      for (int i = 0, k = 0; i < d; ++i) {
-        if (k < r && rows[k] == i) ++k;
-        else others.push_back(i);
-      }
+      const std::vector<int>& others = f.others;
       const int o = d - r;
-      MatrixXd Jo(o, n);
-      for (int k = 0; k < o; ++k) Jo.row(k) = J.row(others[k]);
-      MatrixXd JrJrT(r, r);
-      JrJrT.noalias() = Jr * Jr.transpose();
-      const Eigen::LLT<MatrixXd> JrJrT_llt(JrJrT);
-      MatrixXd To = Jr * Jo.transpose();
-      JrJrT_llt.solveInPlace(To);
-      To.transposeInPlace();  // o x r
-      MatrixXd TtT = MatrixXd::Identity(r, r);
-      TtT.noalias() += To.transpose() * To;
-      const Eigen::LLT<MatrixXd> TtT_llt(TtT);
-      MatrixXd Pr = Jr;  // P on the selected rows: M (J_r J_rᵀ)⁻¹ J_r (r x n)
-      JrJrT_llt.solveInPlace(Pr);
-      TtT_llt.solveInPlace(Pr);
+      MatrixXd Pr = f.Jr;  // P on the selected rows: M (J_r J_rᵀ)⁻¹ J_r (r x n)
+      f.JrJrT_llt.solveInPlace(Pr);
+      f.TtT_llt.solveInPlace(Pr);
       MatrixXd P(d, n);
-      TtT_llt.solveInPlace(dmu);  // M dμ
+      f.TtT_llt.solveInPlace(dmu);  // M dμ
       for (int i = 0; i < r; ++i) {
         P.row(rows[i]) = Pr.row(i);
         dlambda.row(rows[i]) = dmu.row(i);
       }
       for (int k = 0; k < o; ++k) {
-        P.row(others[k]).noalias() = To.row(k) * Pr;
-        dlambda.row(others[k]).noalias() = To.row(k) * dmu;
+        P.row(others[k]).noalias() = f.To.row(k) * Pr;
+        dlambda.row(others[k]).noalias() = f.To.row(k) * dmu;
       }
-      const VectorXd w = P.transpose() * val.lambda;
+      const VectorXd w = P.transpose() * out.lambda;
       constraintVelocityDerivative(model, data, set, w, block);  // ∂(J w)/∂q, d x n
       MatrixXd JtB(n, n);
       JtB.noalias() = J.transpose() * block;

@@ -124,42 +124,44 @@ void forwardDynamicsDerivatives(const Model& model, DerivativeWorkspace& ws, con
   out.dvdot_dv = dvdot.rightCols(n);
 }
 
-void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,
-                                           const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                                           const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out) {
-  checkArgs("constrainedForwardDynamicsDerivatives", model, set, q, v, u);
-  const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
-  // Values (double). This leaves ws.d with the kinematics and H at (q, v).
-  const auto val = constrainedForwardDynamics(model, ws.d, set, q, v, u);
+void constrainedDynamicsValues(const char* where, const Model& model, DerivativeWorkspace& ws,
+                               const ConstraintSet& set, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                               const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out) {
+  checkArgs(where, model, set, q, v, u);
+  const auto val = constrainedForwardDynamics(model, ws.d, set, q, v, u, ws.factors);
   out.vdot = val.vdot;
   out.lambda = val.lambda;
   out.rank = val.rank;
-  const int d = static_cast<int>(val.lambda.size());
-  const Eigen::LLT<Eigen::MatrixXd> Hllt(ws.d.H);
-  Eigen::MatrixXd J;
-  if (d > 0) constraintKinematics<double>(model, ws.d, set, nullptr, &J, nullptr);
-  // Independent rows J_r (r x nv), J = T J_r, and P = (Jᵀ)⁺ = T (TᵀT)⁻¹ (J_r J_rᵀ)⁻¹ J_r
-  // (d x nv); N = I − P Jᵀ projects onto null(Jᵀ) (zero at full rank).
-  std::vector<int> rows;
-  const int r = d > 0 ? independentRows(J, rows) : 0;
-  Eigen::MatrixXd Jr(r, n), P, N, LS;
-  for (int i = 0; i < r; ++i) Jr.row(i) = J.row(rows[i]);
+}
+
+void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,
+                                           const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                           const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out) {
+  constrainedDynamicsValues("constrainedForwardDynamicsDerivatives", model, ws, set, q, v, u, out);
+  const ConstrainedFactors<double>& f = ws.factors;
+  const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
+  const int d = static_cast<int>(out.lambda.size()), r = out.rank;
+  const Eigen::LLT<Eigen::MatrixXd>& Hllt = f.H_llt;
+  const Eigen::MatrixXd& J = f.J;
+  const std::vector<int>& rows = f.rows;
+  const Eigen::MatrixXd& Jr = f.Jr;  // independent rows (r x nv), J = T J_r
+  // P = (Jᵀ)⁺ = T (TᵀT)⁻¹ (J_r J_rᵀ)⁻¹ J_r (d x nv); N = I − P Jᵀ projects
+  // onto null(Jᵀ) (zero at full rank).
+  Eigen::MatrixXd P, N, LS;
   if (r == d) {
     P.resize(0, n);  // not needed: λ = μ, dλ = dμ
   } else {
-    const Eigen::LLT<Eigen::MatrixXd> JrJrT(Jr * Jr.transpose());
-    const Eigen::MatrixXd T = JrJrT.solve(Jr * J.transpose()).transpose();  // d x r
-    const Eigen::MatrixXd TtT = T.transpose() * T;
-    LS = T * TtT.llt().solve(Eigen::MatrixXd::Identity(r, r));  // T (TᵀT)⁻¹ = P J_rᵀ, d x r
-    P = LS * JrJrT.solve(Jr);
+    const Eigen::MatrixXd T = f.JrJrT_llt.solve(Jr * J.transpose()).transpose();  // d x r
+    LS = T * f.TtT_llt.solve(Eigen::MatrixXd::Identity(r, r));  // T (TᵀT)⁻¹ = P J_rᵀ, d x r
+    P = LS * f.JrJrT_llt.solve(Jr);
     N = Eigen::MatrixXd::Identity(d, d) - P * J.transpose();
   }
-  const Eigen::VectorXd w = r == d ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(P.transpose() * val.lambda);
+  const Eigen::VectorXd w = r == d ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(P.transpose() * out.lambda);
   // One AD pass over z = (q, v): G = ∂/∂z [ID − τ_p; Jᵀλ; J v̇ + J̇v; J w].
   Eigen::VectorXd z(2 * n);
   z << q, v;
   Eigen::MatrixXd G;
-  autodiffJacobian(ConstrainedResidual{model, ws.ad, set, val.vdot, val.lambda, w}, z, nullptr, G);
+  autodiffJacobian(ConstrainedResidual{model, ws.ad, set, out.vdot, out.lambda, w}, z, nullptr, G);
   // Implicit differentiation over all directions (q, v, u), nv x nz each:
   //   H dv̇ − J_rᵀ dμ = R1 := −∂(ID − τ_p − Jᵀλ) + B du,   J_r dv̇ = R2 := −∂_r(J v̇ + J̇v),
   //   dv̇ = H⁻¹(R1 + J_rᵀ dμ),   (J_r H⁻¹ J_rᵀ) dμ = R2 − J_r H⁻¹ R1.

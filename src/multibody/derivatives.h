@@ -15,6 +15,7 @@ struct DerivativeWorkspace {
   Data<double> d;
   Data<AD> ad;
   RneaDerivativeData rnea;
+  ConstrainedFactors<double> factors;  ///< of the last constrained value pass
 };
 
 /// v̇ = f̄(q, v, u, λ) (eq. 2) and its partial derivatives.
@@ -51,5 +52,14 @@ struct ConstrainedDynamicsDerivatives {
 void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,
                                            const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                            const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out);
+
+/// The value pass both constrained-dynamics derivatives (autodiff here,
+/// analytic in analytic_derivatives.h) start from: checks the arguments
+/// (errors name `where`), runs constrainedForwardDynamics and stores v̇, λ and
+/// the rank in `out`. Leaves ws.d with the kinematics at (q, v) and H, and
+/// ws.factors with the factorisation of H, J and its independent rows.
+void constrainedDynamicsValues(const char* where, const Model& model, DerivativeWorkspace& ws,
+                               const ConstraintSet& set, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                               const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out);
 
 }  // namespace dircon::multibody
