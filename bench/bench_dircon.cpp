@@ -4,11 +4,44 @@
 // callbacks and Ipopt itself (reported as counters).
 #include <benchmark/benchmark.h>
 
+#include <dlfcn.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <random>
 
 #include "bench_context.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
+
+namespace {
+/// CPU time (user + system) of the calling thread, in seconds.
+double threadCpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+double g_mumps_cpu_seconds = 0.0;  ///< CPU time inside MUMPS since the last reset
+}  // namespace
+
+/// The linear solver's share of a solve, measured: this program defines
+/// dmumps_c, MUMPS's C entry point and the only MUMPS function Ipopt calls
+/// (analysis, factorisation and solves, with the BLAS they use), so the
+/// dynamic linker binds Ipopt's calls here; it times them and forwards to
+/// the library's dmumps_c. (Ipopt 3.11's own timing statistics attribute only
+/// part of the MUMPS time to its linear-system tasks.)
+extern "C" void dmumps_c(void* id) {
+  using Entry = void (*)(void*);
+  static const Entry library = reinterpret_cast<Entry>(::dlsym(RTLD_NEXT, "dmumps_c"));
+  if (!library) {
+    std::fprintf(stderr, "bench_dircon: dmumps_c not found in the loaded libraries\n");
+    std::abort();
+  }
+  const double t0 = threadCpuSeconds();
+  library(id);
+  g_mumps_cpu_seconds += threadCpuSeconds() - t0;
+}
 
 namespace {
 using namespace dircon::transcription;
@@ -117,20 +150,24 @@ void BM_JacobianScalingRobot(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-/// Counters of one solve: status, iterations and the measured split of its
-/// CPU time between our callbacks, Ipopt's linear solver (MUMPS) and the rest
-/// of Ipopt (SolveResult::cpu_*), plus the wall-clock totals.
-void solveCounters(benchmark::State& state, const SolveResult& r) {
+/// Solves `problem` and sets the counters of the solve: status, iterations
+/// and the measured split of its CPU time between our callbacks
+/// (SolveResult::cpu_callbacks), MUMPS (dmumps_c above) and the rest of
+/// Ipopt, plus the wall-clock totals.
+void solveAndCount(benchmark::State& state, const Problem& problem, const IpoptOptions& o) {
+  g_mumps_cpu_seconds = 0.0;
+  const SolveResult r = solveWithIpopt(problem, o);
+  const double mumps = g_mumps_cpu_seconds;
   state.counters["status_solved"] = isSuccess(r.status, true) ? 1 : 0;
   state.counters["iterations"] = r.iterations;
   state.counters["total_s"] = r.seconds_total;
   state.counters["callbacks_s"] = r.seconds_callbacks;
   state.counters["cpu_total_s"] = r.cpu_total;
   state.counters["cpu_callbacks_s"] = r.cpu_callbacks;
-  state.counters["cpu_linear_solver_s"] = r.cpu_linear_solver;
+  state.counters["cpu_linear_solver_s"] = mumps;
   state.counters["callback_fraction"] = r.cpu_callbacks / r.cpu_total;
-  state.counters["linear_solver_fraction"] = r.cpu_linear_solver / r.cpu_total;
-  state.counters["ipopt_rest_fraction"] = (r.cpu_total - r.cpu_callbacks - r.cpu_linear_solver) / r.cpu_total;
+  state.counters["linear_solver_fraction"] = mumps / r.cpu_total;
+  state.counters["ipopt_rest_fraction"] = (r.cpu_total - r.cpu_callbacks - mumps) / r.cpu_total;
   state.counters["ms_per_iteration"] = 1e3 * r.cpu_total / std::max(1, r.iterations);
 }
 
@@ -142,7 +179,7 @@ void BM_FullSolve(benchmark::State& state, const std::string& robot) {
     IpoptOptions o;
     o.max_iter = 200;
     o.tol = 1e-6;
-    solveCounters(state, solveWithIpopt(f.tr->problem(), o));
+    solveAndCount(state, f.tr->problem(), o);
   }
 }
 
@@ -156,7 +193,7 @@ void BM_IterationScaling(benchmark::State& state) {
     IpoptOptions o;
     o.max_iter = 30;
     o.tol = 1e-6;
-    solveCounters(state, solveWithIpopt(f.tr->problem(), o));
+    solveAndCount(state, f.tr->problem(), o);
   }
   state.SetLabel(robot);
   state.counters["knots"] = static_cast<double>(state.range(1));

@@ -13,7 +13,6 @@
 
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpIpoptData.hpp>
-#include <coin/IpTimingStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 
 namespace dircon::transcription {
@@ -178,18 +177,6 @@ std::string ipoptName(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
-/// CPU time (user + system) Ipopt's timing statistics attribute to the
-/// linear solver: scaling, structure conversion, symbolic and numeric
-/// factorisation and back-solves (disjoint tasks of TSymLinearSolver).
-double linearSolverCpuSeconds(Ipopt::TimingStatistics& t) {
-  double s = 0.0;
-  for (const Ipopt::TimedTask* task :
-       {&t.LinearSystemScaling(), &t.LinearSystemStructureConverter(), &t.LinearSystemStructureConverterInit(),
-        &t.LinearSystemSymbolicFactorization(), &t.LinearSystemFactorization(), &t.LinearSystemBackSolve()})
-    s += task->TotalCpuTime() + task->TotalSysTime();
-  return s;
-}
-
 /// Reads Ipopt's derivative-checker report out of its output file.
 void parseDerivativeTest(const std::string& file, SolveResult& r) {
   std::ifstream in(file);
@@ -296,7 +283,6 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   r.seconds_callbacks = nlp->callbackSeconds();
   r.cpu_total = threadCpuSeconds() - cpu0;
   r.cpu_callbacks = nlp->callbackCpuSeconds();
-  r.cpu_linear_solver = linearSolverCpuSeconds(app->IpoptDataObject()->TimingStats());
   r.status = mapStatus(st);
   r.z = nlp->z().size() == problem.numVariables() ? nlp->z() : problem.initialGuess();
   r.cost = nlp->objective();

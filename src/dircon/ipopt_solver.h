@@ -21,13 +21,16 @@ struct IpoptOptions {
   std::string linear_solver = "mumps";
   /// MUMPS settings (Ipopt's option names; measured in bench/README.md,
   /// "Ipopt's linear algebra"). Ipopt's default workspace of 1000 % of
-  /// MUMPS's estimate costs page faults (system time) on every factorisation;
-  /// 100 % is enough for these problems (Ipopt enlarges it on demand).
-  int mumps_mem_percent = 1000;
-  /// 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS, 6 QAMD, 7 MUMPS's choice.
+  /// MUMPS's estimate costs page faults (system time) on every factorisation
+  /// of the small convergence-experiment problems (−11 to −16 % CPU with 100);
+  /// Ipopt enlarges the workspace and refactorises if MUMPS runs short.
+  int mumps_mem_percent = 100;
+  /// Ordering: 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS, 6 QAMD, 7 MUMPS's
+  /// choice (Ipopt's default, kept: no ordering was measurably faster on
+  /// biped3d, SCOTCH was slower).
   int mumps_pivot_order = 7;
-  int mumps_permuting_scaling = 7;
-  int mumps_scaling = 77;
+  int mumps_permuting_scaling = 7;  ///< Ipopt's default
+  int mumps_scaling = 77;           ///< Ipopt's default (automatic)
   std::string nlp_scaling_method = "gradient-based";
   /// Ipopt relaxes every bound by this factor while it iterates and projects
   /// back at the end, which can leave equality constraints next to fixed
@@ -52,14 +55,11 @@ struct SolveResult {
   int iterations = 0;
   double seconds_total = 0.0;      ///< wall time of the whole Ipopt call
   double seconds_callbacks = 0.0;  ///< wall time inside our f, ∇f, g, ∂g callbacks
-  /// The measured split of the solve's CPU time (user + system, this thread):
-  /// the whole Ipopt call, our callbacks, and Ipopt's linear solver (MUMPS:
-  /// symbolic and numeric factorisation, back-solves, scaling and the
-  /// structure conversion, from Ipopt's own timing statistics). Ipopt's own
-  /// work is the remainder, cpu_total - cpu_callbacks - cpu_linear_solver.
+  /// CPU time (user + system, this thread) of the whole Ipopt call and of
+  /// our callbacks within it; the rest is Ipopt and its linear solver
+  /// (bench/bench_dircon.cpp measures MUMPS's share separately).
   double cpu_total = 0.0;
   double cpu_callbacks = 0.0;
-  double cpu_linear_solver = 0.0;
   int derivative_errors = -1;      ///< -1 if the derivative test was not run
   std::string derivative_report;   ///< Ipopt's derivative-checker lines
 };
