@@ -1,27 +1,28 @@
 // Google Benchmark of the DIRCON NLP callbacks (issue: constraint values,
 // sparse Jacobian, cost gradient) for planar_biped and biped3d in one
-// contact mode with 20 knots, and one full solve with the split between our
-// callbacks and Ipopt itself (reported as counters).
+// contact mode with 20 knots; the Jacobian and the time per Ipopt iteration
+// against N and the robot (the scaling table); full solves with the measured
+// split of their CPU time between our callbacks, MUMPS and the rest of Ipopt
+// (reported as counters; see bench/README.md).
 #include <benchmark/benchmark.h>
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
+#include <map>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "bench_context.h"
+#include "common/cpu_time.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
 
 namespace {
-/// CPU time (user + system) of the calling thread, in seconds.
-double threadCpuSeconds() {
-  timespec t{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using dircon::threadCpuSeconds;
 double g_mumps_cpu_seconds = 0.0;  ///< CPU time inside MUMPS since the last reset
 }  // namespace
 
@@ -112,31 +113,10 @@ void BM_CostGradient(benchmark::State& state, const std::string& robot) {
   }
 }
 
-/// The sparse Jacobian against the number of knots (issue: one Jacobian must
-/// cost O(N); the per-knot dynamics cache used to scan all N slots per look-up).
-/// Counter us_per_knot should stay flat.
-void BM_JacobianScaling(benchmark::State& state) {
-  const int knots = static_cast<int>(state.range(0));
-  auto& f = fixture("planar_biped", knots);
-  Eigen::VectorXd vals;
-  for (auto _ : state) {
-    f.tr->problem().jacobianValues(f.z, vals);
-    benchmark::DoNotOptimize(vals.data());
-  }
-  state.counters["knots"] = knots;
-  state.counters["us_per_knot"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * knots * 1e-6,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
-/// The Jacobian against the number of knots and the robot (the scaling
-/// table of bench/README.md): args robot index (0 pendulum, 1 planar_biped,
-/// 2 biped3d) and N. Counter us_per_knot should stay flat in N.
-const std::vector<std::string> kScalingRobots = {"pendulum", "planar_biped", "biped3d"};
-
-void BM_JacobianScalingRobot(benchmark::State& state) {
-  const std::string& robot = kScalingRobots.at(state.range(0));
-  const int knots = static_cast<int>(state.range(1));
+/// The sparse Jacobian of `robot`'s mode with `knots` knots at a fixed z
+/// (warm cache). Counter us_per_knot should stay flat in N: one Jacobian must
+/// cost O(N) (the per-knot dynamics cache used to scan all N slots per look-up).
+void jacobianScaling(benchmark::State& state, const std::string& robot, int knots) {
   auto& f = fixture(robot, knots);
   Eigen::VectorXd vals;
   for (auto _ : state) {
@@ -148,6 +128,19 @@ void BM_JacobianScalingRobot(benchmark::State& state) {
   state.counters["us_per_knot"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * knots * 1e-6,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+/// planar_biped up to 5 120 knots.
+void BM_JacobianScaling(benchmark::State& state) {
+  jacobianScaling(state, "planar_biped", static_cast<int>(state.range(0)));
+}
+
+/// The scaling table of bench/README.md: args robot index (0 pendulum,
+/// 1 planar_biped, 2 biped3d) and N.
+const std::vector<std::string> kScalingRobots = {"pendulum", "planar_biped", "biped3d"};
+
+void BM_JacobianScalingRobot(benchmark::State& state) {
+  jacobianScaling(state, kScalingRobots.at(state.range(0)), static_cast<int>(state.range(1)));
 }
 
 /// Solves `problem` and sets the counters of the solve: status, iterations

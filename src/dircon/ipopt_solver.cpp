@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,17 +14,12 @@
 #include <coin/IpIpoptData.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include "common/cpu_time.h"
+
 namespace dircon::transcription {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// CPU time (user + system) of the calling thread, in seconds.
-double threadCpuSeconds() {
-  timespec t{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 /// One callback's wall and CPU time, added to the totals when it ends.
 struct CallbackTimer {
