@@ -1,6 +1,8 @@
 // Runner: results layout, atomic writing, seeding, provenance, CLI errors.
 #include "experiment/runner.h"
 
+#include <dlfcn.h>
+
 #include <filesystem>
 #include <regex>
 #include <sstream>
@@ -9,6 +11,7 @@
 
 #include "experiment/cli.h"
 #include "experiment/files.h"
+#include "experiment/provenance.h"
 #include "test_util.h"
 
 using namespace dircon::experiment;
@@ -202,15 +205,30 @@ TEST(Provenance, HasEveryField) {
   EXPECT_FALSE(p["machine"]["hostname"].get<std::string>().empty());
   EXPECT_NE(p["machine"]["cpu_model"].get<std::string>(), "");
   EXPECT_GE(p["machine"]["cores"].get<int>(), 1);
-  // Ipopt, linked through the runner, brings a BLAS, a LAPACK and MUMPS: the
-  // record names the files the loader actually mapped.
-  for (const char* kind : {"blas", "lapack", "mumps"}) {
-    ASSERT_TRUE(p["linear_algebra"].contains(kind)) << p["linear_algebra"];
-    EXPECT_FALSE(p["linear_algebra"][kind].empty()) << kind << ": " << p["linear_algebra"];
-    for (const auto& path : p["linear_algebra"][kind])
-      EXPECT_TRUE(std::filesystem::exists(path.get<std::string>())) << kind << ": " << path;
-  }
+  for (const char* kind : {"blas", "lapack", "mumps"})
+    EXPECT_TRUE(p["linear_algebra"].contains(kind) && p["linear_algebra"][kind].is_array()) << p["linear_algebra"];
   std::cout << p["dependencies"].dump() << "\n" << p["linear_algebra"].dump() << "\n" << p["machine"].dump() << "\n";
+}
+
+// The libraries Ipopt's speed depends on, as the loader mapped them: this
+// framework test does not link Ipopt, so it loads the system's BLAS and
+// LAPACK (whichever Debian's alternatives select) itself.
+TEST(Provenance, NamesTheLoadedBlasAndLapack) {
+  for (const char* soname : {"libblas.so.3", "liblapack.so.3"})
+    ASSERT_NE(::dlopen(soname, RTLD_NOW | RTLD_GLOBAL), nullptr) << soname << ": " << ::dlerror();
+  const nlohmann::json libs = linearAlgebraLibraries();
+  std::cout << libs.dump() << "\n";
+  for (const char* kind : {"blas", "lapack"}) {
+    ASSERT_FALSE(libs[kind].empty()) << kind << ": " << libs;
+    for (const auto& path : libs[kind]) {
+      EXPECT_TRUE(std::filesystem::exists(path.get<std::string>())) << kind << ": " << path;
+      EXPECT_NE(std::filesystem::path(path.get<std::string>()).filename().string().find(
+                    std::string(kind) == "blas" ? "blas" : "lapack"),
+                std::string::npos)
+          << kind << ": " << path;
+    }
+  }
+  EXPECT_TRUE(libs["mumps"].is_array());
 }
 
 TEST(Cli, UsageErrorsAreClear) {
