@@ -1,13 +1,48 @@
 // Google Benchmark of the DIRCON NLP callbacks (issue: constraint values,
 // sparse Jacobian, cost gradient) for planar_biped and biped3d in one
-// contact mode with 20 knots, and one full solve with the split between our
-// callbacks and Ipopt itself (reported as counters).
+// contact mode with 20 knots; the Jacobian and the time per Ipopt iteration
+// against N and the robot (the scaling table); full solves with the measured
+// split of their CPU time between our callbacks, MUMPS and the rest of Ipopt
+// (reported as counters; see bench/README.md).
 #include <benchmark/benchmark.h>
 
-#include <random>
+#include <dlfcn.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench_context.h"
+#include "common/cpu_time.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
+
+namespace {
+using dircon::threadCpuSeconds;
+double g_mumps_cpu_seconds = 0.0;  ///< CPU time inside MUMPS since the last reset
+}  // namespace
+
+/// The linear solver's share of a solve, measured: this program defines
+/// dmumps_c, MUMPS's C entry point and the only MUMPS function Ipopt calls
+/// (analysis, factorisation and solves, with the BLAS they use), so the
+/// dynamic linker binds Ipopt's calls here; it times them and forwards to
+/// the library's dmumps_c. (Ipopt 3.11's own timing statistics attribute only
+/// part of the MUMPS time to its linear-system tasks.)
+extern "C" void dmumps_c(void* id) {
+  using Entry = void (*)(void*);
+  static const Entry library = reinterpret_cast<Entry>(::dlsym(RTLD_NEXT, "dmumps_c"));
+  if (!library) {
+    std::fprintf(stderr, "bench_dircon: dmumps_c not found in the loaded libraries\n");
+    std::abort();
+  }
+  const double t0 = threadCpuSeconds();
+  library(id);
+  g_mumps_cpu_seconds += threadCpuSeconds() - t0;
+}
 
 namespace {
 using namespace dircon::transcription;
@@ -31,9 +66,9 @@ Fixture& fixture(const std::string& robot, int knots = 20) {
   if (robot == "biped3d") {
     for (const auto& c : f->model.contacts)
       if (c.name.rfind("left", 0) == 0) mode.contacts.push_back(c.name);  // left foot: 4 corners
-  } else {
+  } else if (robot == "planar_biped") {
     mode.contacts = {"left_toe", "left_heel"};
-  }
+  }  // pendulum: swinging freely, no contact
   mode.num_knots = knots;
   mode.h = 0.03;
   mode.q_nominal = f->model.q_home;
@@ -78,38 +113,83 @@ void BM_CostGradient(benchmark::State& state, const std::string& robot) {
   }
 }
 
-/// The sparse Jacobian against the number of knots (issue: one Jacobian must
-/// cost O(N); the per-knot dynamics cache used to scan all N slots per look-up).
-/// Counter us_per_knot should stay flat.
-void BM_JacobianScaling(benchmark::State& state) {
-  const int knots = static_cast<int>(state.range(0));
-  auto& f = fixture("planar_biped", knots);
+/// The sparse Jacobian of `robot`'s mode with `knots` knots at a fixed z
+/// (warm cache). Counter us_per_knot should stay flat in N: one Jacobian must
+/// cost O(N) (the per-knot dynamics cache used to scan all N slots per look-up).
+void jacobianScaling(benchmark::State& state, const std::string& robot, int knots) {
+  auto& f = fixture(robot, knots);
   Eigen::VectorXd vals;
   for (auto _ : state) {
     f.tr->problem().jacobianValues(f.z, vals);
     benchmark::DoNotOptimize(vals.data());
   }
+  state.SetLabel(robot);
   state.counters["knots"] = knots;
   state.counters["us_per_knot"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * knots * 1e-6,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-/// A full solve from the home pose (standing still is feasible). Counters:
-/// total seconds, seconds in our callbacks, and their fraction.
+/// planar_biped up to 5 120 knots.
+void BM_JacobianScaling(benchmark::State& state) {
+  jacobianScaling(state, "planar_biped", static_cast<int>(state.range(0)));
+}
+
+/// The scaling table of bench/README.md: args robot index (0 pendulum,
+/// 1 planar_biped, 2 biped3d) and N.
+const std::vector<std::string> kScalingRobots = {"pendulum", "planar_biped", "biped3d"};
+
+void BM_JacobianScalingRobot(benchmark::State& state) {
+  jacobianScaling(state, kScalingRobots.at(state.range(0)), static_cast<int>(state.range(1)));
+}
+
+/// Solves `problem` and sets the counters of the solve: status, iterations
+/// and the measured split of its CPU time between our callbacks
+/// (SolveResult::cpu_callbacks), MUMPS (dmumps_c above) and the rest of
+/// Ipopt, plus the wall-clock totals.
+void solveAndCount(benchmark::State& state, const Problem& problem, const IpoptOptions& o) {
+  g_mumps_cpu_seconds = 0.0;
+  const SolveResult r = solveWithIpopt(problem, o);
+  const double mumps = g_mumps_cpu_seconds;
+  state.counters["status_solved"] = isSuccess(r.status, true) ? 1 : 0;
+  state.counters["iterations"] = r.iterations;
+  state.counters["total_s"] = r.seconds_total;
+  state.counters["callbacks_s"] = r.seconds_callbacks;
+  state.counters["cpu_total_s"] = r.cpu_total;
+  state.counters["cpu_callbacks_s"] = r.cpu_callbacks;
+  state.counters["cpu_linear_solver_s"] = mumps;
+  state.counters["callback_fraction"] = r.cpu_callbacks / r.cpu_total;
+  state.counters["linear_solver_fraction"] = mumps / r.cpu_total;
+  state.counters["ipopt_rest_fraction"] = (r.cpu_total - r.cpu_callbacks - mumps) / r.cpu_total;
+  state.counters["ms_per_iteration"] = 1e3 * r.cpu_total / std::max(1, r.iterations);
+}
+
+/// A full solve from the home pose (standing still is feasible), 200
+/// iterations at most.
 void BM_FullSolve(benchmark::State& state, const std::string& robot) {
   auto& f = fixture(robot);
   for (auto _ : state) {
     IpoptOptions o;
     o.max_iter = 200;
     o.tol = 1e-6;
-    const SolveResult r = solveWithIpopt(f.tr->problem(), o);
-    state.counters["status_solved"] = isSuccess(r.status, true) ? 1 : 0;
-    state.counters["iterations"] = r.iterations;
-    state.counters["total_s"] = r.seconds_total;
-    state.counters["callbacks_s"] = r.seconds_callbacks;
-    state.counters["callback_fraction"] = r.seconds_callbacks / r.seconds_total;
+    solveAndCount(state, f.tr->problem(), o);
   }
+}
+
+/// CPU time per Ipopt iteration against N and the robot: 30 iterations of
+/// the same problem (args as BM_JacobianScalingRobot). Counter
+/// ms_per_iteration should grow linearly in N.
+void BM_IterationScaling(benchmark::State& state) {
+  const std::string& robot = kScalingRobots.at(state.range(0));
+  auto& f = fixture(robot, static_cast<int>(state.range(1)));
+  for (auto _ : state) {
+    IpoptOptions o;
+    o.max_iter = 30;
+    o.tol = 1e-6;
+    solveAndCount(state, f.tr->problem(), o);
+  }
+  state.SetLabel(robot);
+  state.counters["knots"] = static_cast<double>(state.range(1));
 }
 
 }  // namespace
@@ -121,8 +201,17 @@ BENCHMARK_CAPTURE(BM_ConstraintValues, biped3d, std::string("biped3d"))->Unit(be
 BENCHMARK_CAPTURE(BM_SparseJacobian, biped3d, std::string("biped3d"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_CostGradient, biped3d, std::string("biped3d"))->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_JacobianScaling)->Arg(20)->Arg(80)->Arg(320)->Arg(1280)->Arg(5120)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JacobianScalingRobot)
+    ->ArgsProduct({{0, 1, 2}, {20, 40, 80}})
+    ->ArgNames({"robot", "N"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IterationScaling)
+    ->ArgsProduct({{0, 1, 2}, {20, 40, 80}})
+    ->ArgNames({"robot", "N"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_FullSolve, planar_biped, std::string("planar_biped"))
     ->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_FullSolve, biped3d, std::string("biped3d"))->Unit(benchmark::kSecond)->Iterations(1);
 
-BENCHMARK_MAIN();
+DIRCON_BENCHMARK_MAIN()

@@ -14,12 +14,26 @@
 #include <coin/IpIpoptData.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include "common/cpu_time.h"
 #include "dircon/hessian.h"
 
 namespace dircon::transcription {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// One callback's wall and CPU time, added to the totals when it ends.
+struct CallbackTimer {
+  CallbackTimer(double& wall, double& cpu) : wall_(wall), cpu_(cpu) {}
+  ~CallbackTimer() {
+    wall_ += std::chrono::duration<double>(Clock::now() - t0_).count();
+    cpu_ += threadCpuSeconds() - c0_;
+  }
+  double& wall_;
+  double& cpu_;
+  Clock::time_point t0_ = Clock::now();
+  double c0_ = threadCpuSeconds();
+};
 
 class ProblemTNLP : public Ipopt::TNLP {
  public:
@@ -57,53 +71,44 @@ class ProblemTNLP : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& obj) override {
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     obj = p_.cost(Eigen::Map<const Eigen::VectorXd>(x, n));
-    tick(t0);
     return std::isfinite(obj);
   }
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     p_.costGradient(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
     Eigen::Map<Eigen::VectorXd>(grad, n) = buf_;
-    tick(t0);
     return buf_.allFinite();
   }
   bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     p_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
     Eigen::Map<Eigen::VectorXd>(g, m) = buf_;
-    tick(t0);
     return buf_.allFinite();
   }
   bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele,
                   Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     if (!values) {
       std::vector<int> r, c;
       p_.jacobianStructure(r, c);
       std::copy(r.begin(), r.end(), iRow);
       std::copy(c.begin(), c.end(), jCol);
-    } else {
-      p_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
-      Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
-      if (!buf_.allFinite()) {
-        tick(t0);
-        return false;
-      }
+      return true;
     }
-    tick(t0);
-    return true;
+    p_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
+    Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
+    return buf_.allFinite();
   }
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index m,
               const Ipopt::Number* lambda, bool, Ipopt::Index nele, Ipopt::Index* iRow, Ipopt::Index* jCol,
               Ipopt::Number* values) override {
     if (!hess_) return false;
-    const auto t0 = Clock::now();
+    const CallbackTimer timer = time();
     if (!values) {
       std::copy(hess_->rows().begin(), hess_->rows().end(), iRow);
       std::copy(hess_->cols().begin(), hess_->cols().end(), jCol);
-      tick(t0);
       return true;
     }
     try {
@@ -111,11 +116,9 @@ class ProblemTNLP : public Ipopt::TNLP {
                     Eigen::Map<const Eigen::VectorXd>(lambda, m), buf_);
     } catch (const std::exception& e) {  // Ipopt would only say "non-Ipopt exception"
       hessian_error_ = e.what();
-      tick(t0);
       return false;
     }
     Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
-    tick(t0);
     return buf_.allFinite();
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
@@ -128,12 +131,13 @@ class ProblemTNLP : public Ipopt::TNLP {
 
   double callbackSeconds() const { return callback_seconds_; }
   const std::string& hessianError() const { return hessian_error_; }
+  double callbackCpuSeconds() const { return callback_cpu_seconds_; }
   const Eigen::VectorXd& z() const { return z_; }
   double objective() const { return obj_; }
   int iterations() const { return iterations_; }
 
  private:
-  void tick(Clock::time_point t0) { callback_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count(); }
+  CallbackTimer time() { return CallbackTimer(callback_seconds_, callback_cpu_seconds_); }
   const Problem& p_;
   std::unique_ptr<LagrangianHessian> hess_;  ///< only with hessian_approximation "exact"
   std::string hessian_error_;                ///< what a throwing Hessian block said
@@ -142,6 +146,7 @@ class ProblemTNLP : public Ipopt::TNLP {
   double obj_ = 0.0;
   int iterations_ = 0;
   double callback_seconds_ = 0.0;
+  double callback_cpu_seconds_ = 0.0;
 };
 
 SolverStatus mapStatus(Ipopt::ApplicationReturnStatus s) {
@@ -264,6 +269,12 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   app->Options()->SetStringValue("hessian_approximation", o.hessian_approximation);
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_max_history);
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
+  if (o.linear_solver == "mumps") {
+    app->Options()->SetIntegerValue("mumps_mem_percent", o.mumps_mem_percent);
+    app->Options()->SetIntegerValue("mumps_pivot_order", o.mumps_pivot_order);
+    app->Options()->SetIntegerValue("mumps_permuting_scaling", o.mumps_permuting_scaling);
+    app->Options()->SetIntegerValue("mumps_scaling", o.mumps_scaling);
+  }
   app->Options()->SetStringValue("nlp_scaling_method", o.nlp_scaling_method);
   app->Options()->SetNumericValue("bound_relax_factor", o.bound_relax_factor);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -291,6 +302,7 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   }
   Ipopt::SmartPtr<ProblemTNLP> nlp = new ProblemTNLP(problem, o.hessian_approximation == "exact");
   const auto t0 = Clock::now();
+  const double cpu0 = threadCpuSeconds();
   try {
     st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   } catch (const std::exception& e) {
@@ -300,6 +312,8 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   }
   r.seconds_total = std::chrono::duration<double>(Clock::now() - t0).count();
   r.seconds_callbacks = nlp->callbackSeconds();
+  r.cpu_total = threadCpuSeconds() - cpu0;
+  r.cpu_callbacks = nlp->callbackCpuSeconds();
   r.status = mapStatus(st);
   r.z = nlp->z().size() == problem.numVariables() ? nlp->z() : problem.initialGuess();
   r.cost = nlp->objective();
