@@ -82,6 +82,25 @@ class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
   int d_;
 };
 
+/// w Σ_i z_i², e.g. the regularisation of an impulse Λ (not integrated in
+/// time). Exact gradient 2 w z.
+class SquaredNormCost : public Term {
+ public:
+  SquaredNormCost(int size, double weight, std::string name) : n_(size), w_(weight), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  int rows() const override { return 1; }
+  int vars() const override { return n_; }
+  void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override {
+    value = Eigen::VectorXd::Constant(1, w_ * z.squaredNorm());
+    if (jac) *jac = 2.0 * w_ * z.transpose();
+  }
+
+ private:
+  int n_;
+  double w_;
+  std::string name_;
+};
+
 /// A linear constraint A z_local (bounds set at binding), e.g. periodicity
 /// x_N − P x_0 = 0 or a minimum average speed.
 class LinearTerm : public Term {

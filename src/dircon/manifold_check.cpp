@@ -128,6 +128,31 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
       c.gamma_velocity_ratio = std::max(c.gamma_velocity_ratio, maxAbs(J_knot[k].transpose() * g) / v_scale);
     }
   }
+  // Jumps (eqs. 15-16): q⁺ = q⁻; with an impact H(q⁻)(v⁺ − v⁻) = J(q⁻)ᵀΛ and
+  // every row of J(q⁺) v⁺ = 0, else v⁺ = v⁻.
+  for (int i = 0; i < tr.numJumps(); ++i) {
+    const JumpLayout& jl = tr.jump(i);
+    const ModeLayout& A = tr.layout(jl.to - 1);
+    const ModeLayout& L = tr.layout(jl.to);
+    const VectorXd x_minus = z.segment(A.x[A.K - 1], 2 * n), x_plus = z.segment(L.x[0], 2 * n);
+    const std::string at = "jump into mode '" + tr.modeSpec(jl.to).name + "': ";
+    keepWorst(x_plus.head(n) - x_minus.head(n), at + "q continuity", c.knot_residual, c.knot_worst);
+    if (!jl.impact) {
+      keepWorst(x_plus.tail(n) - x_minus.tail(n), at + "v continuity", c.knot_residual, c.knot_worst);
+      continue;
+    }
+    mb::forwardKinematics(model, data, VectorXd(x_minus.head(n)));
+    const MatrixXd H = mb::massMatrix(model, data);
+    MatrixXd J;
+    mb::constraintKinematics<double>(model, data, L.set, nullptr, &J, nullptr);
+    const VectorXd r = H * (x_plus.tail(n) - x_minus.tail(n)) - J.transpose() * tr.impulse(i, z);
+    // Relative to the momentum scale, as the impulse map's rows are momenta.
+    const double p_scale = std::max(1.0, maxAbs(H * x_minus.tail(n)));
+    keepWorst(r / p_scale, at + "impact map (relative)", c.knot_residual, c.knot_worst);
+    mb::forwardKinematics(model, data, VectorXd(x_plus.head(n)));
+    mb::constraintKinematics<double>(model, data, L.set, nullptr, &J, nullptr);
+    keepWorst(J * x_plus.tail(n), at + "post-impact psi", c.knot_residual, c.knot_worst);
+  }
   c.colloc_prediction = median(predictions);
   c.colloc_bound = o.colloc_abs_tol + o.colloc_safety * c.colloc_prediction;
   return c;

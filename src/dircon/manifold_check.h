@@ -12,6 +12,10 @@
 //    contact row must keep its first knot's value over the mode (no slip).
 //    Worst |residual| > knot_tol  →  SolverStatus::kConstraintViolated.
 //
+//    Jumps between modes (eqs. 15-16): q⁺ = q⁻; after an impact the impulse
+//    map H(q⁻)(v⁺ − v⁻) − J(q⁻)ᵀΛ (relative to max(1, ‖H v⁻‖∞)) and every
+//    row of J(q⁺)v⁺; without an impact v⁺ = v⁻. Same tolerance and status.
+//
 // 2. Between the knots, φ on every row at the segment midpoints: the
 //    collocation point q_c of the Hermite spline (DIRCON, naive HS), the
 //    chord midpoint ½(q_k + q_{k+1}) for backward Euler (Baumgarte: not

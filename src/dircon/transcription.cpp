@@ -1,7 +1,10 @@
 #include "dircon/transcription.h"
 
 #include <limits>
+#include <set>
 #include <sstream>
+
+#include <Eigen/QR>
 
 #include "common/error.h"
 #include "dircon/costs.h"
@@ -36,6 +39,48 @@ void validate(const multibody::Model& model, const ModeSpec& s) {
     if (!active(c)) throw ArgumentError(where + "surface_height given for '" + c + "', which is not active");
     if (!std::isfinite(hgt)) throw ArgumentError(where + "surface_height of '" + c + "' is not finite");
   }
+  for (const auto& [c, gap] : s.clearance) {
+    model.contactIndex(c);  // unknown name: ArgumentError
+    if (active(c)) throw ArgumentError(where + "clearance given for '" + c + "', which is active in the mode");
+    if (!std::isfinite(gap)) throw ArgumentError(where + "clearance of '" + c + "' is not finite");
+  }
+}
+
+/// The constraint-axis slot of a contact's normal row: the terrain's normal at
+/// the contact must be the model's last constraint axis (world z), the axis
+/// the friction models and the λ_n >= 0 bound take as normal.
+int normalSlot(const multibody::Model& model, const multibody::Terrain& terrain, const Eigen::Vector3d& p_W,
+               const std::string& where) {
+  const Eigen::Vector3d n_W = terrain.normal(p_W.x(), p_W.y());
+  const int slot = model.pointDim() - 1;
+  if (!(std::abs(n_W(model.constraint_axes[slot]) - 1.0) < 1e-12))
+    throw ArgumentError(where + ": the terrain normal (" + std::to_string(n_W.x()) + ", " + std::to_string(n_W.y()) +
+                        ", " + std::to_string(n_W.z()) + ") is not the model's last constraint axis; contact rows "
+                        "along other normals are not supported");
+  return slot;
+}
+
+/// Indices (into `candidates`) of the rows of J that stay linearly
+/// independent once the rows `base` are held: the candidates' residuals
+/// after projecting out span(J[base]), ranked by multibody::independentRows.
+std::vector<int> independentOf(const Eigen::MatrixXd& J, const std::vector<int>& base,
+                               const std::vector<int>& candidates) {
+  if (candidates.empty()) return {};
+  Eigen::MatrixXd W(candidates.size(), J.cols());
+  for (size_t i = 0; i < candidates.size(); ++i) W.row(i) = J.row(candidates[i]);
+  if (!base.empty()) {
+    Eigen::MatrixXd B(J.cols(), base.size());
+    for (size_t i = 0; i < base.size(); ++i) B.col(i) = J.row(base[i]).transpose();
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(B);
+    qr.setThreshold(multibody::kRankTolerance);
+    const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(J.cols(), qr.rank());
+    W -= (W * Q) * Q.transpose();
+  }
+  const double scale = J.rowwise().norm().maxCoeff();
+  if (!(W.rowwise().norm().maxCoeff() > 1e-8 * scale)) return {};
+  std::vector<int> keep;
+  multibody::independentRows(W, keep);
+  return keep;
 }
 }  // namespace
 
@@ -61,11 +106,44 @@ Transcription::Transcription(const multibody::Model& model, std::vector<ModeSpec
                              TranscriptionOptions options)
     : model_(model), modes_(std::move(modes)), options_(options) {
   if (modes_.empty()) throw ArgumentError("Transcription: needs at least one mode");
-  if (modes_.size() > 1)
-    throw ArgumentError("Transcription: hybrid mode sequences (jump conditions, eqs. 15-16) are not built yet; "
-                        "give exactly one mode");
-  for (const auto& s : modes_) validate(model_, s);
-  for (int j = 0; j < static_cast<int>(modes_.size()); ++j) buildMode(j);
+  std::set<std::string> names;
+  for (const auto& s : modes_) {
+    validate(model_, s);
+    if (!names.insert(s.name).second)
+      throw ArgumentError("Transcription: mode name '" + s.name + "' is used twice; modes of a sequence need "
+                          "distinct names");
+  }
+  for (int j = 0; j < static_cast<int>(modes_.size()); ++j) {
+    buildMode(j);
+    if (j > 0) buildJump(j);
+    if (options_.inactive_contacts_above_terrain) addGuards(j);
+  }
+}
+
+std::string Transcription::costPrefix(int j) const { return modes_.size() > 1 ? modes_[j].name + "." : ""; }
+
+bool Transcription::activeIn(int j, int c) const {
+  if (j < 0 || j >= static_cast<int>(modes_.size())) return false;
+  const auto& cs = modes_[j].contacts;
+  return std::find(cs.begin(), cs.end(), model_.contacts[c].name) != cs.end();
+}
+
+int Transcription::stanceStart(int j, int c) const {
+  while (activeIn(j - 1, c)) --j;
+  return j;
+}
+
+const JumpLayout& Transcription::jump(int i) const {
+  if (i < 0 || i >= numJumps())
+    throw ArgumentError("Transcription: jump index " + std::to_string(i) + " out of range");
+  return jumps_[i];
+}
+
+Eigen::VectorXd Transcription::impulse(int i, const Eigen::VectorXd& z) const {
+  const JumpLayout& J = jump(i);
+  checkSize("Transcription::impulse", "z", z.size(), problem_.numVariables());
+  if (J.impulse < 0) return {};
+  return z.segment(J.impulse, layouts_[J.to].d);
 }
 
 const ModeLayout& Transcription::layout(int mode) const {
@@ -140,33 +218,85 @@ void Transcription::buildMode(int j) {
     throw ArgumentError(msg.str());
   }
   const int loop_rows = multibody::constraintRows(model_, multibody::ConstraintSet{{}, true});
-  // Every row's definition: loops at 0, a contact's normal at its surface, its
-  // tangential rows free but constant over the mode.
+  const int pd = model_.pointDim();
+  // Every row's definition: loops at 0, a contact's normal at its surface (the
+  // terrain under it at its stance's first nominal pose, or surface_height),
+  // its tangential rows free but constant over its stance. `data` is at q_nom.
   L.rows.resize(L.d);
   for (int row = loop_rows; row < L.d; ++row) {
-    const int c = (row - loop_rows) / model_.pointDim();
-    const int axis = model_.constraint_axes[(row - loop_rows) % model_.pointDim()];
-    const std::string& name = model_.contacts[L.set.contacts[c]].name;
-    if (axis == 2) {
-      auto it = s.surface_height.find(name);
-      L.rows[row].value = it == s.surface_height.end() ? 0.0 : it->second;
-    } else {
+    const int c = L.set.contacts[(row - loop_rows) / pd];
+    const int slot = (row - loop_rows) % pd;
+    const std::string& name = model_.contacts[c].name;
+    const Eigen::Vector3d p_W = multibody::pointPosition(data, model_.contacts[c]);
+    const std::string where = "mode '" + s.name + "', contact '" + name + "'";
+    if (slot != normalSlot(model_, options_.terrain, p_W, where)) {
       L.rows[row].tangential = true;
+      continue;
+    }
+    auto it = s.surface_height.find(name);
+    const auto key = std::make_pair(stanceStart(j, c), c);
+    auto known = stance_height_.find(key);
+    if (known == stance_height_.end()) {
+      L.rows[row].value = it == s.surface_height.end() ? options_.terrain.height(p_W.x(), p_W.y()) : it->second;
+      stance_height_[key] = L.rows[row].value;
+    } else {
+      L.rows[row].value = known->second;
+      if (it != s.surface_height.end() && it->second != known->second)
+        throw ArgumentError(where + ": surface_height " + std::to_string(it->second) + " differs from " +
+                            std::to_string(known->second) + " of the same stance in mode '" +
+                            modes_[key.first].name + "'");
     }
   }
+  // Anchors: one per (stance, contact, tangential axis), shared over the stance.
+  std::vector<std::tuple<int, int, int>> anchor_keys;
+  std::vector<double> anchor_guess;
   for (int row : L.selected_rows) {
     RowTarget t;
     t.row = row;
     t.value = L.rows[row].value;
     if (L.rows[row].tangential) {
       t.free_position = true;
-      // A free variable of the mode (DIRCON, naive HS, backward Euler, which
+      // A free variable of the stance (DIRCON, naive HS, backward Euler, which
       // impose φ); Baumgarte only stabilises ψ on this row.
-      if (method != Method::kBaumgarteHermiteSimpson) t.anchor = L.num_anchors++;
+      if (method != Method::kBaumgarteHermiteSimpson) {
+        const int c = L.set.contacts[(row - loop_rows) / pd];
+        const auto key = std::make_tuple(stanceStart(j, c), c, (row - loop_rows) % pd);
+        auto it = std::find(anchor_keys.begin(), anchor_keys.end(), key);
+        t.anchor = static_cast<int>(it - anchor_keys.begin());
+        if (it == anchor_keys.end()) {
+          anchor_keys.push_back(key);
+          anchor_guess.push_back(phi_nom(row));
+        }
+      }
       t.value = phi_nom(row);  // the anchor's initial guess
     }
     L.targets.push_back(t);
   }
+  L.num_anchors = static_cast<int>(anchor_keys.size());
+  // After a jump, the first knot holds only the rows of the new contacts that
+  // are independent of the rows already held (loops and contacts active
+  // before): those follow from q⁺ = q⁻ and the shared anchors.
+  std::vector<RowTarget> first_targets = L.targets;
+  if (j > 0) {
+    std::vector<int> held, fresh;
+    for (int row = 0; row < L.d; ++row) {
+      const bool old = row < loop_rows || activeIn(j - 1, L.set.contacts[(row - loop_rows) / pd]);
+      if (old) held.push_back(row);
+    }
+    std::vector<int> fresh_targets;
+    for (int i = 0; i < static_cast<int>(L.targets.size()); ++i)
+      if (std::find(held.begin(), held.end(), L.targets[i].row) == held.end()) {
+        fresh.push_back(L.targets[i].row);
+        fresh_targets.push_back(i);
+      }
+    first_targets.clear();
+    for (int i : independentOf(J_nom, held, fresh)) first_targets.push_back(L.targets[fresh_targets[i]]);
+  }
+  const bool impact = j > 0 && [&] {
+    for (int c : L.set.contacts)
+      if (!activeIn(j - 1, c)) return true;
+    return false;
+  }();
 
   // Variables: per knot x_k, u_k, λ_k contiguously.
   const int n = L.n, m = L.m, d = L.d;
@@ -200,15 +330,24 @@ void Transcription::buildMode(int j) {
                                 : -1);
     L.gamma_c.push_back(method == Method::kDircon ? problem_.addVariables(prefix + "gamma_c" + kk, d).start : -1);
   }
-  if (L.num_anchors > 0) {
-    Eigen::VectorXd a0(L.num_anchors);
-    for (const auto& t : L.targets)
-      if (t.anchor >= 0) a0(t.anchor) = t.value;
-    L.anchors = problem_.addVariables(prefix + "contact_position", L.num_anchors,
-                                      Eigen::VectorXd::Constant(L.num_anchors, -kInf),
-                                      Eigen::VectorXd::Constant(L.num_anchors, kInf), a0)
-                    .start;
+  std::vector<int> fresh_anchors;  // anchors first needed in this mode
+  for (int i = 0; i < L.num_anchors; ++i)
+    if (!anchor_index_.count(anchor_keys[i])) fresh_anchors.push_back(i);
+  if (!fresh_anchors.empty()) {
+    const int na = static_cast<int>(fresh_anchors.size());
+    Eigen::VectorXd a0(na), a_lo = Eigen::VectorXd::Constant(na, -kInf), a_hi = Eigen::VectorXd::Constant(na, kInf);
+    for (int i = 0; i < na; ++i) {
+      a0(i) = anchor_guess[fresh_anchors[i]];
+      // On a step, a contact stays on the side (ground or top) it starts on:
+      // its normal target is that side's height.
+      const auto& terrain = options_.terrain;
+      if (terrain.kind == multibody::Terrain::Kind::kStep && model_.constraint_axes[std::get<2>(anchor_keys[fresh_anchors[i]])] == 0)
+        (a0(i) >= terrain.step_x ? a_lo(i) : a_hi(i)) = terrain.step_x;
+    }
+    const int start = problem_.addVariables(prefix + "contact_position", na, a_lo, a_hi, a0).start;
+    for (int i = 0; i < na; ++i) anchor_index_[anchor_keys[fresh_anchors[i]]] = start + i;
   }
+  for (const auto& key : anchor_keys) L.anchor_vars.push_back(anchor_index_.at(key));
   if (s.free_time_step) {
     L.h = problem_.addVariables(prefix + "h", 1, Eigen::VectorXd::Constant(1, s.h_min),
                                 Eigen::VectorXd::Constant(1, s.h_max), Eigen::VectorXd::Constant(1, s.h))
@@ -226,22 +365,27 @@ void Transcription::buildMode(int j) {
 
   const bool constrained = !L.selected_rows.empty();
   if (constrained) {
-    std::vector<int> anchor_vars = L.num_anchors > 0 ? range(L.anchors, L.num_anchors) : std::vector<int>{};
     auto withAnchors = [&](std::vector<int> v) {
-      v.insert(v.end(), anchor_vars.begin(), anchor_vars.end());
+      v.insert(v.end(), L.anchor_vars.begin(), L.anchor_vars.end());
       return v;
     };
     const bool pos = method != Method::kBaumgarteHermiteSimpson;
     const bool vel = method == Method::kDircon || method == Method::kNaiveHermiteSimpson;
     const bool acc = method != Method::kBackwardEuler;
     auto position = std::make_shared<PositionConstraint>(model_, L.set, L.targets, L.num_anchors);
+    auto position_first = j == 0 ? position
+                                 : std::make_shared<PositionConstraint>(model_, L.set, first_targets, L.num_anchors);
     auto velocity = std::make_shared<VelocityConstraint>(model_, L.set, L.selected_rows, L.knot_cache);
     const double a = method == Method::kBaumgarteHermiteSimpson ? options_.baumgarte_rate : 0.0;
     auto accel = std::make_shared<AccelerationConstraint>(model_, L.set, L.targets, a, L.knot_cache);
     for (int k = 0; k < L.K; ++k) {
       const std::string kk = "[" + std::to_string(k) + "]";
-      if (pos) problem_.addEquality(position, withAnchors(range(L.x[k], n)), prefix + position->name() + kk);
-      if (vel) problem_.addEquality(velocity, range(L.x[k], 2 * n), prefix + velocity->name() + kk);
+      const auto& pos_k = k == 0 ? position_first : position;
+      if (pos && pos_k->rows() > 0)
+        problem_.addEquality(pos_k, withAnchors(range(L.x[k], n)), prefix + position->name() + kk);
+      // After a jump without impact, v⁺ = v⁻ and ψ(x⁺) = 0 follows from ψ(x⁻) = 0.
+      if (vel && (k > 0 || j == 0 || impact))
+        problem_.addEquality(velocity, range(L.x[k], 2 * n), prefix + velocity->name() + kk);
       if (acc) problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
     }
     if (method == Method::kNaiveHermiteSimpson || method == Method::kBaumgarteHermiteSimpson) {
@@ -251,7 +395,16 @@ void Transcription::buildMode(int j) {
         problem_.addEquality(mid, segmentVars(L, k, false), prefix + mid->name() + "[" + std::to_string(k) + "]");
     }
   }
+  L.lambda_lower = l_lo;
+  layouts_.push_back(L);
   // Friction cones on the knot forces.
+  addFrictionCones(j, L.lambda, "");
+}
+
+void Transcription::addFrictionCones(int j, const std::vector<int>& starts, const std::string& what) {
+  const ModeLayout& L = layouts_[j];
+  const ModeSpec& s = modes_[j];
+  const std::string prefix = modes_.size() > 1 ? s.name + "." : "";
   for (int c = 0; c < static_cast<int>(L.set.contacts.size()); ++c) {
     const std::string& name = model_.contacts[L.set.contacts[c]].name;
     auto it = s.friction.find(name);
@@ -259,13 +412,100 @@ void Transcription::buildMode(int j) {
     const int dim = model_.pointDim();
     auto cone = std::make_shared<FrictionCone>(dim, it->second.mu, it->second.model, it->second.facets);
     const int off = multibody::contactRowOffset(model_, L.set, c);
-    for (int k = 0; k < L.K; ++k) {
-      problem_.addConstraint(cone, range(L.lambda[k] + off, dim), Eigen::VectorXd::Zero(cone->rows()),
+    for (int k = 0; k < static_cast<int>(starts.size()); ++k) {
+      problem_.addConstraint(cone, range(starts[k] + off, dim), Eigen::VectorXd::Zero(cone->rows()),
                              Eigen::VectorXd::Constant(cone->rows(), kInf),
-                             prefix + cone->name() + "[" + name + "][" + std::to_string(k) + "]");
+                             prefix + what + cone->name() + "[" + name + "][" + std::to_string(k) + "]");
     }
   }
-  layouts_.push_back(L);
+}
+
+void Transcription::buildJump(int j) {
+  const ModeLayout& A = layouts_[j - 1];
+  const ModeLayout& L = layouts_[j];
+  const ModeSpec& s = modes_[j];
+  const int n = L.n;
+  JumpLayout jl;
+  jl.to = j;
+  for (int c : L.set.contacts)
+    if (!activeIn(j - 1, c)) jl.new_contacts.push_back(model_.contacts[c].name);
+  jl.impact = !jl.new_contacts.empty();
+  const std::string label = "jump[" + modes_[j - 1].name + "->" + s.name + "]";
+  const int x_minus = A.x[A.K - 1], x_plus = L.x[0];
+  // Eq. (15): q⁺ = q⁻; without impact also v⁺ = v⁻.
+  const int cont = jl.impact ? n : 2 * n;
+  Eigen::MatrixXd I2(cont, 2 * cont);
+  I2 << Eigen::MatrixXd::Identity(cont, cont), -Eigen::MatrixXd::Identity(cont, cont);
+  auto continuity = std::make_shared<LinearTerm>(I2, jl.impact ? "jump_position" : "jump_state");
+  std::vector<int> cv = range(x_plus, cont);
+  const auto cm = range(x_minus, cont);
+  cv.insert(cv.end(), cm.begin(), cm.end());
+  problem_.addEquality(continuity, cv, label + "." + continuity->name());
+  if (jl.impact) {
+    // Eq. (16) with the impulse of every constraint of mode j.
+    const Eigen::VectorXd l_hi = Eigen::VectorXd::Constant(L.d, kInf);
+    jl.impulse = problem_.addVariables(s.name + ".impulse", L.d, L.lambda_lower, l_hi, Eigen::VectorXd::Zero(L.d)).start;
+    auto map = std::make_shared<ImpactMap>(model_, L.set);
+    std::vector<int> v = range(x_minus, 2 * n);
+    const auto vp = range(x_plus + n, n), lam = range(jl.impulse, L.d);
+    v.insert(v.end(), vp.begin(), vp.end());
+    v.insert(v.end(), lam.begin(), lam.end());
+    problem_.addEquality(map, v, label + "." + map->name());
+    addFrictionCones(j, {jl.impulse}, "impulse_");
+    const Method method = options_.method;
+    // DIRCON and naive HS impose J v⁺ = 0 at the mode's first knot already.
+    if (method == Method::kBackwardEuler || method == Method::kBaumgarteHermiteSimpson) {
+      auto velocity = std::make_shared<VelocityConstraint>(model_, L.set, L.selected_rows);
+      problem_.addEquality(velocity, range(x_plus, 2 * n), label + "." + velocity->name());
+    }
+    // Baumgarte holds no φ at the knots: the new contacts touch the terrain here.
+    if (method == Method::kBaumgarteHermiteSimpson) {
+      std::vector<int> fresh;
+      for (const auto& c : jl.new_contacts) fresh.push_back(model_.contactIndex(c));
+      auto touch = std::make_shared<TerrainGap>(model_, fresh, options_.terrain);
+      problem_.addEquality(touch, range(x_plus, n), label + ".touchdown_" + touch->name());
+    }
+  }
+  jumps_.push_back(jl);
+}
+
+void Transcription::addGuards(int j) {
+  const ModeLayout& L = layouts_[j];
+  const ModeSpec& s = modes_[j];
+  const std::string prefix = modes_.size() > 1 ? s.name + "." : "";
+  const Eigen::VectorXd q_nom = s.q_nominal.size() ? s.q_nominal : model_.q_home;
+  multibody::Data<double> data(model_);
+  multibody::forwardKinematics(model_, data, q_nom);
+  std::map<std::vector<int>, std::shared_ptr<TerrainGap>> terms;
+  auto bind = [&](const std::vector<int>& contacts, int k, double lower, const std::string& what) {
+    if (contacts.empty()) return;
+    auto& term = terms[contacts];
+    if (!term) term = std::make_shared<TerrainGap>(model_, contacts, options_.terrain);
+    problem_.addConstraint(term, range(L.x[k], L.n), Eigen::VectorXd::Constant(term->rows(), lower),
+                           Eigen::VectorXd::Constant(term->rows(), kInf),
+                           prefix + what + "[" + std::to_string(k) + "]");
+  };
+  const int mid = L.K / 2;
+  for (int k = 0; k < L.K; ++k) {
+    std::vector<int> above;
+    for (int c = 0; c < static_cast<int>(model_.contacts.size()); ++c) {
+      if (activeIn(j, c)) continue;
+      const std::string& name = model_.contacts[c].name;
+      if (k == 0) {
+        const double gap = options_.terrain.gap<double>(multibody::pointPosition(data, model_.contacts[c]));
+        if (gap < -1e-6)
+          throw ArgumentError("mode '" + s.name + "': contact '" + name + "', inactive in the mode, is " +
+                              std::to_string(-gap) + " m below the terrain (" + options_.terrain.describe() +
+                              ") at the mode's nominal pose (" + (s.q_nominal.size() ? "q_nominal" : "home pose") +
+                              ")");
+      }
+      if ((k == 0 && activeIn(j - 1, c)) || (k == L.K - 1 && activeIn(j + 1, c))) continue;  // lift-off, touchdown
+      if (k == mid && s.clearance.count(name)) continue;
+      above.push_back(c);
+    }
+    bind(above, k, 0.0, "terrain_gap");
+  }
+  for (const auto& [name, gap] : s.clearance) bind({model_.contactIndex(name)}, mid, gap, "clearance_" + name);
 }
 
 void Transcription::fixState(int mode, int k, const Eigen::VectorXd& x) {
@@ -333,7 +573,7 @@ void Transcription::addEffortCost(const Eigen::VectorXd& R_diag, double weight) 
     for (int k = 0; k + 1 < L.K; ++k) {
       auto v = knotPair(L.u, k, L.m);
       if (L.h >= 0) v.push_back(L.h);
-      problem_.addCost(cost, v, "effort[" + std::to_string(k) + "]");
+      problem_.addCost(cost, v, costPrefix(j) + "effort[" + std::to_string(k) + "]");
     }
   }
 }
@@ -347,7 +587,7 @@ void Transcription::addAccelerationCost(double weight) {
     for (int k = 0; k + 1 < L.K; ++k) {
       auto v = knotPair(L.x, k, knot);  // x_k starts each knot's contiguous (x, u, λ)
       if (L.h >= 0) v.push_back(L.h);
-      problem_.addCost(cost, v, "acceleration[" + std::to_string(k) + "]");
+      problem_.addCost(cost, v, costPrefix(j) + "acceleration[" + std::to_string(k) + "]");
     }
   }
 }
@@ -367,9 +607,39 @@ void Transcription::addForceRegularization(double weight) {
         v.insert(v.end(), vc.begin(), vc.end());
       }
       if (L.h >= 0) v.push_back(L.h);
-      problem_.addCost(cost, v, "force_regularization[" + std::to_string(k) + "]");
+      problem_.addCost(cost, v, costPrefix(j) + "force_regularization[" + std::to_string(k) + "]");
     }
   }
+  for (const JumpLayout& J : jumps_) {
+    if (J.impulse < 0) continue;
+    const int d = layouts_[J.to].d;
+    auto cost = std::make_shared<SquaredNormCost>(d, weight, "impulse_regularization");
+    problem_.addCost(cost, range(J.impulse, d), modes_[J.to].name + ".impulse_regularization");
+  }
+}
+
+void Transcription::addAverageSpeedBound(const std::string& coordinate, double v_min) {
+  if (!std::isfinite(v_min)) throw ArgumentError("Transcription::addAverageSpeedBound: v_min is not finite");
+  const int c = model_.jointIndex(coordinate);
+  const ModeLayout& first = layouts_.front();
+  const ModeLayout& last = layouts_.back();
+  std::vector<int> vars = {first.x[0] + c, last.x[last.K - 1] + c};
+  std::vector<double> coeffs = {-1.0, 1.0};
+  double fixed_time = 0.0;
+  for (int j = 0; j < numModes(); ++j) {
+    const ModeLayout& L = layouts_[j];
+    if (L.h >= 0) {
+      vars.push_back(L.h);
+      coeffs.push_back(-v_min * (L.K - 1));
+    } else {
+      fixed_time += (L.K - 1) * modes_[j].h;
+    }
+  }
+  Eigen::MatrixXd A(1, vars.size());
+  for (size_t i = 0; i < coeffs.size(); ++i) A(0, i) = coeffs[i];
+  problem_.addConstraint(std::make_shared<LinearTerm>(A, "average_speed"), vars,
+                         Eigen::VectorXd::Constant(1, v_min * fixed_time), Eigen::VectorXd::Constant(1, kInf),
+                         "average_speed[" + coordinate + "]");
 }
 
 ModeTrajectory Transcription::extract(int mode, const Eigen::VectorXd& z) const {

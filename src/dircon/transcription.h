@@ -1,6 +1,7 @@
 #pragma once
-// Builds the trajectory NLP (paper eq. 9) for a sequence of contact modes,
-// with DIRCON or one of the baseline transcriptions on the same code:
+// Builds the trajectory NLP (paper eq. 9) for a sequence of contact modes
+// (hybrid collocation, §III-A.2, eqs. 15-16), with DIRCON or one of the
+// baseline transcriptions on the same code:
 //
 //   kDircon                  eq. (8) defect with λ̄, γ̄; φ = ψ = α = 0 at knots
 //   kNaiveHermiteSimpson     eq. (6) defect; α = 0 at knots and collocation
@@ -16,18 +17,41 @@
 //
 // Decision variables per mode (K knots): x_k (2n), u_k (m), λ_k (d) for every
 // knot; λ̄_k (d) and, for DIRCON, γ̄_k (d) for every segment; the tangential
-// positions of the mode's contacts (one variable per kept tangential row);
-// and h, if the time step is free.
+// positions of the contacts (anchors) that first need one in this mode; and
+// h, if the time step is free (the mode's duration is (K − 1) h, bounded by
+// (K − 1) h_min and (K − 1) h_max). After mode j ≥ 1 come the impulse Λ of
+// the jump into it, if that jump adds contacts.
+//
+// Anchors are keyed by contact: one variable per tangential axis of a
+// contact's stance (the consecutive modes in which it stays active), shared
+// by every mode of the stance, so a stance foot stays where it is across
+// mode changes. Normal rows are held at the terrain's height under the
+// contact at the stance's first nominal pose (or ModeSpec::surface_height);
+// which row is the normal one comes from the terrain's normal there.
+//
+// Between modes j − 1 and j (hybrid_constraints.h): q⁺ = q⁻ (eq. 15), and
+//   - the new active set adds contacts (impact): H(q⁻)(v⁺ − v⁻) = J_j(q⁻)ᵀΛ
+//     (eq. 16), J_j v⁺ = 0 on the independent rows, Λ_n ≥ 0 (if unilateral)
+//     and Λ in the contact's friction model of mode j; at x⁺ only the rows
+//     of the new contacts that are independent of those already held are
+//     imposed on φ (the others follow from q⁺ = q⁻ and the shared anchors);
+//   - it only releases contacts (or keeps them): v⁺ = v⁻, no impulse, and
+//     nothing of φ, ψ is imposed again at x⁺.
+// Guards (TranscriptionOptions::inactive_contacts_above_terrain): every
+// model contact inactive in a mode keeps a terrain gap ≥ 0 at the mode's
+// knots, except at the jump knot where it touches down or lifts off.
 //
 // The Model must outlive the Transcription.
 #include <limits>
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "dircon/collocation_defect.h"
 #include "dircon/friction.h"
+#include "dircon/hybrid_constraints.h"
 #include "dircon/manifold_constraints.h"
 #include "dircon/problem.h"
 #include "dircon/quadrature.h"
@@ -53,8 +77,13 @@ struct ModeSpec {
   double h = 0.05;                    ///< fixed time step, or initial guess if free
   bool free_time_step = false;
   double h_min = 1e-3, h_max = 0.2;   ///< bounds on a free time step
-  /// Height of the surface each contact touches (its φ normal target); 0 if absent.
+  /// Height of the surface each contact touches (its φ normal target). If a
+  /// contact is absent: the terrain's height under it at the nominal pose of
+  /// the first mode of its stance. Modes of one stance must agree.
   std::map<std::string, double> surface_height;
+  /// Swing clearance: contact -> minimum terrain gap [m] at the mode's middle
+  /// knot (K / 2); only for contacts inactive in the mode.
+  std::map<std::string, double> clearance;
   /// Friction model per contact; contacts not listed have only λ_n >= 0.
   std::map<std::string, ContactFriction> friction;
   bool unilateral = true;  ///< bound λ_n >= 0 at knots (and λ̄ at collocation points)
@@ -72,6 +101,12 @@ struct TranscriptionOptions {
   double baumgarte_rate = 10.0;  ///< a in α + 2aψ + a²φ (kBaumgarteHermiteSimpson)
   bool joint_limits = true;      ///< bound q by the model's joint limits
   bool torque_limits = true;     ///< bound u by the model's torque limits
+  /// The ground: contact heights and normals, guards, clearance.
+  multibody::Terrain terrain = multibody::Terrain::flat();
+  /// Keep every contact that is inactive in a mode at terrain gap ≥ 0 at its
+  /// knots (the nominal pose of a mode must not put one more than 1e-6 m
+  /// below the terrain).
+  bool inactive_contacts_above_terrain = true;
 };
 
 /// What a row of φ (any of the d rows, selected or not) is held at, from
@@ -89,14 +124,26 @@ struct ModeLayout {
   int n = 0, m = 0, d = 0;
   std::vector<int> x, u, lambda;   ///< start of x_k, u_k, λ_k (k = 0..K-1)
   std::vector<int> lambda_c, gamma_c;  ///< start of λ̄_k, γ̄_k (k = 0..K-2; -1 if absent)
-  int anchors = -1, num_anchors = 0;
+  /// Global index of each anchor the mode's targets refer to (RowTarget::anchor
+  /// indexes this list); shared with the other modes of a contact's stance.
+  std::vector<int> anchor_vars;
+  int num_anchors = 0;
   int h = -1;                      ///< index of a free h, or -1
   std::vector<int> selected_rows;  ///< independent rows of φ imposed at knots
   std::vector<RowTarget> targets;  ///< their targets
   std::vector<RowDefinition> rows;  ///< every row of φ (d), for the post-solve check
+  Eigen::VectorXd lambda_lower;    ///< bounds of λ (d): 0 on unilateral normal rows, else −∞
   multibody::ConstraintSet set;
   /// Per-knot f̄ derivatives shared by the mode's dynamics terms (fast_jacobians.h).
   std::shared_ptr<KnotDynamicsCache> knot_cache;
+};
+
+/// The jump from mode `to` − 1 into mode `to` (eqs. 15-16).
+struct JumpLayout {
+  int to = 1;
+  bool impact = false;  ///< mode `to` activates contacts inactive before it
+  int impulse = -1;     ///< start of Λ (layout(to).d rows, as λ of mode `to`), or -1
+  std::vector<std::string> new_contacts;  ///< contacts that touch down here
 };
 
 /// A solved (or guessed) trajectory of one mode, extracted from z.
@@ -115,6 +162,11 @@ class Transcription {
   const Problem& problem() const { return problem_; }
   const ModeLayout& layout(int mode) const;
   int numModes() const { return static_cast<int>(layouts_.size()); }
+  /// Jump i joins modes i and i + 1 (i = 0 .. numModes() − 2).
+  const JumpLayout& jump(int i) const;
+  int numJumps() const { return static_cast<int>(jumps_.size()); }
+  /// Λ of jump i from z (empty without impact).
+  Eigen::VectorXd impulse(int i, const Eigen::VectorXd& z) const;
   const multibody::Model& model() const { return model_; }
   Method method() const { return options_.method; }
 
@@ -133,8 +185,12 @@ class Transcription {
   void addAccelerationCost(double weight);
   /// A small w ∫ |λ|² dt over knot and collocation forces (λ_k, λ̄_k), by
   /// quadrature(): picks the least-norm force where J is rank-deficient and
-  /// λ is otherwise not unique.
+  /// λ is otherwise not unique. Also w |Λ|² on each impulse.
   void addForceRegularization(double weight);
+  /// Average forward speed over the whole sequence ≥ v_min [m/s]:
+  /// q_c(end) − q_c(start) − v_min Σ_j (K_j − 1) h_j ≥ 0 for coordinate c
+  /// (e.g. "base_x"); linear in the variables.
+  void addAverageSpeedBound(const std::string& coordinate, double v_min);
   /// The running-cost rule of this transcription (see Quadrature).
   Quadrature quadrature() const;
 
@@ -145,6 +201,15 @@ class Transcription {
 
  private:
   void buildMode(int j);
+  void buildJump(int j);
+  /// Friction cones of mode j's contacts on the force vectors starting at `starts`.
+  void addFrictionCones(int j, const std::vector<int>& starts, const std::string& what);
+  void addGuards(int j);
+  /// First mode of the stance of contact c (model index) containing mode j.
+  int stanceStart(int j, int c) const;
+  bool activeIn(int j, int c) const;
+  /// "<mode name>." in a sequence of several modes, else "".
+  std::string costPrefix(int j) const;
   std::vector<int> range(int start, int size) const;
   /// range(starts[k], size) followed by range(starts[k + 1], size).
   std::vector<int> knotPair(const std::vector<int>& starts, int k, int size) const;
@@ -155,6 +220,11 @@ class Transcription {
   TranscriptionOptions options_;
   Problem problem_;
   std::vector<ModeLayout> layouts_;
+  std::vector<JumpLayout> jumps_;
+  /// (stance start mode, contact, axis slot) -> global anchor index.
+  std::map<std::tuple<int, int, int>, int> anchor_index_;
+  /// (stance start mode, contact) -> normal target (surface height).
+  std::map<std::pair<int, int>, double> stance_height_;
 };
 
 }  // namespace dircon::transcription

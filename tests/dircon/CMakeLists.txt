@@ -3,4 +3,5 @@ dircon_add_test(test_dircon_derivative_checker test_derivative_checker.cpp LIBS 
 dircon_add_test(test_dircon_problem test_problem.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_problem_jacobian test_problem_jacobian.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_fast_jacobians test_fast_jacobians.cpp LIBS dircon_transcription)
+dircon_add_test(test_dircon_hybrid test_hybrid.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_two_coordinates test_two_coordinates.cpp LIBS dircon_transcription)

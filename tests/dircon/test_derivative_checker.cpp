@@ -3,41 +3,21 @@
 // itself only prints and carries on).
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "dircon/costs.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
+#include "hybrid_systems.h"
+#include "nlp_checks.h"
 #include "test_systems.h"
 
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
+using dircon::testing::checkDerivatives;
+using dircon::testing::randomiseGuess;
 
 namespace {
 
 constexpr unsigned kSeed = 20261213;
-
-/// Randomises the initial guess around the nominal one (seeded).
-void randomiseGuess(Problem& p, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.1);
-  for (int i = 0; i < p.numVariables(); ++i) {
-    double z = p.initialGuess()(i) + noise(rng);
-    z = std::max(z, p.variableLower()(i) + 1e-3);
-    z = std::min(z, p.variableUpper()(i) - 1e-3);
-    if (p.variableLower()(i) == p.variableUpper()(i)) z = p.variableLower()(i);
-    p.setInitialGuess(i, z);
-  }
-}
-
-SolveResult checkDerivatives(const Problem& p, double perturbation = 1e-7) {
-  IpoptOptions o;
-  o.derivative_test_perturbation = perturbation;
-  o.derivative_test = true;
-  o.max_iter = 0;  // the checker runs at the starting point, before any iteration
-  o.derivative_test_tol = 1e-4;
-  return solveWithIpopt(p, o);
-}
 
 class DerivativeChecker : public ::testing::TestWithParam<Method> {};
 
@@ -71,6 +51,29 @@ TEST_P(DerivativeChecker, EveryTermKind) {
     return v;
   }(), Eigen::VectorXd::Constant(2, -1.0), Eigen::VectorXd::Constant(2, 1.0), "linear");
   randomiseGuess(tr.problem(), kSeed);
+  const SolveResult r = checkDerivatives(tr.problem());
+  EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
+}
+
+// The hybrid terms: a jump with an impact (impulse map, post-impact ψ,
+// friction on Λ), a jump that only releases contacts (flight after the
+// landing), terrain guards on a step, clearance and the average-speed bound.
+TEST_P(DerivativeChecker, HybridTermKinds) {
+  std::cout << "seed " << kSeed + 3 << "\n";
+  const mb::Model model = dircon::testing::boxWithLeg();
+  auto modes = dircon::testing::boxDropModes(3);
+  modes[0].clearance["foot"] = 0.05;
+  auto hop = modes[0];
+  hop.name = "hop";
+  modes.push_back(hop);
+  TranscriptionOptions opt;
+  opt.method = GetParam();
+  opt.terrain = mb::Terrain::step(-0.9, 0.1);  // the leg's foot swings near the step's edge
+  Transcription tr(model, modes, opt);
+  tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+  tr.addForceRegularization(1e-3);
+  tr.addAverageSpeedBound("base_x", 0.1);
+  randomiseGuess(tr.problem(), kSeed + 3);
   const SolveResult r = checkDerivatives(tr.problem());
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }

@@ -2,65 +2,19 @@
 // central finite differences, on the Atlas-like robots, every method.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "dircon/transcription.h"
+#include "hybrid_systems.h"
+#include "nlp_checks.h"
 
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
+using dircon::testing::compareWithCentralDifferences;
+using dircon::testing::denseJacobian;
+using dircon::testing::randomPoint;
 
 namespace {
 
 constexpr unsigned kSeed = 7041;
-
-struct Mismatch {
-  double worst = 0.0;  ///< max |AD − FD| / (1 + max |row|)
-  std::string where;
-};
-
-Eigen::MatrixXd denseJacobian(const Problem& p, const Eigen::VectorXd& z) {
-  std::vector<int> r, c;
-  p.jacobianStructure(r, c);
-  Eigen::VectorXd vals;
-  p.jacobianValues(z, vals);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(p.numConstraints(), p.numVariables());
-  for (size_t k = 0; k < r.size(); ++k) J(r[k], c[k]) += vals(k);
-  return J;
-}
-
-/// Compares J with central differences of the constraint values.
-Mismatch compare(const Problem& p, const Eigen::VectorXd& z, const Eigen::MatrixXd& J) {
-  Mismatch m;
-  const double step = 1e-6;
-  Eigen::MatrixXd Jfd(J.rows(), J.cols());
-  for (int j = 0; j < z.size(); ++j) {
-    Eigen::VectorXd zp = z, zm = z, gp, gm;
-    zp(j) += step;
-    zm(j) -= step;
-    p.constraints(zp, gp);
-    p.constraints(zm, gm);
-    Jfd.col(j) = (gp - gm) / (2 * step);
-  }
-  for (int i = 0; i < J.rows(); ++i) {
-    const double scale = 1.0 + Jfd.row(i).cwiseAbs().maxCoeff();
-    for (int j = 0; j < J.cols(); ++j) {
-      const double e = std::abs(J(i, j) - Jfd(i, j)) / scale;
-      if (e > m.worst) {
-        m.worst = e;
-        m.where = "row " + std::to_string(i) + ", " + p.variableName(j);
-      }
-    }
-  }
-  return m;
-}
-
-Eigen::VectorXd randomPoint(const Problem& p, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.05);
-  Eigen::VectorXd z = p.initialGuess();
-  for (int i = 0; i < z.size(); ++i) z(i) += noise(rng);
-  return z;
-}
 
 struct Case {
   const char* robot;
@@ -93,7 +47,7 @@ TEST(ProblemJacobian, MatchesCentralDifferencesOnAtlasLikeRobots) {
       opt.method = method;
       Transcription tr(model, {mode}, opt);
       const Eigen::VectorXd z = randomPoint(tr.problem(), kSeed);
-      const Mismatch m = compare(tr.problem(), z, denseJacobian(tr.problem(), z));
+      const Mismatch m = compareWithCentralDifferences(tr.problem(), z, denseJacobian(tr.problem(), z));
       EXPECT_LT(m.worst, 1e-6) << c.robot << " " << toString(method) << ": worst at " << m.where;
     }
   }
@@ -109,7 +63,7 @@ TEST(ProblemJacobian, ComparisonDetectsAWrongEntry) {
   const Eigen::VectorXd z = randomPoint(tr.problem(), kSeed);
   Eigen::MatrixXd J = denseJacobian(tr.problem(), z);
   J(3, 7) += 1e-3 * (1.0 + J.row(3).cwiseAbs().maxCoeff());
-  EXPECT_GT(compare(tr.problem(), z, J).worst, 1e-4);
+  EXPECT_GT(compareWithCentralDifferences(tr.problem(), z, J).worst, 1e-4);
 }
 
 TEST(ProblemJacobian, CostGradientMatchesCentralDifferences) {
@@ -139,5 +93,70 @@ TEST(ProblemJacobian, CostGradientMatchesCentralDifferences) {
       worst = std::max(worst, std::abs(fd - grad(j)) / (1.0 + std::abs(fd)));
     }
     EXPECT_LT(worst, 1e-6) << toString(method);
+  }
+}
+
+TEST(ProblemJacobian, HybridSequencesMatchCentralDifferences) {
+  // Jumps with and without impact, guards, clearance and the average-speed
+  // bound, every method.
+  std::cout << "seed " << kSeed << "\n";
+  const mb::Model biped = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml");
+  const mb::Model box = dircon::testing::boxWithLeg();
+  for (Method method : {Method::kDircon, Method::kNaiveHermiteSimpson, Method::kBackwardEuler,
+                        Method::kBaumgarteHermiteSimpson}) {
+    TranscriptionOptions opt;
+    opt.method = method;
+    auto steps = dircon::testing::bipedStepModes(biped);
+    steps[1].clearance["right_toe"] = 0.05;
+    Transcription step(biped, steps, opt);
+    step.addAverageSpeedBound("base_x", 0.3);
+    Transcription drop(box, dircon::testing::boxDropModes(3), opt);
+    for (const Transcription* tr : {&step, &drop}) {
+      const Eigen::VectorXd z = randomPoint(tr->problem(), kSeed);
+      const auto m = compareWithCentralDifferences(tr->problem(), z, denseJacobian(tr->problem(), z));
+      EXPECT_LT(m.worst, 1e-6) << tr->model().name << " " << toString(method) << ": worst at " << m.where;
+    }
+  }
+}
+
+namespace {
+/// The impact map with one Jacobian entry off by 1e-3 of its row's scale.
+class CorruptedImpactMap : public Term {
+ public:
+  explicit CorruptedImpactMap(std::shared_ptr<const ImpactMap> map) : map_(std::move(map)) {}
+  std::string name() const override { return "corrupted_impact_map"; }
+  int rows() const override { return map_->rows(); }
+  int vars() const override { return map_->vars(); }
+  void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override {
+    map_->evaluate(z, value, jac);
+    if (jac) (*jac)(2, 1) += 1e-3 * (1.0 + jac->row(2).cwiseAbs().maxCoeff());
+  }
+
+ private:
+  std::shared_ptr<const ImpactMap> map_;
+};
+}  // namespace
+
+TEST(ProblemJacobian, ComparisonDetectsAWrongImpactMapDerivative) {
+  const mb::Model box = dircon::testing::boxWithLeg();
+  const auto set = mb::makeConstraintSet(box, {"corner_front", "corner_back"});
+  auto map = std::make_shared<ImpactMap>(box, set);
+  for (bool corrupt : {false, true}) {
+    Problem p;
+    Eigen::VectorXd z0(map->vars());
+    z0 << 0.1, 0.3, 0.2, 1.4, 0.5, -2.0, 0.3, 1.0, 0.4, 0.1, -0.2, 0.7, 1.0, 2.0, -1.0, 3.0;
+    p.addVariables("z", map->vars(), Eigen::VectorXd::Constant(map->vars(), -10),
+                   Eigen::VectorXd::Constant(map->vars(), 10), z0);
+    std::vector<int> vars(map->vars());
+    for (int i = 0; i < map->vars(); ++i) vars[i] = i;
+    if (corrupt)
+      p.addEquality(std::make_shared<CorruptedImpactMap>(map), vars, "impact");
+    else
+      p.addEquality(map, vars, "impact");
+    const auto m = compareWithCentralDifferences(p, z0, denseJacobian(p, z0));
+    if (corrupt)
+      EXPECT_GT(m.worst, 1e-4);
+    else
+      EXPECT_LT(m.worst, 1e-7) << m.where;
   }
 }

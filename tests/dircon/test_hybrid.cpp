@@ -1,0 +1,150 @@
+// Hybrid mode sequences (paper §III-A.2, eqs. 15-16): layout of jumps and
+// shared contact anchors, a solved landing that passes the manifold check in
+// each mode, and the errors for bad sequences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "common/error.h"
+#include "dircon/manifold_check.h"
+#include "dircon/transcription.h"
+#include "hybrid_systems.h"
+
+using namespace dircon::transcription;
+namespace mb = dircon::multibody;
+
+namespace {
+
+mb::Model planarBiped() { return mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml"); }
+
+/// The anchor variables of contact `name` in mode j (global indices).
+std::vector<int> anchorsOf(const Transcription& tr, int j, const std::string& name) {
+  const ModeLayout& L = tr.layout(j);
+  const mb::Model& model = tr.model();
+  const int loop_rows = mb::constraintRows(model, mb::ConstraintSet{{}, true});
+  std::vector<int> out;
+  for (const RowTarget& t : L.targets) {
+    if (t.anchor < 0) continue;
+    const int c = L.set.contacts[(t.row - loop_rows) / model.pointDim()];
+    if (model.contacts[c].name == name) out.push_back(L.anchor_vars[t.anchor]);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Hybrid, StanceFootKeepsItsAnchorsAcrossModes) {
+  const mb::Model model = planarBiped();
+  Transcription tr(model, dircon::testing::bipedStepModes(model), {});
+  ASSERT_EQ(tr.numModes(), 3);
+  ASSERT_EQ(tr.numJumps(), 2);
+  // Lift-off of the right foot: no impulse. Touchdown: impulse of all 4 contacts.
+  EXPECT_FALSE(tr.jump(0).impact);
+  EXPECT_EQ(tr.jump(0).impulse, -1);
+  EXPECT_TRUE(tr.jump(1).impact);
+  EXPECT_GE(tr.jump(1).impulse, 0);
+  EXPECT_EQ(tr.jump(1).new_contacts, (std::vector<std::string>{"right_toe", "right_heel"}));
+  // The left foot stands through all three modes: the same anchor variables
+  // (in the plane one x per contact, on the rows kept at each mode's rank).
+  auto foot = [&](int j, const std::string& side) {
+    std::set<int> a;
+    for (const char* part : {"_toe", "_heel"})
+      for (int v : anchorsOf(tr, j, side + part)) a.insert(v);
+    return a;
+  };
+  ASSERT_FALSE(foot(0, "left").empty());
+  EXPECT_EQ(foot(0, "left"), foot(1, "left"));
+  EXPECT_EQ(foot(0, "left"), foot(2, "left"));
+  // The right foot lands elsewhere: new anchors in the last mode.
+  const auto before = foot(0, "right"), after = foot(2, "right");
+  ASSERT_FALSE(before.empty());
+  ASSERT_FALSE(after.empty());
+  for (int a : after) EXPECT_EQ(before.count(a), 0u);
+}
+
+TEST(Hybrid, BoxLandsOnItsFootAndPassesTheManifoldCheck) {
+  // Known answers: the centre of mass falls freely for sqrt(2 drop / g); the
+  // impulse stops the whole (vertical) robot, Λ_z = M sqrt(2 g drop), Λ_x = 0;
+  // then it stands balanced at rest on its foot, λ_z = M g.
+  const mb::Model model = dircon::testing::boxWithLeg();
+  const double M = model.totalMass(), g = 9.81, drop = 0.3;
+  for (Method method : {Method::kDircon, Method::kNaiveHermiteSimpson, Method::kBackwardEuler}) {
+    TranscriptionOptions opt;
+    opt.method = method;
+    Transcription tr(model, dircon::testing::footDropModes(6), opt);
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
+    x0.head(4) << 0.0, 0.5 + drop, 0.0, 0.0;
+    tr.fixState(0, 0, x0);
+    tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+    tr.addForceRegularization(1e-6);
+    ManifoldCheck check;
+    const SolveResult r = solveAndCheck(tr, IpoptOptions{}, {}, &check);
+    const std::string what = toString(method);
+    std::cout << what << ": " << toString(r.status) << ", " << r.iterations << " iterations\n";
+    if (method == Method::kNaiveHermiteSimpson) {
+      // Over-constrained (§III-A) on the standing mode: Ipopt may refuse it,
+      // but a returned success must pass the check like the others.
+      if (!isSuccess(r.status, true)) continue;
+    }
+    ASSERT_TRUE(isSuccess(r.status)) << what << ": " << r.message;
+    EXPECT_TRUE(check.knots_ok()) << check.summary();
+    EXPECT_TRUE(check.between_ok()) << check.summary();
+    if (method == Method::kNaiveHermiteSimpson) continue;
+    const ModeTrajectory flight = tr.extract(0, r.z), stand = tr.extract(1, r.z);
+    const double T = flight.t(flight.t.size() - 1);
+    // Hermite–Simpson integrates the parabola exactly; backward Euler is first order.
+    const bool hs = method == Method::kDircon;
+    EXPECT_NEAR(T, std::sqrt(2.0 * drop / g), hs ? 1e-6 : 0.03) << what;
+    const Eigen::VectorXd Lambda = tr.impulse(0, r.z);
+    ASSERT_EQ(Lambda.size(), 2);
+    EXPECT_NEAR(Lambda(0), 0.0, 1e-6) << what;
+    EXPECT_NEAR(Lambda(1), M * std::sqrt(2.0 * g * drop), hs ? 1e-4 : 0.1 * M * std::sqrt(2.0 * g * drop)) << what;
+    EXPECT_LT(stand.x.col(0).tail(4).cwiseAbs().maxCoeff(), 1e-6) << what;  // at rest after the impact
+    EXPECT_LT(flight.x(5, flight.x.cols() - 1), -2.0) << what;              // falling before it
+    // (Backward Euler's dynamics use λ_{k+1}: its λ_0 only enters the cost.)
+    for (int k = hs ? 0 : 1; k < stand.lambda.cols(); ++k)
+      EXPECT_NEAR(stand.lambda(1, k), M * g, 1e-5) << what << " knot " << k;
+  }
+}
+
+TEST(Hybrid, RefusesBadSequences) {
+  const mb::Model model = planarBiped();
+  auto modes = dircon::testing::bipedStepModes(model);
+  {
+    auto m = modes;
+    m[2].name = m[0].name;
+    EXPECT_THROW(Transcription(model, m, {}), dircon::ArgumentError);
+  }
+  {
+    auto m = modes;
+    m[1].contacts.push_back("left_hand");
+    EXPECT_THROW(Transcription(model, m, {}), dircon::ArgumentError);
+  }
+  {
+    auto m = modes;
+    m[1].h_min = 0.2;
+    m[1].h_max = 0.1;
+    EXPECT_THROW(Transcription(model, m, {}), dircon::ArgumentError);
+  }
+  {
+    auto m = modes;
+    m[1].clearance["left_toe"] = 0.05;  // active in the mode
+    EXPECT_THROW(Transcription(model, m, {}), dircon::ArgumentError);
+  }
+  {
+    TranscriptionOptions opt;
+    opt.terrain = mb::Terrain::flat(0.05);  // the swing foot's nominal pose is 5 cm inside the ground
+    try {
+      Transcription tr(model, modes, opt);
+      ADD_FAILURE() << "a nominal pose inside the terrain was accepted";
+    } catch (const dircon::ArgumentError& e) {
+      EXPECT_NE(std::string(e.what()).find("below the terrain"), std::string::npos) << e.what();
+    }
+  }
+  {
+    auto m = modes;
+    m[2].surface_height["left_toe"] = 0.1;  // the left foot stands through all modes at 0
+    EXPECT_THROW(Transcription(model, m, {}), dircon::ArgumentError);
+  }
+}
