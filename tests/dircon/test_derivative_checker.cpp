@@ -68,7 +68,7 @@ TEST_P(DerivativeChecker, HybridTermKinds) {
   modes.push_back(hop);
   TranscriptionOptions opt;
   opt.method = GetParam();
-  opt.terrain = mb::Terrain::step(-0.9, 0.1);  // the leg's foot swings near the step's edge
+  opt.terrain = mb::Terrain::step(-0.45, -0.1);  // the box lands 0.1 m lower, right of its foot
   Transcription tr(model, modes, opt);
   tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
   tr.addForceRegularization(1e-3);

@@ -47,7 +47,7 @@ TEST(ProblemJacobian, MatchesCentralDifferencesOnAtlasLikeRobots) {
       opt.method = method;
       Transcription tr(model, {mode}, opt);
       const Eigen::VectorXd z = randomPoint(tr.problem(), kSeed);
-      const Mismatch m = compareWithCentralDifferences(tr.problem(), z, denseJacobian(tr.problem(), z));
+      const auto m = compareWithCentralDifferences(tr.problem(), z, denseJacobian(tr.problem(), z));
       EXPECT_LT(m.worst, 1e-6) << c.robot << " " << toString(method) << ": worst at " << m.where;
     }
   }
@@ -154,9 +154,13 @@ TEST(ProblemJacobian, ComparisonDetectsAWrongImpactMapDerivative) {
     else
       p.addEquality(map, vars, "impact");
     const auto m = compareWithCentralDifferences(p, z0, denseJacobian(p, z0));
-    if (corrupt)
+    const int ipopt_errors = dircon::testing::checkDerivatives(p).derivative_errors;
+    if (corrupt) {
       EXPECT_GT(m.worst, 1e-4);
-    else
+      EXPECT_GT(ipopt_errors, 0);
+    } else {
       EXPECT_LT(m.worst, 1e-7) << m.where;
+      EXPECT_EQ(ipopt_errors, 0);
+    }
   }
 }
