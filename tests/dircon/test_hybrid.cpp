@@ -5,9 +5,12 @@
 
 #include <cmath>
 #include <set>
+#include <sstream>
 
 #include "common/error.h"
+#include "dircon/initial_guess.h"
 #include "dircon/manifold_check.h"
+#include "dircon/periodic.h"
 #include "dircon/transcription.h"
 #include "hybrid_systems.h"
 
@@ -147,4 +150,85 @@ TEST(Hybrid, RefusesBadSequences) {
     m[2].surface_height["left_toe"] = 0.1;  // the left foot stands through all modes at 0
     EXPECT_THROW(Transcription(model, m, {}), dircon::ArgumentError);
   }
+}
+
+TEST(Hybrid, SeededNominalGuessReplaysAndSolves) {
+  // §V: constant nominal pose, white-noise inputs; the same seed gives the
+  // same guess, and the landing solves from each of three seeds.
+  const mb::Model model = dircon::testing::boxWithLeg();
+  auto make = [&] {
+    auto tr = std::make_unique<Transcription>(model, dircon::testing::footDropModes(6), TranscriptionOptions{});
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
+    x0.head(4) << 0.0, 0.8, 0.0, 0.0;
+    tr->fixState(0, 0, x0);
+    tr->addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+    tr->addForceRegularization(1e-6);
+    return tr;
+  };
+  auto a = make(), b = make();
+  std::ostringstream log;
+  seedNominalGuess(*a, 11, 5.0, &log);
+  seedNominalGuess(*b, 11, 5.0, nullptr);
+  EXPECT_NE(log.str().find("seed 11"), std::string::npos);
+  EXPECT_EQ(a->problem().initialGuess(), b->problem().initialGuess());
+  seedNominalGuess(*b, 12, 5.0, nullptr);
+  const ModeLayout& L = a->layout(1);
+  EXPECT_NE(a->problem().initialGuess()(L.u[2]), b->problem().initialGuess()(L.u[2]));
+  EXPECT_EQ(a->problem().initialGuess().segment(L.x[2], 4), Eigen::Vector4d(0.0, 0.5, 0.0, 0.0));  // nominal pose
+  EXPECT_EQ(a->problem().initialGuess()(a->layout(0).x[0] + 1), 0.8);  // the pinned first state stays
+  EXPECT_THROW(seedNominalGuess(*a, 1, -1.0, nullptr), dircon::ArgumentError);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    auto tr = make();
+    seedNominalGuess(*tr, seed, 5.0, &std::cout);
+    ManifoldCheck check;
+    const SolveResult r = solveAndCheck(*tr, IpoptOptions{}, {}, &check);
+    EXPECT_TRUE(isSuccess(r.status)) << "seed " << seed << ": " << r.message;
+  }
+}
+
+TEST(Hybrid, MirrorMapIsCheckedAndPeriodicityHoldsForAMirroredTranslatedState) {
+  const mb::Model model = planarBiped();
+  const MirrorMap M = MirrorMap::fromNames(
+      model, {{"left_hip", "right_hip"}, {"left_knee", "right_knee"}, {"left_ankle", "right_ankle"}}, {});
+  Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(model.nx(), 0.1, 1.7);
+  EXPECT_EQ(M.apply(M.apply(x)), x);
+  EXPECT_EQ(M.apply(x)(model.jointIndex("left_knee")), x(model.jointIndex("right_knee")));
+  // Bad maps: wrong size, not an involution (a 3-cycle), a sign that is not ±1, a double swap.
+  MirrorMap bad = M;
+  bad.permutation.pop_back();
+  EXPECT_THROW(bad.validate(model, "test"), dircon::ArgumentError);
+  bad = M;
+  const int a = model.jointIndex("left_hip"), b = model.jointIndex("right_hip"), c = model.jointIndex("back");
+  bad.permutation[a] = b;
+  bad.permutation[b] = c;
+  bad.permutation[c] = a;
+  EXPECT_THROW(bad.validate(model, "test"), dircon::ArgumentError);
+  bad = M;
+  bad.sign(c) = 0.5;
+  EXPECT_THROW(bad.validate(model, "test"), dircon::ArgumentError);
+  bad = M;
+  bad.sign(a) = -1.0;  // s_a s_π(a) = −1: mirroring twice flips the hips
+  EXPECT_THROW(bad.validate(model, "test"), dircon::ArgumentError);
+  EXPECT_THROW(MirrorMap::fromNames(model, {{"left_hip", "right_hip"}, {"right_hip", "back"}}, {}),
+               dircon::ArgumentError);
+  EXPECT_THROW(MirrorMap::fromNames(model, {{"left_hip", "nope"}}, {}), dircon::ArgumentError);
+
+  // x_0 = M x_end + forward translation: the periodicity rows vanish; any
+  // other change of x_0 does not.
+  Transcription tr(model, dircon::testing::bipedStepModes(model), {});
+  addPeriodicity(tr, M, {"base_x"});
+  const Binding& periodic = tr.problem().constraints().back();
+  ASSERT_EQ(periodic.label, "periodicity");
+  Eigen::VectorXd z = tr.problem().initialGuess();
+  const ModeLayout& last = tr.layout(2);
+  z.segment(last.x[last.K - 1], model.nx()) = x;
+  Eigen::VectorXd x0 = M.apply(x);
+  x0(model.jointIndex("base_x")) -= 0.4;  // a stride behind
+  z.segment(tr.layout(0).x[0], model.nx()) = x0;
+  Eigen::VectorXd g;
+  tr.problem().constraints(z, g);
+  EXPECT_LT(g.segment(periodic.row_start, periodic.term->rows()).cwiseAbs().maxCoeff(), 1e-15);
+  z(tr.layout(0).x[0] + model.nq() + c) += 1e-3;  // the back's velocity
+  tr.problem().constraints(z, g);
+  EXPECT_NEAR(g.segment(periodic.row_start, periodic.term->rows()).cwiseAbs().maxCoeff(), 1e-3, 1e-12);
 }

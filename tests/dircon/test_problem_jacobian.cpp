@@ -2,6 +2,7 @@
 // central finite differences, on the Atlas-like robots, every method.
 #include <gtest/gtest.h>
 
+#include "dircon/periodic.h"
 #include "dircon/transcription.h"
 #include "hybrid_systems.h"
 #include "nlp_checks.h"
@@ -97,8 +98,8 @@ TEST(ProblemJacobian, CostGradientMatchesCentralDifferences) {
 }
 
 TEST(ProblemJacobian, HybridSequencesMatchCentralDifferences) {
-  // Jumps with and without impact, guards, clearance and the average-speed
-  // bound, every method.
+  // Jumps with and without impact, guards, clearance, the average-speed
+  // bound and mirrored periodicity, every method.
   std::cout << "seed " << kSeed << "\n";
   const mb::Model biped = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml");
   const mb::Model box = dircon::testing::boxWithLeg();
@@ -110,6 +111,10 @@ TEST(ProblemJacobian, HybridSequencesMatchCentralDifferences) {
     steps[1].clearance["right_toe"] = 0.05;
     Transcription step(biped, steps, opt);
     step.addAverageSpeedBound("base_x", 0.3);
+    addPeriodicity(step,
+                   MirrorMap::fromNames(biped, {{"left_hip", "right_hip"}, {"left_knee", "right_knee"},
+                                                {"left_ankle", "right_ankle"}}, {}),
+                   {"base_x"});
     Transcription drop(box, dircon::testing::boxDropModes(3), opt);
     for (const Transcription* tr : {&step, &drop}) {
       const Eigen::VectorXd z = randomPoint(tr->problem(), kSeed);
