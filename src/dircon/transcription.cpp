@@ -116,7 +116,7 @@ Transcription::Transcription(const multibody::Model& model, std::vector<ModeSpec
   for (int j = 0; j < static_cast<int>(modes_.size()); ++j) {
     buildMode(j);
     if (j > 0) buildJump(j);
-    if (options_.inactive_contacts_above_terrain) addGuards(j);
+    addGuards(j);
   }
 }
 
@@ -486,7 +486,7 @@ void Transcription::addGuards(int j) {
                            prefix + what + "[" + std::to_string(k) + "]");
   };
   const int mid = L.K / 2;
-  for (int k = 0; k < L.K; ++k) {
+  for (int k = 0; k < L.K && options_.inactive_contacts_above_terrain; ++k) {
     std::vector<int> above;
     for (int c = 0; c < static_cast<int>(model_.contacts.size()); ++c) {
       if (activeIn(j, c)) continue;

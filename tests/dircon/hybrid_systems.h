@@ -7,21 +7,27 @@
 
 namespace dircon::testing {
 
-/// The box with a leg (test_systems.h) in flight, then landed on both box
-/// corners (an impact into a rank-deficient active set: 4 rows, rank 3);
-/// the foot is inactive throughout. Nominal pose: corners on the ground,
-/// leg almost horizontal (hip 1.5 rad), foot 0.165 m up.
-inline std::vector<transcription::ModeSpec> boxDropModes(int knots = 6) {
-  using transcription::FrictionModel;
-  transcription::ModeSpec flight, landed;
+/// A flight mode (no contact) of the box with a leg, with a free time step.
+inline transcription::ModeSpec boxFlight(const Eigen::Vector4d& q_nominal, int knots) {
+  transcription::ModeSpec flight;
   flight.name = "flight";
   flight.num_knots = knots;
   flight.h = 0.05;
   flight.free_time_step = true;
   flight.h_min = 0.005;
   flight.h_max = 0.2;
-  flight.q_nominal = Eigen::Vector4d(0.0, 0.2, 0.0, 1.5);
-  landed = flight;
+  flight.q_nominal = q_nominal;
+  return flight;
+}
+
+/// The box with a leg (test_systems.h) in flight, then landed on both box
+/// corners (an impact into a rank-deficient active set: 4 rows, rank 3);
+/// the foot is inactive throughout. Nominal pose: corners on the ground,
+/// leg almost horizontal (hip 1.5 rad), foot 0.165 m up.
+inline std::vector<transcription::ModeSpec> boxDropModes(int knots = 6) {
+  using transcription::FrictionModel;
+  const transcription::ModeSpec flight = boxFlight(Eigen::Vector4d(0.0, 0.2, 0.0, 1.5), knots);
+  transcription::ModeSpec landed = flight;
   landed.name = "landed";
   landed.contacts = {"corner_front", "corner_back"};
   landed.free_time_step = false;
@@ -58,15 +64,8 @@ inline std::vector<transcription::ModeSpec> bipedStepModes(const multibody::Mode
 /// vertical under the box): flight, then standing on the foot (2 rows, full
 /// rank); the box corners (0.3 m above the foot) stay inactive.
 inline std::vector<transcription::ModeSpec> footDropModes(int knots = 6) {
-  transcription::ModeSpec flight, stand;
-  flight.name = "flight";
-  flight.num_knots = knots;
-  flight.h = 0.05;
-  flight.free_time_step = true;
-  flight.h_min = 0.005;
-  flight.h_max = 0.2;
-  flight.q_nominal = Eigen::Vector4d(0.0, 0.5, 0.0, 0.0);
-  stand = flight;
+  const transcription::ModeSpec flight = boxFlight(Eigen::Vector4d(0.0, 0.5, 0.0, 0.0), knots);
+  transcription::ModeSpec stand = flight;
   stand.name = "stand";
   stand.contacts = {"foot"};
   stand.free_time_step = false;
