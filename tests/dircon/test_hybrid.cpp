@@ -180,9 +180,13 @@ TEST(Hybrid, SeededNominalGuessReplaysAndSolves) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     auto tr = make();
     seedNominalGuess(*tr, seed, 5.0, &std::cout);
+    IpoptOptions ipopt;
+    ipopt.limited_memory_max_history = 20;  // see README, "Iterations in maximal coordinates"
     ManifoldCheck check;
-    const SolveResult r = solveAndCheck(*tr, IpoptOptions{}, {}, &check);
+    const SolveResult r = solveAndCheck(*tr, ipopt, {}, &check);
+    std::cout << "seed " << seed << ": " << toString(r.status) << ", " << r.iterations << " iterations\n";
     EXPECT_TRUE(isSuccess(r.status)) << "seed " << seed << ": " << r.message;
+    EXPECT_NEAR(tr->impulse(0, r.z)(1), model.totalMass() * std::sqrt(2.0 * 9.81 * 0.3), 1e-4) << "seed " << seed;
   }
 }
 
