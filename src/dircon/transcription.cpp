@@ -486,7 +486,10 @@ void Transcription::addGuards(int j) {
                            prefix + what + "[" + std::to_string(k) + "]");
   };
   const int mid = L.K / 2;
-  for (int k = 0; k < L.K && options_.inactive_contacts_above_terrain; ++k) {
+  // A single mode keeps its problem as it was before mode sequences (a
+  // robot's contact points need not be above any ground there).
+  const bool guards = options_.inactive_contacts_above_terrain && modes_.size() > 1;
+  for (int k = 0; k < L.K && guards; ++k) {
     std::vector<int> above;
     for (int c = 0; c < static_cast<int>(model_.contacts.size()); ++c) {
       if (activeIn(j, c)) continue;

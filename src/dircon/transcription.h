@@ -103,9 +103,9 @@ struct TranscriptionOptions {
   bool torque_limits = true;     ///< bound u by the model's torque limits
   /// The ground: contact heights and normals, guards, clearance.
   multibody::Terrain terrain = multibody::Terrain::flat();
-  /// Keep every contact that is inactive in a mode at terrain gap ≥ 0 at its
-  /// knots (the nominal pose of a mode must not put one more than 1e-6 m
-  /// below the terrain).
+  /// In a sequence of two or more modes, keep every contact inactive in a mode
+  /// at terrain gap ≥ 0 at its knots (a mode's nominal pose must not put one
+  /// more than 1e-6 m below the terrain); a single mode has no such guards.
   bool inactive_contacts_above_terrain = true;
 };
 
