@@ -12,6 +12,7 @@
 #include "dircon/costs.h"
 #include "dircon/friction.h"
 #include "dircon/hessian.h"
+#include "dircon/hybrid_constraints.h"
 #include "dircon/manifold_constraints.h"
 
 namespace dircon::transcription {
@@ -36,6 +37,13 @@ template class AutoDiffTerm<VelocityConstraint>;
 template class AutoDiffTerm<PositionConstraint>;
 template class AutoDiffTerm<AccelerationCost>;
 template class AutoDiffTerm<FrictionCone>;
+template class AutoDiffTerm<ImpactMap>;
+template class AutoDiffTerm<TerrainGap>;
+
+void SquaredNormCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
+  // c = w_ Σ z_i²: ∇²c = 2 w_ I.
+  H = MatrixXd::Identity(z.size(), z.size()) * (2.0 * w(0) * w_);
+}
 
 void QuadraticSegmentCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
   // c = w_ h (w0 y0ᵀRy0 + wc ycᵀRyc + w1 y1ᵀRy1), y_c explicit or ½(y0 + y1).

@@ -4,45 +4,21 @@
 // exact Hessian of the Lagrangian (hessian.h) of the same problems.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "dircon/costs.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
+#include "hybrid_systems.h"
+#include "nlp_checks.h"
 #include "test_systems.h"
 
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
+using dircon::testing::checkDerivatives;
+using dircon::testing::randomiseGuess;
 
 namespace {
 
 constexpr unsigned kSeed = 20261213;
-
-/// Randomises the initial guess around the nominal one (seeded).
-void randomiseGuess(Problem& p, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.1);
-  for (int i = 0; i < p.numVariables(); ++i) {
-    double z = p.initialGuess()(i) + noise(rng);
-    z = std::max(z, p.variableLower()(i) + 1e-3);
-    z = std::min(z, p.variableUpper()(i) - 1e-3);
-    if (p.variableLower()(i) == p.variableUpper()(i)) z = p.variableLower()(i);
-    p.setInitialGuess(i, z);
-  }
-}
-
-SolveResult checkDerivatives(const Problem& p, double perturbation = 1e-7, bool second_order = false) {
-  IpoptOptions o;
-  o.derivative_test_perturbation = perturbation;
-  o.derivative_test = true;
-  if (second_order) {
-    o.derivative_test_second_order = true;
-    o.hessian_approximation = "exact";
-  }
-  o.max_iter = 0;  // the checker runs at the starting point, before any iteration
-  o.derivative_test_tol = 1e-4;
-  return solveWithIpopt(p, o);
-}
 
 class DerivativeChecker : public ::testing::TestWithParam<Method> {};
 
@@ -89,6 +65,48 @@ TEST_P(DerivativeChecker, SecondOrderEveryTermKind) {
   const mb::Model model = dircon::testing::boxWithLeg();
   const auto tr = everyTermKind(model, GetParam());
   const SolveResult r = checkDerivatives(tr->problem(), 1e-7, true);
+  EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
+}
+
+// The hybrid terms: a jump with an impact (impulse map, post-impact ψ,
+// friction on Λ), a jump that only releases contacts (flight after the
+// landing), terrain guards on a step, clearance and the average-speed bound.
+std::unique_ptr<Transcription> hybridTermKinds(const mb::Model& model, Method method) {
+  auto modes = dircon::testing::boxDropModes(3);
+  modes[0].clearance["foot"] = 0.05;
+  auto hop = modes[0];
+  hop.name = "hop";
+  modes.push_back(hop);
+  TranscriptionOptions opt;
+  opt.method = method;
+  opt.terrain = mb::Terrain::step(-0.45, -0.1);  // the box lands 0.1 m lower, right of its foot
+  auto tr = std::make_unique<Transcription>(model, modes, opt);
+  tr->addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+  tr->addForceRegularization(1e-3);
+  tr->addAverageSpeedBound("base_x", 0.1);
+  randomiseGuess(tr->problem(), kSeed + 3);
+  return tr;
+}
+
+TEST_P(DerivativeChecker, HybridTermKinds) {
+  std::cout << "seed " << kSeed + 3 << "\n";
+  const mb::Model model = dircon::testing::boxWithLeg();
+  const auto tr = hybridTermKinds(model, GetParam());
+  const SolveResult r = checkDerivatives(tr->problem());
+  EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
+}
+
+// The exact Hessian of the same hybrid problems (impact map, terrain gap and
+// the impulse regularisation have second derivatives of their own). The
+// checker's one-sided differences of the Jacobian need a perturbation of 1e-6
+// here: at 1e-7 one backward-Euler entry (flight defect row vs the free h)
+// reads 1.4e-4 against an exact 0, which central differences of the
+// Jacobian at the same point confirm to 1e-6.
+TEST_P(DerivativeChecker, SecondOrderHybridTermKinds) {
+  std::cout << "seed " << kSeed + 3 << "\n";
+  const mb::Model model = dircon::testing::boxWithLeg();
+  const auto tr = hybridTermKinds(model, GetParam());
+  const SolveResult r = checkDerivatives(tr->problem(), 1e-6, true);
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
