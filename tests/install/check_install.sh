@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# usage: check_install.sh <suite build dir> <source dir> <scratch dir> [compiler launcher]
+# usage: check_install.sh <suite build dir> <source dir> <scratch dir> [compiler launcher [extra cmake args...]]
 # See CMakeLists.txt. Every step must succeed; the last checks name what is wrong.
 set -euo pipefail
 build=$1 src=$2 work=$3 launcher=${4:-}
+extra=("${@:5}")
 rm -rf "$work" && mkdir -p "$work"
 prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
@@ -15,7 +16,7 @@ done
 project="$work/my_robot_project"
 cp -r "$src/examples/my_robot_project" "$project"
 cmake -S "$project" -B "$work/example-build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
-      ${launcher:+-DCMAKE_CXX_COMPILER_LAUNCHER="$launcher"} > "$work/configure.log"
+      ${launcher:+-DCMAKE_CXX_COMPILER_LAUNCHER="$launcher"} ${extra[@]+"${extra[@]}"} > "$work/configure.log"
 cmake --build "$work/example-build" -j1
 "$work/example-build/swing_up" "$project/lab_arm/model.yaml"
 # The installed program finds its own robots and configs under share/dircon ...
