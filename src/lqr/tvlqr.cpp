@@ -130,6 +130,9 @@ void checkOptions(const TvlqrOptions& o) {
   if (!(o.fdot_step > 0.0) || !std::isfinite(o.fdot_step)) bad("fdot_step must be positive and finite");
 }
 
+TvlqrSolution solveMode(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
+                        const TvlqrOptions& options, const MatrixXd* S_end);
+
 }  // namespace
 
 void TvlqrSolution::finalize() {
@@ -175,6 +178,28 @@ double TvlqrSolution::costToGo(double t, const VectorXd& x_err) const {
 
 TvlqrSolution solveConstrainedTvlqr(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
                                     const TvlqrOptions& options) {
+  return solveMode(model, plan, mode, options, nullptr);
+}
+
+TvlqrSolution solveConstrainedTvlqr(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
+                                    const TvlqrOptions& options, const Eigen::MatrixXd& S_end) {
+  const char* where = "solveConstrainedTvlqr";
+  checkSize(where, "S_end (rows)", S_end.rows(), model.nx());
+  checkSize(where, "S_end (cols)", S_end.cols(), model.nx());
+  checkFinite(where, "S_end", S_end);
+  const double asym = (S_end - S_end.transpose()).norm();
+  if (asym > 1e-9 * std::max(1.0, S_end.norm())) {
+    std::ostringstream os;
+    os << where << ": argument 'S_end' is not symmetric: |S_end − S_endᵀ|_F = " << asym;
+    throw ArgumentError(os.str());
+  }
+  return solveMode(model, plan, mode, options, &S_end);
+}
+
+namespace {
+
+TvlqrSolution solveMode(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
+                        const TvlqrOptions& options, const MatrixXd* S_end) {
   checkOptions(options);
   Problem pr(model, plan, mode, options);
   const LqrWeights w = options.weights.q_diag.size() == 0 && options.weights.r_diag.size() == 0
@@ -228,7 +253,8 @@ TvlqrSolution solveConstrainedTvlqr(const multibody::Model& model, const traject
       const MatrixXd Qfull = qr.householderQ();
       PT = Qfull.rightCols(p).transpose();
     }
-    const MatrixXd SyT = PT * pr.Qf * PT.transpose();
+    MatrixXd SyT = PT * (S_end ? 0.5 * (*S_end + S_end->transpose()) : pr.Qf) * PT.transpose();
+    SyT = 0.5 * (SyT + SyT.transpose());
     y0.head(p * N2) = Eigen::Map<const VectorXd>(PT.data(), PT.size());
     y0.tail(p * p) = Eigen::Map<const VectorXd>(SyT.data(), SyT.size());
   }
@@ -322,5 +348,7 @@ TvlqrSolution solveConstrainedTvlqr(const multibody::Model& model, const traject
   sol.finalize();
   return sol;
 }
+
+}  // namespace
 
 }  // namespace dircon::lqr

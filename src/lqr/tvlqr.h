@@ -96,4 +96,13 @@ class TvlqrSolution {
 TvlqrSolution solveConstrainedTvlqr(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
                                     const TvlqrOptions& options = {});
 
+/// The same with the terminal cost x̃ᵀ S_end x̃ at the mode's end in place of
+/// Q_f (options.weights.qf_diag is not used): S_y(T) = P(T) S_end P(T)ᵀ, the
+/// projection of S_end onto the mode's tangent plane. This is how a hybrid
+/// plan's mode starts from the jump update S⁻ = Π̄ᵀS⁺Π̄ (hybrid_tvlqr.h).
+/// Throws ArgumentError for an S_end that is not 2n x 2n, not finite or not
+/// symmetric (relative 1e-9), and as above.
+TvlqrSolution solveConstrainedTvlqr(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
+                                    const TvlqrOptions& options, const Eigen::MatrixXd& S_end);
+
 }  // namespace dircon::lqr
