@@ -1,5 +1,6 @@
 #include "lqr/hybrid_tvlqr.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -42,6 +43,20 @@ Eigen::MatrixXd HybridTvlqrSolution::costToGoMatrix(double t) const { return mod
 Eigen::MatrixXd HybridTvlqrSolution::gain(double t) const { return modes[modeAt(t)].gain(t); }
 double HybridTvlqrSolution::costToGo(double t, const Eigen::VectorXd& x_err) const {
   return modes[modeAt(t)].costToGo(t, x_err);
+}
+
+double HybridTvlqrSolution::clampToMode(const char* where, int j, double t) const {
+  const TvlqrSolution& m = mode(j);
+  if (!std::isfinite(t)) throw ArgumentError(std::string(where) + ": argument 't' is not finite");
+  return std::min(std::max(t, m.times(0)), m.times(m.times.size() - 1));
+}
+
+Eigen::MatrixXd HybridTvlqrSolution::costToGoMatrix(int j, double t) const {
+  return modes[j].costToGoMatrix(clampToMode("HybridTvlqrSolution::costToGoMatrix", j, t));
+}
+
+Eigen::MatrixXd HybridTvlqrSolution::gain(int j, double t) const {
+  return modes[j].gain(clampToMode("HybridTvlqrSolution::gain", j, t));
 }
 
 HybridTvlqrSolution solveHybridConstrainedTvlqr(const multibody::Model& model, const trajectory::Trajectory& plan,

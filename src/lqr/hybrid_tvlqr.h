@@ -61,9 +61,16 @@ class HybridTvlqrSolution {
   Eigen::MatrixXd costToGoMatrix(double t) const;
   Eigen::MatrixXd gain(double t) const;
   double costToGo(double t, const Eigen::VectorXd& x_err) const;
+  /// S(t), K(t) of mode j with t clamped to mode j's span [t_start, t_end]:
+  /// before its start, S⁺ and K⁺ at its start (an early impact, paper
+  /// §III-C); after its end, S⁻ and K⁻ at its end (a late one). Throws
+  /// LqrFailure if !ok(), ArgumentError for a bad j or a non-finite t.
+  Eigen::MatrixXd costToGoMatrix(int j, double t) const;
+  Eigen::MatrixXd gain(int j, double t) const;
 
  private:
   void requireOk(const char* where) const;
+  double clampToMode(const char* where, int j, double t) const;
 };
 
 /// Solves the constrained TVLQR over every mode of `plan`, from its last mode

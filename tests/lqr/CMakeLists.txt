@@ -1,3 +1,3 @@
 dircon_add_test(test_lqr_linearization test_linearization.cpp LIBS dircon_lqr dircon_reference)
 dircon_add_test(test_lqr_tvlqr test_tvlqr.cpp LIBS dircon_lqr dircon_reference)
-dircon_add_test(test_lqr_jump test_jump.cpp LIBS dircon_lqr)
+dircon_add_test(test_lqr_jump test_jump.cpp LIBS dircon_lqr dircon_transcription)

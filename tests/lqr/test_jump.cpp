@@ -13,6 +13,8 @@
 //   (c) a release (no impulse) has Π_x = I, and Π̄ = I + a rank-one
 //       time-sensitivity term that matches the nonlinear flow; Π̄ = I when
 //       the release is time-triggered;
+//   (d) the same on a DIRCON plan (transcription::planTrajectory of the box
+//       dropping onto its foot, tests/dircon/hybrid_systems.h);
 //   and bad input (another robot, no guard, another terrain, a jump that is
 //   not the impact map, a grazing impact, NaN) is an error, a failed
 //   integration a status.
@@ -29,6 +31,9 @@
 #include "../dircon/test_systems.h"
 #include "common/error.h"
 #include "common/random.h"
+#include "../dircon/hybrid_systems.h"
+#include "dircon/manifold_check.h"
+#include "dircon/plan_trajectory.h"
 #include "lqr/hybrid_tvlqr.h"
 #include "multibody/dynamics.h"
 
@@ -380,6 +385,10 @@ TEST(HybridTvlqr, CostToGoAcrossEveryJumpToSecondOrder) {
     EXPECT_EQ(sol.modeAt(ts), j);
     EXPECT_LT(relativeGap(sol.costToGoMatrix(ts), after.S.front()), 1e-12);
     EXPECT_EQ(sol.modeAt(ts - 1e-9), j - 1);
+    // Per-mode lookups clamp to the mode: an early impact reads S⁺, K⁺.
+    EXPECT_EQ((sol.costToGoMatrix(j, ts - 0.01) - after.S.front()).norm(), 0.0);
+    EXPECT_EQ((sol.gain(j, ts - 0.01) - after.K.front()).norm(), 0.0);
+    EXPECT_EQ((sol.costToGoMatrix(j - 1, ts + 0.01) - before.costToGoMatrix(ts)).norm(), 0.0);
   }
   // A one-mode plan: the single-mode solver.
   const trajectory::Trajectory one(sys.model.name, 4, 1, {plan.mode(1)});
@@ -463,4 +472,57 @@ TEST(HybridTvlqr, BadInputIsAnErrorAndAFailedIntegrationAStatus) {
   EXPECT_THROW(good.costToGo(0.05, bad), ArgumentError);
   EXPECT_THROW(good.gain(plan.endTime() + 1.0), ArgumentError);
   EXPECT_THROW(good.mode(2), ArgumentError);
+  EXPECT_THROW(good.costToGoMatrix(2, 0.1), ArgumentError);
+  EXPECT_THROW(good.gain(0, std::nan("")), ArgumentError);
+}
+
+TEST(HybridTvlqr, RunsOnADirconLandingPlan) {
+  // The box drops 0.3 m onto its foot (tests/dircon/test_hybrid.cpp): DIRCON,
+  // then the plan of the solution, then the hybrid TVLQR through its impact.
+  const BoxSystem sys;
+  transcription::Transcription tr(sys.model, dircon::testing::footDropModes(6), {});
+  VectorXd x0 = VectorXd::Zero(8);
+  x0.head(4) << 0.0, 0.8, 0.0, 0.0;
+  tr.fixState(0, 0, x0);
+  tr.addEffortCost(VectorXd::Ones(1));
+  tr.addForceRegularization(1e-6);
+  const transcription::SolveResult r = transcription::solveAndCheck(tr, transcription::IpoptOptions{});
+  ASSERT_TRUE(transcription::isSuccess(r.status)) << r.message;
+  const trajectory::Trajectory plan = transcription::planTrajectory(tr, r.z);
+  const HybridTvlqrSolution sol = solveHybridConstrainedTvlqr(sys.model, plan);
+  ASSERT_TRUE(sol.ok()) << sol.message;
+  const JumpLinearization& J = sol.jumps.at(0);
+  std::cout << "DIRCON landing: impact at t = " << J.t << ", jump residual " << J.jump_residual
+            << ", foot speed " << J.guard_rate << " m/s\n";
+  EXPECT_NEAR(J.t, std::sqrt(2.0 * 0.3 / 9.81), 1e-6);
+  EXPECT_NEAR(J.guard_rate, -std::sqrt(2.0 * 9.81 * 0.3), 1e-4);
+  // Across the jump, to second order, against the nonlinear hybrid flow
+  // (inputs held at their switch values: a second-order change).
+  const trajectory::Mode &flight = plan.mode(0), &stand = plan.mode(1);
+  const InputFn u_pre = [&](double) { return flight.input.value(J.t); };
+  const InputFn u_post = [&](double) { return stand.input.value(J.t); };
+  const HybridFlow flow{sys, sys.set({}), sys.set({"foot"}), u_pre, u_post,
+                        [&](const VectorXd& x, double) { return sys.meanGap({"foot"}, x); }, true, J.t};
+  const VectorXd x_nominal = flow(J.x_minus);
+  // Π̄ against the flow at this exactly vertical pose, where J_r v⁻ has an
+  // entry that is exactly 0 with a nonzero q-derivative (the case Eigen's
+  // vector triangular solve gets wrong under autodiff: jump_linearization.h).
+  const double gap = relativeGap(J.Pi_bar, centralDifferences(flow, J.x_minus, 1e-6));
+  std::cout << "DIRCON landing: Π̄ vs the hybrid flow " << gap << "\n";
+  EXPECT_LT(gap, 1e-7);
+  VectorXd dir(8);
+  dir << 0.3, -0.5, 0.8, 0.2, 0.6, 0.4, -0.7, 1.0;
+  dir.normalize();
+  double err_prev = 0.0;
+  for (double eps : {1e-3, 5e-4}) {
+    const VectorXd xt = eps * dir;
+    const double V_minus = sol.mode(0).costToGo(J.t, xt);
+    const double V_plus = sol.mode(1).costToGo(J.t, flow(J.x_minus + xt) - x_nominal);
+    const double err = std::abs(V_minus - V_plus);
+    std::cout << "ε = " << eps << ": |V⁻ − V⁺|/V⁻ = " << err / V_minus << "\n";
+    EXPECT_LT(err / V_minus, 50 * eps);
+    if (err_prev > 0) EXPECT_LT(err / err_prev, 1.0 / 5);
+    err_prev = err;
+  }
+  EXPECT_TRUE(sol.gain(0.0).allFinite());
 }
