@@ -244,6 +244,22 @@ HybridFlow footReleaseFlow(const BoxSystem& sys, const FootPlan& fp, double g_s)
                     fp.t_release};
 }
 
+/// Π_x against differences of the impact map, Π̄ against differences of the
+/// hybrid flow, and the time sensitivity large enough to matter.
+void expectImpactMatchesFlow(const BoxSystem& sys, const JumpLinearization& J, const HybridFlow& flow,
+                             const std::string& label) {
+  const MatrixXd Pi_x_fd =
+      centralDifferences([&](const VectorXd& x) { return sys.impact(flow.post, x); }, J.x_minus, 1e-6);
+  const MatrixXd Pi_bar_fd = centralDifferences(flow, J.x_minus, 1e-6);
+  const double gap_x = relativeGap(J.Pi_x, Pi_x_fd), gap_bar = relativeGap(J.Pi_bar, Pi_bar_fd);
+  const double salt = relativeGap(J.Pi_bar, J.Pi_x);
+  std::cout << label << " at t = " << J.t << ": Π_x vs differences " << gap_x << ", Π̄ vs the hybrid flow " << gap_bar
+            << ", |Π̄ − Π_x|/|Π_x| = " << salt << "\n";
+  EXPECT_LT(gap_x, 1e-8) << label;
+  EXPECT_LT(gap_bar, 1e-7) << label;
+  EXPECT_GT(salt, 0.05) << label;  // the time sensitivity matters, so the test discriminates
+}
+
 }  // namespace
 
 TEST(JumpLinearization, ImpactMatchesTheNonlinearHybridFlow) {
@@ -257,17 +273,8 @@ TEST(JumpLinearization, ImpactMatchesTheNonlinearHybridFlow) {
     EXPECT_LT(J.jump_residual, 1e-12);
     EXPECT_LT(std::abs(J.guard_value), 1e-12);
     EXPECT_LT(J.guard_rate, -0.1);  // the foot approaches
+    expectImpactMatchesFlow(sys, J, footImpactFlow(sys, fp), "foot impact");
     const auto post = sys.set({"foot"});
-    const MatrixXd Pi_x_fd = centralDifferences([&](const VectorXd& x) { return sys.impact(post, x); }, J.x_minus, 1e-6);
-    const HybridFlow flow = footImpactFlow(sys, fp);
-    const MatrixXd Pi_bar_fd = centralDifferences(flow, J.x_minus, 1e-6);
-    const double gap_x = relativeGap(J.Pi_x, Pi_x_fd), gap_bar = relativeGap(J.Pi_bar, Pi_bar_fd);
-    const double salt = relativeGap(J.Pi_bar, J.Pi_x);
-    std::cout << "foot impact at t = " << J.t << ": Π_x vs differences " << gap_x << ", Π̄ vs the hybrid flow "
-              << gap_bar << ", |Π̄ − Π_x|/|Π_x| = " << salt << "\n";
-    EXPECT_LT(gap_x, 1e-8);
-    EXPECT_LT(gap_bar, 1e-7);
-    EXPECT_GT(salt, 0.05);  // the time sensitivity matters, so the test discriminates
     // The post-impact velocity holds the contact: J⁺ Π = 0.
     multibody::forwardKinematics(sys.model, sys.data, VectorXd(J.x_minus.head(4)));
     MatrixXd Jc;
@@ -288,17 +295,9 @@ TEST(JumpLinearization, ImpactMatchesTheNonlinearHybridFlow) {
     const trajectory::Trajectory plan(sys.model.name, 4, 1, modes);
     const JumpLinearization J = linearizeJump(sys.model, plan, 1);
     EXPECT_EQ(J.guard_contacts, corners);
-    const auto post = sys.set(corners);
-    const MatrixXd Pi_x_fd = centralDifferences([&](const VectorXd& x) { return sys.impact(post, x); }, xm, 1e-6);
-    const HybridFlow flow{sys, sys.set({}), post, u0, u1,
+    const HybridFlow flow{sys, sys.set({}), sys.set(corners), u0, u1,
                           [&](const VectorXd& x, double) { return sys.meanGap(corners, x); }, true, ti};
-    const MatrixXd Pi_bar_fd = centralDifferences(flow, xm, 1e-6);
-    const double gap_x = relativeGap(J.Pi_x, Pi_x_fd), gap_bar = relativeGap(J.Pi_bar, Pi_bar_fd);
-    std::cout << "two-corner impact (rank 3 of 4) at t = " << ti << ": Π_x vs differences " << gap_x
-              << ", Π̄ vs the hybrid flow " << gap_bar << "\n";
-    EXPECT_LT(gap_x, 1e-8);
-    EXPECT_LT(gap_bar, 1e-7);
-    EXPECT_GT(relativeGap(J.Pi_bar, J.Pi_x), 0.05);
+    expectImpactMatchesFlow(sys, J, flow, "two-corner impact (rank 3 of 4)");
   }
 }
 
@@ -504,12 +503,10 @@ TEST(HybridTvlqr, RunsOnADirconLandingPlan) {
   const HybridFlow flow{sys, sys.set({}), sys.set({"foot"}), u_pre, u_post,
                         [&](const VectorXd& x, double) { return sys.meanGap({"foot"}, x); }, true, J.t};
   const VectorXd x_nominal = flow(J.x_minus);
-  // Π̄ against the flow at this exactly vertical pose, where J_r v⁻ has an
-  // entry that is exactly 0 with a nonzero q-derivative (the case Eigen's
-  // vector triangular solve gets wrong under autodiff: jump_linearization.h).
-  const double gap = relativeGap(J.Pi_bar, centralDifferences(flow, J.x_minus, 1e-6));
-  std::cout << "DIRCON landing: Π̄ vs the hybrid flow " << gap << "\n";
-  EXPECT_LT(gap, 1e-7);
+  // At this exactly vertical pose J_r v⁻ has an entry that is exactly 0 with
+  // a nonzero q-derivative (the case Eigen's vector triangular solve gets
+  // wrong under autodiff: jump_linearization.h).
+  expectImpactMatchesFlow(sys, J, flow, "DIRCON landing");
   VectorXd dir(8);
   dir << 0.3, -0.5, 0.8, 0.2, 0.6, 0.4, -0.7, 1.0;
   dir.normalize();
