@@ -182,10 +182,8 @@ void VelocityConstraint::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* 
   // ψ_sel = (J v)_sel:  [∂(Jv)/∂q  J]_sel.
   const int n = model_.nq();
   jac->resize(rows(), vars());
-  for (int i = 0; i < rows(); ++i) {
-    jac->row(i).head(n) = kd->dpsi_dq.row(rows_[i]);
-    jac->row(i).tail(n) = kd->J.row(rows_[i]);
-  }
+  jac->leftCols(n) = kd->dpsi_dq(rows_, Eigen::all);
+  jac->rightCols(n) = kd->J(rows_, Eigen::all);
 }
 
 }  // namespace dircon::transcription

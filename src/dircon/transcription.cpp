@@ -4,8 +4,6 @@
 #include <set>
 #include <sstream>
 
-#include <Eigen/QR>
-
 #include "common/error.h"
 #include "dircon/costs.h"
 
@@ -60,28 +58,6 @@ int normalSlot(const multibody::Model& model, const multibody::Terrain& terrain,
   return slot;
 }
 
-/// Indices (into `candidates`) of the rows of J that stay linearly
-/// independent once the rows `base` are held: the candidates' residuals
-/// after projecting out span(J[base]), ranked by multibody::independentRows.
-std::vector<int> independentOf(const Eigen::MatrixXd& J, const std::vector<int>& base,
-                               const std::vector<int>& candidates) {
-  if (candidates.empty()) return {};
-  Eigen::MatrixXd W(candidates.size(), J.cols());
-  for (size_t i = 0; i < candidates.size(); ++i) W.row(i) = J.row(candidates[i]);
-  if (!base.empty()) {
-    Eigen::MatrixXd B(J.cols(), base.size());
-    for (size_t i = 0; i < base.size(); ++i) B.col(i) = J.row(base[i]).transpose();
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(B);
-    qr.setThreshold(multibody::kRankTolerance);
-    const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(J.cols(), qr.rank());
-    W -= (W * Q) * Q.transpose();
-  }
-  const double scale = J.rowwise().norm().maxCoeff();
-  if (!(W.rowwise().norm().maxCoeff() > 1e-8 * scale)) return {};
-  std::vector<int> keep;
-  multibody::independentRows(W, keep);
-  return keep;
-}
 }  // namespace
 
 std::string toString(Method m) {
@@ -290,7 +266,7 @@ void Transcription::buildMode(int j) {
         fresh_targets.push_back(i);
       }
     first_targets.clear();
-    for (int i : independentOf(J_nom, held, fresh)) first_targets.push_back(L.targets[fresh_targets[i]]);
+    for (int i : multibody::independentRowsBeyond(J_nom, held, fresh)) first_targets.push_back(L.targets[fresh_targets[i]]);
   }
   const bool impact = j > 0 && [&] {
     for (int c : L.set.contacts)

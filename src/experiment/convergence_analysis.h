@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "multibody/kkt.h"
+
 namespace dircon::experiment {
 
 /// Least-squares fit log e = p log h + log K over the points with e > floor.
@@ -54,9 +56,7 @@ inline PowerFit fitPowerLaw(const std::vector<double>& h, const std::vector<doub
 /// when J is rank-deficient): λ_ln = (Jᵀ)⁺ Jᵀ λ.
 inline Eigen::VectorXd leastNormForce(const Eigen::MatrixXd& J, const Eigen::VectorXd& lambda) {
   if (J.rows() == 0) return lambda;
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(J.transpose());
-  cod.setThreshold(1e-9);
-  return cod.solve(J.transpose() * lambda);
+  return multibody::leastNormSolution(J.transpose(), J.transpose() * lambda);
 }
 
 }  // namespace dircon::experiment

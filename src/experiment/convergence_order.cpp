@@ -120,8 +120,7 @@ Eigen::VectorXd holdingTorques(const System& s) {
   mb::constraintKinematics<double>(m, d, s.set, nullptr, &J, nullptr);
   Eigen::MatrixXd A(m.nv(), m.nu() + J.rows());
   A << m.B, J.transpose();
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
-  return cod.solve(C).head(m.nu());
+  return mb::leastNormSolution(A, C).head(m.nu());
 }
 
 /// The sizes of the sweep, checked by checkSweepSize before anything is allocated.
@@ -183,11 +182,7 @@ System makeSystem(const Config& c, const Config& cfg, const SweepSize& sweep, st
   mb::forwardKinematics(m, d, m.q_home);
   Eigen::MatrixXd J;
   mb::constraintKinematics<double>(m, d, s.set, nullptr, &J, nullptr);
-  if (J.rows() > 0) {
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(J);
-    cod.setThreshold(1e-9);
-    v -= cod.solve(J * v);
-  }
+  if (J.rows() > 0) v -= mb::leastNormSolution(J, J * v);
   s.x0.tail(m.nv()) = v;
   // Input: holding torques plus a seeded random first-order-hold signal.
   const Eigen::VectorXd u_hold = holdingTorques(s);

@@ -67,7 +67,7 @@ void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, Derivativ
   // Values; this leaves ws.d with the kinematics at (q, v) and H, and
   // ws.factors with L, J, the row choice, Z and the least-norm factors.
   constrainedDynamicsValues("constrainedForwardDynamicsDerivativesAnalytic", model, ws, set, q, v, u, out);
-  const ConstrainedFactors<double>& f = ws.factors;
+  const KktFactors<double>& f = ws.factors;
   const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
   const int d = static_cast<int>(out.lambda.size()), r = out.rank;
   Data<double>& data = ws.d;
@@ -100,27 +100,12 @@ void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, Derivativ
     f.ZtZ_llt.solveInPlace(dmu);
     X.noalias() += f.Z * dmu;
     Hllt.matrixU().solveInPlace(X);
-    if (r == d) {
-      dlambda = dmu;  // λ = μ
-    } else {
+    dlambda = leastNormForce(f, dmu);  // T M dμ; λ = μ at full rank
+    if (r < d) {
       // J = T J_r with T the identity on the selected rows and T_o = J_o J_rᵀ(J_r J_rᵀ)⁻¹ on the
       // others (d − r); with M = (TᵀT)⁻¹, TᵀT = 1 + T_oᵀT_o:
       //   dλ = T M dμ + N ∂(J w)/∂q,  w = Pᵀλ,  P = T M (J_r J_rᵀ)⁻¹ J_r,  N = 1 − P Jᵀ.
-      const std::vector<int>& others = f.others;
-      const int o = d - r;
-      MatrixXd Pr = f.Jr;  // P on the selected rows: M (J_r J_rᵀ)⁻¹ J_r (r x n)
-      f.JrJrT_llt.solveInPlace(Pr);
-      f.TtT_llt.solveInPlace(Pr);
-      MatrixXd P(d, n);
-      f.TtT_llt.solveInPlace(dmu);  // M dμ
-      for (int i = 0; i < r; ++i) {
-        P.row(rows[i]) = Pr.row(i);
-        dlambda.row(rows[i]) = dmu.row(i);
-      }
-      for (int k = 0; k < o; ++k) {
-        P.row(others[k]).noalias() = f.To.row(k) * Pr;
-        dlambda.row(others[k]).noalias() = f.To.row(k) * dmu;
-      }
+      const MatrixXd P = forcePseudoInverse(f);
       const VectorXd w = P.transpose() * out.lambda;
       constraintVelocityDerivative(model, data, set, w, block);  // ∂(J w)/∂q, d x n
       MatrixXd JtB(n, n);

@@ -138,7 +138,7 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
                                            const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                            const Eigen::VectorXd& u, ConstrainedDynamicsDerivatives& out) {
   constrainedDynamicsValues("constrainedForwardDynamicsDerivatives", model, ws, set, q, v, u, out);
-  const ConstrainedFactors<double>& f = ws.factors;
+  const KktFactors<double>& f = ws.factors;
   const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
   const int d = static_cast<int>(out.lambda.size()), r = out.rank;
   const Eigen::LLT<Eigen::MatrixXd>& Hllt = f.H_llt;
@@ -147,13 +147,11 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
   const Eigen::MatrixXd& Jr = f.Jr;  // independent rows (r x nv), J = T J_r
   // P = (Jᵀ)⁺ = T (TᵀT)⁻¹ (J_r J_rᵀ)⁻¹ J_r (d x nv); N = I − P Jᵀ projects
   // onto null(Jᵀ) (zero at full rank).
-  Eigen::MatrixXd P, N, LS;
+  Eigen::MatrixXd P, N;
   if (r == d) {
     P.resize(0, n);  // not needed: λ = μ, dλ = dμ
   } else {
-    const Eigen::MatrixXd T = f.JrJrT_llt.solve(Jr * J.transpose()).transpose();  // d x r
-    LS = T * f.TtT_llt.solve(Eigen::MatrixXd::Identity(r, r));  // T (TᵀT)⁻¹ = P J_rᵀ, d x r
-    P = LS * f.JrJrT_llt.solve(Jr);
+    P = forcePseudoInverse(f);
     N = Eigen::MatrixXd::Identity(d, d) - P * J.transpose();
   }
   const Eigen::VectorXd w = r == d ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(P.transpose() * out.lambda);
@@ -179,12 +177,8 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
     const Eigen::MatrixXd Y = Hllt.solve(Jr.transpose());  // H⁻¹ J_rᵀ
     const Eigen::MatrixXd dmu = (Jr * Y).llt().solve(R2r - Jr * dvdot);
     dvdot.noalias() += Y * dmu;
-    if (r == d) {
-      dlambda = dmu;
-    } else {
-      dlambda.noalias() = LS * dmu;
-      dlambda.leftCols(2 * n).noalias() += N * G.bottomRows(d);
-    }
+    dlambda = leastNormForce(f, dmu);  // T (TᵀT)⁻¹ dμ; dμ at full rank
+    if (r < d) dlambda.leftCols(2 * n).noalias() += N * G.bottomRows(d);
   }
   out.dvdot_dq = dvdot.leftCols(n);
   out.dvdot_dv = dvdot.middleCols(n, n);

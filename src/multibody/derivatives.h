@@ -15,7 +15,7 @@ struct DerivativeWorkspace {
   Data<double> d;
   Data<AD> ad;
   RneaDerivativeData rnea;
-  ConstrainedFactors<double> factors;  ///< of the last constrained value pass
+  KktFactors<double> factors;  ///< of the last constrained value pass
 };
 
 /// v̇ = f̄(q, v, u, λ) (eq. 2) and its partial derivatives.

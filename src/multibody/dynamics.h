@@ -13,6 +13,7 @@
 #include <Eigen/QR>
 
 #include "multibody/constraints.h"
+#include "multibody/kkt.h"
 #include "multibody/scalar.h"
 
 namespace dircon::multibody {
@@ -161,146 +162,33 @@ struct ConstrainedAccel {
   int rank = 0;    ///< numerical rank of J
 };
 
-/// Relative tolerance used to decide the rank of J.
-constexpr double kRankTolerance = 1e-9;
-
-/// Numerical rank r of J (d x nv) and the indices of r linearly independent
-/// rows, ascending. Row-pivoted modified Gram-Schmidt (the same pivots as a
-/// column-pivoted QR of Jᵀ): each step takes the row with the largest
-/// residual norm ρ_k and stops once ρ_k ≤ kRankTolerance · ρ_0; residual
-/// norms are recomputed, not downdated. Stops at the rank, so it is cheaper
-/// than a full QR when J is rank-deficient.
-inline int independentRows(const Eigen::MatrixXd& J, std::vector<int>& rows) {
-  const Eigen::Index d = J.rows(), n = J.cols();
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> W = J;  // residual rows
-  Eigen::VectorXd rho2 = W.rowwise().squaredNorm();  // -1 marks a chosen row
-  rows.clear();
-  double rho0 = 0.0;
-  for (Eigen::Index k = 0; k < std::min(d, n); ++k) {
-    Eigen::Index best = 0;
-    const double rho = std::sqrt(std::max(rho2.maxCoeff(&best), 0.0));
-    if (k == 0) rho0 = rho;
-    if (!(rho > kRankTolerance * rho0)) break;
-    rows.push_back(static_cast<int>(best));
-    const Eigen::RowVectorXd e = W.row(best) / rho;
-    rho2(best) = -1.0;
-    for (Eigen::Index i = 0; i < d; ++i) {
-      if (rho2(i) < 0.0) continue;
-      W.row(i) -= W.row(i).dot(e) * e;
-      rho2(i) = W.row(i).squaredNorm();
-    }
-  }
-  std::sort(rows.begin(), rows.end());
-  return static_cast<int>(rows.size());
-}
-
-/// The factorisations and the row choice of one constrainedForwardDynamics
-/// call, kept so that its derivatives (derivatives.h, analytic_derivatives.h)
-/// reuse them instead of recomputing them. With H = L Lᵀ, the r = rank(J)
-/// independent rows J_r (`rows`, ascending; the other d − r rows `others`),
-/// Z = L⁻¹ J_rᵀ and, when r < d, J = T J_r with T the identity on `rows` and
-/// T_o = J_o J_rᵀ (J_r J_rᵀ)⁻¹ on `others`:
-template <class S>
-struct ConstrainedFactors {
-  Eigen::LLT<MatX<S>> H_llt;       ///< H = L Lᵀ (nv x nv)
-  MatX<S> J;                       ///< d x nv
-  std::vector<int> rows, others;   ///< r and d − r row indices of J
-  MatX<S> Jr;                      ///< J_r, r x nv
-  MatX<S> Z;                       ///< L⁻¹ J_rᵀ, nv x r
-  Eigen::LLT<MatX<S>> ZtZ_llt;     ///< ZᵀZ = J_r H⁻¹ J_rᵀ (r x r)
-  Eigen::LLT<MatX<S>> JrJrT_llt;   ///< J_r J_rᵀ (r x r); only when r < d
-  MatX<S> To;                      ///< T_o, (d − r) x r; 0 rows at full rank
-  Eigen::LLT<MatX<S>> TtT_llt;     ///< TᵀT = 1 + T_oᵀ T_o (r x r); only when r < d
-};
-
 /// Constrained forward dynamics for the active set (paper eqs. 2, 5):
-/// solves  H v̇ + C = B u + Jᵀλ,  J v̇ + J̇v = 0.
-/// When J is rank-deficient (toe and heel of one foot both held in 3D, or a
-/// redundant loop), λ is not unique; this returns the least-norm λ and the
-/// rank. Derivation: pick r = rank(J) independent rows J_r (independentRows on the
-/// double values); J = T J_r with T = J J_rᵀ(J_r J_rᵀ)⁻¹. Solve the full-rank
-/// problem for μ (J_rᵀμ = Jᵀλ), then λ = T (TᵀT)⁻¹ μ is the least-norm force
-/// with Jᵀλ = J_rᵀμ. Every step is smooth at constant rank, so autodiff
+/// solves  H v̇ + C = B u + Jᵀλ,  J v̇ + J̇v = 0
+/// by solveKkt (kkt.h) with f = B u − C and b = −J̇v. When J is
+/// rank-deficient (toe and heel of one foot both held in 3D, or a redundant
+/// loop), λ is not unique; this returns the least-norm λ and the rank r, with
+/// v̇ from the r independent rows. Smooth at constant rank, so autodiff
 /// through it gives the exact derivative. `f` receives the factorisations.
 template <class S, class DQ, class DV, class DU>
 ConstrainedAccel<S> constrainedForwardDynamics(const Model& model, Data<S>& data, const ConstraintSet& set,
                                                const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DV>& v,
-                                               const Eigen::MatrixBase<DU>& u, ConstrainedFactors<S>& f) {
+                                               const Eigen::MatrixBase<DU>& u, KktFactors<S>& f) {
   checkDynamicsInputs("constrainedForwardDynamics", model, q, v, u);
   forwardKinematics(model, data, q, v);
   const VecX<S> tau = model.B.template cast<S>() * u - biasForces(model, data, q, v);
   massMatrix(model, data);
-  f.H_llt.compute(data.H);
-  const auto& Hllt = f.H_llt;
-  ConstrainedAccel<S> out;
-  const int d = constraintRows(model, set);
-  f.rows.clear();
-  f.others.clear();
-  if (d == 0) {
-    f.J.resize(0, model.nv());
-    f.Jr.resize(0, model.nv());
-    f.Z.resize(model.nv(), 0);
-    f.To.resize(0, 0);
-    out.vdot = Hllt.solve(tau);
-    out.lambda.resize(0);
-    return out;
-  }
   VecX<S> Jdotv;
-  constraintKinematics<S>(model, data, set, nullptr, &f.J, &Jdotv);
-  const MatX<S>& J = f.J;
-  // Rank and independent rows from the double values.
-  const int r = independentRows(valuesOf(J), f.rows);
-  const std::vector<int>& rows = f.rows;
-  out.rank = r;
-  f.Jr.resize(r, model.nv());
-  VecX<S> br(r);
-  for (int i = 0; i < r; ++i) {
-    f.Jr.row(i) = J.row(rows[i]);
-    br(i) = Jdotv(rows[i]);
-  }
-  const MatX<S>& Jr = f.Jr;
-  const VecX<S> a0 = Hllt.solve(tau);
-  // With H = L Lᵀ and Z = L⁻¹ J_rᵀ (nv x r): J_r H⁻¹ J_rᵀ = ZᵀZ (r x r, SPD)
-  // and H⁻¹ J_rᵀ μ = L⁻ᵀ (Z μ); half the work of forming H⁻¹ J_rᵀ.
-  f.Z = Jr.transpose();
-  Hllt.matrixL().solveInPlace(f.Z);
-  MatX<S> Lambda_inv(r, r);
-  Lambda_inv.noalias() = f.Z.transpose() * f.Z;
-  f.ZtZ_llt.compute(Lambda_inv);
-  VecX<S> rhs = -br;
-  rhs.noalias() -= Jr * a0;
-  const VecX<S> mu = f.ZtZ_llt.solve(rhs);
-  VecX<S> dv = f.Z * mu;
-  Hllt.matrixU().solveInPlace(dv);
-  out.vdot = a0 + dv;
-  if (r == d) {
-    // Full rank: λ = μ up to the row order (rows is then 0..d-1).
-    f.To.resize(0, r);
-    out.lambda = mu;
+  if (constraintRows(model, set) > 0) {
+    constraintKinematics<S>(model, data, set, nullptr, &f.J, &Jdotv);
   } else {
-    // T (d x r) is the identity on the selected rows; only the other rows
-    // T_o = J_o J_rᵀ (J_r J_rᵀ)⁻¹ are formed, and TᵀT = 1 + T_oᵀ T_o.
-    for (int i = 0, k = 0; i < d; ++i) {
-      if (k < r && rows[k] == i) ++k;
-      else f.others.push_back(i);
-    }
-    const std::vector<int>& others = f.others;
-    MatX<S> Jo(d - r, model.nv());
-    for (int k = 0; k < d - r; ++k) Jo.row(k) = J.row(others[k]);
-    MatX<S> JrJrT(r, r);
-    JrJrT.noalias() = Jr * Jr.transpose();
-    f.JrJrT_llt.compute(JrJrT);
-    MatX<S> JrJoT(r, d - r);
-    JrJoT.noalias() = Jr * Jo.transpose();
-    f.To = f.JrJrT_llt.solve(JrJoT).transpose();  // (d - r) x r
-    MatX<S> TtT = MatX<S>::Identity(r, r);
-    TtT.noalias() += f.To.transpose() * f.To;
-    f.TtT_llt.compute(TtT);
-    const VecX<S> sol = f.TtT_llt.solve(mu);
-    out.lambda.resize(d);
-    for (int i = 0; i < r; ++i) out.lambda(rows[i]) = sol(i);
-    for (int k = 0; k < d - r; ++k) out.lambda(others[k]) = f.To.row(k).dot(sol);
+    f.J.resize(0, model.nv());
+    Jdotv.resize(0);
   }
+  KktSolution<S> sol = solveKkt<S>(data.H, tau, -Jdotv, f);
+  ConstrainedAccel<S> out;
+  out.vdot = std::move(sol.x);
+  out.lambda = std::move(sol.force);
+  out.rank = sol.rank;
   return out;
 }
 
@@ -309,7 +197,7 @@ template <class S, class DQ, class DV, class DU>
 ConstrainedAccel<S> constrainedForwardDynamics(const Model& model, Data<S>& data, const ConstraintSet& set,
                                                const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DV>& v,
                                                const Eigen::MatrixBase<DU>& u) {
-  ConstrainedFactors<S> f;
+  KktFactors<S> f;
   return constrainedForwardDynamics(model, data, set, q, v, u, f);
 }
 

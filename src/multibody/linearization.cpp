@@ -51,12 +51,11 @@ void manifoldLinearization(const Model& model, Data<double>& data, const Constra
     J.resize(0, n);
     dJv.resize(0, n);
   }
+  // F = [J_r 0; ∂(J v)/∂q|_r J_r] on the pinned rows.
   F.setZero(2 * r, 2 * n);
-  for (int i = 0; i < r; ++i) {
-    F.row(i).head(n) = J.row(pinned.rows[i]);
-    F.row(r + i).head(n) = dJv.row(pinned.rows[i]);
-    F.row(r + i).tail(n) = J.row(pinned.rows[i]);
-  }
+  F.topLeftCorner(r, n) = J(pinned.rows, Eigen::all);
+  F.bottomLeftCorner(r, n) = dJv(pinned.rows, Eigen::all);
+  F.bottomRightCorner(r, n) = J(pinned.rows, Eigen::all);
   if (J_out) *J_out = std::move(J);
   if (dJv_dq_out) *dJv_dq_out = std::move(dJv);
 }

@@ -33,7 +33,7 @@ struct PinnedRows {
   int rank() const { return static_cast<int>(rows.size()); }
 };
 
-/// independentRows (dynamics.h) of J(q_nominal). Throws ArgumentError naming
+/// independentRows (kkt.h) of J(q_nominal). Throws ArgumentError naming
 /// 'q_nominal' for a wrong size or a non-finite entry, or if a non-empty set
 /// has rank 0 there.
 PinnedRows pinIndependentRows(const Model& model, const ConstraintSet& set, const Eigen::VectorXd& q_nominal);

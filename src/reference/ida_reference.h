@@ -22,7 +22,7 @@
 // d = 8 rows, rank 6): the r = rank J independent rows are chosen once at the
 // initial state by multibody::independentRows (pivoted Gram-Schmidt, the
 // same choice constrainedForwardDynamics and DIRCON make) with the tolerance
-// kRankTolerance of dynamics.h, and only those rows are integrated (J_r, φ_r above). The
+// kRankTolerance of multibody/kkt.h, and only those rows are integrated (J_r, φ_r above). The
 // dependent rows follow; the drift reported covers all d rows. The reported λ
 // is the least-norm force over all d rows, recomputed at each output state by
 // constrainedForwardDynamics (so it is as accurate as (q, v), not as the

@@ -205,28 +205,11 @@ HeldRows heldRows(const Model& model, const StepperMode& mode, const Eigen::Matr
 
 HeldSolution solveHeld(const Eigen::MatrixXd& H, const HeldRows& held, const Eigen::VectorXd& f,
                        const Eigen::VectorXd& b) {
-  const Eigen::LLT<Eigen::MatrixXd> Hllt(H);
+  multibody::KktSolution<double> k = multibody::solveKkt(H, held.G, held.W, f, b);
   HeldSolution s;
-  s.x = Hllt.solve(f);
-  const Eigen::Index k = held.G.rows();
-  s.force = Eigen::VectorXd::Zero(k);
-  if (k == 0) return s;
-  std::vector<int> ind;
-  s.rank = multibody::independentRows(held.G, ind);
-  const int r = s.rank;
-  Eigen::MatrixXd Gr(r, H.cols()), Wr(r, H.cols());
-  Eigen::VectorXd br(r);
-  for (int i = 0; i < r; ++i) {
-    Gr.row(i) = held.G.row(ind[i]);
-    Wr.row(i) = held.W.row(ind[i]);
-    br(i) = b(ind[i]);
-  }
-  const Eigen::MatrixXd HinvWt = Hllt.solve(Wr.transpose());  // nv x r
-  const Eigen::MatrixXd A = Gr * HinvWt;                      // r x r (SPD when W = G)
-  const Eigen::VectorXd lam_r = A.fullPivLu().solve(br - Gr * s.x);
-  s.x += HinvWt * lam_r;
-  // Least-norm held forces with the same generalized force Wᵀ Λ = W_rᵀ Λ_r.
-  s.force = held.W.transpose().completeOrthogonalDecomposition().solve(Wr.transpose() * lam_r);
+  s.x = std::move(k.x);
+  s.force = std::move(k.force);
+  s.rank = k.rank;
   return s;
 }
 
@@ -354,11 +337,8 @@ struct IdaStepper::Impl {
     VecX<S> phi;
     MatX<S> J;
     multibody::constraintKinematics<S>(model, dat, mode.set, &phi, &J, nullptr);
-    MatX<S> Jr(r, n);
-    for (int i = 0; i < r; ++i) {
-      Jr.row(i) = J.row(rows[i]);
-      F(2 * n + i) = phi(rows[i]) - phi0(rows[i]);
-    }
+    const MatX<S> Jr = J(rows, Eigen::all);
+    F.segment(2 * n, r) = phi(rows) - phi0(rows).cast<S>();
     const auto mu = y.segment(2 * n, r);
     const auto lam = y.segment(2 * n + r, r);
     F.segment(0, n) -= Jr.transpose() * mu;
@@ -401,20 +381,16 @@ struct IdaStepper::Impl {
   void projectOntoManifold(Eigen::Ref<Eigen::VectorXd> y) {
     if (r == 0) return;
     Eigen::VectorXd phi;
-    Eigen::MatrixXd J, Jr(r, n);
-    Eigen::VectorXd e(r);
+    Eigen::MatrixXd J, Jr;
     for (int pass = 0; pass < 3; ++pass) {
       multibody::forwardKinematics(model, data_d, y.segment(0, n));
       multibody::constraintKinematics<double>(model, data_d, mode.set, &phi, &J, nullptr);
-      for (int i = 0; i < r; ++i) {
-        Jr.row(i) = J.row(rows[i]);
-        e(i) = phi(rows[i]) - phi0(rows[i]);
-      }
+      Jr = J(rows, Eigen::all);
+      const Eigen::VectorXd e = phi(rows) - phi0(rows);
       if (pass == 2 || e.lpNorm<Eigen::Infinity>() == 0.0) break;
-      y.segment(0, n) -= Jr.transpose() * (Jr * Jr.transpose()).ldlt().solve(e);
+      y.segment(0, n) -= multibody::leastNormSolution(Jr, e);
     }
-    const Eigen::VectorXd Jv = Jr * y.segment(n, n);
-    y.segment(n, n) -= Jr.transpose() * (Jr * Jr.transpose()).ldlt().solve(Jv);
+    y.segment(n, n) -= multibody::leastNormSolution(Jr, Jr * y.segment(n, n));
   }
 
   /// Consistent (y, ẏ) at time t from (q, v, μ): v̇ and λ_r from the mode's
@@ -459,10 +435,8 @@ struct IdaStepper::Impl {
     if (r == 0) return;
     Eigen::MatrixXd J;
     multibody::constraintKinematics<double>(model, data_d, mode.set, nullptr, &J, nullptr);
-    Eigen::MatrixXd Jr(r, n);
-    for (int i = 0; i < r; ++i) Jr.row(i) = J.row(rows[i]);
-    const Eigen::MatrixXd T = (Jr * Jr.transpose()).ldlt().solve(Jr * J.transpose()).transpose();
-    y.segment(2 * n + r, r) = T.transpose() * acc.lambda;
+    const Eigen::MatrixXd Jr = J(rows, Eigen::all);
+    y.segment(2 * n + r, r) = multibody::leastNormSolution(Jr.transpose(), J.transpose() * acc.lambda);
     ypv.segment(0, n) += Jr.transpose() * y.segment(2 * n, r);
   }
 

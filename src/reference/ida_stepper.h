@@ -151,8 +151,8 @@ HeldRows heldRows(const multibody::Model& model, const StepperMode& mode, const 
 /// Solves the mode's saddle-point system for x and the held-row forces Λ:
 ///   H x = f + Wᵀ Λ,   G x = b
 /// on the independent rows of G (r = rank, multibody::independentRows), then
-/// Λ over all k held rows as the least-norm solution of Wᵀ Λ = Wᵀ_r Λ_r
-/// (complete orthogonal decomposition). H: nv x nv SPD.
+/// Λ over all k held rows as the least-norm solution of Wᵀ Λ = Wᵀ_r Λ_r:
+/// multibody::solveKkt (kkt.h) on the held rows. H: nv x nv SPD.
 struct HeldSolution {
   Eigen::VectorXd x;       ///< nv
   Eigen::VectorXd force;   ///< k, on the held rows
