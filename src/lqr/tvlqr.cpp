@@ -24,14 +24,8 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-struct SolverDeleter {
-  void operator()(_generic_SUNNonlinearSolver* s) const { SUNNonlinSolFree(s); }
-};
-struct CvodeDeleter {
-  void operator()(void* mem) const { CVodeFree(&mem); }
-};
-using SolverPtr = std::unique_ptr<_generic_SUNNonlinearSolver, SolverDeleter>;
-using CvodePtr = std::unique_ptr<void, CvodeDeleter>;
+using SolverPtr = sundials::NonlinearSolverPtr;
+using CvodePtr = sundials::MemoryPtr<CVodeFree>;
 using sundials::ContextPtr;
 using sundials::VectorPtr;
 using sundials::view;

@@ -255,20 +255,11 @@ Eigen::VectorXd fullForces(const Model& model, const StepperMode& mode, const He
 namespace {
 
 using sundials::ContextPtr;
+using sundials::LinearSolverPtr;
+using sundials::MatrixPtr;
 using sundials::VectorPtr;
 using sundials::view;
-struct MatrixDeleter {
-  void operator()(_generic_SUNMatrix* A) const { SUNMatDestroy(A); }
-};
-struct LinearSolverDeleter {
-  void operator()(_generic_SUNLinearSolver* LS) const { SUNLinSolFree(LS); }
-};
-struct IdaDeleter {
-  void operator()(void* mem) const { IDAFree(&mem); }
-};
-using MatrixPtr = std::unique_ptr<_generic_SUNMatrix, MatrixDeleter>;
-using LinearSolverPtr = std::unique_ptr<_generic_SUNLinearSolver, LinearSolverDeleter>;
-using IdaPtr = std::unique_ptr<void, IdaDeleter>;
+using IdaPtr = sundials::MemoryPtr<IDAFree>;
 
 std::string flagName(long flag, bool linear_solver) {
   char* name = linear_solver ? IDAGetLinReturnFlagName(flag) : IDAGetReturnFlagName(flag);
