@@ -11,12 +11,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "bench_context.h"
+#include "transcription_fixture.h"
 #include "common/cpu_time.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
@@ -48,39 +47,24 @@ namespace {
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 
-struct Fixture {
-  mb::Model model;
-  std::unique_ptr<Transcription> tr;
-  Eigen::VectorXd z;
-};
+using Fixture = dircon::bench::TranscriptionFixture;
 
 /// One stance mode, `knots` knots (20 by default), effort + acceleration
 /// costs, at a seeded random point near the home pose.
 Fixture& fixture(const std::string& robot, int knots = 20) {
-  static std::map<std::pair<std::string, int>, std::unique_ptr<Fixture>> cache;
-  auto& f = cache[{robot, knots}];
-  if (f) return *f;
-  f = std::make_unique<Fixture>();
-  f->model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/model.yaml");
-  ModeSpec mode;
-  if (robot == "biped3d") {
-    for (const auto& c : f->model.contacts)
-      if (c.name.rfind("left", 0) == 0) mode.contacts.push_back(c.name);  // left foot: 4 corners
-  } else if (robot == "planar_biped") {
-    mode.contacts = {"left_toe", "left_heel"};
-  }  // pendulum: swinging freely, no contact
-  mode.num_knots = knots;
-  mode.h = 0.03;
-  mode.q_nominal = f->model.q_home;
-  for (const auto& c : mode.contacts) mode.friction[c] = {0.8, FrictionModel::kCone, 4};
-  f->tr = std::make_unique<Transcription>(f->model, std::vector<ModeSpec>{mode}, TranscriptionOptions{});
-  f->tr->addEffortCost(Eigen::VectorXd::Ones(f->model.nu()));
-  f->tr->addAccelerationCost(1e-4);
-  std::mt19937 rng(42);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  f->z = f->tr->problem().initialGuess();
-  for (int i = 0; i < f->z.size(); ++i) f->z(i) += noise(rng);
-  return *f;
+  const auto stance = [&](const mb::Model& model, ModeSpec& mode) {
+    if (robot == "biped3d") {
+      for (const auto& c : model.contacts)
+        if (c.name.rfind("left", 0) == 0) mode.contacts.push_back(c.name);  // left foot: 4 corners
+    } else if (robot == "planar_biped") {
+      mode.contacts = {"left_toe", "left_heel"};
+    }  // pendulum: swinging freely, no contact
+    mode.num_knots = knots;
+    mode.h = 0.03;
+    mode.q_nominal = model.q_home;
+    for (const auto& c : mode.contacts) mode.friction[c] = {0.8, FrictionModel::kCone, 4};
+  };
+  return dircon::bench::transcriptionFixture(std::make_pair(robot, knots), robot, stance, {1e-4, 0.02, false});
 }
 
 void BM_ConstraintValues(benchmark::State& state, const std::string& robot) {

@@ -9,43 +9,26 @@
 #include <benchmark/benchmark.h>
 
 #include <ctime>
-#include <random>
 
 #include "../tests/dircon/swing_up.h"
 #include "dircon/hessian.h"
+#include "transcription_fixture.h"
 
 namespace {
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 
-struct Fixture {
-  mb::Model model;
-  std::unique_ptr<Transcription> tr;
-  Eigen::VectorXd z, lambda;
-};
+using Fixture = dircon::bench::TranscriptionFixture;
 
 /// A DIRCON mode of `robot` (no contacts: its loops only) with 33 knots, an
 /// effort cost and an acceleration cost, at a seeded random point and random
 /// multipliers.
 Fixture& fixture(const std::string& robot) {
-  static std::map<std::string, std::unique_ptr<Fixture>> cache;
-  auto& f = cache[robot];
-  if (f) return *f;
-  f = std::make_unique<Fixture>();
-  f->model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/model.yaml");
-  ModeSpec mode;
-  mode.num_knots = 33;
-  mode.h = 1.0 / 32;
-  f->tr = std::make_unique<Transcription>(f->model, std::vector<ModeSpec>{mode}, TranscriptionOptions{});
-  if (f->model.nu() > 0) f->tr->addEffortCost(Eigen::VectorXd::Ones(f->model.nu()));
-  f->tr->addAccelerationCost(1e-2);
-  std::mt19937 rng(42);
-  std::normal_distribution<double> noise(0.0, 0.05);
-  f->z = f->tr->problem().initialGuess();
-  for (int i = 0; i < f->z.size(); ++i) f->z(i) += noise(rng);
-  f->lambda.resize(f->tr->problem().numConstraints());
-  for (int i = 0; i < f->lambda.size(); ++i) f->lambda(i) = noise(rng);
-  return *f;
+  const auto loops_only = [](const mb::Model&, ModeSpec& mode) {
+    mode.num_knots = 33;
+    mode.h = 1.0 / 32;
+  };
+  return dircon::bench::transcriptionFixture(robot, robot, loops_only, {1e-2, 0.05, true});
 }
 
 /// One ∇²L; counters: its nonzeros and, for scale, the CPU time of one sparse
