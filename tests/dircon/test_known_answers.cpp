@@ -85,9 +85,15 @@ TEST(KnownAnswers, MinimumTimeDoubleIntegratorIsBangBang) {
   for (int k = 0; k < K; ++k) {
     const double u = T.u(0, k);
     const double t = T.t(k);
-    if (std::abs(t - 1.0) > 0.15) EXPECT_NEAR(std::abs(u), 1.0, 1e-3) << "knot " << k << " t=" << t;
-    if (t < 0.85) EXPECT_GT(u, 0.0);
-    if (t > 1.15) EXPECT_LT(u, 0.0);
+    if (std::abs(t - 1.0) > 0.15) {
+      EXPECT_NEAR(std::abs(u), 1.0, 1e-3) << "knot " << k << " t=" << t;
+    }
+    if (t < 0.85) {
+      EXPECT_GT(u, 0.0);
+    }
+    if (t > 1.15) {
+      EXPECT_LT(u, 0.0);
+    }
     if (k > 0 && (u > 0) != (T.u(0, k - 1) > 0)) ++switches;
   }
   EXPECT_EQ(switches, 1);

@@ -179,14 +179,18 @@ TEST(ManifoldCheck, SwingUpsFromALineAndFromAJumpPassTheCheck) {
   const SwingUp be = swingUp(model, true, 20, Method::kBackwardEuler);
   std::cout << "backward Euler: " << toString(be.solve.status) << ", cost " << be.solve.cost << ", "
             << be.check.summary() << "\n";
-  if (isSuccess(be.solve.status)) EXPECT_LE(be.check.colloc_residual, be.check.colloc_bound);
+  if (isSuccess(be.solve.status)) {
+    EXPECT_LE(be.check.colloc_residual, be.check.colloc_bound);
+  }
   // Seeded with the jump itself, both transcriptions leave it for a real swing-up.
   const SwingUp line = swingUp(model, true, 20, Method::kDircon);
   for (Method method : {Method::kBackwardEuler, Method::kDircon}) {
     const SwingUp jump = swingUp(model, true, 20, method, 10);
     std::cout << toString(method) << " from the jump guess: " << toString(jump.solve.status) << ", cost "
               << jump.solve.cost << " (" << jump.solve.iterations << " it), " << jump.check.summary() << "\n";
-    if (isSuccess(jump.solve.status)) EXPECT_LE(jump.check.colloc_residual, jump.check.colloc_bound);
+    if (isSuccess(jump.solve.status)) {
+      EXPECT_LE(jump.check.colloc_residual, jump.check.colloc_bound);
+    }
     if (method == Method::kDircon) {
       ASSERT_TRUE(isSuccess(jump.solve.status)) << jump.solve.message;
       EXPECT_NEAR(jump.solve.cost, line.solve.cost, 1e-6 * line.solve.cost);
