@@ -117,24 +117,22 @@ struct JumpLinearization {
 /// after an inelastic impact that makes every row of `set` hold. Needs no
 /// forwardKinematics; overwrites `data`. v unchanged for an empty set.
 ///
-/// The triangular solves take n x 1 matrices, not vectors: Eigen's
-/// vector triangular solve skips an entry whose value is exactly 0
-/// (numext::not_equal_strict), which for an autodiff scalar drops its
-/// derivative (e.g. at a vertical leg, J_r v has a zero entry whose
-/// q-derivative is not zero); the matrix path has no such shortcut.
+/// The vector solves go through multibody::solveVector (kkt.h), which keeps
+/// the derivative of an entry whose value is exactly 0 (e.g. at a vertical
+/// leg, J_r v has a zero entry whose q-derivative is not zero).
 template <class S>
 multibody::VecX<S> impactVelocity(const multibody::Model& model, multibody::Data<S>& data,
                                   const multibody::ConstraintSet& set, const multibody::VecX<S>& q,
                                   const multibody::VecX<S>& v) {
-  multibody::ConstrainedFactors<S> f;
+  multibody::KktFactors<S> f;
   const multibody::VecX<S> u = multibody::VecX<S>::Zero(model.nu());
   multibody::constrainedForwardDynamics(model, data, set, q, v, u, f);
   if (f.Jr.rows() == 0) return v;
-  const multibody::MatX<S> Jv = f.Jr * v;
-  const multibody::MatX<S> mu = f.ZtZ_llt.solve(Jv);  // (J_r H⁻¹ J_rᵀ)⁻¹ J_r v (r x 1)
-  multibody::MatX<S> w = f.Z * mu;                      // L⁻¹ J_rᵀ μ
-  f.H_llt.matrixU().solveInPlace(w);                    // H⁻¹ J_rᵀ μ
-  return v - w.col(0);
+  const multibody::VecX<S> Jv = f.Jr * v;
+  const multibody::VecX<S> mu = multibody::solveVector(f.ZtZ_llt, Jv);  // (J_r H⁻¹ J_rᵀ)⁻¹ J_r v (r)
+  multibody::VecX<S> w = f.Z * mu;                                        // L⁻¹ J_rᵀ μ
+  multibody::solveVectorInPlace(f.H_llt.matrixU(), w);                    // H⁻¹ J_rᵀ μ
+  return v - w;
 }
 
 /// Linearises the transition into mode `to` (1 ≤ to < numModes) of `plan`.

@@ -11,6 +11,7 @@
 // identity on the chosen rows.
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -22,6 +23,35 @@
 #include "multibody/spatial.h"
 
 namespace dircon::multibody {
+
+/// b ← M⁻¹ b for a vector b, with M an LLT factorisation or a triangular view
+/// of a matrix of scalar S. The solve runs on b as an n x 1 matrix (Eigen's
+/// dynamic-column path), not as a vector: Eigen's vector triangular solve
+/// (TriangularSolverVector.h) skips an entry whose value is exactly 0
+/// (numext::not_equal_strict), which for the autodiff scalar drops that
+/// entry's derivative: e.g. at rest the floating-base x row of H v̇ = B u − C
+/// is exactly 0 while its derivatives are not. Every vector solve of the
+/// templated dynamics goes through here; double takes Eigen's vector path unchanged.
+template <class Solver, class Derived>
+void solveVectorInPlace(const Solver& M, Eigen::MatrixBase<Derived>& b) {
+  static_assert(Derived::ColsAtCompileTime == 1, "solveVectorInPlace: b must be a vector");
+  using S = typename Derived::Scalar;
+  if constexpr (std::is_same_v<S, double>) {
+    M.solveInPlace(b);
+  } else {
+    MatX<S> B = b;  // n x 1, dynamic columns
+    M.solveInPlace(B);
+    b = B.col(0);
+  }
+}
+
+/// x = M⁻¹ b for a vector b (see solveVectorInPlace).
+template <class Solver, class Derived>
+VecX<typename Derived::Scalar> solveVector(const Solver& M, const Eigen::MatrixBase<Derived>& b) {
+  VecX<typename Derived::Scalar> x = b;
+  solveVectorInPlace(M, x);
+  return x;
+}
 
 /// Relative tolerance used to decide the rank of J.
 constexpr double kRankTolerance = 1e-9;
@@ -109,7 +139,8 @@ typename Derived::PlainObject leastNormForce(const KktFactors<S>& fac, const Eig
   checkSize("leastNormForce", "mu (rows)", mu.rows(), r);
   typename Derived::PlainObject M = mu;
   if (r == d) return M;
-  fac.TtT_llt.solveInPlace(M);
+  if constexpr (Derived::ColsAtCompileTime == 1) solveVectorInPlace(fac.TtT_llt, M);
+  else fac.TtT_llt.solveInPlace(M);
   typename Derived::PlainObject out(d, mu.cols());
   for (int i = 0; i < r; ++i) out.row(fac.rows[i]) = M.row(i);
   for (int k = 0; k < d - r; ++k) out.row(fac.others[k]).noalias() = fac.To.row(k) * M;
@@ -156,7 +187,7 @@ KktSolution<S> solveKkt(const MatX<S>& H, const VecX<S>& f, const VecX<S>& b, Kk
     fac.Jr.resize(0, nv);
     fac.Z.resize(nv, 0);
     fac.To.resize(0, 0);
-    out.x = Hllt.solve(f);
+    out.x = solveVector(Hllt, f);
     out.force.resize(0);
     return out;
   }
@@ -167,7 +198,7 @@ KktSolution<S> solveKkt(const MatX<S>& H, const VecX<S>& f, const VecX<S>& b, Kk
   out.rank = r;
   fac.Jr = J(rows, Eigen::all);
   const MatX<S>& Jr = fac.Jr;
-  const VecX<S> a0 = Hllt.solve(f);
+  const VecX<S> a0 = solveVector(Hllt, f);
   // J_r H⁻¹ J_rᵀ = ZᵀZ (r x r, SPD) and H⁻¹ J_rᵀ μ = L⁻ᵀ (Z μ).
   fac.Z = Jr.transpose();
   Hllt.matrixL().solveInPlace(fac.Z);
@@ -176,9 +207,9 @@ KktSolution<S> solveKkt(const MatX<S>& H, const VecX<S>& f, const VecX<S>& b, Kk
   fac.ZtZ_llt.compute(Lambda_inv);
   VecX<S> rhs = b(rows);
   rhs.noalias() -= Jr * a0;
-  const VecX<S> mu = fac.ZtZ_llt.solve(rhs);
+  const VecX<S> mu = solveVector(fac.ZtZ_llt, rhs);
   VecX<S> dx = fac.Z * mu;
-  Hllt.matrixU().solveInPlace(dx);
+  solveVectorInPlace(Hllt.matrixU(), dx);
   out.x = a0 + dx;
   if (r == d) {
     // Full rank: λ = μ up to the row order (rows is then 0..d-1).

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "multibody/scalar.h"
+
 namespace dircon::multibody::testing {
 
 /// Default relative step: h_j = kFdStep · max(1, |z_j|). The central
@@ -28,6 +30,28 @@ Eigen::MatrixXd centralDifference(const G& g, const Eigen::VectorXd& z, double r
     zp(j) += h;
     zm(j) -= h;
     D.col(j) = (g(zp) - g(zm)) / (2.0 * h);
+  }
+  return D;
+}
+
+/// ∂g/∂z by forward-mode autodiff (multibody::AD), kMaxDirections columns
+/// per pass. g: a generic callable taking and returning an Eigen vector of
+/// the scalar it is called with.
+template <class G>
+Eigen::MatrixXd autodiffJacobian(const G& g, const Eigen::VectorXd& z) {
+  using AD = dircon::multibody::AD;
+  constexpr int w = dircon::multibody::kMaxDirections;
+  Eigen::MatrixXd D;
+  for (Eigen::Index j0 = 0; j0 < z.size(); j0 += w) {
+    Eigen::Matrix<AD, Eigen::Dynamic, 1> za(z.size());
+    for (Eigen::Index i = 0; i < z.size(); ++i) {
+      za(i) = AD(z(i), dircon::multibody::ADDerivatives::Zero());
+      if (i >= j0 && i < j0 + w) za(i).derivatives()(i - j0) = 1.0;
+    }
+    const Eigen::Matrix<AD, Eigen::Dynamic, 1> ga = g(za);
+    if (j0 == 0) D.resize(ga.size(), z.size());
+    for (Eigen::Index i = 0; i < ga.size(); ++i)
+      for (Eigen::Index j = j0; j < std::min<Eigen::Index>(z.size(), j0 + w); ++j) D(i, j) = ga(i).derivatives()(j - j0);
   }
   return D;
 }

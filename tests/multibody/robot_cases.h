@@ -46,4 +46,30 @@ void forEveryCase(const Body& body) {
   }
 }
 
+/// Calls body(model, named_set, state) for every robot and set at rest: the
+/// home pose (projected onto the loops), v = 0, u = 0, λ = 0. Such states
+/// have entries that are exactly 0 (the floating-base x row of B u − C, a
+/// vertical link's gravity torque) while their derivatives are not, which
+/// catches autodiff shortcuts keyed on values (e.g. Eigen's vector triangular
+/// solve skipping a zero right-hand side entry).
+template <class Body>
+void forEveryRestCase(const Body& body) {
+  const auto files = robotModelFiles();
+  ASSERT_FALSE(files.empty()) << "no robots found under " << DIRCON_ROBOTS_DIR;
+  for (const auto& file : files) {
+    const Model model = loadModel(file);
+    Data<double> data(model);
+    SampleState s;
+    s.q = model.q_home;
+    projectOntoLoops(model, data, s.q);
+    s.v = Eigen::VectorXd::Zero(model.nv());
+    s.u = Eigen::VectorXd::Zero(model.nu());
+    for (const auto& ns : contactSets(model)) {
+      SCOPED_TRACE(robotName(file) + "/" + ns.label + " at rest");
+      s.lambda = Eigen::VectorXd::Zero(constraintRows(model, ns.set));
+      body(model, ns, s);
+    }
+  }
+}
+
 }  // namespace dircon::multibody::testing

@@ -7,6 +7,7 @@
 
 #include <iostream>
 #include <map>
+#include <type_traits>
 
 #include "derivative_check.h"
 #include "multibody/derivatives.h"
@@ -72,6 +73,33 @@ TEST(Derivatives, ConstrainedDynamicsMatchesFiniteDifferences) {
     EXPECT_TRUE(matricesAgree("dlambda/dq", out.dlambda_dq, D.block(n, 0, dl, n)));
     EXPECT_TRUE(matricesAgree("dlambda/dv", out.dlambda_dv, D.block(n, n, dl, n)));
     EXPECT_TRUE(matricesAgree("dlambda/du", out.dlambda_du, D.block(n, 2 * n, dl, m)));
+  });
+}
+
+// Autodiff straight through the templated dynamics (as the dircon terms'
+// eval<AD>, the IDA stepper's autodiff Jacobian and the jump linearisation
+// use it) at rest, where values are exactly 0 but derivatives are not:
+// before multibody::solveVector, Eigen's vector triangular solve skipped
+// such entries and dropped their derivatives (acrobot at rest: dv̇/dq off
+// by the mass matrix).
+TEST(Derivatives, AutodiffThroughTheDynamicsAtRestMatchesFiniteDifferences) {
+  forEveryRestCase([](const Model& model, const NamedSet& ns, const SampleState& s) {
+    const int n = model.nv(), m = model.nu(), d = static_cast<int>(s.lambda.size());
+    Eigen::VectorXd z(2 * n + m + d);
+    z << s.q, s.v, s.u, s.lambda;
+    const auto fd = [&](const auto& zz) {  // [v̇ (eq. 2, given λ); v̇, λ (eq. 5 solved)]
+      using S = typename std::decay_t<decltype(zz)>::Scalar;
+      Data<S> data(model);
+      const VecX<S> q = zz.head(n), v = zz.segment(n, n), u = zz.segment(2 * n, m), lam = zz.tail(d);
+      const VecX<S> a = forwardDynamics(model, data, ns.set, q, v, u, lam);
+      const auto c = constrainedForwardDynamics(model, data, ns.set, q, v, u);
+      VecX<S> y(2 * n + c.lambda.size());
+      y << a, c.vdot, c.lambda;
+      return y;
+    };
+    const Eigen::MatrixXd A = autodiffJacobian(fd, z);
+    const Eigen::MatrixXd D = centralDifference([&](const Eigen::VectorXd& zz) { return Eigen::VectorXd(fd(zz)); }, z);
+    EXPECT_TRUE(matricesAgree("d[vdot, vdot_c, lambda_c]/d[q, v, u, lambda] by autodiff", A, D));
   });
 }
 
