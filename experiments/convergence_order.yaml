@@ -2,6 +2,7 @@
 # (paper §III-A, Theorem 1, eq. 10). Forward prediction: x0 on the manifold
 # and the input signal are fixed; each transcription solves for the rest.
 #   dircon run experiments/convergence_order.yaml --tier quick
+# hybrid_systems: the order before and after an impact at a known time.
 experiment: convergence_order
 description: DIRCON vs naive Hermite-Simpson, backward Euler and Baumgarte HS, error vs h
 seed: 1
@@ -9,9 +10,9 @@ params:
   methods: [dircon, naive_hs, backward_euler, baumgarte_hs]
   N: [8, 16, 32, 64, 128, 256]
   input_segments: 8          # the input is a first-order hold on 8 segments, shared by every N
-  error_floor: 1.0e-10       # above the reference's measured accuracy
+  error_floor_factor: 10.0    # errors below 10 x the reference's tolerance-refinement bound are not fitted
   baumgarte_rate: 10.0
-  reference: {rtol: 1.0e-12, check_rtol: 1.0e-10, stop_at_outputs: false}
+  reference: {rtol: 1.0e-12, check_rtol: 1.0e-13, stop_at_outputs: false}
   # Forward prediction is a feasibility problem: Ipopt's "acceptable" level is
   # taken when the constraints hold to constr_viol_tol (status kept in the CSV).
   solver: {tol: 1.0e-10, constr_viol_tol: 1.0e-10, max_iter: 300, max_cpu_time: 300.0, accept_acceptable: true}
@@ -25,6 +26,18 @@ params:
       input_amplitude: 5.0
       velocity_scale: 0.1
     - {robot: acrobot, contacts: [], horizon: 1.0, input_amplitude: 1.0, velocity_scale: 1.0}
+  # Across an impact at a known time (src/experiment/convergence_hybrid.h):
+  # flight, the foot lands on z = 0 at flight_time (inelastic impact, eq. 16),
+  # then stance on the foot; N segments per mode.
+  hybrid_systems:
+    - name: box_landing
+      robot: box_with_leg
+      landing_contact: foot
+      flight_time: 0.3
+      stance_time: 0.3
+      height_coordinate: base_z   # left free in x0 so that the foot lands at flight_time
+      input_amplitude: 2.0
+      velocity_scale: 0.5
 tiers:
   quick:
     N: [8, 16, 32, 64]

@@ -19,7 +19,7 @@ A link belongs to the body of the nearest articulated joint above it, so e.g.
 uglut/lglut (above the hip pitch joint, moved only by the locked hip yaw/roll)
 ride on the pelvis of the planar robots, and ltorso (below back_bky) too.
 
-The classic toy systems (acrobot, four_bar, pendulum_maximal) are defined
+The classic toy systems (acrobot, four_bar, pendulum_maximal, box_with_leg) are defined
 directly by their textbook parameters.
 
 Every body frame of a generated URDF is parallel to the world frame in the
@@ -610,7 +610,26 @@ def pendulum_maximal():
     return r
 
 
-ROBOTS = [planar_biped, planar_climber, biped3d, acrobot, four_bar, pendulum_maximal]
+def box_with_leg():
+    # The box with a leg of tests/dircon/test_systems.h (its hybrid tests), as a
+    # robot for the experiments: the hybrid convergence-order system (flight,
+    # then landing on the foot at a known time).
+    r = Robot("box_with_leg", "A 5 kg box (0.6 x 0.4 m) on a planar floating base with one actuated 1 kg leg "
+              "(0.5 m, hip about y); contacts at the foot and the box's two lower corners. Home: standing on "
+              "the foot, leg vertical under the box, foot at z = 0.")
+    r.floating_base, r.planar = "planar", True
+    r.add_link("box", MassProps(5.0, [0.0] * 3, inertia(0.2, 0.25, 0.2)))
+    r.add_link("leg", MassProps(1.0, [0.0, 0.0, -0.25], inertia(0.03, 0.03, 0.01)))
+    r.add_joint(Joint("hip", "revolute", "box", "leg", [0.0] * 3, "y", -2.0, 2.0, 50.0))
+    r.actuated = ["hip"]
+    r.contacts = [("foot", "leg", [0.0, 0.0, -0.5]), ("corner_front", "box", [0.3, 0.0, -0.2]),
+                  ("corner_back", "box", [-0.3, 0.0, -0.2])]
+    r.home = {"base_z": 0.5}
+    r.mass_note = "box 5 kg + leg 1 kg"
+    return r
+
+
+ROBOTS = [planar_biped, planar_climber, biped3d, acrobot, four_bar, pendulum_maximal, box_with_leg]
 
 
 # ------------------------------------------------------------ writers

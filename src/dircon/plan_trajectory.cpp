@@ -42,7 +42,8 @@ trajectory::Trajectory planTrajectory(const Transcription& tr, const Eigen::Vect
                           trajectory::CubicHermiteSpline(times, X, Xdot),
                           trajectory::FirstOrderHold(T.t.array() + t0, T.u),
                           trajectory::FirstOrderHold(times, Lam),
-                          T.t.array() + t0};
+                          T.t.array() + t0,
+                          j > 0 ? tr.impulse(j - 1, z) : Eigen::VectorXd()};
     modes.push_back(std::move(mode));
     t0 += T.t(K - 1);
   }

@@ -15,6 +15,8 @@ namespace dircon::transcription {
 ///   input: first-order hold through u_k;
 ///   force: λ_k at the knots and the collocation-point force λ̄_k where the
 ///     method has one (DIRCON, naive and Baumgarte HS), linear between.
+///   impulse: Λ of the jump into mode j (Transcription::impulse), empty
+///     without an impact.
 /// Mode 0 starts at t = 0 and mode j at the end of mode j − 1.
 trajectory::Trajectory planTrajectory(const Transcription& tr, const Eigen::VectorXd& z);
 

@@ -1,9 +1,13 @@
 #pragma once
 // Small numerical helpers of the convergence-order experiment.
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
+
+#include "common/random.h"
 
 namespace dircon::experiment {
 
@@ -48,6 +52,13 @@ inline PowerFit fitPowerLaw(const std::vector<double>& h, const std::vector<doub
     f.stderr_order = std::sqrt(rss / (n - 2) / sxx);
   }
   return f;
+}
+
+/// The seed of one system's random stream, from the run's seed and the
+/// system's label (a fixed hash, so it replays everywhere): adding or editing
+/// one system does not change the others.
+inline std::uint64_t systemSeed(std::uint64_t run_seed, const std::string& label) {
+  return run_seed * 1000003ULL + fnv1a64(label) % 1000003ULL;
 }
 
 /// The least-norm force with the same generalized force Jᵀλ (λ is not unique

@@ -12,6 +12,7 @@
 #include "common/random.h"
 #include "dircon/forward_prediction.h"
 #include "experiment/convergence_analysis.h"
+#include "experiment/convergence_hybrid.h"
 #include "experiment/memory_budget.h"
 #include "experiment/registry.h"
 #include "multibody/dynamics.h"
@@ -33,13 +34,17 @@ const Schema kSchema = {
         .nonEmpty()
         .distinct(),
     ParamSpec("input_segments", ParamType::kInt, "segments of the first-order-hold input signal").positive(),
-    ParamSpec("error_floor", ParamType::kDouble,
-              "errors below max(this, 10 x the reference's estimated accuracy) are left out of the order fits")
+    ParamSpec("error_floor_factor", ParamType::kDouble,
+              "errors below this x |x_ref(rtol) - x_ref(check_rtol)| (the tolerance-refinement bound of the "
+              "reference's own error) are left out of the order fits")
         .positive(),
     ParamSpec("baumgarte_rate", ParamType::kDouble, "a in α + 2aψ + a²φ for baumgarte_hs").positive(),
     ParamSpec("reference", ParamType::kMap, "IDA reference")
         .withFields({ParamSpec("rtol", ParamType::kDouble).positive(),
-                     ParamSpec("check_rtol", ParamType::kDouble, "looser run for tolerance refinement").positive(),
+                     ParamSpec("check_rtol", ParamType::kDouble,
+                               "second run for tolerance refinement (rtol / 10: the difference bounds the "
+                               "reference's error)")
+                         .positive(),
                      ParamSpec("stop_at_outputs", ParamType::kBool,
                                "stop IDA at every output time (else interpolate; it always stops at input knots)")}),
     ParamSpec("solver", ParamType::kMap, "Ipopt options")
@@ -67,6 +72,7 @@ const Schema kSchema = {
                      ParamSpec("input_amplitude", ParamType::kDouble, "std. dev. of the random input").nonNegative(),
                      ParamSpec("velocity_scale", ParamType::kDouble, "scale of the random v0 in null(J)")
                          .nonNegative()}),
+    hybridSystemsParam(),
 };
 
 // The table, declared once: CSV header, convergence.schema.json and the
@@ -94,6 +100,7 @@ const std::vector<TableSpec> kTables = {
       {"check_colloc_bound", "m|rad", "manifold check: its bound, 1e-6 + 100 x the median eq.-(10) prediction"},
       {"check_gamma_velocity_ratio", "1", "manifold check: max |J(q_k)^T gamma_k| / max |v_k| (DIRCON)"}},
      "one forward prediction: one system, one method, one N"},
+    hybridTable(),
 };
 
 struct System {
@@ -279,7 +286,7 @@ void run(const Config& cfg, RunContext& ctx) {
                   std::to_string(Ns[i]) + " is not a multiple of input_segments = " + std::to_string(segs));
     Nmax = std::max(Nmax, Ns[i]);
   }
-  const double floor = cfg.getDouble("error_floor", Sign::kPositive);
+  const double floor_factor = cfg.getDouble("error_floor_factor", Sign::kPositive);
   const Config rc = cfg.child("reference");
   reference::IdaOptions ida;
   ida.rtol = rc.getDouble("rtol", Sign::kPositive);
@@ -307,11 +314,21 @@ void run(const Config& cfg, RunContext& ctx) {
   std::vector<System> systems;
   for (const Config& sys_cfg : cfg.children("systems")) {
     const std::string label = sys_cfg.has("name") ? sys_cfg.getString("name") : sys_cfg.robotName(sys_cfg.getRobot("robot"));
-    const std::uint64_t sys_seed = ctx.seed() * 1000003ULL + fnv1a64(label) % 1000003ULL;
+    const std::uint64_t sys_seed = systemSeed(ctx.seed(), label);
     std::mt19937_64 rng(sys_seed);
     ctx.log() << "system seed " << sys_seed << "\n";
     systems.push_back(makeSystem(sys_cfg, cfg, sweep, rng, ctx.log()));
   }
+  HybridSweep hybrid;
+  hybrid.methods = methods;
+  hybrid.Ns = Ns;
+  hybrid.input_segments = segs;
+  hybrid.ida = ida;
+  hybrid.ida_check = ida_check;
+  hybrid.floor_factor = floor_factor;
+  hybrid.fpo = fpo;
+  hybrid.accept_acceptable = accept_acceptable;
+  const std::vector<HybridSystem> hybrid_systems = makeHybridSystems(cfg, ctx, hybrid);
   for (const System& s : systems) {
     const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
     const reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida);
@@ -326,9 +343,12 @@ void run(const Config& cfg, RunContext& ctx) {
     }
     const double ref_acc = (ref.x - chk.x).cwiseAbs().maxCoeff();
     ctx.metric(s.name + ".reference.tolerance_refinement", ref_acc);
-    // The reference's own error, estimated from the refinement assuming it
-    // scales with rtol; errors within 10x of it are not fitted.
-    const double sys_floor = std::max(floor, 10.0 * ref_acc * ida.rtol / ida_check.rtol);
+    // Tolerance refinement: with check_rtol = rtol / 10 the difference of
+    // the two runs bounds the error of the rtol run (its error is about
+    // 10/9 of the difference if the error scales with rtol). Errors within
+    // error_floor_factor of that bound measure the reference, not the
+    // method, and are not fitted.
+    const double sys_floor = floor_factor * ref_acc;
     ctx.metric(s.name + ".reference.error_floor", sys_floor);
     ctx.log() << s.name << ": IDA " << ref.steps << " steps, |x(rtol " << ida_check.rtol << ") - x(rtol " << ida.rtol
               << ")| = " << ref_acc << ", drift phi " << ref.max_phi_drift << " psi " << ref.max_Jv_drift << "\n";
@@ -346,13 +366,7 @@ void run(const Config& cfg, RunContext& ctx) {
         for (int k = 0; k <= N; ++k) U.col(k) = s.input->value(s.T * k / N);
         const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
         const double h = s.T / N;
-        // An "acceptable" solve counts only if it is also feasible to within
-        // 10 constr_viol_tol (the defect rows are O(x/h), so round-off alone
-        // reaches ~1e-12 |x|/h).
-        const bool ok = tr::isSuccess(fp.solve.status) ||
-                        (accept_acceptable && fp.solve.status == tr::SolverStatus::kSolvedToAcceptableLevel &&
-                         fp.solve.max_violation <= 10.0 * fpo.ipopt.constr_viol_tol);
-        if (!ok) {
+        if (!acceptedSolve(fp.solve, fpo, accept_acceptable)) {
           ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
           table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
                         NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, tr::toString(fp.solve.status),
@@ -401,7 +415,9 @@ void run(const Config& cfg, RunContext& ctx) {
         const PowerFit ff = fitPowerLaw(hs, ferrs, sys_floor);
         if (ff.points >= 2) ctx.metric(key + ".force_order", ff.order);
         if (method != tr::Method::kBackwardEuler) {
-          const PowerFit pf = fitPowerLaw(hs, phics, floor);  // from the plan alone, not the reference
+          // From the plan alone, not the reference: φ holds at the knots to
+          // constr_viol_tol, so smaller φ(q_c) are not resolved.
+          const PowerFit pf = fitPowerLaw(hs, phics, fpo.ipopt.constr_viol_tol);
           if (pf.points >= 2) ctx.metric(key + ".phi_colloc_order", pf.order);
         }
         if (method == tr::Method::kDircon && std::isfinite(last_phi_c_h4)) {
@@ -416,6 +432,7 @@ void run(const Config& cfg, RunContext& ctx) {
       }
     }
   }
+  runHybridSystems(hybrid_systems, ctx, hybrid);  // across an impact (convergence_hybrid.h)
 }
 
 }  // namespace

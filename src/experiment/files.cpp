@@ -183,44 +183,4 @@ void writeTextFileAtomic(const fs::path& path, const std::string& text) {
   }
 }
 
-std::string readTextFile(const fs::path& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open " + what);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-nlohmann::json readJsonFile(const fs::path& path, const std::string& what) {
-  const std::string text = readTextFile(path, what);
-  using nlohmann::json;
-  // The keys seen in each open object (innermost last) and the key path.
-  std::vector<std::set<std::string>> seen;
-  std::vector<std::string> keys;
-  const auto where = [&](const std::string& last) {
-    std::string p;  // the enclosing objects' keys (the innermost entry is the current object's)
-    for (size_t i = 0; i + 1 < keys.size(); ++i) p += keys[i] + ".";
-    return p + last;
-  };
-  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start: seen.emplace_back(); keys.emplace_back(); break;
-      case json::parse_event_t::object_end: seen.pop_back(); keys.pop_back(); break;
-      case json::parse_event_t::key: {
-        const std::string k = parsed.get<std::string>();
-        if (!seen.back().insert(k).second) throw InputError(path.string() + ": " + where(k) + ": duplicate key");
-        keys.back() = k;
-        break;
-      }
-      default: break;
-    }
-    return true;
-  };
-  try {
-    return json::parse(text, check);
-  } catch (const json::parse_error& e) {
-    throw InputError(path.string() + ": malformed JSON: " + e.what());
-  }
-}
-
 }  // namespace dircon::experiment

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/json_file.h"
+
 namespace dircon::experiment {
 
 /// A hidden temporary directory <parent>/.<name>.tmp-<pid>-<n> next to the
@@ -51,11 +53,10 @@ std::vector<std::filesystem::path> sweepStaleStagingDirs(const std::filesystem::
 void writeTextFile(const std::filesystem::path& path, const std::string& text);
 /// Writes to a temporary file next to `path`, then renames over it.
 void writeTextFileAtomic(const std::filesystem::path& path, const std::string& text);
-/// InputError "<path>: cannot open <what>" if unreadable.
-std::string readTextFile(const std::filesystem::path& path, const std::string& what);
-/// InputError "<path>: malformed JSON: ..." on a parse error, and
-/// "<path>: <key path>: duplicate key" for an object key given twice
-/// (nlohmann would silently keep the last).
-nlohmann::json readJsonFile(const std::filesystem::path& path, const std::string& what);
+/// readTextFile (InputError "<path>: cannot open <what>") and readJsonFile
+/// (also "<path>: malformed JSON: ..." and "<path>: <key path>: duplicate
+/// key"), shared with the trajectory files: common/json_file.h.
+using dircon::readJsonFile;
+using dircon::readTextFile;
 
 }  // namespace dircon::experiment

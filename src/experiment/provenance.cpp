@@ -3,8 +3,6 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
-#include <openssl/evp.h>
-
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -14,9 +12,9 @@
 #include <thread>
 
 #include <Eigen/Core>
-#include <yaml-cpp/yaml.h>
 
 #include "experiment/files.h"
+#include "trajectory/model_hash.h"
 #if __has_include(<coin/IpoptConfig.h>)
 #include <coin/IpoptConfig.h>
 #endif
@@ -100,35 +98,12 @@ nlohmann::json fileGitState(const std::string& file) {
   return {{"repository", top}, {"tracked", true}, {"unmodified", clean}};
 }
 
-std::string sha256Hex(const std::string& bytes) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int n = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), digest, &n, EVP_sha256(), nullptr) != 1)
-    throw std::runtime_error("sha256Hex: OpenSSL EVP_Digest failed");
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (unsigned int i = 0; i < n; ++i) out += {hex[digest[i] >> 4], hex[digest[i] & 15]};
-  return out;
-}
-
 nlohmann::json robotProvenance(const ResolvedRobot& robot) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> names = {"model.yaml"};
-  try {
-    const YAML::Node model = YAML::LoadFile(robot.model_file);
-    if (model.IsMap() && model["urdf"] && model["urdf"].IsScalar()) names.push_back(model["urdf"].Scalar());
-  } catch (const YAML::Exception&) {
-    // The loader reports a malformed model file; hash what there is.
-  }
+  // robot.model_file is <dir>/model.yaml (Config::robotModelFile).
+  const trajectory::ModelFileHash hash = trajectory::hashModelFiles(robot.model_file);
   nlohmann::json files = nlohmann::json::object();
-  std::string all;
-  for (const auto& name : names) {
-    const fs::path p = fs::path(name).is_absolute() ? fs::path(name) : fs::path(robot.dir) / name;
-    const std::string text = readTextFile(p, "a robot file");
-    files[name] = sha256Hex(text);
-    all += name + '\0' + text + '\0';
-  }
-  return {{"path", robot.dir}, {"model_sha256", sha256Hex(all)}, {"files", files}};
+  for (const auto& [name, sha] : hash.files) files[name] = sha;
+  return {{"path", robot.dir}, {"model_sha256", hash.sha256}, {"files", files}};
 }
 
 std::vector<std::string> modifiedTreeReasons(const nlohmann::json& p) {

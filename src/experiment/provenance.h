@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/sha256.h"
 #include "experiment/config.h"
 
 namespace dircon::experiment {
@@ -38,8 +39,8 @@ nlohmann::json buildCommit();
 /// bool or null} of one file: whether git tracks it and it has no
 /// uncommitted changes (staged or not).
 nlohmann::json fileGitState(const std::string& file);
-/// Lower-case hexadecimal SHA-256 of `bytes`.
-std::string sha256Hex(const std::string& bytes);
+/// Lower-case hexadecimal SHA-256 of `bytes` (common/sha256.h).
+using dircon::sha256Hex;
 /// {"path", "model_sha256", "files": {name: sha256}} of a robot: the hash
 /// covers model.yaml and the URDF it names (file names and contents).
 nlohmann::json robotProvenance(const ResolvedRobot& robot);

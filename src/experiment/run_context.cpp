@@ -1,5 +1,6 @@
 #include "experiment/run_context.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "trajectory/trajectory_file.h"
 
 namespace dircon::experiment {
 
@@ -184,6 +186,16 @@ std::filesystem::path RunContext::filePath(const std::string& file_name) const {
                         (file_name.size() > 12 && file_name.compare(file_name.size() - 12, 12, ".schema.json") == 0);
   if (reserved) throw ArgumentError("filePath('" + file_name + "'): reserved for the runner (use table() for CSV)");
   return work_dir_ / file_name;
+}
+
+std::filesystem::path RunContext::saveTrajectory(const std::string& name, const trajectory::Trajectory& plan,
+                                                 const std::string& model_file) {
+  if (std::find(trajectories_.begin(), trajectories_.end(), name) != trajectories_.end())
+    throw ArgumentError("saveTrajectory('" + name + "'): saved before");
+  const std::filesystem::path path = filePath(name + ".trajectory.json");
+  trajectory::saveTrajectory(path, plan, model_file);
+  trajectories_.push_back(name);
+  return path;
 }
 
 }  // namespace dircon::experiment

@@ -14,6 +14,10 @@
 #include <type_traits>
 #include <vector>
 
+namespace dircon::trajectory {
+class Trajectory;
+}
+
 namespace dircon::experiment {
 
 /// One CSV cell: a number or a string. Integers are written exactly,
@@ -121,6 +125,15 @@ class RunContext {
   Table& table(const std::string& name);
   /// Path for an extra output file inside the results directory.
   std::filesystem::path filePath(const std::string& file_name) const;
+  /// Writes `plan` beside the metrics as the trajectory file
+  /// <results>/<name>.trajectory.json (format: src/trajectory/README.md),
+  /// tagged with the robot of `model_file` (Config::robotModelFile) and its
+  /// model hash; returns its path. ArgumentError for a name that is not a
+  /// plain file stem or was saved before, or a plan of another robot.
+  std::filesystem::path saveTrajectory(const std::string& name, const trajectory::Trajectory& plan,
+                                       const std::string& model_file);
+  /// The names saved by saveTrajectory, in order.
+  const std::vector<std::string>& trajectories() const { return trajectories_; }
 
   const std::map<std::string, double>& metrics() const { return metrics_; }
   const std::vector<Failure>& failures() const { return failures_; }
@@ -140,6 +153,7 @@ class RunContext {
   std::vector<Failure> failures_;
   std::vector<TableSpec> declared_;
   std::vector<std::unique_ptr<Table>> tables_;
+  std::vector<std::string> trajectories_;
 };
 
 /// True if `name` is a valid metric / sub-run name (non-empty; letters,

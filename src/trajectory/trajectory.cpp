@@ -45,6 +45,7 @@ Trajectory::Trajectory(std::string robot, int nq, int nu, std::vector<Mode> mode
         fail(where, j, os.str());
       }
     }
+    if (!M.impulse.allFinite()) fail(where, j, "argument 'impulse' has a non-finite entry");
     if (j > 0 && !sameTime(modes_[j - 1].endTime(), M.startTime())) {
       os.precision(17);
       os << "starts at " << M.startTime() << " but mode " << j - 1 << " ends at " << modes_[j - 1].endTime()
@@ -94,6 +95,11 @@ void Trajectory::checkModel(const char* where, const multibody::Model& model) co
     const int d = multibody::constraintRows(model, set);
     if (modes_[j].force.nu() != d) {
       os << ", mode " << j << " '" << modes_[j].name << "': force has " << modes_[j].force.nu()
+         << " rows, the mode's constraint set has " << d;
+      throw ArgumentError(os.str());
+    }
+    if (modes_[j].impulse.size() != 0 && modes_[j].impulse.size() != d) {
+      os << ", mode " << j << " '" << modes_[j].name << "': impulse has " << modes_[j].impulse.size()
          << " rows, the mode's constraint set has " << d;
       throw ArgumentError(os.str());
     }

@@ -33,6 +33,10 @@ struct Mode {
   FirstOrderHold input;               ///< u, m
   FirstOrderHold force;               ///< λ, d
   Eigen::VectorXd knot_times;         ///< the transcription's knots (a subset of state.times())
+  /// Λ of the impact into this mode (eq. 16: H(v⁺ − v⁻) = JᵀΛ at its start),
+  /// d rows of this mode's set; empty if the mode starts without one (mode
+  /// 0, or a change that only releases contacts).
+  Eigen::VectorXd impulse = Eigen::VectorXd();
 
   double startTime() const { return state.startTime(); }
   double endTime() const { return state.endTime(); }
@@ -44,7 +48,7 @@ class Trajectory {
   /// list, a state of size other than 2·nq, an input of size other than nu,
   /// an input or force span other than the state's, knot times that are not
   /// breakpoints of the state, or modes that are not consecutive in time
-  /// (relative gap > 1e-12).
+  /// (relative gap > 1e-12), or a non-finite impulse.
   Trajectory(std::string robot, int nq, int nu, std::vector<Mode> modes);
 
   const std::string& robot() const { return robot_; }
@@ -64,7 +68,8 @@ class Trajectory {
 
   /// Throws ArgumentError naming `where` if the trajectory is not one of
   /// `model`: another robot name, other nq or nu, a contact the model does
-  /// not have, or a force size other than the mode's constraint rows.
+  /// not have, or a force or non-empty impulse size other than the mode's
+  /// constraint rows.
   void checkModel(const char* where, const multibody::Model& model) const;
 
  private:

@@ -20,7 +20,7 @@ expect() {
     echo "ok   $name: $(grep -F -- "$want" <<<"$out" | head -1)"
   fi
 }
-expect unknown_key 's/^  error_floor:/  error_flor:/' "error_flor"
+expect unknown_key 's/^  error_floor_factor:/  error_flor_factor:/' "error_flor_factor"
 expect nan_horizon '0,/horizon: 1.0/s//horizon: .nan/' "horizon"
 expect unknown_robot 's/robot: pendulum_maximal/robot: pendulum_minimal/' "pendulum_minimal"
 expect unknown_contact 's/contacts: \[left_toe, left_heel, right_toe, right_heel\]/contacts: [left_toe, left_hand]/' "left_hand" full
@@ -40,5 +40,8 @@ expect bad_metric_name 's/      - {robot: four_bar,/      - {name: "four bar", r
 expect N_overflows_int 's/    N: \[8, 16, 32, 64\]/    N: [8, 536870912]/' "largest N = 536870912 is too large"
 expect input_segments_near_int_max 's/^  input_segments: 8 .*/  input_segments: 2147483647/; s/    N: \[8, 16, 32, 64\]/    N: [2147483647]/' "params.input_segments: too large: input_segments + 1 must fit an int"
 expect N_exceeds_memory 's/    N: \[8, 16, 32, 64\]/    N: [8, 67108864]/' "more than the bound of 4 GiB"
+# The hybrid system (convergence_hybrid.h): checked before any solve.
+expect unknown_landing_contact 's/landing_contact: foot/landing_contact: hand/' "landing_contact: "
+expect bad_height_coordinate 's/height_coordinate: base_z /height_coordinate: base_pitch /' "does not translate contact"
 echo "$failures bad-config case(s) failed"
 exit $((failures > 0))

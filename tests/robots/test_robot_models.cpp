@@ -56,6 +56,7 @@ const std::vector<Expected>& expectations() {
       {"acrobot", 2, 1, 0, 0, 2.0, FloatingBase::kNone, {{"elbow", kInf}}},
       {"four_bar", 3, 1, 0, 2, 2.0 * (0.2 + 0.7 + 0.5), FloatingBase::kNone, {{"crank", 20}}},
       {"pendulum_maximal", 2, 0, 0, 1, 1.0 + 1e-9, FloatingBase::kNone, {}},
+      {"box_with_leg", 4, 1, 3, 0, 6.0, FloatingBase::kPlanar, {{"hip", 50}}},
   };
   return e;
 }

@@ -9,9 +9,9 @@ params:
   methods: [dircon, naive_hs, backward_euler, baumgarte_hs]
   N: [8, 16, 32, 64, 128, 256]
   input_segments: 8          # the input is a first-order hold on 8 segments, shared by every N
-  error_floor: 1.0e-10       # above the reference's measured accuracy
+  error_floor_factor: 10.0    # errors below 10 x the reference's tolerance-refinement bound are not fitted
   baumgarte_rate: 10.0
-  reference: {rtol: 1.0e-12, check_rtol: 1.0e-10, stop_at_outputs: false}
+  reference: {rtol: 1.0e-12, check_rtol: 1.0e-13, stop_at_outputs: false}
   # Forward prediction is a feasibility problem: Ipopt's "acceptable" level is
   # taken when the constraints hold to constr_viol_tol (status kept in the CSV).
   solver: {tol: 1.0e-10, constr_viol_tol: 1.0e-10, max_iter: 300, max_cpu_time: 300.0, accept_acceptable: true}
