@@ -3,11 +3,11 @@
 `dircon baseline`, by metric-name suffix (run it after creating a baseline;
 re-creating one with `dircon baseline` keeps the tolerances already there):
 
-  *.order, *_order       fitted log-log slopes        abs 0.05
-  *.order_stderr         their standard errors         abs 0.02
-  *.solved_runs, *.fit_points   counts                 exact
-  *.tolerance_refinement reference accuracy            abs 1e-7 around 0 (i.e. must stay below 1e-7)
-  *.error_floor          fit floor from that accuracy  abs 1e-8 around 0 (must stay below 1e-8)
+  *.order, *_order, *_impact   fitted log-log slopes  abs 0.05
+  *_stderr               their standard errors         abs 0.02
+  *.solved_runs, *fit_points    counts                 exact
+  *refinement*           reference accuracy            abs 1e-7 around 0 (i.e. must stay below 1e-7)
+  *.error_floor*         fit floor from that accuracy  abs 1e-8 around 0 (must stay below 1e-8)
   *.check.knot_residual_max        post-solve manifold check: must stay below 1e-8
   *.check.colloc_residual_over_bound_max   must stay below 1 (the check's own bound)
   *.check.gamma_velocity_ratio_max         must stay below 0.1 (the check's gamma_tol)
@@ -20,15 +20,15 @@ import sys
 
 
 def policy(name):
-    if name.endswith(".order_stderr"):
+    if name.endswith("_stderr"):
         return {"abs_tol": 0.02, "rel_tol": 0.0}
-    if name.endswith(".order") or name.endswith("_order"):
+    if name.endswith(".order") or name.endswith("_order") or name.endswith("_impact"):
         return {"abs_tol": 0.05, "rel_tol": 0.0}
-    if name.endswith(".solved_runs") or name.endswith(".fit_points"):
+    if name.endswith(".solved_runs") or name.endswith("fit_points"):
         return {"abs_tol": 0.0, "rel_tol": 0.0}
-    if name.endswith(".tolerance_refinement"):
+    if "refinement" in name:
         return {"abs_tol": 1e-7, "rel_tol": 0.0, "value": 0.0}
-    if name.endswith(".error_floor"):
+    if ".error_floor" in name:
         return {"abs_tol": 1e-8, "rel_tol": 0.0, "value": 0.0}
     if name.endswith(".check.knot_residual_max"):
         return {"abs_tol": 1e-8, "rel_tol": 0.0, "value": 0.0}
