@@ -13,6 +13,7 @@
 #include "experiment/files.h"
 #include "experiment/provenance.h"
 #include "test_util.h"
+#include "trajectory/trajectory_file.h"
 
 using namespace dircon::experiment;
 using namespace dircon::experiment::testing;
@@ -259,4 +260,30 @@ TEST(Cli, UsageErrorsAreClear) {
   EXPECT_EQ(run({"run", "/nonexistent/x.yaml"}, &err), 1);
   EXPECT_NE(err.find("/nonexistent/x.yaml: cannot open the experiment file"), std::string::npos) << err;
   EXPECT_EQ(err.find("usage:"), std::string::npos);
+}
+
+// The trajectory-file hook: a plan saved beside the metrics loads back, for
+// that robot only; a name is saved once.
+TEST(Runner, SaveTrajectoryWritesAFileBesideTheMetrics) {
+  ScratchDir dir;
+  std::ostringstream out;
+  RunContext ctx("n", "quick", 1, dir.path(), out);
+  const std::string model_file = std::string(DIRCON_ROBOTS_DIR) + "/acrobot/model.yaml";
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(3, 0.0, 1.0);
+  std::vector<dircon::trajectory::Mode> modes{
+      {"swing", {}, dircon::trajectory::CubicHermiteSpline(t, Eigen::MatrixXd::Ones(4, 3), Eigen::MatrixXd::Zero(4, 3)),
+       dircon::trajectory::FirstOrderHold(t, Eigen::MatrixXd::Constant(1, 3, 0.5)),
+       dircon::trajectory::FirstOrderHold(t, Eigen::MatrixXd(0, 3)), t}};
+  const dircon::trajectory::Trajectory plan("acrobot", 2, 1, modes);
+  const fs::path file = ctx.saveTrajectory("acrobot.swing", plan, model_file);
+  EXPECT_EQ(file, dir.path() / "acrobot.swing.trajectory.json");
+  EXPECT_EQ(ctx.trajectories(), std::vector<std::string>{"acrobot.swing"});
+  const dircon::trajectory::Trajectory back = dircon::trajectory::loadTrajectory(file, model_file);
+  EXPECT_EQ(back.input(0.25)(0), 0.5);
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.saveTrajectory("acrobot.swing", plan, model_file); },
+                                         {"saved before"});
+  expectThrowWith<dircon::ArgumentError>([&] { ctx.saveTrajectory("../x", plan, model_file); }, {"not a plain file name"});
+  expectThrowWith<dircon::InputError>(
+      [&] { dircon::trajectory::loadTrajectory(file, std::string(DIRCON_ROBOTS_DIR) + "/four_bar/model.yaml"); },
+      {"robot.name"});
 }

@@ -80,6 +80,13 @@ void expectInputError(const std::function<void()>& f, const std::vector<std::str
 
 void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
+/// boxPlan() saved as <scratch>/box.trajectory.json; returns that path.
+fs::path savedBoxPlan() {
+  const fs::path file = scratch() / "box.trajectory.json";
+  saveTrajectory(file, boxPlan(), modelFile("box_with_leg"));
+  return file;
+}
+
 }  // namespace
 
 TEST(TrajectoryFile, RoundTripKeepsEveryNumber) {
@@ -124,9 +131,7 @@ TEST(TrajectoryFile, RoundTripKeepsEveryNumber) {
 }
 
 TEST(TrajectoryFile, RefusesAnotherRobotAndAnEditedModel) {
-  const fs::path dir = scratch();
-  const fs::path file = dir / "box.trajectory.json";
-  saveTrajectory(file, boxPlan(), modelFile("box_with_leg"));
+  const fs::path file = savedBoxPlan(), dir = file.parent_path();
   expectInputError([&] { loadTrajectory(file, modelFile("acrobot")); },
                    {file.string(), "robot.name", "'box_with_leg'", "'acrobot'"});
   // A copy of the robot with one URDF inertia changed: same name, other hash.
@@ -145,9 +150,7 @@ TEST(TrajectoryFile, RefusesAnotherRobotAndAnEditedModel) {
 }
 
 TEST(TrajectoryFile, RefusesTruncatedAndMalformedFiles) {
-  const fs::path dir = scratch();
-  const fs::path file = dir / "box.trajectory.json";
-  saveTrajectory(file, boxPlan(), modelFile("box_with_leg"));
+  const fs::path file = savedBoxPlan(), dir = file.parent_path();
   const std::string text = readTextFile(file, "test");
   const fs::path cut = dir / "truncated.json";
   writeText(cut, text.substr(0, text.size() / 2));
@@ -157,9 +160,7 @@ TEST(TrajectoryFile, RefusesTruncatedAndMalformedFiles) {
 }
 
 TEST(TrajectoryFile, RefusesWrongSizesAndKeys) {
-  const fs::path dir = scratch();
-  const fs::path file = dir / "box.trajectory.json";
-  saveTrajectory(file, boxPlan(), modelFile("box_with_leg"));
+  const fs::path file = savedBoxPlan(), dir = file.parent_path();
   const nlohmann::json good = readJsonFile(file, "test");
   const fs::path bad = dir / "bad.json";
   const auto expectRefused = [&](const std::function<void(nlohmann::json&)>& edit,
