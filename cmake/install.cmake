@@ -3,7 +3,7 @@
 #   P/include/dircon/<folder>/*.h       the headers (#include "multibody/model.h")
 #   P/lib/libdircon_*.a                 the libraries
 #   P/lib/cmake/dircon/                 the package: find_package(dircon) gives
-#                                       dircon::multibody, dircon::trajectory, dircon::qp, dircon::lqr, dircon::transcription,
+#                                       dircon::multibody, dircon::trajectory, dircon::qp, dircon::lqr, dircon::control, dircon::transcription,
 #                                       dircon::reference, dircon::experiment, dircon::all
 #   P/bin/dircon                        the experiment program
 #   P/share/dircon/robots/, experiments/   the suite's robots and configs (an
@@ -53,7 +53,7 @@ endfunction()
 
 set(dircon_installed_targets "")
 foreach(pair multibody:dircon_multibody trajectory:dircon_trajectory qp:dircon_qp transcription:dircon_transcription reference:dircon_reference
-             sim:dircon_sim lqr:dircon_lqr experiment:dircon_experiment all:dircon_all)
+             sim:dircon_sim lqr:dircon_lqr control:dircon_control experiment:dircon_experiment all:dircon_all)
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 export_name)
   list(GET pair 1 target)

@@ -1,0 +1,1 @@
+dircon_add_test(test_control_qp_controller test_qp_controller.cpp LIBS dircon_control dircon_reference)

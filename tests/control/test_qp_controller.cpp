@@ -1,0 +1,248 @@
+// The QP controller of eq. (24) (src/control): with no active inequality its
+// input is the TVLQR input; bad input is refused by name; an infeasible QP
+// is a reported status without a torque.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "../lqr/lqr_test_plans.h"
+#include "common/error.h"
+#include "control/qp_controller.h"
+#include "lqr/tvlqr.h"
+#include "multibody/dynamics.h"
+
+namespace dircon::control {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+multibody::Model robot(const std::string& name) {
+  return multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + name + "/model.yaml");
+}
+
+/// The four-bar driven along an IDA plan (u = cos 2t, 1 s, 50 intervals) and its TVLQR.
+struct FourBarCase {
+  multibody::Model model = robot("four_bar");
+  lqr_testing::Elimination el{model, 0};
+  trajectory::Trajectory plan = lqr_testing::idaPlan(model, el.map(1.0, 0.5, model.q_home), 1.0, 50,
+                                                     [](double t) { return VectorXd::Constant(1, std::cos(2 * t)); });
+  lqr::LqrWeights weights = lqr::LqrWeights::paperPlanar(3, 1);
+  std::vector<lqr::TvlqrSolution> lqr;
+  FourBarCase() {
+    lqr::TvlqrOptions o;
+    o.weights = weights;
+    lqr.push_back(lqr::solveConstrainedTvlqr(model, plan, 0, o));
+  }
+};
+
+const FourBarCase& fourBar() {
+  static const FourBarCase c;
+  return c;
+}
+
+/// ∂v̇/∂u of the constrained dynamics at x (v̇ is affine in u at fixed x).
+MatrixXd inputToAcceleration(const multibody::Model& model, const VectorXd& x) {
+  multibody::Data<double> data(model);
+  const auto set = multibody::makeConstraintSet(model, {});
+  const int n = model.nq(), m = model.nu();
+  const VectorXd a0 = multibody::constrainedForwardDynamics(model, data, set, x.head(n), x.tail(n), VectorXd::Zero(m)).vdot;
+  MatrixXd M(n, m);
+  for (int i = 0; i < m; ++i) {
+    const VectorXd ui = VectorXd::Unit(m, i);
+    M.col(i) = multibody::constrainedForwardDynamics(model, data, set, x.head(n), x.tail(n), ui).vdot - a0;
+  }
+  return M;
+}
+
+TEST(QpController, WithoutActiveInequalityTheInputIsTheTvlqrInput) {
+  const FourBarCase& c = fourBar();
+  ASSERT_TRUE(c.lqr[0].ok()) << c.lqr[0].message;
+  QpController ctl(c.model, c.plan, c.lqr, c.weights);
+  const int n = c.model.nq();
+  const VectorXd R = c.weights.r_diag;
+  const trajectory::Mode& mode = c.plan.mode(0);
+  double worst_exact = 0.0;
+  // At sample times of the TVLQR (K there is R⁻¹BᵀS exactly, not interpolated).
+  for (Eigen::Index i : {Eigen::Index(7), Eigen::Index(40), Eigen::Index(83)}) {
+    const double t = c.lqr[0].times(i);
+    const VectorXd x0 = mode.state.value(t);
+    std::vector<double> gaps;
+    for (double eps : {1e-2, 1e-3}) {
+      // A state error on the manifold (the loop closed, J v = 0).
+      const VectorXd x = c.el.map(x0(0) + eps, x0(n) - 2 * eps, x0.head(n));
+      const ControlStep s = ctl.step(t, x);
+      ASSERT_TRUE(s.ok()) << s.message;
+      EXPECT_EQ(s.plan_mode, 0);
+      EXPECT_EQ(s.timing, ImpactTiming::kOnTime);
+      EXPECT_LT(s.u.cwiseAbs().maxCoeff(), c.model.torque_limit.minCoeff());  // no active limit
+      // Against the stationarity condition of the QP at the actual x: u₀ − R⁻¹ M(x)ᵀ (S x̃)_v.
+      const MatrixXd S = c.lqr[0].costToGoMatrix(t);
+      const VectorXd u_exact = mode.input.value(t) - R.cwiseInverse().asDiagonal() *
+                                                         (inputToAcceleration(c.model, x).transpose() *
+                                                          (S.bottomRows(n) * (x - x0)));
+      worst_exact = std::max(worst_exact, (s.u - u_exact).cwiseAbs().maxCoeff());
+      // Against the TVLQR input u₀ − K x̃ (K from B at x₀): O(|x̃|²) apart.
+      const double feedback = (s.u_lqr - mode.input.value(t)).cwiseAbs().maxCoeff();
+      const double gap = (s.u - s.u_lqr).cwiseAbs().maxCoeff();
+      std::cout << "t = " << t << ", |x~| " << eps << ": |K x~| " << feedback << ", |u_qp - u_lqr| " << gap
+                << ", |u_qp - u_exact| " << (s.u - u_exact).cwiseAbs().maxCoeff() << "\n";
+      gaps.push_back(gap);
+      if (eps == 1e-3) EXPECT_LT(gap, 0.05 * feedback) << "t = " << t;
+    }
+    // Second order in |x̃| (measured: 100x smaller for a 10x smaller error).
+    EXPECT_LT(gaps[1], 0.015 * gaps[0]) << "t = " << t;
+  }
+  EXPECT_LT(worst_exact, 1e-8);
+}
+
+TEST(QpController, OnThePlanTheInputIsThePlannedInput) {
+  const FourBarCase& c = fourBar();
+  QpController ctl(c.model, c.plan, c.lqr, c.weights);
+  for (double t : {0.0, 0.3301, 0.999}) {
+    const ControlStep s = ctl.step(t, c.plan.state(t));
+    ASSERT_TRUE(s.ok()) << s.message;
+    EXPECT_NEAR(s.u(0), c.plan.input(t)(0), 1e-8) << "t = " << t;
+  }
+  // Past the plan's end it tracks the final point.
+  const ControlStep s = ctl.step(1.5, c.plan.state(1.0));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_DOUBLE_EQ(s.t_eval, 1.0);
+  EXPECT_NEAR(s.u(0), c.plan.input(1.0)(0), 1e-8);
+}
+
+void expectArgumentError(const std::function<void()>& f, const std::string& needle) {
+  try {
+    f();
+    FAIL() << "no error; expected one naming '" << needle << "'";
+  } catch (const ArgumentError& e) {
+    std::cout << e.what() << "\n";
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(QpController, BadInputIsRefusedByName) {
+  const FourBarCase& c = fourBar();
+  QpController ctl(c.model, c.plan, c.lqr, c.weights);
+  VectorXd x = c.plan.state(0.2);
+  x(4) = std::nan("");
+  expectArgumentError([&] { ctl.step(0.2, x); }, "argument 'x' has a non-finite entry at index 4");
+  expectArgumentError([&] { ctl.step(0.2, VectorXd::Zero(5)); }, "argument 'x' has size 5, expected 6");
+  expectArgumentError([&] { ctl.step(-0.1, c.plan.state(0.0)); }, "argument 't'");
+  expectArgumentError([&] { ctl.step(std::nan(""), c.plan.state(0.0)); }, "argument 't'");
+
+  QpControllerOptions slow;
+  slow.control_rate = 0.5;  // a 2 s period over a 1 s mode
+  expectArgumentError([&] { QpController(c.model, c.plan, c.lqr, c.weights, slow); }, "the plan cannot support it");
+  QpControllerOptions bad;
+  bad.control_rate = -1.0;
+  expectArgumentError([&] { QpController(c.model, c.plan, c.lqr, c.weights, bad); }, "option 'control_rate'");
+  bad = {};
+  bad.slack_weight = 0.0;
+  expectArgumentError([&] { QpController(c.model, c.plan, c.lqr, c.weights, bad); }, "option 'slack_weight'");
+
+  const std::vector<lqr::TvlqrSolution> none;
+  expectArgumentError([&] { QpController(c.model, c.plan, none, c.weights); }, "argument 'lqr' has 0 TVLQR solutions");
+  std::vector<lqr::TvlqrSolution> failed(1);
+  failed[0].status = lqr::LqrStatus::kTooMuchWork;
+  failed[0].message = "CVODE gave up at t = 0.5";
+  expectArgumentError([&] { QpController(c.model, c.plan, failed, c.weights); }, "too much work");
+
+  lqr::LqrWeights w = c.weights;
+  w.r_diag(0) = 0.0;
+  expectArgumentError([&] { QpController(c.model, c.plan, c.lqr, w); }, "r_diag");
+
+  const multibody::Model other = robot("acrobot");
+  expectArgumentError([&] { QpController(other, c.plan, c.lqr, lqr::LqrWeights::paperPlanar(2, 1)); }, "four_bar");
+}
+
+/// robots/pendulum with a contact point `top` on the arm 1 m above the pivot
+/// (p = (−sin q, 0, cos q)), hanging at rest, and a plan that holds it still
+/// with no contact in its mode.
+struct TopPointPendulum {
+  multibody::Model model;
+  trajectory::Trajectory plan;
+  lqr::LqrWeights weights = lqr::LqrWeights::paperPlanar(1, 1);
+  std::vector<lqr::TvlqrSolution> lqr;
+
+  static multibody::Model build() {
+    std::ifstream f(std::string(DIRCON_ROBOTS_DIR) + "/pendulum/pendulum.urdf");
+    std::stringstream urdf;
+    urdf << f.rdbuf();
+    multibody::ModelOptions o;
+    o.planar = true;
+    o.actuated = {"pivot"};
+    o.torque_limits = {{"pivot", 20.0}};
+    o.contacts = {{"top", "arm", Eigen::Vector3d(0, 0, 1)}};
+    return multibody::buildModel(urdf.str(), o, "pendulum.urdf + a top contact");
+  }
+  static trajectory::Trajectory hanging(const multibody::Model& model) {
+    const VectorXd t = VectorXd::LinSpaced(11, 0.0, 0.5);
+    const MatrixXd X = MatrixXd::Zero(2, 11), U = MatrixXd::Zero(1, 11);
+    trajectory::Mode mode{"hang", {}, trajectory::CubicHermiteSpline(t, X, X), trajectory::FirstOrderHold(t, U),
+                          trajectory::FirstOrderHold(t, MatrixXd::Zero(0, 11)), t};
+    return trajectory::Trajectory(model.name, 1, 1, {mode});
+  }
+  TopPointPendulum() : model(build()), plan(hanging(model)) {
+    lqr::TvlqrOptions o;
+    o.weights = weights;
+    lqr.push_back(lqr::solveConstrainedTvlqr(model, plan, 0, o));
+  }
+};
+
+TEST(QpController, InfeasibleQpIsAReportedStatusWithoutInput) {
+  // Hanging (q = 0) and turning at ω = 3 rad/s with the top point on a
+  // terrain at z = 1: the point touches (gap 0), moves along it (v_z = 0),
+  // and its acceleration −ω² points into the terrain whatever the torque and
+  // the contact force do (J_n = −sin q = 0): no QP point satisfies a_n ≥ 0.
+  TopPointPendulum p;
+  ASSERT_TRUE(p.lqr[0].ok()) << p.lqr[0].message;
+  QpControllerOptions o;
+  o.terrain = multibody::Terrain::flat(1.0);
+  QpController ctl(p.model, p.plan, p.lqr, p.weights, o);
+  const ControlStep s = ctl.step(0.1, (VectorXd(2) << 0.0, 3.0).finished());
+  std::cout << s.message << "\n";
+  EXPECT_EQ(s.status, ControlStatus::kQpInfeasible);
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.u.size(), 0);  // never a torque
+  ASSERT_EQ(s.contacts.size(), 1u);
+  EXPECT_FALSE(s.planned[0]);
+  EXPECT_NE(s.message.find("infeasible"), std::string::npos);
+  EXPECT_NE(s.message.find("t = 0.1"), std::string::npos);
+
+  // At rest the same point may stay (a_n = 0): feasible, with zero force needed.
+  const ControlStep rest = ctl.step(0.1, VectorXd::Zero(2));
+  ASSERT_TRUE(rest.ok()) << rest.message;
+  EXPECT_NEAR(rest.u(0), 0.0, 1e-9);
+  // Without the terrain there, no contact enters and the QP is the TVLQR's
+  // (a slower turn, so that the torque limit of 20 N m is not active).
+  QpController free(p.model, p.plan, p.lqr, p.weights);
+  const ControlStep f = free.step(0.1, (VectorXd(2) << 0.0, 0.3).finished());
+  ASSERT_TRUE(f.ok()) << f.message;
+  EXPECT_TRUE(f.contacts.empty());
+  EXPECT_LT(std::abs(f.u_lqr(0)), 20.0);
+  EXPECT_NEAR(f.u(0), f.u_lqr(0), 1e-8 * (1 + std::abs(f.u_lqr(0))));
+  // With a torque limit active the QP saturates where the TVLQR would not.
+  const ControlStep sat = free.step(0.1, (VectorXd(2) << 0.0, 3.0).finished());
+  ASSERT_TRUE(sat.ok()) << sat.message;
+  EXPECT_LT(sat.u_lqr(0), -20.0);
+  EXPECT_NEAR(sat.u(0), -20.0, 1e-9);
+}
+
+TEST(QpController, WarmStartReusesTheActiveSetOfTheSameContactSet) {
+  const FourBarCase& c = fourBar();
+  QpController ctl(c.model, c.plan, c.lqr, c.weights);
+  const ControlStep a = ctl.step(0.2, c.plan.state(0.2));
+  const ControlStep b = ctl.step(0.201, c.plan.state(0.201));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_FALSE(a.warm_started);
+  EXPECT_TRUE(b.warm_started);
+  ctl.reset();
+  EXPECT_FALSE(ctl.step(0.202, c.plan.state(0.202)).warm_started);
+}
+
+}  // namespace
+}  // namespace dircon::control
