@@ -167,7 +167,7 @@ void QpController::buildProblem(const VectorXd& q, const VectorXd& v, const Vect
   const int nc = static_cast<int>(contacts.size());
   const int num_planned = static_cast<int>(std::count(planned.begin(), planned.end(), true));
   const int N = numVariables(nc, num_planned);
-  const int iu = n, iL = n + m, ib = iL + rL, ie = ib + nd_ * nc;
+  const int iL = n, iu = n + rL, ib = iu + m, ie = ib + nd_ * nc;
   const int n_eta = N - ie, n_in = nc - num_planned;
   const int normal = pd - 1;  // the world-z row of a point constraint (constraint_axes end with z)
 
@@ -182,7 +182,7 @@ void QpController::buildProblem(const VectorXd& q, const VectorXd& v, const Vect
   cset.contacts = contacts;
   if (nc > 0) multibody::constraintKinematics<double>(model_, data_, cset, nullptr, &J_c, &Jdv_c);
 
-  qp::Problem& p = problem_;
+  qp::Problem& p = full_;
   p.H.setZero(N, N);
   p.g.setZero(N);
   for (int i = 0; i < m; ++i) {
@@ -231,6 +231,41 @@ void QpController::buildProblem(const VectorXd& q, const VectorXd& v, const Vect
   p.x_lo.segment(ib, nd_ * nc).setZero();
 }
 
+void QpController::formSolverProblem() {
+  const qp::Problem& f = full_;
+  qp::Problem& p = problem_;
+  const int ne = model_.nv() + loop_rows_.rank();  // (v̇, λ_L) and the dynamics and loop rows
+  if (options_.eliminate_dynamics) {
+    // z = (x_e, y): x_e = a + G y from the first ne equality rows [E_e E_y].
+    const int N = f.numVariables(), ny = N - ne, m2 = f.numEqualities() - ne;
+    lu_.compute(f.A_eq.topLeftCorner(ne, ne));
+    elim_a_ = lu_.solve(f.b_eq.head(ne));
+    elim_G_ = -lu_.solve(f.A_eq.topRightCorner(ne, ny));
+    p.H = f.H.bottomRightCorner(ny, ny);  // H_ee = 0, H_ey = 0
+    p.g = f.g.tail(ny);
+    p.g.noalias() += elim_G_.transpose() * f.g.head(ne);
+    p.A_eq = f.A_eq.bottomRightCorner(m2, ny);
+    p.A_eq.noalias() += f.A_eq.bottomLeftCorner(m2, ne) * elim_G_;
+    p.b_eq = f.b_eq.tail(m2);
+    p.b_eq.noalias() -= f.A_eq.bottomLeftCorner(m2, ne) * elim_a_;
+    p.C = f.C.rightCols(ny);
+    p.C.noalias() += f.C.leftCols(ne) * elim_G_;
+    p.c_lo = f.c_lo;
+    p.c_lo.noalias() -= f.C.leftCols(ne) * elim_a_;
+    p.c_hi = f.c_hi;
+    p.x_lo = f.x_lo.tail(ny);
+    p.x_hi = f.x_hi.tail(ny);
+    return;
+  }
+  // The augmented form: H + ρ ÂᵀÂ, g − ρ Âᵀb̂ on the normalised equality rows.
+  p = f;
+  row_scale_ = f.A_eq.rowwise().norm().cwiseMax(std::numeric_limits<double>::min()).cwiseInverse();
+  A_hat_.noalias() = row_scale_.asDiagonal() * f.A_eq;
+  const double rho = std::max(1.0, f.H.diagonal().maxCoeff());
+  p.H.noalias() += rho * A_hat_.transpose() * A_hat_;
+  p.g.noalias() -= rho * A_hat_.transpose() * row_scale_.cwiseProduct(f.b_eq);
+}
+
 ControlStep QpController::step(double t, const VectorXd& x) {
   const char* where = "QpController::step";
   checkSize(where, "x", x.size(), model_.nx());
@@ -272,6 +307,7 @@ ControlStep QpController::step(double t, const VectorXd& x) {
   out.x_err = x - x0;
   out.u_lqr = u0 - lqr.gain(choice.t_eval) * out.x_err;
   buildProblem(q, v, S.bottomRows(n) * out.x_err, u0, out.contacts, out.planned);
+  formSolverProblem();
 
   const bool warm = options_.warm_start && warm_valid_ && out.contacts == warm_contacts_ && out.planned == warm_planned_;
   const qp::Result r = qp::solve(problem_, options_.qp, warm ? &warm_ : nullptr, qp_ws_);
@@ -280,7 +316,7 @@ ControlStep QpController::step(double t, const VectorXd& x) {
   out.warm_started = warm;
   if (!out.ok()) {
     std::ostringstream os;
-    os << where << " at t = " << t << ": the QP of eq. (24) (" << problem_.numVariables() << " variables, "
+    os << where << " at t = " << t << ": the QP of eq. (24) (" << full_.numVariables() << " variables, "
        << out.contacts.size() << " contacts in touch, plan mode '" << mode.name << "' " << toString(out.timing)
        << ") is " << qp::toString(r.status) << ": " << r.message;
     out.message = os.str();
@@ -293,11 +329,18 @@ ControlStep QpController::step(double t, const VectorXd& x) {
   warm_planned_ = out.planned;
 
   const int m = model_.nu(), rL = loop_rows_.rank(), nb = nd_ * static_cast<int>(out.contacts.size());
-  out.vdot = r.x.head(n);
-  out.u = r.x.segment(n, m);
-  out.lambda_loop = r.x.segment(n + m, rL);
-  out.beta = r.x.segment(n + m + rL, nb);
-  out.eta = r.x.tail(problem_.numVariables() - (n + m + rL + nb));
+  VectorXd z(full_.numVariables());
+  if (options_.eliminate_dynamics) {
+    z.tail(r.x.size()) = r.x;
+    z.head(n + rL) = elim_a_ + elim_G_ * r.x;
+  } else {
+    z = r.x;
+  }
+  out.vdot = z.head(n);
+  out.lambda_loop = z.segment(n, rL);
+  out.u = z.segment(n + rL, m);
+  out.beta = z.segment(n + m + rL, nb);
+  out.eta = z.tail(z.size() - (n + m + rL + nb));
   const int pd = model_.pointDim();
   out.contact_force.resize(pd * static_cast<Eigen::Index>(out.contacts.size()));
   for (size_t k = 0; k < out.contacts.size(); ++k)

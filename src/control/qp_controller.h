@@ -9,12 +9,12 @@
 // the cost-to-go matrix of the constrained TVLQR of the plan's mode
 // (lqr::TvlqrSolution), R = diag(LqrWeights::r_diag) (m x m).
 //
-// Decision variables z = (v̇, u, λ_L, β, η), in this order:
+// Decision variables z = (v̇, λ_L, u, β, η), in this order:
 //   v̇   n      the accelerations;
-//   u    m      the inputs;
 //   λ_L  r_L    the loop forces on the r_L independent rows of the model's
 //               loops (pinned once at the model's home pose, multibody::
 //               pinIndependentRows; loops are bilateral, so they are hard);
+//   u    m      the inputs;
 //   β    n_β    friction-polyhedron coefficients, N_d per contact in the QP
 //               (planar: N_d = 2, the generators n ± μ x̂; spatial: N_d =
 //               QpControllerOptions::friction_directions, n + μ d_i with
@@ -34,9 +34,27 @@
 // (S x̃)_v the last n entries of S x̃; w_η = slack_weight, ε_β =
 // force_regularization (a small Tikhonov term: with N_d > pointDim or a
 // rank-deficient contact Jacobian the forces are not unique, and the QP
-// must be strictly convex on the null space of its equalities for the
-// solver's H + ρA_eqᵀA_eq path, solver.h). In qp::Problem form (½zᵀHz + gᵀz):
-//   H = blkdiag(0_n, 2R, 0, 2ε_β I, 2w_η I),  g = (2 (S x̃)_v, −2R u₀, 0, 0, 0).
+// must be strictly convex on the null space of its equalities). As ½zᵀHz + gᵀz:
+//   H = blkdiag(0_n, 0, 2R, 2ε_β I, 2w_η I),  g = (2 (S x̃)_v, 0, −2R u₀, 0, 0).
+// H is only semidefinite (no weight on v̇, λ_L), but definite on the null
+// space of the equalities below (they fix v̇ and λ_L given u and β).
+//
+// Two forms are handed to the solver, with the same minimiser
+// (QpControllerOptions::eliminate_dynamics; tests/control checks they agree):
+//   reduced (default)  the dynamics and loop rows, [H_q −J_Lᵀ; J_L 0] (v̇, λ_L)
+//     = (B u + Σ J_cᵀW β_c − C, −J̇_L v), are solved for (v̇, λ_L) = a + G y,
+//     y = (u, β, η) (one LU of the (n + r_L)-square KKT matrix), and the QP is
+//     posed in y: diagonal definite Hessian blkdiag(2R, 2ε_β I, 2w_η I),
+//     g_y + Gᵀ g_(v̇, λ_L), the no-slip rows and inequalities composed with
+//     a + G y. It has n + r_L fewer variables and equalities (biped3d: 68 and
+//     24 instead of 86 and 42), which is what the Goldfarb–Idnani solve scales
+//     with (bench/README.md: control step);
+//   augmented  all of z, with H + ρÂᵀÂ and g − ρÂᵀb̂ (ρ = max(1, max diag H);
+//     Â, b̂ the equality rows scaled to unit norm): the added
+//     (ρ/2)(‖Âz − b̂‖² − ‖b̂‖²) is constant on the feasible set and makes the
+//     Hessian definite, so the solver factors it once instead of detecting
+//     the semidefinite H (a failed Cholesky and an LDLᵀ) and augmenting it
+//     itself (qp/solver.h, (b)).
 //
 // Constraints:
 //   dynamics (n rows)   H_q v̇ − B u − J_Lᵀ λ_L − Σ_c J_cᵀ W_c β_c = −C(q, v)
@@ -105,6 +123,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "lqr/tvlqr.h"
 #include "lqr/weights.h"
@@ -128,6 +147,9 @@ struct QpControllerOptions {
   double slack_weight = 1e4;            ///< w_η of the no-slip slack
   double force_regularization = 1e-8;   ///< ε_β on ‖β‖² (> 0 when contacts enter the QP)
   bool warm_start = true;               ///< start each QP from the previous step's active set
+  /// Solve in (u, β, η) with v̇, λ_L eliminated (the reduced form of the file
+  /// comment); false: in all of z, in the augmented form. Same minimiser.
+  bool eliminate_dynamics = true;
   qp::Settings qp;
 };
 
@@ -189,13 +211,15 @@ class QpController {
   /// returned as a non-ok step without input (and forgets the warm start).
   ControlStep step(double t, const Eigen::VectorXd& x);
 
-  /// The QP of the last step (valid after step(), also a failed one).
-  const qp::Problem& lastProblem() const { return problem_; }
+  /// The QP of eq. (24) of the last step in all of z (valid after step(),
+  /// also a failed one), and the one handed to the solver (reduced or augmented).
+  const qp::Problem& lastProblem() const { return full_; }
+  const qp::Problem& lastSolverProblem() const { return problem_; }
   /// Forgets the warm start.
   void reset() { warm_valid_ = false; }
 
   const QpControllerOptions& options() const { return options_; }
-  /// The number of QP variables n + m + r_L + n_β + n_η for a set of contacts
+  /// The number of QP variables n + r_L + m + n_β + n_η (the full z) for a set of contacts
   /// in touch, `planned` of which the plan's mode holds.
   int numVariables(int contacts, int planned) const;
 
@@ -206,6 +230,7 @@ class QpController {
     ImpactTiming timing = ImpactTiming::kOnTime;
   };
   Choice chooseMode(double t, const std::vector<bool>& touching) const;
+  void formSolverProblem();
   void buildProblem(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& Sx_v,
                     const Eigen::VectorXd& u0, const std::vector<int>& contacts, const std::vector<bool>& planned);
 
@@ -223,7 +248,13 @@ class QpController {
 
   // Per-run workspace.
   multibody::Data<double> data_;
-  qp::Problem problem_;
+  qp::Problem full_;     ///< eq. (24) in z = (v̇, u, λ_L, β, η)
+  qp::Problem problem_;  ///< what the solver gets (reduced or augmented)
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  ///< of E_e = [H_q −J_Lᵀ; J_L 0]
+  Eigen::VectorXd elim_a_;
+  Eigen::MatrixXd elim_G_;    ///< (v̇, λ_L) = a + G (u, β, η)
+  Eigen::MatrixXd A_hat_;     ///< the equality rows, normalised (augmented form)
+  Eigen::VectorXd row_scale_; ///< 1 / their norms
   qp::Workspace qp_ws_;
   qp::ActiveSet warm_;
   bool warm_valid_ = false;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "../lqr/lqr_test_plans.h"
+#include "standing_plan.h"
 #include "common/error.h"
 #include "control/qp_controller.h"
 #include "lqr/tvlqr.h"
@@ -91,7 +92,9 @@ TEST(QpController, WithoutActiveInequalityTheInputIsTheTvlqrInput) {
       std::cout << "t = " << t << ", |x~| " << eps << ": |K x~| " << feedback << ", |u_qp - u_lqr| " << gap
                 << ", |u_qp - u_exact| " << (s.u - u_exact).cwiseAbs().maxCoeff() << "\n";
       gaps.push_back(gap);
-      if (eps == 1e-3) EXPECT_LT(gap, 0.05 * feedback) << "t = " << t;
+      if (eps == 1e-3) {
+        EXPECT_LT(gap, 0.05 * feedback) << "t = " << t;
+      }
     }
     // Second order in |x̃| (measured: 100x smaller for a 10x smaller error).
     EXPECT_LT(gaps[1], 0.015 * gaps[0]) << "t = " << t;
@@ -242,6 +245,81 @@ TEST(QpController, WarmStartReusesTheActiveSetOfTheSameContactSet) {
   EXPECT_TRUE(b.warm_started);
   ctl.reset();
   EXPECT_FALSE(ctl.step(0.202, c.plan.state(0.202)).warm_started);
+}
+
+/// The same step in the reduced and the full (augmented) form.
+void expectFormsAgree(const multibody::Model& model, const trajectory::Trajectory& plan,
+                      const std::vector<lqr::TvlqrSolution>& lqr, const lqr::LqrWeights& weights,
+                      QpControllerOptions o, double t, const VectorXd& x, const std::string& what) {
+  SCOPED_TRACE(what);
+  o.eliminate_dynamics = true;
+  QpController reduced(model, plan, lqr, weights, o);
+  o.eliminate_dynamics = false;
+  QpController full(model, plan, lqr, weights, o);
+  const ControlStep a = reduced.step(t, x), b = full.step(t, x);
+  ASSERT_TRUE(a.ok()) << a.message;
+  ASSERT_TRUE(b.ok()) << b.message;
+  EXPECT_EQ(a.contacts, b.contacts);
+  // The reduced form drops (v̇, λ_L) and their n + r_L dynamics and loop rows.
+  const int dropped = full.lastProblem().numEqualities() - reduced.lastSolverProblem().numEqualities();
+  EXPECT_EQ(reduced.lastSolverProblem().numVariables(), reduced.lastProblem().numVariables() - dropped);
+  EXPECT_EQ(full.lastProblem().numVariables(), full.lastSolverProblem().numVariables());
+  const double scale_u = 1.0 + a.u.cwiseAbs().maxCoeff(), scale_a = 1.0 + a.vdot.cwiseAbs().maxCoeff();
+  const double du = (a.u - b.u).cwiseAbs().maxCoeff() / scale_u;
+  const double da = (a.vdot - b.vdot).cwiseAbs().maxCoeff() / scale_a;
+  std::cout << what << ": " << reduced.lastSolverProblem().numVariables() << " vs "
+            << full.lastSolverProblem().numVariables() << " QP variables, " << a.contacts.size()
+            << " contacts; relative |du| " << du << ", |dvdot| " << da << "\n";
+  EXPECT_LT(du, 1e-7);
+  EXPECT_LT(da, 1e-7);
+  if (a.contact_force.size() > 0) {
+    // The split of the force among redundant contacts (toe and heel: J rank 6
+    // of 8) is fixed only by ε_β‖β‖²; the augmented Hessian (condition ~1e12)
+    // resolves it to ~3e-5 relative (measured), the reduced one's is diagonal.
+    const double scale_f = 1.0 + a.contact_force.cwiseAbs().maxCoeff();
+    EXPECT_LT((a.contact_force - b.contact_force).cwiseAbs().maxCoeff() / scale_f, 1e-4);
+  }
+  // The recovered (v̇, λ_L) satisfy the dynamics and loop rows of eq. (24).
+  const qp::Problem& f = reduced.lastProblem();
+  VectorXd z(f.numVariables());
+  z << a.vdot, a.lambda_loop, a.u, a.beta, a.eta;
+  EXPECT_LT((f.A_eq * z - f.b_eq).cwiseAbs().maxCoeff(), 1e-8 * (1.0 + f.b_eq.cwiseAbs().maxCoeff()));
+}
+
+TEST(QpController, ReducedAndFullFormsGiveTheSameStep) {
+  {
+    const FourBarCase& c = fourBar();
+    const VectorXd x0 = c.plan.state(0.4);
+    expectFormsAgree(c.model, c.plan, c.lqr, c.weights, {}, 0.4, c.el.map(x0(0) + 0.05, x0(3) - 0.2, x0.head(3)),
+                     "four_bar (loops)");
+  }
+  // The planar biped standing on toes and heels, pushed: contacts, rank-deficient J.
+  const multibody::Model biped = robot("planar_biped");
+  const int n = biped.nq();
+  const lqr::LqrWeights w = lqr::LqrWeights::paperPlanar(n, biped.nu());
+  lqr::TvlqrOptions lo;
+  lo.weights = w;
+  VectorXd x = VectorXd::Zero(2 * n);
+  x.head(n) = biped.q_home;
+  x(n + 0) = 0.05;   // base forward velocity
+  x(n + 2) = -0.1;   // base pitch rate
+  QpControllerOptions o;
+  o.contact_gap_tolerance = 1e-2;
+  o.separation_velocity = 1.0;  // keep every sole point in the QP
+  {
+    const trajectory::Trajectory plan = control_testing::standingPlan(biped, control_testing::allContacts(biped), 0.2);
+    const std::vector<lqr::TvlqrSolution> lqr{lqr::solveConstrainedTvlqr(biped, plan, 0, lo)};
+    ASSERT_TRUE(lqr[0].ok()) << lqr[0].message;
+    expectFormsAgree(biped, plan, lqr, w, o, 0.1, x, "planar_biped, 4 planned contacts");
+  }
+  {
+    // Planned on the left foot only: the right toe and heel touch unplanned
+    // (normal rows as inequalities).
+    const trajectory::Trajectory plan = control_testing::standingPlan(biped, {"left_toe", "left_heel"}, 0.2);
+    const std::vector<lqr::TvlqrSolution> lqr{lqr::solveConstrainedTvlqr(biped, plan, 0, lo)};
+    ASSERT_TRUE(lqr[0].ok()) << lqr[0].message;
+    expectFormsAgree(biped, plan, lqr, w, o, 0.1, x, "planar_biped, 2 planned + 2 unplanned contacts");
+  }
 }
 
 }  // namespace
