@@ -13,8 +13,9 @@
 
 namespace dircon::control_testing {
 
-inline trajectory::Trajectory standingPlan(const multibody::Model& m, const std::vector<std::string>& contacts,
-                                           double duration, Eigen::VectorXd* u0_out = nullptr) {
+/// The mode `name` of such a plan over [t0, t1].
+inline trajectory::Mode standingMode(const multibody::Model& m, const std::vector<std::string>& contacts, double t0,
+                                     double t1, const std::string& name, Eigen::VectorXd* u0_out = nullptr) {
   const int n = m.nq();
   const multibody::ConstraintSet set = multibody::makeConstraintSet(m, contacts);
   multibody::Data<double> data(m);
@@ -29,13 +30,17 @@ inline trajectory::Trajectory standingPlan(const multibody::Model& m, const std:
   const Eigen::VectorXd u0 = ul.head(m.nu()), lambda0 = ul.tail(J.rows());
   if (u0_out) *u0_out = u0;
   const int N = 10;
-  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(N + 1, 0.0, duration);
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(N + 1, t0, t1);
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2 * n, N + 1);
   X.topRows(n).colwise() = q;
-  trajectory::Mode mode{"stand", contacts, trajectory::CubicHermiteSpline(t, X, Eigen::MatrixXd::Zero(2 * n, N + 1)),
-                        trajectory::FirstOrderHold(t, u0.replicate(1, N + 1)),
-                        trajectory::FirstOrderHold(t, lambda0.replicate(1, N + 1)), t};
-  return trajectory::Trajectory(m.name, n, m.nu(), {mode});
+  return trajectory::Mode{name, contacts, trajectory::CubicHermiteSpline(t, X, Eigen::MatrixXd::Zero(2 * n, N + 1)),
+                          trajectory::FirstOrderHold(t, u0.replicate(1, N + 1)),
+                          trajectory::FirstOrderHold(t, lambda0.replicate(1, N + 1)), t};
+}
+
+inline trajectory::Trajectory standingPlan(const multibody::Model& m, const std::vector<std::string>& contacts,
+                                           double duration, Eigen::VectorXd* u0_out = nullptr) {
+  return trajectory::Trajectory(m.name, m.nq(), m.nu(), {standingMode(m, contacts, 0.0, duration, "stand", u0_out)});
 }
 
 /// Every contact name of the model.

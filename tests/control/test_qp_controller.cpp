@@ -322,5 +322,61 @@ TEST(QpController, ReducedAndFullFormsGiveTheSameStep) {
   }
 }
 
+TEST(QpController, EarlyImpactTakesTheNextModeLateImpactKeepsTheCurrentOne) {
+  // planar_biped: mode 0 "left" on the left foot over [0, 0.1] s, mode 1
+  // "double" on both feet over [0.1, 0.2] s (an impact of the right toe and
+  // heel at t = 0.1 s), both standing still in the home pose.
+  const multibody::Model biped = robot("planar_biped");
+  const int n = biped.nq();
+  const trajectory::Trajectory plan(
+      biped.name, n, biped.nu(),
+      {control_testing::standingMode(biped, {"left_toe", "left_heel"}, 0.0, 0.1, "left"),
+       control_testing::standingMode(biped, control_testing::allContacts(biped), 0.1, 0.2, "double")});
+  const lqr::LqrWeights w = lqr::LqrWeights::paperPlanar(n, biped.nu());
+  lqr::TvlqrOptions lo;
+  lo.weights = w;
+  std::vector<lqr::TvlqrSolution> lqr;
+  for (int j = 0; j < 2; ++j) {
+    lqr.push_back(lqr::solveConstrainedTvlqr(biped, plan, j, lo));
+    ASSERT_TRUE(lqr[j].ok()) << lqr[j].message;
+  }
+  QpControllerOptions o;  // 1 kHz, a window of 5 steps = 5 ms
+  QpController ctl(biped, plan, lqr, w, o);
+  VectorXd touching = VectorXd::Zero(2 * n), airborne = touching;
+  touching.head(n) = biped.q_home;  // every sole point on the ground
+  airborne.head(n) = biped.q_home;
+  airborne(biped.jointIndex("base_z")) += 0.01;  // every point 1 cm up
+  struct Case {
+    double t;
+    const VectorXd* x;
+    int mode;
+    double t_eval;
+    ImpactTiming timing;
+    size_t contacts;
+  };
+  const Case cases[] = {
+      {0.097, &touching, 1, 0.1, ImpactTiming::kEarly, 4},   // the right foot landed 3 ms early
+      {0.090, &touching, 0, 0.090, ImpactTiming::kOnTime, 4},  // 10 ms early: outside the window
+      {0.097, &airborne, 0, 0.097, ImpactTiming::kOnTime, 0},
+      {0.150, &airborne, 0, 0.1, ImpactTiming::kLate, 0},    // not landed yet: keep mode 0 at its end
+      {0.150, &touching, 1, 0.150, ImpactTiming::kOnTime, 4},
+      {0.300, &touching, 1, 0.2, ImpactTiming::kOnTime, 4},  // after the plan: its final point
+  };
+  for (const Case& c : cases) {
+    const ControlStep s = ctl.step(c.t, *c.x);
+    SCOPED_TRACE("t = " + std::to_string(c.t));
+    ASSERT_TRUE(s.ok()) << s.message;
+    EXPECT_EQ(s.plan_mode, c.mode);
+    EXPECT_DOUBLE_EQ(s.t_eval, c.t_eval);
+    EXPECT_EQ(s.timing, c.timing) << toString(s.timing);
+    EXPECT_EQ(s.contacts.size(), c.contacts);
+    // The right foot is planned only in mode 1; the left in both.
+    for (size_t k = 0; k < s.contacts.size(); ++k) {
+      const bool right = biped.contacts[s.contacts[k]].name.rfind("right", 0) == 0;
+      EXPECT_EQ(s.planned[k], !right || c.mode == 1) << biped.contacts[s.contacts[k]].name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dircon::control
