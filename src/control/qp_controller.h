@@ -64,10 +64,12 @@
 //     a contact the plan's mode holds ("planned"): all pointDim rows
 //                       J_c v̇ + J̇_c v = η_c;
 //     a contact in touch that the plan's mode does not hold ("unplanned",
-//     e.g. a foot that lands early, or one being lifted as planned): its
-//     tangential rows J_t v̇ + J̇_t v = η_t, and its normal row as the
-//     inequality J_n v̇ + J̇_n v ≥ 0 (it may leave, it may not accelerate
-//     into the terrain);
+//     e.g. a foot that lands before the impact window below, or one being
+//     lifted as planned): its tangential rows J_t v̇ + J̇_t v = η_t, and its
+//     normal row as the inequality J_n v̇ + J̇_n v ≥ 0 (it may leave, it may
+//     not accelerate into the terrain). Complementarity (no force while
+//     leaving) is not imposed, as in the paper's QP: the QP may plan a push
+//     β > 0 on a point it lets accelerate away, which the contact cannot give;
 //   torque limits       −τ_max ≤ u ≤ τ_max (Model::torque_limit; ±∞ if none);
 //   forces              β ≥ 0.
 // With no contact and no active torque limit, eliminating v̇ by the
