@@ -1,4 +1,5 @@
 #include "multibody/kkt.h"
+#include "multibody/row_space.h"
 
 #include <sstream>
 #include <string>
@@ -47,6 +48,16 @@ VectorXd leastNormSolution(const MatrixXd& A, const VectorXd& b) {
   Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(A);
   cod.setThreshold(kRankTolerance);
   return cod.solve(b);
+}
+
+VectorXd leastNormStep(const MatrixXd& Jr, const VectorXd& e) {
+  checkSize("leastNormStep", "e", e.size(), Jr.rows());
+  return Jr.transpose() * (Jr * Jr.transpose()).ldlt().solve(e);
+}
+
+MatrixXd rowDependence(const MatrixXd& J, const MatrixXd& Jr) {
+  checkSize("rowDependence", "Jr (columns)", Jr.cols(), J.cols());
+  return (Jr * Jr.transpose()).ldlt().solve(Jr * J.transpose()).transpose();
 }
 
 KktSolution<double> solveKkt(const MatrixXd& H, const MatrixXd& G, const MatrixXd& W, const VectorXd& f,

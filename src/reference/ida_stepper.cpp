@@ -20,6 +20,7 @@
 #include "common/sundials.h"
 #include "multibody/dynamics.h"
 #include "multibody/jacobian.h"
+#include "multibody/row_space.h"
 
 namespace dircon::reference {
 
@@ -379,9 +380,10 @@ struct IdaStepper::Impl {
       Jr = J(rows, Eigen::all);
       const Eigen::VectorXd e = phi(rows) - phi0(rows);
       if (pass == 2 || e.lpNorm<Eigen::Infinity>() == 0.0) break;
-      y.segment(0, n) -= multibody::leastNormSolution(Jr, e);
+      y.segment(0, n) -= multibody::leastNormStep(Jr, e);
     }
-    y.segment(n, n) -= multibody::leastNormSolution(Jr, Jr * y.segment(n, n));
+    const Eigen::VectorXd Jv = Jr * y.segment(n, n);
+    y.segment(n, n) -= multibody::leastNormStep(Jr, Jv);
   }
 
   /// Consistent (y, ẏ) at time t from (q, v, μ): v̇ and λ_r from the mode's
@@ -427,7 +429,8 @@ struct IdaStepper::Impl {
     Eigen::MatrixXd J;
     multibody::constraintKinematics<double>(model, data_d, mode.set, nullptr, &J, nullptr);
     const Eigen::MatrixXd Jr = J(rows, Eigen::all);
-    y.segment(2 * n + r, r) = multibody::leastNormSolution(Jr.transpose(), J.transpose() * acc.lambda);
+    const Eigen::MatrixXd T = multibody::rowDependence(J, Jr);  // J = T J_r
+    y.segment(2 * n + r, r) = T.transpose() * acc.lambda;
     ypv.segment(0, n) += Jr.transpose() * y.segment(2 * n, r);
   }
 
