@@ -297,6 +297,7 @@ class Robot:
         self.floating_base, self.planar = "none", False
         self.actuated, self.torque_limits, self.springs = [], {}, {}
         self.contacts, self.loops, self.home = [], [], {}
+        self.mirror = None  # {"swap": [(left, right), ...], "flip": [...]}: the model file's mirror map
         self.frame_W = {}  # generating-pose world origin of each link (Atlas-derived robots)
         self.mass_note = ""
 
@@ -414,6 +415,15 @@ TORSO = ["mtorso", "utorso", "head"]
 PELVIS_LOCKED = ["pelvis", "ltorso", "l_uglut", "l_lglut", "r_uglut", "r_lglut"]
 
 
+def leg_mirror(leg_joints, flip=()):
+    """Mirror map of a biped: each left leg joint swaps with its right twin
+    (legs() builds both sides with one function, so they pair in order); the
+    coordinates in `flip` change sign (sagittal-plane mirroring of a spatial
+    robot: base y, roll and yaw, and the roll and yaw joints of both legs)."""
+    left, right = leg_joints
+    return {"swap": list(zip(left, right)), "flip": list(flip)}
+
+
 def both(names):
     return [p + "_" + n for _, p, _ in SIDES for n in names]
 
@@ -473,6 +483,7 @@ def planar_biped():
     leg_joints = legs(r, spatial=False)
     r.actuated = ["back"] + [j for lj in leg_joints for j in lj if "ankle" not in j]
     r.springs = {lj[2]: (10.0, 2.0, 0.0) for lj in leg_joints}
+    r.mirror = leg_mirror(leg_joints)
     stand(r, leg_joints)
     r.mass_note = "all of Atlas (arms lumped into the torso)"
     return r
@@ -510,6 +521,8 @@ def biped3d():
                "fixed")
     leg_joints = legs(r, spatial=True)
     r.actuated = [j for lj in leg_joints for j in lj]
+    r.mirror = leg_mirror(leg_joints, ["base_y", "base_roll", "base_yaw"] +
+                          [j for lj in leg_joints for j in lj if j.endswith("_roll") or j.endswith("_yaw")])
     stand(r, leg_joints)
     r.mass_note = "all of Atlas (arms lumped into the torso)"
     return r
@@ -697,6 +710,10 @@ def model_yaml(robot):
     if robot.home:
         out.append("home:")
         out += ["  %s: %s" % (k, num(v)) for k, v in robot.home.items()]
+    if robot.mirror:
+        out.append("mirror:  # left/right mirror map for periodic gaits: joint pairs that swap, joints whose sign flips")
+        out.append("  swap: [%s]" % ", ".join("[%s, %s]" % p for p in robot.mirror["swap"]))
+        out.append("  flip: " + yaml_list(robot.mirror["flip"]))
     return "\n".join(out) + "\n"
 
 

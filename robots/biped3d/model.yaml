@@ -25,3 +25,6 @@ home:
   right_knee: 0.6
   right_ankle_pitch: -0.33065709033951285
   base_z: 0.9154106200870168
+mirror:  # left/right mirror map for periodic gaits: joint pairs that swap, joints whose sign flips
+  swap: [[left_hip_yaw, right_hip_yaw], [left_hip_roll, right_hip_roll], [left_hip_pitch, right_hip_pitch], [left_knee, right_knee], [left_ankle_pitch, right_ankle_pitch], [left_ankle_roll, right_ankle_roll]]
+  flip: [base_y, base_roll, base_yaw, left_hip_yaw, left_hip_roll, left_ankle_roll, right_hip_yaw, right_hip_roll, right_ankle_roll]

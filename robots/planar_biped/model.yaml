@@ -24,3 +24,6 @@ home:
   right_knee: 0.6
   right_ankle: -0.33065709033951285
   base_z: 0.9154106200870168
+mirror:  # left/right mirror map for periodic gaits: joint pairs that swap, joints whose sign flips
+  swap: [[left_hip, right_hip], [left_knee, right_knee], [left_ankle, right_ankle]]
+  flip: []

@@ -1,59 +1,31 @@
 #include "dircon/periodic.h"
 
+#include <map>
 #include <set>
 
 #include "common/error.h"
 #include "dircon/costs.h"
+#include "dircon/row_selection.h"
 
 namespace dircon::transcription {
 
-MirrorMap MirrorMap::fromNames(const multibody::Model& model, const std::map<std::string, std::string>& swap,
-                               const std::vector<std::string>& flip) {
-  const int n = model.nq();
-  MirrorMap M;
-  M.permutation.resize(n);
-  for (int i = 0; i < n; ++i) M.permutation[i] = i;
-  M.sign = Eigen::VectorXd::Ones(n);
-  std::set<int> swapped;
-  for (const auto& [a, b] : swap) {
-    const int i = model.jointIndex(a), j = model.jointIndex(b);
-    if (i == j || !swapped.insert(i).second || !swapped.insert(j).second)
-      throw ArgumentError("mirror map: coordinate '" + a + "' or '" + b + "' is swapped twice or with itself");
-    M.permutation[i] = j;
-    M.permutation[j] = i;
+namespace {
+
+/// The equality bindings of tr that constrain nothing but the variables in
+/// `allowed` (at the cycle's two ends: φ and ψ at x_0 and x_end, with their
+/// anchors).
+std::vector<const Binding*> bindingsWithin(const Problem& p, const std::set<int>& allowed) {
+  std::vector<const Binding*> out;
+  for (const Binding& b : p.constraints()) {
+    if (b.lower != b.upper) continue;
+    bool inside = true;
+    for (int v : b.vars) inside = inside && allowed.count(v);
+    if (inside) out.push_back(&b);
   }
-  for (const auto& f : flip) M.sign(model.jointIndex(f)) = -1.0;
-  M.validate(model, "mirror map");
-  return M;
+  return out;
 }
 
-void MirrorMap::validate(const multibody::Model& model, const std::string& where) const {
-  const int n = model.nq();
-  if (static_cast<int>(permutation.size()) != n || sign.size() != n)
-    throw ArgumentError(where + ": has " + std::to_string(permutation.size()) + " entries and " +
-                        std::to_string(sign.size()) + " signs, the model '" + model.name + "' has " +
-                        std::to_string(n) + " coordinates");
-  for (int i = 0; i < n; ++i) {
-    const int j = permutation[i];
-    if (j < 0 || j >= n) throw ArgumentError(where + ": entry " + std::to_string(i) + " maps outside the coordinates");
-    if (sign(i) != 1.0 && sign(i) != -1.0)
-      throw ArgumentError(where + ": sign of coordinate " + std::to_string(i) + " must be +1 or -1");
-    if (permutation[j] != i || sign(i) * sign(j) != 1.0)
-      throw ArgumentError(where + ": not an involution (mirroring twice must give the identity) at coordinate " +
-                          std::to_string(i) + " <-> " + std::to_string(j));
-  }
-}
-
-Eigen::VectorXd MirrorMap::apply(const Eigen::VectorXd& x) const {
-  const int n = static_cast<int>(permutation.size());
-  if (x.size() != n && x.size() != 2 * n)
-    throw ArgumentError("MirrorMap::apply: x has size " + std::to_string(x.size()) + ", expected " +
-                        std::to_string(n) + " or " + std::to_string(2 * n));
-  Eigen::VectorXd y(x.size());
-  for (Eigen::Index b = 0; b < x.size(); b += n)
-    for (int i = 0; i < n; ++i) y(b + i) = sign(i) * x(b + permutation[i]);
-  return y;
-}
+}  // namespace
 
 void addPeriodicity(Transcription& tr, const MirrorMap& mirror, const std::vector<std::string>& forward) {
   const multibody::Model& model = tr.model();
@@ -63,7 +35,8 @@ void addPeriodicity(Transcription& tr, const MirrorMap& mirror, const std::vecto
   for (const auto& c : forward) skip.insert(model.jointIndex(c));
   const ModeLayout& first = tr.layout(0);
   const ModeLayout& last = tr.layout(tr.numModes() - 1);
-  // Rows: x_0,r − s_r x_end,π(r) for r over the kept position rows and all velocity rows.
+  // Candidate rows: x_0,r − s_r x_end,π(r) for r over the kept position rows
+  // and all velocity rows, on the local variables (x_0, x_end).
   std::vector<int> rows;
   for (int r = 0; r < 2 * n; ++r)
     if (r >= n || !skip.count(r)) rows.push_back(r);
@@ -76,7 +49,47 @@ void addPeriodicity(Transcription& tr, const MirrorMap& mirror, const std::vecto
   std::vector<int> vars;
   for (int i = 0; i < 2 * n; ++i) vars.push_back(first.x[0] + i);
   for (int i = 0; i < 2 * n; ++i) vars.push_back(last.x[last.K - 1] + i);
-  tr.problem().addEquality(std::make_shared<LinearTerm>(A, "periodicity"), vars, "periodicity");
+
+  // Rows implied by the constraints already on the two end states: where the
+  // contact sets at the ends mirror each other, φ (normal rows) and ψ at x_0
+  // follow from periodicity and φ, ψ at x_end. Imposing them again makes the
+  // equality Jacobian rank-deficient (double support at both ends: 4 normal
+  // rows and 6 rows of J v). Keep only the periodicity rows independent of
+  // those constraints, judged at a periodic pair: x_end = (q_nominal of the
+  // last mode, 0), x_0 = M x_end.
+  Problem& problem = tr.problem();
+  std::set<int> allowed(vars.begin(), vars.end());
+  for (const ModeLayout* L : {&first, &last}) allowed.insert(L->anchor_vars.begin(), L->anchor_vars.end());
+  const std::vector<const Binding*> ends = bindingsWithin(problem, allowed);
+  std::map<int, int> column;  // global variable -> column of the stacked Jacobian
+  for (int v : vars) column.emplace(v, static_cast<int>(column.size()));
+  for (const Binding* b : ends)
+    for (int v : b->vars) column.emplace(v, static_cast<int>(column.size()));
+  Eigen::VectorXd z = problem.initialGuess();
+  const ModeSpec& last_spec = tr.modeSpec(tr.numModes() - 1);
+  Eigen::VectorXd x_end = Eigen::VectorXd::Zero(2 * n);
+  x_end.head(n) = last_spec.q_nominal.size() ? last_spec.q_nominal : model.q_home;
+  z.segment(last.x[last.K - 1], 2 * n) = x_end;
+  z.segment(first.x[0], 2 * n) = mirror.apply(x_end);
+  int num_end_rows = 0;
+  for (const Binding* b : ends) num_end_rows += b->term->rows();
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(num_end_rows + A.rows(), column.size());
+  int row = 0;
+  for (const Binding* b : ends) {
+    Eigen::VectorXd value;
+    Eigen::MatrixXd jac;
+    b->term->evaluate(problem.gather(*b, z), value, &jac);
+    for (int c = 0; c < jac.cols(); ++c) W.block(row, column.at(b->vars[c]), jac.rows(), 1) = jac.col(c);
+    row += jac.rows();
+  }
+  W.bottomLeftCorner(A.rows(), A.cols()) = A;
+  std::vector<int> end_rows(num_end_rows), candidates(A.rows());
+  for (int i = 0; i < num_end_rows; ++i) end_rows[i] = i;
+  for (int i = 0; i < A.rows(); ++i) candidates[i] = num_end_rows + i;
+  const std::vector<int> keep = independentOf(W, end_rows, candidates);
+  Eigen::MatrixXd A_kept(keep.size(), A.cols());
+  for (size_t k = 0; k < keep.size(); ++k) A_kept.row(k) = A.row(keep[k]);
+  problem.addEquality(std::make_shared<LinearTerm>(A_kept, "periodicity"), vars, "periodicity");
 }
 
 }  // namespace dircon::transcription

@@ -4,14 +4,16 @@
 #include <set>
 #include <sstream>
 
-#include <Eigen/QR>
-
 #include "common/error.h"
 #include "dircon/costs.h"
+#include "dircon/row_selection.h"
 
 namespace dircon::transcription {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// How far [m] a contact that touches down at a jump may be from its surface
+/// at the new mode's nominal pose.
+constexpr double kTouchTolerance = 1e-6;
 
 void validate(const multibody::Model& model, const ModeSpec& s) {
   const std::string where = "mode '" + s.name + "': ";
@@ -60,28 +62,6 @@ int normalSlot(const multibody::Model& model, const multibody::Terrain& terrain,
   return slot;
 }
 
-/// Indices (into `candidates`) of the rows of J that stay linearly
-/// independent once the rows `base` are held: the candidates' residuals
-/// after projecting out span(J[base]), ranked by multibody::independentRows.
-std::vector<int> independentOf(const Eigen::MatrixXd& J, const std::vector<int>& base,
-                               const std::vector<int>& candidates) {
-  if (candidates.empty()) return {};
-  Eigen::MatrixXd W(candidates.size(), J.cols());
-  for (size_t i = 0; i < candidates.size(); ++i) W.row(i) = J.row(candidates[i]);
-  if (!base.empty()) {
-    Eigen::MatrixXd B(J.cols(), base.size());
-    for (size_t i = 0; i < base.size(); ++i) B.col(i) = J.row(base[i]).transpose();
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(B);
-    qr.setThreshold(multibody::kRankTolerance);
-    const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(J.cols(), qr.rank());
-    W -= (W * Q) * Q.transpose();
-  }
-  const double scale = J.rowwise().norm().maxCoeff();
-  if (!(W.rowwise().norm().maxCoeff() > 1e-8 * scale)) return {};
-  std::vector<int> keep;
-  multibody::independentRows(W, keep);
-  return keep;
-}
 }  // namespace
 
 std::string toString(Method m) {
@@ -239,6 +219,16 @@ void Transcription::buildMode(int j) {
     if (known == stance_height_.end()) {
       L.rows[row].value = it == s.surface_height.end() ? options_.terrain.height(p_W.x(), p_W.y()) : it->second;
       stance_height_[key] = L.rows[row].value;
+      // A touchdown: the rows are chosen and the guess is made at the nominal
+      // pose, so the new contact must touch its surface there.
+      const double off = phi_nom(row) - L.rows[row].value;
+      if (j > 0 && !(std::abs(off) <= kTouchTolerance))
+        throw ArgumentError(where + ": touches down at the jump into this mode, but its nominal pose (" +
+                            (s.q_nominal.size() ? "q_nominal" : "the home pose") + ") puts it " +
+                            std::to_string(std::abs(off)) + " m " + (off > 0 ? "above" : "below") +
+                            " its surface (height " + std::to_string(L.rows[row].value) + ", " +
+                            options_.terrain.describe() + "); give the mode a q_nominal where its contacts "
+                            "touch the terrain");
     } else {
       L.rows[row].value = known->second;
       if (it != s.surface_height.end() && it->second != known->second)

@@ -88,7 +88,9 @@ struct ModeSpec {
   std::map<std::string, ContactFriction> friction;
   bool unilateral = true;  ///< bound λ_n >= 0 at knots (and λ̄ at collocation points)
   /// Configuration used to choose the independent constraint rows (constant
-  /// rank over the mode is assumed, §II-A). Empty: the robot's home pose
+  /// rank over the mode is assumed, §II-A); contacts that touch down at the
+  /// jump into the mode must touch their surface there (to 1e-6 m), else
+  /// ArgumentError naming the mode and the contact. Empty: the robot's home pose
   /// (Model::q_home, the model file's `home:`). A configuration where the
   /// active set's Jacobian has lower rank than at the home pose, or rank 0
   /// for a non-empty set, is refused (ArgumentError naming the mode, its

@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "multibody/mirror.h"
+
 namespace dircon::multibody {
 
 enum class JointType { kRevolute, kPrismatic };
@@ -86,6 +88,10 @@ struct Model {
   /// pose, a closed loop configuration, ...); unlisted coordinates are 0.
   Eigen::VectorXd q_home;
 
+  /// The left/right mirror map of the coordinates from the model file's
+  /// `mirror:` section (mirror.h); empty if the file declares none.
+  std::optional<MirrorMap> mirror;
+
   std::vector<PointOnBody> contacts;   ///< named contact points
   std::vector<LoopConstraint> loops;   ///< always-active constraints
 
@@ -136,6 +142,12 @@ struct ModelOptions {
   std::vector<LoopSpec> loops;
   std::optional<Eigen::Vector3d> gravity_W;
   std::map<std::string, double> home;  ///< joint (or base_*) name -> q_home value
+  /// `mirror:` of the model file: joint pairs that swap, joints whose sign flips.
+  struct MirrorSpec {
+    std::vector<std::pair<std::string, std::string>> swap;
+    std::vector<std::string> flip;
+  };
+  std::optional<MirrorSpec> mirror;
 };
 Model buildModel(const std::string& urdf_xml, const ModelOptions& options,
                  const std::string& source_name);

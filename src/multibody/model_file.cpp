@@ -201,6 +201,30 @@ ModelOptions readOptions(const YAML::Node& root, const std::string& file) {
     for (size_t i = 0; i < list.size(); ++i)
       opt.loops.push_back(loopSpec(list[i], file, "loops[" + std::to_string(i) + "]"));
   }
+  if (root["mirror"]) {
+    const YAML::Node m = root["mirror"];
+    checkKeys(m, {"swap", "flip"}, file, "mirror");
+    ModelOptions::MirrorSpec spec;
+    if (m["swap"]) {
+      const YAML::Node list = listAt(m, "swap", file, "mirror");
+      for (size_t i = 0; i < list.size(); ++i) {
+        const YAML::Node e = list[i];
+        const std::string key = "mirror.swap[" + std::to_string(i) + "]";
+        if (!e.IsSequence() || e.size() != 2 || !e[0].IsScalar() || !e[1].IsScalar())
+          fail(file, key + ": expected a pair of joint names [left, right]" +
+                         (e.IsSequence() ? ", got " + std::to_string(e.size()) + " entries" : std::string()));
+        spec.swap.emplace_back(e[0].Scalar(), e[1].Scalar());
+      }
+    }
+    if (m["flip"]) {
+      const YAML::Node list = listAt(m, "flip", file, "mirror");
+      for (size_t i = 0; i < list.size(); ++i) {
+        if (!list[i].IsScalar()) fail(file, "mirror.flip[" + std::to_string(i) + "]: expected a joint name");
+        spec.flip.push_back(list[i].Scalar());
+      }
+    }
+    opt.mirror = spec;
+  }
   if (root["home"]) {
     const YAML::Node map = mapAt(root, "home", file, "");
     for (const auto& kv : map) opt.home[kv.first.Scalar()] = getFinite(map, kv.first.Scalar(), file, "home");
@@ -226,7 +250,7 @@ Model loadModel(const std::string& model_file) {
     checkTree(root, model_file, "");
     checkKeys(root,
               {"name", "urdf", "floating_base", "planar", "gravity", "actuated", "torque_limits", "springs",
-               "contacts", "loops", "home", "description", "ignore_joint_friction"},
+               "contacts", "loops", "home", "mirror", "description", "ignore_joint_friction"},
               model_file, "");
     require(root, "urdf", model_file, "the model file");
     if (root["name"]) getString(root, "name", model_file, "");

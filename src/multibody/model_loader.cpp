@@ -525,6 +525,14 @@ class Builder {
       }
       model_.q_home(i) = value;
     }
+    // Mirror map (periodic gaits): checked to be an involution on the coordinates.
+    if (opt_.mirror) {
+      try {
+        model_.mirror = MirrorMap::fromNames(model_, opt_.mirror->swap, opt_.mirror->flip, "mirror");
+      } catch (const ArgumentError& e) {
+        fail(source_, e.what());
+      }
+    }
     // Points and loop constraints. A point on the world (a link welded to
     // it) has J = 0: as a contact or as the only moving side of a loop it
     // would add rows that constrain nothing.

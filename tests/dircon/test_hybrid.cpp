@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <set>
+
+#include <Eigen/SVD>
 #include <sstream>
 
 #include "common/error.h"
@@ -146,6 +148,17 @@ TEST(Hybrid, RefusesBadSequences) {
     }
   }
   {
+    auto m = modes;  // the right foot lands at the jump into mode 2, whose nominal pose holds it 5 cm up
+    m[2].q_nominal(model.jointIndex("base_z")) += 0.05;
+    try {
+      Transcription tr(model, m, {});
+      ADD_FAILURE() << "a touchdown above the terrain at the nominal pose was accepted";
+    } catch (const dircon::ArgumentError& e) {
+      for (const char* part : {"mode 'double_again'", "contact 'right_", "touches down", "q_nominal", "above"})
+        EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  }
+  {
     auto m = modes;
     m[2].surface_height["left_toe"] = 0.1;  // the left foot stands through all modes at 0
     EXPECT_THROW(Transcription(model, m, {}), dircon::ArgumentError);
@@ -194,6 +207,9 @@ TEST(Hybrid, MirrorMapIsCheckedAndPeriodicityHoldsForAMirroredTranslatedState) {
   const mb::Model model = planarBiped();
   const MirrorMap M = MirrorMap::fromNames(
       model, {{"left_hip", "right_hip"}, {"left_knee", "right_knee"}, {"left_ankle", "right_ankle"}}, {});
+  ASSERT_TRUE(model.mirror.has_value());  // the model file's map is the same
+  EXPECT_EQ(model.mirror->permutation, M.permutation);
+  EXPECT_EQ(model.mirror->sign, M.sign);
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(model.nx(), 0.1, 1.7);
   EXPECT_EQ(M.apply(M.apply(x)), x);
   EXPECT_EQ(M.apply(x)(model.jointIndex("left_knee")), x(model.jointIndex("right_knee")));
@@ -235,4 +251,55 @@ TEST(Hybrid, MirrorMapIsCheckedAndPeriodicityHoldsForAMirroredTranslatedState) {
   z(tr.layout(0).x[0] + model.nq() + c) += 1e-3;  // the back's velocity
   tr.problem().constraints(z, g);
   EXPECT_NEAR(g.segment(periodic.row_start, periodic.term->rows()).cwiseAbs().maxCoeff(), 1e-3, 1e-12);
+}
+
+/// Numerical rank of the equality rows of the problem's constraint Jacobian at z.
+int equalityRank(const Problem& p, const Eigen::VectorXd& z, int* rows) {
+  std::vector<int> r, c;
+  p.jacobianStructure(r, c);
+  Eigen::VectorXd v;
+  p.jacobianValues(z, v);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(p.numConstraints(), p.numVariables());
+  for (size_t i = 0; i < r.size(); ++i) J(r[i], c[i]) += v(i);
+  const Eigen::VectorXd lo = p.constraintLower(), hi = p.constraintUpper();
+  std::vector<int> eq;
+  for (int i = 0; i < p.numConstraints(); ++i)
+    if (lo(i) == hi(i)) eq.push_back(i);
+  Eigen::MatrixXd Je(eq.size(), J.cols());
+  for (size_t i = 0; i < eq.size(); ++i) Je.row(i) = J.row(eq[i]);
+  *rows = static_cast<int>(eq.size());
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Je);
+  const Eigen::VectorXd& s = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < s.size(); ++i) rank += s(i) > 1e-9 * s(0);
+  return rank;
+}
+
+TEST(Hybrid, PeriodicWalkingCycleHasIndependentEqualities) {
+  // Double support -> single -> double support, periodic with mirroring: the
+  // feet's normal rows and J v at x_0 follow from periodicity and the same
+  // rows at x_end. Imposing all 19 periodicity rows made 10 equality rows
+  // dependent (rank 295 of 305 at the seed), so Ipopt's KKT matrix was singular.
+  const mb::Model model = planarBiped();
+  Transcription tr(model, dircon::testing::bipedStepModes(model), {});
+  int rows_before = 0;
+  const Eigen::VectorXd z0 = tr.problem().initialGuess();
+  ASSERT_EQ(equalityRank(tr.problem(), z0, &rows_before), rows_before);
+  addPeriodicity(tr, *model.mirror, {"base_x"});
+  seedNominalGuess(tr, 3, 1.0, nullptr);
+  int rows = 0;
+  const int rank = equalityRank(tr.problem(), tr.problem().initialGuess(), &rows);
+  EXPECT_EQ(rank, rows) << "dependent equality rows after addPeriodicity";
+  EXPECT_EQ(rows - rows_before, 2 * model.nq() - 1 - 10) << "periodicity rows kept";
+  // From double support to left single support: only the right foot at x_0
+  // mirrors a foot held at x_end (the left stance foot): its 2 normal rows and
+  // the 3 rows of its J v are implied, the left foot's are not.
+  auto modes = dircon::testing::bipedStepModes(model);
+  modes.pop_back();
+  Transcription open_cycle(model, modes, {});
+  int open_before = 0, open_rows = 0;
+  equalityRank(open_cycle.problem(), open_cycle.problem().initialGuess(), &open_before);
+  addPeriodicity(open_cycle, *model.mirror, {"base_x"});
+  EXPECT_EQ(equalityRank(open_cycle.problem(), open_cycle.problem().initialGuess(), &open_rows), open_rows);
+  EXPECT_EQ(open_rows - open_before, 2 * model.nq() - 1 - 5);
 }

@@ -281,6 +281,30 @@ TEST_F(BadInput, UnknownModelKey) {
   EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "unknown key 'actuators'"}));
 }
 
+TEST_F(BadInput, MirrorMap) {
+  const std::string head = "urdf: arm.urdf\n";
+  const Model m = loadModel(writeArm(ArmUrdf{}.text(), head + "mirror:\n  swap: [[j1, j2]]\n  flip: [j1, j2]\n"));
+  ASSERT_TRUE(m.mirror.has_value());
+  EXPECT_EQ(m.mirror->permutation, (std::vector<int>{1, 0}));
+  EXPECT_EQ(m.mirror->sign, Eigen::Vector2d(-1.0, -1.0));
+  EXPECT_FALSE(loadModel(writeArm(ArmUrdf{}.text(), head)).mirror.has_value());
+  auto bad = [&](const std::string& mirror, const std::vector<std::string>& needles) {
+    const std::string f = writeArm(ArmUrdf{}.text(), head + mirror);
+    std::vector<std::string> all = needles;
+    all.insert(all.begin(), "model.yaml");
+    EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, all)) << mirror;
+  };
+  bad("mirror:\n  swap: [[j1, j2, j1]]\n", {"mirror.swap[0]", "pair", "3 entries"});     // wrong size
+  bad("mirror:\n  swap: [j1, j2]\n", {"mirror.swap[0]", "pair"});
+  bad("mirror:\n  swap: [[j1, wrist]]\n", {"mirror.swap[0][1]", "unknown joint 'wrist'"});
+  bad("mirror:\n  flip: [wrist]\n", {"mirror.flip[0]", "unknown joint 'wrist'"});
+  bad("mirror:\n  swap: [[j1, j2], [j2, j1]]\n", {"mirror.swap[1]", "already swapped", "involution"});
+  bad("mirror:\n  swap: [[j1, j1]]\n", {"mirror.swap[0]", "with itself"});
+  bad("mirror:\n  swap: [[j1, j2]]\n  flip: [j1]\n", {"mirror.flip", "'j1' flips but its mirror 'j2'", "involution"});
+  bad("mirror:\n  swaps: [[j1, j2]]\n", {"mirror", "unknown key 'swaps'"});
+  bad("mirror: [j1, j2]\n", {"mirror", "mapping"});
+}
+
 TEST_F(BadInput, UnknownFloatingBase) {
   const std::string f = writeArm(ArmUrdf{}.text(), "urdf: arm.urdf\nfloating_base: hovering\n");
   EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "floating_base", "'hovering'"}));

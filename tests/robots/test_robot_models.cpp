@@ -192,6 +192,38 @@ TEST(RobotModels, BipedFeetOnGroundAtHome) {
   }
 }
 
+// ---- the mirror map of the model file: mirroring a pose across the sagittal
+// plane puts each contact where its left/right twin was, reflected (y -> -y).
+TEST(RobotModels, BipedMirrorMapsSwapTheLegs) {
+  for (const std::string robot : {"planar_biped", "biped3d"}) {
+    const Model m = loadModel(modelFile(robot));
+    ASSERT_TRUE(m.mirror.has_value()) << robot << ": the model file declares no mirror map";
+    const MirrorMap& M = *m.mirror;
+    Eigen::VectorXd q = m.q_home;
+    for (int i = 0; i < m.nq(); ++i) q(i) += 0.1 * std::sin(1.0 + 3.0 * i);  // a pose without symmetry
+    EXPECT_EQ(M.apply(M.apply(q)), q) << robot;
+    EXPECT_LT((M.apply(m.q_home) - m.q_home).cwiseAbs().maxCoeff(), 1e-12) << robot << ": home is symmetric";
+    Data<double> d(m), d_mirror(m);
+    forwardKinematics(m, d, q);
+    forwardKinematics(m, d_mirror, M.apply(q));
+    for (const auto& c : m.contacts) {
+      std::string twin = c.name;
+      const bool left = twin.rfind("left_", 0) == 0;
+      twin = (left ? "right_" : "left_") + twin.substr(left ? 5 : 6);
+      // biped3d's sole corners are named by the edge (toe_left = outer on the left foot): the edge swaps too.
+      for (auto [a, b] : {std::pair<std::string, std::string>{"_left", "_right"}, {"_right", "_left"}})
+        if (twin.size() > a.size() && twin.compare(twin.size() - a.size(), a.size(), a) == 0) {
+          twin = twin.substr(0, twin.size() - a.size()) + b;
+          break;
+        }
+      Eigen::Vector3d p = pointPosition(d, m.contacts[m.contactIndex(twin)]);
+      p.y() = -p.y();
+      EXPECT_LT((pointPosition(d_mirror, c) - p).norm(), 1e-12) << robot << " " << c.name << " vs " << twin;
+    }
+  }
+  EXPECT_FALSE(loadModel(modelFile("acrobot")).mirror.has_value());
+}
+
 // ---- the home key: zeros by default, unknown joints rejected with file and key.
 TEST(RobotModels, HomeKey) {
   const Model pendulum = loadModel(modelFile("pendulum"));
