@@ -15,6 +15,7 @@
 #include "dircon/periodic.h"
 #include "dircon/transcription.h"
 #include "hybrid_systems.h"
+#include "nlp_checks.h"
 
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
@@ -255,12 +256,7 @@ TEST(Hybrid, MirrorMapIsCheckedAndPeriodicityHoldsForAMirroredTranslatedState) {
 
 /// Numerical rank of the equality rows of the problem's constraint Jacobian at z.
 int equalityRank(const Problem& p, const Eigen::VectorXd& z, int* rows) {
-  std::vector<int> r, c;
-  p.jacobianStructure(r, c);
-  Eigen::VectorXd v;
-  p.jacobianValues(z, v);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(p.numConstraints(), p.numVariables());
-  for (size_t i = 0; i < r.size(); ++i) J(r[i], c[i]) += v(i);
+  const Eigen::MatrixXd J = dircon::testing::denseJacobian(p, z);
   const Eigen::VectorXd lo = p.constraintLower(), hi = p.constraintUpper();
   std::vector<int> eq;
   for (int i = 0; i < p.numConstraints(); ++i)
