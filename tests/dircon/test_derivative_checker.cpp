@@ -73,6 +73,7 @@ TEST_P(DerivativeChecker, SecondOrderEveryTermKind) {
 // landing), terrain guards on a step, clearance and the average-speed bound.
 std::unique_ptr<Transcription> hybridTermKinds(const mb::Model& model, Method method) {
   auto modes = dircon::testing::boxDropModes(3);
+  modes[1].q_nominal(1) -= 0.1;  // the corners touch down on the step's lower level (below)
   modes[0].clearance["foot"] = 0.05;
   auto hop = modes[0];
   hop.name = "hop";
