@@ -6,10 +6,14 @@
 
 #include "common/error.h"
 #include "dircon/costs.h"
+#include "dircon/row_selection.h"
 
 namespace dircon::transcription {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// How far [m] a contact that touches down at a jump may be from its surface
+/// at the new mode's nominal pose.
+constexpr double kTouchTolerance = 1e-6;
 
 void validate(const multibody::Model& model, const ModeSpec& s) {
   const std::string where = "mode '" + s.name + "': ";
@@ -215,6 +219,16 @@ void Transcription::buildMode(int j) {
     if (known == stance_height_.end()) {
       L.rows[row].value = it == s.surface_height.end() ? options_.terrain.height(p_W.x(), p_W.y()) : it->second;
       stance_height_[key] = L.rows[row].value;
+      // A touchdown: the rows are chosen and the guess is made at the nominal
+      // pose, so the new contact must touch its surface there.
+      const double off = phi_nom(row) - L.rows[row].value;
+      if (j > 0 && !(std::abs(off) <= kTouchTolerance))
+        throw ArgumentError(where + ": touches down at the jump into this mode, but its nominal pose (" +
+                            (s.q_nominal.size() ? "q_nominal" : "the home pose") + ") puts it " +
+                            std::to_string(std::abs(off)) + " m " + (off > 0 ? "above" : "below") +
+                            " its surface (height " + std::to_string(L.rows[row].value) + ", " +
+                            options_.terrain.describe() + "); give the mode a q_nominal where its contacts "
+                            "touch the terrain");
     } else {
       L.rows[row].value = known->second;
       if (it != s.surface_height.end() && it->second != known->second)
