@@ -5,7 +5,7 @@
 
 #include "common/error.h"
 #include "dircon/costs.h"
-#include "dircon/row_selection.h"
+#include "multibody/kkt.h"
 
 namespace dircon::transcription {
 
@@ -86,7 +86,7 @@ void addPeriodicity(Transcription& tr, const MirrorMap& mirror, const std::vecto
   std::vector<int> end_rows(num_end_rows), candidates(A.rows());
   for (int i = 0; i < num_end_rows; ++i) end_rows[i] = i;
   for (int i = 0; i < A.rows(); ++i) candidates[i] = num_end_rows + i;
-  const std::vector<int> keep = independentOf(W, end_rows, candidates);
+  const std::vector<int> keep = multibody::independentRowsBeyond(W, end_rows, candidates);
   Eigen::MatrixXd A_kept(keep.size(), A.cols());
   for (size_t k = 0; k < keep.size(); ++k) A_kept.row(k) = A.row(keep[k]);
   problem.addEquality(std::make_shared<LinearTerm>(A_kept, "periodicity"), vars, "periodicity");

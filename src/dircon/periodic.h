@@ -29,7 +29,7 @@ using multibody::MirrorMap;
 /// double support), φ's normal rows and ψ = J v at x_0 follow from
 /// periodicity and φ, ψ at x_end, and imposing every periodicity row as well
 /// gives 4 + 6 linearly dependent rows on the planar biped. Kept: the rows
-/// of [I  −M] independent (independentOf, row_selection.h) of the equality
+/// of [I  −M] independent (multibody::independentRowsBeyond, multibody/kkt.h) of the equality
 /// bindings on x_0, x_end and their contact anchors only, judged at the
 /// periodic pair x_end = (q_nominal of the last mode, 0), x_0 = M x_end.
 void addPeriodicity(Transcription& tr, const MirrorMap& mirror, const std::vector<std::string>& forward_coordinates);

@@ -6,7 +6,6 @@
 
 #include "common/error.h"
 #include "dircon/costs.h"
-#include "dircon/row_selection.h"
 
 namespace dircon::transcription {
 namespace {
