@@ -15,8 +15,20 @@
 //  * backward Euler: x_{k+1} − x_k − h [v_{k+1} ; f̄(x_{k+1}, u_{k+1}, λ_{k+1})].
 //
 // Local variables, in order: x_k (2n), u_k (m), λ_k (d), x_{k+1}, u_{k+1},
-// λ_{k+1}, λ̄ (d), γ̄ (d, DIRCON only), h (1, if the time step is free).
+// λ_{k+1}, λ̄ (d_s), γ̄ (d_s, DIRCON only), h (1, if the time step is free).
 // Rows: 2n.
+//
+// DIRCON's slack on the independent rows only (d_s = r = rank J ≤ d): with
+// `slack_rows` S (the mode's independent rows, chosen at its nominal pose)
+// the defect uses λ̄ = E_S λ̄_S and γ̄ = E_S γ̄_S (E_S scatters into the d
+// rows), i.e. J(q_c)ᵀγ̄ = J_S(q_c)ᵀγ̄_S and the force J_S(q_c)ᵀλ̄_S. Both span
+// the same corrections as the full J(q_c)ᵀ as long as the rank is constant
+// (§II-A), but without its near-null directions: where J has dependent rows
+// at the knots (toe and heel x rows of a flat foot), those rows differ at q_c
+// by O(h⁴) only, so the full J(q_c)ᵀ has a singular value of O(h⁴) along
+// which huge opposite λ̄ (or γ̄) buy a finite wrench, and the optimiser
+// wanders off along it. Empty S: all d rows (the naive and Baumgarte
+// Hermite–Simpson baselines pin λ̄ by their midpoint acceleration rows).
 #include "dircon/fast_jacobians.h"
 #include "dircon/manifold_constraints.h"
 #include "dircon/term.h"
@@ -68,11 +80,11 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
  public:
   /// `h_fixed` is used when `free_time_step` is false.
   /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
+  /// `slack_rows`: the rows of λ̄ and γ̄ that are variables (kDircon only;
+  /// empty: all d), increasing, in [0, d); else ArgumentError.
   CollocationDefect(const multibody::Model& model, const multibody::ConstraintSet& set, DefectKind kind,
-                    bool free_time_step, double h_fixed, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
-      : model_(model), set_(set), kind_(kind), free_h_(free_time_step), h_(h_fixed), ws_(model),
-        knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()),
-        n_(model.nv()), m_(model.nu()), d_(multibody::constraintRows(model, set)) {}
+                    bool free_time_step, double h_fixed, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr,
+                    std::vector<int> slack_rows = {});
 
   std::string name() const override {
     switch (kind_) {
@@ -86,14 +98,39 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
   int vars() const override { return 2 * knotVars() + numSlack() + (free_h_ ? 1 : 0); }
   int knotVars() const { return 2 * n_ + m_ + d_; }
   int numSlack() const {
-    return kind_ == DefectKind::kDircon ? 2 * d_ : kind_ == DefectKind::kHermiteSimpson ? d_ : 0;
+    return kind_ == DefectKind::kDircon ? 2 * ds_ : kind_ == DefectKind::kHermiteSimpson ? d_ : 0;
   }
+  /// The rows of λ̄ and γ̄ that are variables (all d unless reduced).
+  const std::vector<int>& slackRows() const { return slack_; }
   /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
   /// equal to evaluateAutodiff()'s to rounding.
   void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
 
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
+    if (!reduced()) return evalFull(z, out);
+    evalFull(expandSlack(z), out);
+  }
+
+ private:
+  bool reduced() const { return ds_ < d_; }
+  /// The local variables with λ̄, γ̄ scattered into all d rows (zeros elsewhere).
+  template <class S>
+  multibody::VecX<S> expandSlack(const multibody::VecX<S>& z) const {
+    const int K = knotVars();
+    multibody::VecX<S> full = multibody::VecX<S>::Zero(2 * K + 2 * d_ + (free_h_ ? 1 : 0));
+    full.head(2 * K) = z.head(2 * K);
+    for (int i = 0; i < ds_; ++i) {
+      full(2 * K + slack_[i]) = z(2 * K + i);
+      full(2 * K + d_ + slack_[i]) = z(2 * K + ds_ + i);
+    }
+    if (free_h_) full(full.size() - 1) = z(z.size() - 1);
+    return full;
+  }
+  /// evaluate() on the full slack layout (ds = d).
+  void evaluateFull(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const;
+  template <class S>
+  void evalFull(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     using multibody::VecX;
     const int K = knotVars();
     const S h = free_h_ ? z(z.size() - 1) : S(h_);
@@ -122,7 +159,6 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
     }
   }
 
- private:
   const multibody::Model& model_;
   multibody::ConstraintSet set_;
   DefectKind kind_;
@@ -132,6 +168,8 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
   std::shared_ptr<KnotDynamicsCache> knots_;
   mutable HermiteSegmentJacobian seg_;
   int n_, m_, d_;
+  std::vector<int> slack_;  ///< rows of λ̄, γ̄ that are variables
+  int ds_;                  ///< slack_.size()
 };
 
 /// Acceleration constraint at the collocation point, for the baselines that

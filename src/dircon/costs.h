@@ -1,6 +1,8 @@
 #pragma once
 // Running costs ∫ ℓ dt (paper eqs. 7/9), one binding per segment, by the
 // transcription's Quadrature (quadrature.h).
+#include <vector>
+
 #include "dircon/fast_jacobians.h"
 #include "dircon/term.h"
 #include "dircon/quadrature.h"
@@ -12,17 +14,21 @@ namespace dircon::transcription {
 /// One segment's share of w ∫ yᵀ R y dt (diagonal R) by a Quadrature
 /// (quadrature.h): w h (w0 y_kᵀRy_k + wc y_cᵀRy_c + w1 y_{k+1}ᵀRy_{k+1}),
 /// with y_c either its own variable (λ̄_k for forces) or the first-order
-/// hold ½(y_k + y_{k+1}) (u_c for inputs).
-/// Local variables: y_k (p), y_{k+1} (p) [, y_c (p) if explicit_mid] [, h].
+/// hold ½(y_k + y_{k+1}) (u_c for inputs). An explicit y_c may hold only the
+/// rows `mid_rows` of y (DIRCON's λ̄ on the independent rows): its term is
+/// then y_cᵀ R_S y_c with R_S the diagonal of those rows.
+/// Local variables: y_k (p), y_{k+1} (p) [, y_c (p, or |mid_rows|) if explicit_mid] [, h].
 class QuadraticSegmentCost : public Term {
  public:
   QuadraticSegmentCost(std::string name, Eigen::VectorXd R_diag, Quadrature rule, bool explicit_mid, bool free_h,
-                       double h, double weight = 1.0)
+                       double h, double weight = 1.0, const std::vector<int>& mid_rows = {})
       : name_(std::move(name)), R_(std::move(R_diag)), rule_(rule), explicit_mid_(explicit_mid), free_h_(free_h),
-        h_(h), w_(weight) {}
+        h_(h), w_(weight), R_mid_(mid_rows.empty() ? R_ : Eigen::VectorXd(R_(mid_rows))) {}
   std::string name() const override { return name_; }
   int rows() const override { return 1; }
-  int vars() const override { return static_cast<int>(R_.size()) * (explicit_mid_ ? 3 : 2) + (free_h_ ? 1 : 0); }
+  int vars() const override {
+    return 2 * static_cast<int>(R_.size()) + (explicit_mid_ ? static_cast<int>(R_mid_.size()) : 0) + (free_h_ ? 1 : 0);
+  }
   /// Value and its exact gradient (a quadratic form: no AD needed).
   void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
   /// The constant Hessian of the quadratic form, and with a free h the
@@ -35,6 +41,7 @@ class QuadraticSegmentCost : public Term {
   Quadrature rule_;
   bool explicit_mid_, free_h_;
   double h_, w_;
+  Eigen::VectorXd R_mid_;  ///< R on the rows of an explicit y_c
 };
 
 /// One segment's share of w ∫ |v̇|² dt, the paper's smoothing acceleration

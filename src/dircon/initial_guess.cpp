@@ -32,7 +32,7 @@ void seedNominalGuess(Transcription& tr, std::uint64_t seed, double input_sigma,
       for (int i = 0; i < L.d; ++i) set(L.lambda[k] + i, 0.0);
     }
     for (int k = 0; k + 1 < L.K; ++k)
-      for (int i = 0; i < L.d; ++i) {
+      for (int i = 0; i < L.numSlack(); ++i) {
         if (L.lambda_c[k] >= 0) set(L.lambda_c[k] + i, 0.0);
         if (L.gamma_c[k] >= 0) set(L.gamma_c[k] + i, 0.0);
       }

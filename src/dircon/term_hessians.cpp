@@ -55,7 +55,8 @@ void QuadraticSegmentCost::hessian(const VectorXd& z, const VectorXd& w, MatrixX
   H.block(0, 0, p, p).diagonal() = s * rule_.w0 * R_;
   H.block(p, p, p, p).diagonal() = s * rule_.w1 * R_;
   if (explicit_mid_) {
-    H.block(2 * p, 2 * p, p, p).diagonal() = s * rule_.wc * R_;
+    const int pc = static_cast<int>(R_mid_.size());
+    H.block(2 * p, 2 * p, pc, pc).diagonal() = s * rule_.wc * R_mid_;
   } else {  // y_c = ½(y0 + y1): ¼ s wc R in each of the four blocks
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) H.block(a * p, b * p, p, p).diagonal() += 0.25 * s * rule_.wc * R_;

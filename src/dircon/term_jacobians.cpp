@@ -8,16 +8,52 @@
 #include "dircon/fast_jacobians.h"
 #include "dircon/manifold_constraints.h"
 
+#include "common/error.h"
+
 namespace dircon::transcription {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+CollocationDefect::CollocationDefect(const multibody::Model& model, const multibody::ConstraintSet& set,
+                                     DefectKind kind, bool free_time_step, double h_fixed,
+                                     std::shared_ptr<KnotDynamicsCache> knot_cache, std::vector<int> slack_rows)
+    : model_(model), set_(set), kind_(kind), free_h_(free_time_step), h_(h_fixed), ws_(model),
+      knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()), n_(model.nv()),
+      m_(model.nu()), d_(multibody::constraintRows(model, set)), slack_(std::move(slack_rows)) {
+  if (slack_.empty()) {
+    for (int i = 0; i < d_; ++i) slack_.push_back(i);
+  } else if (kind_ != DefectKind::kDircon) {
+    throw ArgumentError("CollocationDefect: slack_rows are for the DIRCON defect only");
+  }
+  for (size_t i = 0; i < slack_.size(); ++i)
+    if (slack_[i] < 0 || slack_[i] >= d_ || (i > 0 && slack_[i] <= slack_[i - 1]))
+      throw ArgumentError("CollocationDefect: slack_rows must be increasing rows in [0, " + std::to_string(d_) +
+                          "), got row " + std::to_string(slack_[i]) + " at position " + std::to_string(i));
+  ds_ = static_cast<int>(slack_.size());
+}
+
 void CollocationDefect::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* jac) const {
+  if (!reduced()) return evaluateFull(z, value, jac);
+  // Chain rule through the scatter λ̄ = E_S λ̄_S, γ̄ = E_S γ̄_S: the columns of the selected rows.
+  const int K = knotVars();
+  MatrixXd full_jac;
+  evaluateFull(expandSlack<double>(z), value, jac ? &full_jac : nullptr);
+  if (!jac) return;
+  jac->resize(2 * n_, vars());
+  jac->leftCols(2 * K) = full_jac.leftCols(2 * K);
+  for (int i = 0; i < ds_; ++i) {
+    jac->col(2 * K + i) = full_jac.col(2 * K + slack_[i]);
+    jac->col(2 * K + ds_ + i) = full_jac.col(2 * K + d_ + slack_[i]);
+  }
+  if (free_h_) jac->col(vars() - 1) = full_jac.col(full_jac.cols() - 1);
+}
+
+void CollocationDefect::evaluateFull(const VectorXd& z, VectorXd& value, MatrixXd* jac) const {
   multibody::VecX<double> out;
-  eval(z, out);
+  evalFull(z, out);
   value = out;
   if (!jac) return;
-  const int n = n_, K = knotVars(), nz = vars();
+  const int n = n_, K = knotVars(), nz = static_cast<int>(z.size());
   const int h_col = free_h_ ? nz - 1 : -1;
   const double h = free_h_ ? z(nz - 1) : h_;
   MatrixXd& Jz = *jac;
@@ -130,20 +166,22 @@ void QuadraticSegmentCost::evaluate(const VectorXd& z, VectorXd& value, MatrixXd
   const int p = static_cast<int>(R_.size());
   const int nz = vars();
   const double h = free_h_ ? z(nz - 1) : h_;
+  const int pc = static_cast<int>(R_mid_.size());
   const auto y0 = z.segment(0, p), y1 = z.segment(p, p);
-  const VectorXd yc = explicit_mid_ ? VectorXd(z.segment(2 * p, p)) : VectorXd(0.5 * (y0 + y1));
-  auto quad = [&](const VectorXd& y) { return y.dot(R_.cwiseProduct(y)); };
-  const double inner = rule_.w0 * quad(y0) + rule_.wc * quad(yc) + rule_.w1 * quad(y1);
+  const VectorXd yc = explicit_mid_ ? VectorXd(z.segment(2 * p, pc)) : VectorXd(0.5 * (y0 + y1));
+  const VectorXd& Rc = explicit_mid_ ? R_mid_ : R_;
+  auto quad = [&](const VectorXd& y, const VectorXd& R) { return y.dot(R.cwiseProduct(y)); };
+  const double inner = rule_.w0 * quad(y0, R_) + rule_.wc * quad(yc, Rc) + rule_.w1 * quad(y1, R_);
   value.resize(1);
   value(0) = w_ * h * inner;
   if (!jac) return;
   const double s = 2.0 * w_ * h;
   jac->setZero(1, nz);
-  const VectorXd gc = s * rule_.wc * R_.cwiseProduct(yc);
+  const VectorXd gc = s * rule_.wc * Rc.cwiseProduct(yc);
   jac->leftCols(p) = (s * rule_.w0 * R_.cwiseProduct(y0)).transpose();
   jac->middleCols(p, p) = (s * rule_.w1 * R_.cwiseProduct(y1)).transpose();
   if (explicit_mid_) {
-    jac->middleCols(2 * p, p) = gc.transpose();
+    jac->middleCols(2 * p, pc) = gc.transpose();
   } else {
     jac->leftCols(p) += 0.5 * gc.transpose();
     jac->middleCols(p, p) += 0.5 * gc.transpose();

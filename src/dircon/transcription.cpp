@@ -147,11 +147,11 @@ std::vector<int> Transcription::knotPair(const std::vector<int>& starts, int k, 
 std::vector<int> Transcription::segmentVars(const ModeLayout& L, int k, bool with_gamma) const {
   std::vector<int> v = knotPair(L.x, k, 2 * L.n + L.m + L.d);  // (x, u, λ) of knots k and k + 1
   if (L.lambda_c[k] >= 0) {
-    const auto lc = range(L.lambda_c[k], L.d);
+    const auto lc = range(L.lambda_c[k], L.numSlack());
     v.insert(v.end(), lc.begin(), lc.end());
   }
   if (with_gamma && L.gamma_c[k] >= 0) {
-    const auto gc = range(L.gamma_c[k], L.d);
+    const auto gc = range(L.gamma_c[k], L.numSlack());
     v.insert(v.end(), gc.begin(), gc.end());
   }
   if (L.h >= 0) v.push_back(L.h);
@@ -312,12 +312,23 @@ void Transcription::buildMode(int j) {
     L.lambda.push_back(
         problem_.addVariables(prefix + "lambda" + kk, d, l_lo, l_hi, l_lo.cwiseMax(0.0).cwiseMin(0.0)).start);
   }
+  // DIRCON's λ̄, γ̄ on the independent rows only (collocation_defect.h);
+  // the baselines pin all d rows of λ̄ by their midpoint acceleration.
+  if (method == Method::kDircon && options_.slack_on_independent_rows) {
+    L.slack_rows = L.selected_rows;
+  } else {
+    for (int i = 0; i < d; ++i) L.slack_rows.push_back(i);
+  }
+  const int ds = L.numSlack();
+  Eigen::VectorXd lc_lo(ds);
+  for (int i = 0; i < ds; ++i) lc_lo(i) = l_lo(L.slack_rows[i]);
   for (int k = 0; k + 1 < L.K; ++k) {
     const std::string kk = "[" + std::to_string(k) + "]";
-    L.lambda_c.push_back(hs ? problem_.addVariables(prefix + "lambda_c" + kk, d, l_lo, l_hi,
-                                                        Eigen::VectorXd::Zero(d)).start
-                                : -1);
-    L.gamma_c.push_back(method == Method::kDircon ? problem_.addVariables(prefix + "gamma_c" + kk, d).start : -1);
+    L.lambda_c.push_back(hs ? problem_.addVariables(prefix + "lambda_c" + kk, ds, lc_lo,
+                                                        Eigen::VectorXd::Constant(ds, kInf), Eigen::VectorXd::Zero(ds))
+                                  .start
+                            : -1);
+    L.gamma_c.push_back(method == Method::kDircon ? problem_.addVariables(prefix + "gamma_c" + kk, ds).start : -1);
   }
   std::vector<int> fresh_anchors;  // anchors first needed in this mode
   for (int i = 0; i < L.num_anchors; ++i)
@@ -348,7 +359,8 @@ void Transcription::buildMode(int j) {
                           : method == Method::kBackwardEuler ? DefectKind::kBackwardEuler
                                                              : DefectKind::kHermiteSimpson;
   L.knot_cache = std::make_shared<KnotDynamicsCache>(L.K + 2, 2 * L.n);
-  auto defect = std::make_shared<CollocationDefect>(model_, L.set, kind, s.free_time_step, s.h, L.knot_cache);
+  auto defect = std::make_shared<CollocationDefect>(model_, L.set, kind, s.free_time_step, s.h, L.knot_cache,
+                                                    kind == DefectKind::kDircon ? L.slack_rows : std::vector<int>{});
   for (int k = 0; k + 1 < L.K; ++k)
     problem_.addEquality(defect, segmentVars(L, k, true), prefix + defect->name() + "[" + std::to_string(k) + "]");
 
@@ -540,9 +552,21 @@ void Transcription::setForceGuess(int mode, int k, const Eigen::VectorXd& lambda
   const ModeLayout& L = layout(mode);
   checkSize("Transcription::setForceGuess", "lambda", lambda.size(), L.d);
   if (k < 0 || k >= L.K) throw ArgumentError("Transcription::setForceGuess: knot out of range");
-  for (int i = 0; i < L.d; ++i) {
-    problem_.setInitialGuess(L.lambda[k] + i, lambda(i));
-    if (k + 1 < L.K && L.lambda_c[k] >= 0) problem_.setInitialGuess(L.lambda_c[k] + i, lambda(i));
+  for (int i = 0; i < L.d; ++i) problem_.setInitialGuess(L.lambda[k] + i, lambda(i));
+  if (k + 1 < L.K && L.lambda_c[k] >= 0) {
+    // λ̄_S with J_Sᵀλ̄_S = Jᵀλ at the mode's nominal rank (least squares on the selected rows).
+    if (L.numSlack() == L.d) {
+      for (int i = 0; i < L.d; ++i) problem_.setInitialGuess(L.lambda_c[k] + i, lambda(i));
+    } else {
+      multibody::Data<double> data(model_);
+      const Eigen::VectorXd x = problem_.initialGuess().segment(L.x[k], 2 * L.n);
+      multibody::forwardKinematics(model_, data, Eigen::VectorXd(x.head(L.n)));
+      Eigen::MatrixXd J;
+      multibody::constraintKinematics<double>(model_, data, L.set, nullptr, &J, nullptr);
+      const Eigen::MatrixXd J_S = J(L.slack_rows, Eigen::all);
+      const Eigen::VectorXd lc = J_S.transpose().colPivHouseholderQr().solve(J.transpose() * lambda);
+      for (int i = 0; i < L.numSlack(); ++i) problem_.setInitialGuess(L.lambda_c[k] + i, lc(i));
+    }
   }
 }
 
@@ -591,11 +615,12 @@ void Transcription::addForceRegularization(double weight) {
     const Quadrature rule = quadrature();
     const bool mid = rule.wc > 0.0 && L.lambda_c[0] >= 0;
     auto cost = std::make_shared<QuadraticSegmentCost>("force_regularization", Eigen::VectorXd::Ones(L.d), rule, mid,
-                                                       L.h >= 0, modes_[j].h, weight);
+                                                       L.h >= 0, modes_[j].h, weight,
+                                                       L.numSlack() < L.d ? L.slack_rows : std::vector<int>{});
     for (int k = 0; k + 1 < L.K; ++k) {
       auto v = knotPair(L.lambda, k, L.d);
       if (mid) {
-        const auto vc = range(L.lambda_c[k], L.d);
+        const auto vc = range(L.lambda_c[k], L.numSlack());
         v.insert(v.end(), vc.begin(), vc.end());
       }
       if (L.h >= 0) v.push_back(L.h);
@@ -653,8 +678,10 @@ ModeTrajectory Transcription::extract(int mode, const Eigen::VectorXd& z) const 
   T.gamma_c.setZero(L.d, L.K - 1);
   multibody::Data<double> data(model_);
   for (int k = 0; k + 1 < L.K; ++k) {
-    if (L.lambda_c[k] >= 0) T.lambda_c.col(k) = z.segment(L.lambda_c[k], L.d);
-    if (L.gamma_c[k] >= 0) T.gamma_c.col(k) = z.segment(L.gamma_c[k], L.d);
+    for (int i = 0; i < L.numSlack(); ++i) {  // scattered into the d rows
+      if (L.lambda_c[k] >= 0) T.lambda_c(L.slack_rows[i], k) = z(L.lambda_c[k] + i);
+      if (L.gamma_c[k] >= 0) T.gamma_c(L.slack_rows[i], k) = z(L.gamma_c[k] + i);
+    }
     const std::vector<int> vars = segmentVars(L, k, false);
     Eigen::VectorXd zl(vars.size());
     for (size_t i = 0; i < vars.size(); ++i) zl(i) = z(vars[i]);

@@ -16,7 +16,8 @@
 //                            a² term on tangential contact rows)
 //
 // Decision variables per mode (K knots): x_k (2n), u_k (m), λ_k (d) for every
-// knot; λ̄_k (d) and, for DIRCON, γ̄_k (d) for every segment; the tangential
+// knot; λ̄_k and, for DIRCON, γ̄_k for every segment (d rows, or for DIRCON
+// the r independent rows, ModeLayout::slack_rows); the tangential
 // positions of the contacts (anchors) that first need one in this mode; and
 // h, if the time step is free (the mode's duration is (K − 1) h, bounded by
 // (K − 1) h_min and (K − 1) h_max). After mode j ≥ 1 come the impulse Λ of
@@ -109,6 +110,11 @@ struct TranscriptionOptions {
   /// at terrain gap ≥ 0 at its knots (a mode's nominal pose must not put one
   /// more than 1e-6 m below the terrain); a single mode has no such guards.
   bool inactive_contacts_above_terrain = true;
+  /// DIRCON's collocation slack λ̄, γ̄ on the mode's independent rows only
+  /// (ModeLayout::slack_rows = selected_rows; collocation_defect.h says why:
+  /// the full J(q_c)ᵀ of a rank-deficient set has O(h⁴) singular values).
+  /// false: all d rows, as before (identical where J has full row rank).
+  bool slack_on_independent_rows = true;
 };
 
 /// What a row of φ (any of the d rows, selected or not) is held at, from
@@ -125,7 +131,11 @@ struct ModeLayout {
   int K = 0;
   int n = 0, m = 0, d = 0;
   std::vector<int> x, u, lambda;   ///< start of x_k, u_k, λ_k (k = 0..K-1)
-  std::vector<int> lambda_c, gamma_c;  ///< start of λ̄_k, γ̄_k (k = 0..K-2; -1 if absent)
+  std::vector<int> lambda_c, gamma_c;  ///< start of λ̄_k, γ̄_k (k = 0..K-2; -1 if absent), numSlack() rows each
+  /// The rows of φ that λ̄ and γ̄ hold (increasing): DIRCON's selected rows
+  /// (TranscriptionOptions::slack_on_independent_rows), else all d.
+  std::vector<int> slack_rows;
+  int numSlack() const { return static_cast<int>(slack_rows.size()); }
   /// Global index of each anchor the mode's targets refer to (RowTarget::anchor
   /// indexes this list); shared with the other modes of a contact's stance.
   std::vector<int> anchor_vars;
@@ -152,7 +162,9 @@ struct JumpLayout {
 struct ModeTrajectory {
   Eigen::VectorXd t;         ///< knot times, K (mode starts at 0)
   Eigen::MatrixXd x, u, lambda;  ///< 2n x K, m x K, d x K
-  Eigen::MatrixXd x_c, lambda_c, gamma_c;  ///< 2n x (K-1), d x (K-1), d x (K-1)
+  /// 2n x (K-1), d x (K-1), d x (K-1); λ̄, γ̄ scattered into all d rows
+  /// (0 on rows outside ModeLayout::slack_rows).
+  Eigen::MatrixXd x_c, lambda_c, gamma_c;
   double h = 0.0;
 };
 

@@ -8,6 +8,7 @@
 #include <functional>
 #include <random>
 
+#include "common/error.h"
 #include "dircon/collocation_defect.h"
 #include "dircon/costs.h"
 #include "dircon/manifold_constraints.h"
@@ -151,7 +152,54 @@ TEST(FastJacobians, CollocationDefectsMatchAutodiff) {
         }
       }
     }
+    // DIRCON's λ̄, γ̄ on a subset of the rows (the independent ones in a transcription).
+    std::vector<int> slack_rows;
+    for (int i = 0; i < s.d; i += 2) slack_rows.push_back(i);
+    if (s.d < 2) continue;
+    for (bool free_h : {false, true}) {
+      const CollocationDefect defect(s.model, s.set, DefectKind::kDircon, free_h, 0.05, nullptr, slack_rows);
+      ASSERT_EQ(defect.numSlack(), 2 * static_cast<int>(slack_rows.size()));
+      const VectorXd z = segment(s, randomKnot(s, rng), randomKnot(s, rng), defect.numSlack(), free_h, rng);
+      fastVsAutodiff(defect, z, r.name + " dircon_defect on rows 0, 2, ..." + (free_h ? " free h" : " fixed h"));
+    }
   }
+}
+
+TEST(FastJacobians, ReducedSlackEqualsTheFullDefectWithZerosOnTheOtherRows) {
+  // λ̄ = E_S λ̄_S, γ̄ = E_S γ̄_S: the same value as the full defect with the
+  // dropped rows at 0, and its Jacobian's columns of the selected rows.
+  std::mt19937 rng(kSeed + 7);
+  for (const Robot& r : robots()) {
+    const RobotCase s = load(r);
+    if (s.d < 2) continue;
+    const std::vector<int> rows = {0, s.d - 1};
+    const CollocationDefect full(s.model, s.set, DefectKind::kDircon, true, 0.05);
+    const CollocationDefect reduced(s.model, s.set, DefectKind::kDircon, true, 0.05, nullptr, rows);
+    const VectorXd k0 = randomKnot(s, rng), k1 = randomKnot(s, rng);
+    const VectorXd zr = segment(s, k0, k1, reduced.numSlack(), true, rng);
+    const int K = static_cast<int>(k0.size());
+    VectorXd zf = VectorXd::Zero(full.vars());
+    zf.head(2 * K) = zr.head(2 * K);
+    for (int i = 0; i < 2; ++i) {
+      zf(2 * K + rows[i]) = zr(2 * K + i);
+      zf(2 * K + s.d + rows[i]) = zr(2 * K + 2 + i);
+    }
+    zf(zf.size() - 1) = zr(zr.size() - 1);
+    VectorXd vf, vr;
+    MatrixXd Jf, Jr;
+    full.evaluate(zf, vf, &Jf);
+    reduced.evaluate(zr, vr, &Jr);
+    EXPECT_LE((vf - vr).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + vf.cwiseAbs().maxCoeff())) << r.name;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_LE((Jf.col(2 * K + rows[i]) - Jr.col(2 * K + i)).cwiseAbs().maxCoeff(), 1e-12) << r.name;
+      EXPECT_LE((Jf.col(2 * K + s.d + rows[i]) - Jr.col(2 * K + 2 + i)).cwiseAbs().maxCoeff(), 1e-12) << r.name;
+    }
+  }
+  const RobotCase s = load(robots().front());
+  EXPECT_THROW(CollocationDefect(s.model, s.set, DefectKind::kHermiteSimpson, true, 0.05, nullptr, {0}),
+               dircon::ArgumentError);
+  EXPECT_THROW(CollocationDefect(s.model, s.set, DefectKind::kDircon, true, 0.05, nullptr, {s.d}),
+               dircon::ArgumentError);
 }
 
 TEST(FastJacobians, AccelerationTermsMatchAutodiff) {

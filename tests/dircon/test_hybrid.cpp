@@ -14,6 +14,7 @@
 #include "dircon/manifold_check.h"
 #include "dircon/periodic.h"
 #include "dircon/transcription.h"
+#include "dircon/walking.h"
 #include "hybrid_systems.h"
 #include "nlp_checks.h"
 
@@ -298,4 +299,94 @@ TEST(Hybrid, PeriodicWalkingCycleHasIndependentEqualities) {
   addPeriodicity(open_cycle, *model.mirror, {"base_x"});
   EXPECT_EQ(equalityRank(open_cycle.problem(), open_cycle.problem().initialGuess(), &open_rows), open_rows);
   EXPECT_EQ(open_rows - open_before, 2 * model.nq() - 1 - 5);
+}
+
+TEST(Hybrid, WalkingCycleHasSlackOnIndependentRowsAndExactDerivatives) {
+  // DIRCON's λ̄, γ̄ live on the independent rows of each mode (collocation_defect.h):
+  // a flat foot's toe and heel x rows coincide at the nominal pose, so double
+  // support holds 6 of 8 rows and single support 3 of 4. The exact sparse
+  // Jacobian of the whole walking NLP (reduced defects, periodicity, speed
+  // bound, clearance, guards, impact map) and the cost gradient (effort,
+  // acceleration term, force regularisation with λ̄ on the selected rows)
+  // against central differences.
+  const mb::Model model = planarBiped();
+  PlanarWalkSpec spec;
+  spec.single_support_knots = 4;
+  auto tr = planarWalkTranscription(model, spec);
+  tr->addForceRegularization(1e-3);
+  EXPECT_EQ(tr->layout(0).numSlack(), 6);
+  EXPECT_EQ(tr->layout(1).numSlack(), 3);
+  EXPECT_EQ(tr->layout(0).slack_rows, tr->layout(0).selected_rows);
+  {
+    TranscriptionOptions all_rows;
+    all_rows.slack_on_independent_rows = false;
+    Transcription full(model, planarWalkModes(model, spec), all_rows);
+    EXPECT_EQ(full.layout(0).numSlack(), 8);
+  }
+  seedNominalGuess(*tr, 5, 1.0, &std::cout);
+  const Problem& p = tr->problem();
+  Eigen::VectorXd z = dircon::testing::randomPoint(p, 5, 0.02);
+  // Time steps at their guesses: noise of 0.02 on h ~ 0.03 would bring the
+  // 1/h² terms near a pole, where central differences themselves fail.
+  for (int j = 0; j < tr->numModes(); ++j) z(tr->layout(j).h) = p.initialGuess()(tr->layout(j).h);
+  const auto m = dircon::testing::compareWithCentralDifferences(p, z, dircon::testing::denseJacobian(p, z));
+  EXPECT_LT(m.worst, 1e-6) << "worst at " << m.where;
+  Eigen::VectorXd grad;
+  p.costGradient(z, grad);
+  double worst = 0.0;
+  for (int j = 0; j < z.size(); ++j) {
+    Eigen::VectorXd zp = z, zm = z;
+    zp(j) += 1e-6;
+    zm(j) -= 1e-6;
+    const double fd = (p.cost(zp) - p.cost(zm)) / 2e-6;
+    worst = std::max(worst, std::abs(fd - grad(j)) / (1.0 + std::abs(fd)));
+  }
+  EXPECT_LT(worst, 1e-6);
+  // The extracted λ̄, γ̄ are scattered into all d rows, zero off the selected ones.
+  Eigen::VectorXd zs = z;
+  const ModeLayout& L = tr->layout(1);
+  for (int i = 0; i < L.numSlack(); ++i) zs(L.gamma_c[0] + i) = 1.0 + i;
+  const ModeTrajectory T = tr->extract(1, zs);
+  ASSERT_EQ(T.gamma_c.rows(), L.d);
+  for (int r = 0; r < L.d; ++r) {
+    const auto it = std::find(L.slack_rows.begin(), L.slack_rows.end(), r);
+    EXPECT_EQ(T.gamma_c(r, 0), it == L.slack_rows.end() ? 0.0 : 1.0 + (it - L.slack_rows.begin())) << "row " << r;
+  }
+}
+
+TEST(Hybrid, PlanarWalkingCycleConvergesFromTheNominalSeedAndIsPeriodic) {
+  // Paper §IV-A: double support -> left single support -> double support,
+  // periodic with the mirror map, average speed >= 0.3 m/s, seeded with the
+  // home pose and white-noise inputs (§V). Seed 2 of the measured ones
+  // (README, "Planar walking"): ~400 iterations.
+  const mb::Model model = planarBiped();
+  const PlanarWalkSpec spec;
+  auto tr = planarWalkTranscription(model, spec);
+  seedNominalGuess(*tr, 2, 1.0, &std::cout);
+  IpoptOptions ipopt = walkingIpoptOptions();
+  ipopt.max_cpu_time = 120.0;
+  ManifoldCheck check;
+  const SolveResult r = solveAndCheck(*tr, ipopt, {}, &check);
+  std::cout << toString(r.status) << ", " << r.iterations << " iterations, violation " << r.max_violation << ", "
+            << r.cpu_total << " s CPU\n";
+  ASSERT_EQ(r.status, SolverStatus::kSolved) << r.message;
+  EXPECT_LE(r.max_violation, 1e-6) << r.worst_constraint;
+  EXPECT_TRUE(check.knots_ok() && check.between_ok()) << check.summary();
+  const ModeTrajectory first = tr->extract(0, r.z), last = tr->extract(2, r.z);
+  const Eigen::VectorXd x0 = first.x.col(0), x_end = last.x.col(last.x.cols() - 1);
+  Eigen::VectorXd mirrored = model.mirror->apply(x_end);
+  const int bx = model.jointIndex("base_x");
+  const double stride = x_end(bx) - x0(bx);
+  mirrored(bx) = x0(bx);
+  EXPECT_LT((x0 - mirrored).cwiseAbs().maxCoeff(), 1e-6) << "x_0 is not the mirrored end state";
+  double duration = 0.0;
+  for (int j = 0; j < tr->numModes(); ++j) duration += tr->extract(j, r.z).t.tail(1)(0);
+  EXPECT_GE(stride, spec.min_average_speed * duration - 1e-6);
+  EXPECT_GT(stride, 0.05);
+  // The swing foot lands in front of the stance foot.
+  mb::Data<double> data(model);
+  mb::forwardKinematics(model, data, Eigen::VectorXd(x_end.head(model.nq())));
+  const double right = mb::pointPosition(data, model.contacts[model.contactIndex("right_heel")]).x();
+  const double left = mb::pointPosition(data, model.contacts[model.contactIndex("left_heel")]).x();
+  EXPECT_GT(right, left + 0.05);
 }

@@ -167,6 +167,11 @@ TEST(TermHessians, CollocationDefectsMatchDifferencedJacobians) {
                   rng, s.name + " " + defect.name() + (free_h ? " free h" : " fixed h"));
       }
     }
+    if (s.d < 2) continue;
+    std::vector<int> slack_rows;  // DIRCON's λ̄, γ̄ on a subset of the rows
+    for (int i = 0; i < s.d; i += 2) slack_rows.push_back(i);
+    const CollocationDefect reduced(s.model, s.set, DefectKind::kDircon, true, 0.05, nullptr, slack_rows);
+    checkTerm(reduced, segment(s, reduced.numSlack(), true, rng), rng, s.name + " dircon_defect on rows 0, 2, ...");
   }
 }
 
@@ -223,6 +228,14 @@ TEST(TermHessians, CostsAndFrictionConesMatchDifferencedJacobians) {
                   std::string("quadratic cost") + (explicit_mid ? " explicit mid" : " hold") +
                       (free_h ? " free h" : " fixed h") + " wc=" + std::to_string(rule.wc));
       }
+  for (bool free_h : {false, true}) {  // an explicit midpoint on rows 0 and 2 of y only
+    const QuadraticSegmentCost cost("force", Eigen::Vector3d(1.0, 2.0, 0.5), Quadrature::simpson(), true, free_h,
+                                    0.05, 0.7, {0, 2});
+    ASSERT_EQ(cost.vars(), 3 + 3 + 2 + (free_h ? 1 : 0));
+    VectorXd z = randomWeights(cost.vars(), rng);
+    if (free_h) z(z.size() - 1) = 0.07;
+    checkTerm(cost, z, rng, std::string("quadratic cost, midpoint on rows 0, 2") + (free_h ? " free h" : ""));
+  }
   for (int dim : {2, 3})
     for (FrictionModel fm : {FrictionModel::kCone, FrictionModel::kPolyhedral}) {
       const FrictionCone cone(dim, 0.7, fm, 6);
