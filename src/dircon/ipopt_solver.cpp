@@ -37,8 +37,32 @@ struct CallbackTimer {
 
 class ProblemTNLP : public Ipopt::TNLP {
  public:
-  ProblemTNLP(const Problem& p, bool exact_hessian)
-      : p_(p), hess_(exact_hessian ? std::make_unique<LagrangianHessian>(p) : nullptr) {}
+  ProblemTNLP(const Problem& p, bool exact_hessian, Eigen::VectorXd variable_scaling = {})
+      : p_(p), hess_(exact_hessian ? std::make_unique<LagrangianHessian>(p) : nullptr),
+        x_scaling_(std::move(variable_scaling)) {}
+
+  /// Only called with nlp_scaling_method "user-scaling" (variable_scaling given).
+  bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index n,
+                              Ipopt::Number* x_scaling, bool& use_g_scaling, Ipopt::Index m,
+                              Ipopt::Number* g_scaling) override {
+    constexpr double kMaxGradient = 100.0;  // Ipopt's nlp_scaling_max_gradient
+    const Eigen::VectorXd& z = p_.initialGuess();
+    use_x_scaling = true;
+    Eigen::Map<Eigen::VectorXd>(x_scaling, n) = x_scaling_;
+    // Gradients with respect to z̃ = s z are ∂/∂z divided by s.
+    p_.costGradient(z, buf_);
+    const double g_obj = buf_.cwiseQuotient(x_scaling_).cwiseAbs().maxCoeff();
+    obj_scaling = g_obj > kMaxGradient ? kMaxGradient / g_obj : 1.0;
+    std::vector<int> rows, cols;
+    p_.jacobianStructure(rows, cols);
+    p_.jacobianValues(z, buf_);
+    Eigen::VectorXd row_max = Eigen::VectorXd::Zero(m);
+    for (size_t e = 0; e < rows.size(); ++e)
+      row_max(rows[e]) = std::max(row_max(rows[e]), std::abs(buf_(e) / x_scaling_(cols[e])));
+    use_g_scaling = true;
+    for (int i = 0; i < m; ++i) g_scaling[i] = row_max(i) > kMaxGradient ? kMaxGradient / row_max(i) : 1.0;
+    return true;
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -140,6 +164,7 @@ class ProblemTNLP : public Ipopt::TNLP {
   CallbackTimer time() { return CallbackTimer(callback_seconds_, callback_cpu_seconds_); }
   const Problem& p_;
   std::unique_ptr<LagrangianHessian> hess_;  ///< only with hessian_approximation "exact"
+  Eigen::VectorXd x_scaling_;                ///< IpoptOptions::variable_scaling
   std::string hessian_error_;                ///< what a throwing Hessian block said
   Eigen::VectorXd buf_;
   Eigen::VectorXd z_;
@@ -259,6 +284,15 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
     r.message = "IpoptOptions::derivative_test_second_order needs hessian_approximation 'exact'";
     return r;
   }
+  if (o.variable_scaling.size() &&
+      (o.variable_scaling.size() != problem.numVariables() || !o.variable_scaling.allFinite() ||
+       !(o.variable_scaling.array() > 0.0).all())) {
+    r.status = SolverStatus::kInvalidProblem;
+    r.message = "IpoptOptions::variable_scaling must have one positive finite entry per variable (" +
+                std::to_string(problem.numVariables()) + "); got " + std::to_string(o.variable_scaling.size()) +
+                " entries";
+    return r;
+  }
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", o.tol);
   app->Options()->SetNumericValue("constr_viol_tol", o.constr_viol_tol);
@@ -275,7 +309,8 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
     app->Options()->SetIntegerValue("mumps_permuting_scaling", o.mumps_permuting_scaling);
     app->Options()->SetIntegerValue("mumps_scaling", o.mumps_scaling);
   }
-  app->Options()->SetStringValue("nlp_scaling_method", o.nlp_scaling_method);
+  app->Options()->SetStringValue("nlp_scaling_method",
+                                 o.variable_scaling.size() ? "user-scaling" : o.nlp_scaling_method);
   app->Options()->SetNumericValue("bound_relax_factor", o.bound_relax_factor);
   app->Options()->SetStringValue("sb", "yes");  // no banner
   std::string out_file = o.output_file;
@@ -300,7 +335,7 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
     r.message = "Ipopt failed to initialize (" + ipoptName(st) + ")";
     return r;
   }
-  Ipopt::SmartPtr<ProblemTNLP> nlp = new ProblemTNLP(problem, o.hessian_approximation == "exact");
+  Ipopt::SmartPtr<ProblemTNLP> nlp = new ProblemTNLP(problem, o.hessian_approximation == "exact", o.variable_scaling);
   const auto t0 = Clock::now();
   const double cpu0 = threadCpuSeconds();
   try {

@@ -34,6 +34,15 @@ struct IpoptOptions {
   int mumps_permuting_scaling = 7;  ///< Ipopt's default
   int mumps_scaling = 77;           ///< Ipopt's default (automatic)
   std::string nlp_scaling_method = "gradient-based";
+  /// Optional scale of every variable (empty: none): Ipopt iterates on
+  /// z̃_i = variable_scaling_i · z_i, e.g. 1/(M g) on contact forces so that
+  /// forces in newtons and angles in radians are of one size for L-BFGS.
+  /// With it the objective and constraint scaling are computed here as
+  /// "gradient-based" does (nlp_scaling_max_gradient = 100 on the gradients
+  /// with respect to z̃ at the starting point) and passed as Ipopt's
+  /// "user-scaling"; nlp_scaling_method is then ignored. Entries must be
+  /// positive and finite (else kInvalidProblem).
+  Eigen::VectorXd variable_scaling;
   /// Ipopt relaxes every bound by this factor while it iterates and projects
   /// back at the end, which can leave equality constraints next to fixed
   /// variables violated by ~1e-8 |∂g/∂z|. 0 keeps the bounds exact.

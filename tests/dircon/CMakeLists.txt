@@ -6,3 +6,7 @@ dircon_add_test(test_dircon_fast_jacobians test_fast_jacobians.cpp LIBS dircon_t
 dircon_add_test(test_dircon_hybrid test_hybrid.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_two_coordinates test_two_coordinates.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_term_hessians test_term_hessians.cpp LIBS dircon_transcription)
+
+# biped3d walking exploration driver (not a test; see biped3d_gaits.h).
+add_executable(biped3d_explore biped3d_explore.cpp)
+target_link_libraries(biped3d_explore PRIVATE dircon_transcription)

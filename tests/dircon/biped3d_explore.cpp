@@ -1,0 +1,125 @@
+// Exploration driver for the biped3d walking problems (not a test): builds
+// one problem from the command line, solves it single-threaded and prints
+// status, iterations, CPU time, violation, speed and COT.
+//   biped3d_explore [problem=ss|walk] [knots=5] [facets=4] [reg=1e-6]
+//                   [speed=1.0] [seed=1] [cpu=120] [sigma=10] [effort=1e-3]
+//                   [accel=1e-4] [friction=poly|cone] [print=0] [mem=6]
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "biped3d_gaits.h"
+#include "dircon/costs.h"
+#include "dircon/initial_guess.h"
+#include "dircon/manifold_check.h"
+#include "dircon/periodic.h"
+#include "multibody/model.h"
+
+using namespace dircon::transcription;
+namespace mb = dircon::multibody;
+
+int main(int argc, char** argv) {
+  std::map<std::string, std::string> a = {{"problem", "ss"}, {"knots", "5"}, {"facets", "4"}, {"reg", "1e-6"},
+                                          {"speed", "1.0"},  {"seed", "1"},  {"cpu", "120"},  {"sigma", "10"},
+                                          {"effort", "1e-3"}, {"accel", "1e-4"}, {"friction", "poly"},
+                                          {"print", "0"}, {"mem", "6"}, {"clear", "0.05"}, {"mu", "1.0"},
+                                          {"last", "2"}, {"hmin", "0.01"}, {"greg", "0"}, {"iter", "3000"}, {"hess", "limited-memory"}, {"fscale", "1"}, {"uscale", "1"}, {"tol", "1e-8"}, {"relax", "1e-8"}};
+  for (int i = 1; i < argc; ++i) {
+    std::string s = argv[i];
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || !a.count(s.substr(0, eq))) {
+      std::cerr << "bad argument " << s << "\n";
+      return 2;
+    }
+    a[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/biped3d/model.yaml");
+  dircon::testing::Biped3dOptions o;
+  o.knots = std::stoi(a["knots"]);
+  o.facets = std::stoi(a["facets"]);
+  o.friction = a["friction"] == "cone" ? FrictionModel::kCone : FrictionModel::kPolyhedral;
+  o.clearance = std::stod(a["clear"]);
+  o.mu = std::stod(a["mu"]);
+  o.h_min = std::stod(a["hmin"]);
+  std::vector<ModeSpec> modes = a["problem"] == "ss" ? dircon::testing::biped3dSingleSupport(model, o)
+                                                     : dircon::testing::biped3dHalfCycle(model, o, std::stoi(a["last"]));
+  Transcription tr(model, modes, {});
+  tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()), std::stod(a["effort"]));
+  if (std::stod(a["accel"]) > 0) tr.addAccelerationCost(std::stod(a["accel"]));
+  if (std::stod(a["reg"]) > 0) tr.addForceRegularization(std::stod(a["reg"]));
+  if (std::stod(a["greg"]) > 0)
+    for (int j = 0; j < tr.numModes(); ++j) {
+      const ModeLayout& L = tr.layout(j);
+      auto cost = std::make_shared<SquaredNormCost>(L.d, std::stod(a["greg"]), "gamma_regularization");
+      for (int k = 0; k + 1 < L.K; ++k) {
+        std::vector<int> v(L.d);
+        for (int i = 0; i < L.d; ++i) v[i] = L.gamma_c[k] + i;
+        tr.problem().addCost(cost, v, "gamma_reg");
+      }
+    }
+  addPeriodicity(tr, *model.mirror, {"base_x"});
+  tr.addAverageSpeedBound("base_x", std::stod(a["speed"]));
+  seedNominalGuess(tr, std::stoull(a["seed"]), std::stod(a["sigma"]), &std::cout);
+  std::cout << "variables " << tr.problem().numVariables() << ", constraints " << tr.problem().numConstraints()
+            << "\n";
+  IpoptOptions ip;
+  ip.hessian_approximation = a["hess"];
+  ip.max_iter = std::stoi(a["iter"]);
+  ip.max_cpu_time = std::stod(a["cpu"]);
+  ip.print_level = std::stoi(a["print"]);
+  ip.limited_memory_max_history = std::stoi(a["mem"]);
+  ip.tol = std::stod(a["tol"]);
+  ip.bound_relax_factor = std::stod(a["relax"]);
+  if (std::stod(a["fscale"]) != 1.0 || std::stod(a["uscale"]) != 1.0) {
+    ip.variable_scaling = Eigen::VectorXd::Ones(tr.problem().numVariables());
+    const double fs = std::stod(a["fscale"]), us = std::stod(a["uscale"]);
+    for (int j = 0; j < tr.numModes(); ++j) {
+      const ModeLayout& L = tr.layout(j);
+      for (int k = 0; k < L.K; ++k) {
+        ip.variable_scaling.segment(L.lambda[k], L.d).setConstant(fs);
+        ip.variable_scaling.segment(L.u[k], L.m).setConstant(us);
+        if (k + 1 < L.K) ip.variable_scaling.segment(L.lambda_c[k], L.d).setConstant(fs);
+      }
+    }
+    for (int i = 0; i < tr.numJumps(); ++i)
+      if (tr.jump(i).impulse >= 0) ip.variable_scaling.segment(tr.jump(i).impulse, tr.layout(i + 1).d).setConstant(fs * 10);
+  }
+  ManifoldCheck check;
+  const SolveResult r = solveAndCheck(tr, ip, {}, &check);
+  std::cout << "status " << toString(r.status) << " iterations " << r.iterations << " cpu " << r.cpu_total
+            << " s (callbacks " << r.cpu_callbacks << ") violation " << r.max_violation << " at "
+            << r.worst_constraint << " cost " << r.cost << "\n"
+            << "check: " << check.summary() << "\n";
+  // Speed, duration, COT = (1/Mgd) ∫ Σ|u_i v_i| dt (Simpson over knots and collocation points).
+  for (int i = 0; i < tr.problem().numVariables(); ++i) {
+    const double lo = tr.problem().variableLower()(i), hi = tr.problem().variableUpper()(i);
+    if (lo < hi && (r.z(i) - lo < 1e-6 * std::max(1.0, std::abs(lo)) || hi - r.z(i) < 1e-6 * std::max(1.0, std::abs(hi))))
+      std::cout << "at bound: " << tr.problem().variableName(i) << " = " << r.z(i) << "\n";
+  }
+  const int ix = model.jointIndex("base_x");
+  double T = 0.0, work = 0.0;
+  const ModeTrajectory first = tr.extract(0, r.z);
+  const ModeTrajectory last = tr.extract(tr.numModes() - 1, r.z);
+  std::vector<int> act(model.nu());
+  for (int k = 0; k < model.nu(); ++k) model.B.col(k).cwiseAbs().maxCoeff(&act[k]);
+  for (int j = 0; j < tr.numModes(); ++j) {
+    const ModeTrajectory m = tr.extract(j, r.z);
+    auto power = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
+      double p = 0.0;
+      for (int k = 0; k < model.nu(); ++k) p += std::abs(u(k) * x(model.nq() + act[k]));
+      return p;
+    };
+    for (int k = 0; k + 1 < m.x.cols(); ++k) {
+      const Eigen::VectorXd uc = 0.5 * (m.u.col(k) + m.u.col(k + 1));
+      work += m.h / 6.0 * (power(m.x.col(k), m.u.col(k)) + 4 * power(m.x_c.col(k), uc) +
+                           power(m.x.col(k + 1), m.u.col(k + 1)));
+    }
+    T += m.h * (m.x.cols() - 1);
+    std::cout << "mode " << tr.modeSpec(j).name << ": h " << m.h << " duration " << m.h * (m.x.cols() - 1) << "\n";
+  }
+  const double dist = last.x(ix, last.x.cols() - 1) - first.x(ix, 0);
+  std::cout << "duration " << T << " distance " << dist << " speed " << dist / T
+            << " COT " << work / (model.totalMass() * 9.81 * dist) << "\n";
+  return isSuccess(r.status) ? 0 : 1;
+}
