@@ -11,11 +11,11 @@ robot.name and robot.model_sha256 must match them), and writes into OUT_DIR:
                               plane; 3D robots side (x-z) above front (y-z)
   <name>.timeseries.png/.pdf  base coordinates, joint angles, input torques
                               and contact forces (normal solid, tangential
-                              dashed) vs time, the mode boundaries marked and
+                              x dashed, y dotted) vs time, the mode boundaries marked and
                               the modes named, impulses annotated
   <name>.gif                  the motion, animated (matplotlib + python3-pil)
 
-Left links are blue, right ones red, the rest black; a contact point is a
+Left links are blue, right ones red, arms purple, the rest black; a contact point is a
 filled green dot while its mode holds it, an open grey one otherwise.
 
 The terrain is not stored in a trajectory file: --terrain flat[:z0] or
@@ -43,8 +43,9 @@ import robot_kinematics as rk  # noqa: E402
 import trajectory_io as ti  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SIDE_COLOURS = {"left": "tab:blue", "right": "tab:red"}
+SIDE_COLOURS = {"left": "tab:blue", "right": "tab:red", "arm": "tab:purple"}
 SAMPLES_PER_MODE = 60
+TANGENTIAL_STYLES = ("--", ":")  # contact force rows x, y; the normal (z) row is solid
 
 
 class Terrain:
@@ -90,13 +91,20 @@ def infer_terrain(traj, robot):
     if not pts:
         return Terrain("flat", 0.0)
     zs = sorted(p[2] for p in pts)
-    lo, hi = zs[0], zs[-1]
-    if hi - lo < 0.02:
-        return Terrain("flat", round(zs[len(zs) // 2], 6) + 0.0)
-    low_x = [p[0] for p in pts if p[2] < (lo + hi) / 2]
-    high_x = [p[0] for p in pts if p[2] >= (lo + hi) / 2]
-    x = (max(low_x) + min(high_x)) / 2 if max(low_x) < min(high_x) else (sum(high_x) / len(high_x))
-    return Terrain("step", round(lo, 6) + 0.0, round(x, 4), round(hi - lo, 6))
+    levels = [[zs[0]]]  # heights grouped where consecutive ones are > 2 cm apart
+    for z in zs[1:]:
+        if z - levels[-1][-1] > 0.02:
+            levels.append([])
+        levels[-1].append(z)
+    if len(levels) == 2 and all(lv[-1] - lv[0] < 0.01 for lv in levels):
+        lo, hi = levels[0][len(levels[0]) // 2], levels[1][len(levels[1]) // 2]
+        low_x = [p[0] for p in pts if p[2] < (lo + hi) / 2]
+        high_x = [p[0] for p in pts if p[2] >= (lo + hi) / 2]
+        x = (max(low_x) + min(high_x)) / 2 if max(low_x) < min(high_x) else sum(high_x) / len(high_x)
+        return Terrain("step", round(lo, 6) + 0.0, round(x, 4), round(hi - lo, 6))
+    # One level, or heights that are not one or two levels (then the lowest
+    # contact's height, so that nothing is drawn below the ground).
+    return Terrain("flat", round(zs[len(zs) // 2] if len(levels) == 1 else zs[0], 6) + 0.0)
 
 
 def find_model(traj, model, robots_dirs):
@@ -111,10 +119,11 @@ def find_model(traj, model, robots_dirs):
 
 
 def side(link):
-    for s in SIDE_COLOURS:
+    """'left', 'right', 'arm' (a link named ...arm or hand) or None, by the link's name."""
+    for s in ("left", "right"):
         if link.startswith(s):
             return s
-    return None
+    return "arm" if ("arm" in link or "hand" in link) else None
 
 
 def key_frame_times(traj, n):
@@ -147,7 +156,7 @@ class Stick:
 
     def segments(self, q):
         """The robot's segments, far (right) side first so the near side is drawn over it."""
-        return sorted(self.robot.segments(q), key=lambda s: {"right": 0, None: 1, "left": 2}[side(s[0])])
+        return sorted(self.robot.segments(q), key=lambda s: {"right": 0, None: 1, "left": 2, "arm": 3}[side(s[0])])
 
     def update(self, q, active):
         for (_, line), (_, (a, b)) in zip(self.lines, self.segments(q)):
@@ -286,17 +295,18 @@ def plot_timeseries(traj, robot, out_png, pdf):
             r0 = rows[name]
             normal = robot.point_dim - 1  # z is the last row of a point (terrain normal +z)
             axes[a + 2].plot(m.force_times, [f[r0 + normal] for f in m.force_values], "-", color=c,
-                             label=f"{name} (normal)" if name not in seen else None)
+                             label=name if name not in seen else None)
             for tr in range(robot.point_dim - 1):
-                axes[a + 2].plot(m.force_times, [f[r0 + tr] for f in m.force_values], "--" if tr == 0 else ":",
-                                 color=c, linewidth=1,
-                                 label=f"{name} ({'xy'[tr]})" if name not in seen else None)
+                axes[a + 2].plot(m.force_times, [f[r0 + tr] for f in m.force_values], TANGENTIAL_STYLES[tr],
+                                 color=c, linewidth=1)
             seen.add(name)
             if m.impulse:
                 imp = m.impulse[r0:r0 + robot.point_dim]
                 axes[a + 2].annotate(f"Λ {name}: " + ", ".join(f"{v:.3g}" for v in imp) + " N s",
                                      (m.start_time, 0), xytext=(4, 4 + 10 * m.contacts.index(name)),
                                      textcoords="offset points", fontsize=6, color=c)
+    for tr in range(robot.point_dim - 1 if seen else 0):  # the line styles' key, once
+        axes[-1].plot([], [], TANGENTIAL_STYLES[tr], color="0.4", linewidth=1, label=f"(tangential {'xy'[tr]})")
     mark_modes(axes, traj)
     for ax, label in zip(axes, panels):
         ax.set_ylabel(label, fontsize=8)

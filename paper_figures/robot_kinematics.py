@@ -261,7 +261,7 @@ class Robot:
         segs = []
         for ln, (R, p) in poses.items():
             ends = [poses[j["child"]][1] for j in self.children[ln]]
-            pts = [self.point(poses, ln, c[2]) for c in self.contacts if c[1] == ln]
+            pts = [self.point(poses, ln, p_L) for p_L in self.link_contact_outline(ln)]
             for e in ends + pts:
                 segs.append((ln, [p, e]))
             for a, b in zip(pts, pts[1:] + pts[:1]) if len(pts) > 2 else zip(pts, pts[1:]):
@@ -270,6 +270,17 @@ class Robot:
             if not ends and not pts and com is not None and any(abs(c) > 1e-9 for c in com):
                 segs.append((ln, [p, self.point(poses, ln, [2 * c for c in com])]))
         return segs
+
+    def link_contact_outline(self, link):
+        """The link's contact points (link frame) in order around their centroid,
+        in the plane of their two widest coordinates (a sole's corners as a polygon)."""
+        pts = [c[2] for c in self.contacts if c[1] == link]
+        if len(pts) < 3:
+            return pts
+        spread = [max(p[i] for p in pts) - min(p[i] for p in pts) for i in range(3)]
+        a, b = sorted(range(3), key=lambda i: -spread[i])[:2]
+        ca, cb = sum(p[a] for p in pts) / len(pts), sum(p[b] for p in pts) / len(pts)
+        return sorted(pts, key=lambda p: math.atan2(p[b] - cb, p[a] - ca))
 
     def contact_rows(self, contacts):
         """Row offsets of each named contact inside a mode's λ (loops first; constraints.h)."""

@@ -2,3 +2,12 @@ dircon_add_test(test_trajectory_first_order_hold test_first_order_hold.cpp LIBS 
 dircon_add_test(test_trajectory_spline test_trajectory.cpp LIBS dircon_trajectory)
 dircon_add_test(test_trajectory_plan test_plan_trajectory.cpp LIBS dircon_transcription dircon_reference dircon_lqr)
 dircon_add_test(test_trajectory_file test_trajectory_file.cpp LIBS dircon_trajectory)
+
+# The trajectory figure script (paper_figures/plot_trajectory.py) on hand-made
+# trajectory files of planar_biped, biped3d and planar_climber and on the stored
+# box landing plan; skipped (exit 77) if /usr/bin/python3 lacks matplotlib,
+# python3-pil or python3-yaml.
+add_test(NAME python_plot_trajectory
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_trajectory.py ${DIRCON_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/plot_trajectory_test)
+set_tests_properties(python_plot_trajectory PROPERTIES SKIP_RETURN_CODE 77)
