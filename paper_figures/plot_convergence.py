@@ -43,7 +43,7 @@ def schema_path(csv_path):
     return os.path.splitext(csv_path)[0] + ".schema.json"
 
 
-def read_schema(csv_path):
+def read_schema(csv_path, required=KEY_COLUMNS):
     """Returns the schema's columns [{name, unit, meaning}] (ValueError naming the file if unusable)."""
     path = schema_path(csv_path)
     try:
@@ -55,7 +55,7 @@ def read_schema(csv_path):
     except (OSError, ValueError, KeyError, TypeError) as e:
         raise ValueError(f"{path}: cannot read the table schema ({e}); it is written beside the CSV by dircon run") from None
     names = [c["name"] for c in columns]
-    missing = [c for c in KEY_COLUMNS if c not in names]
+    missing = [c for c in required if c not in names]
     if missing:
         raise ValueError(f"{path}: the schema lacks column(s) {', '.join(missing)}")
     return columns
@@ -71,8 +71,9 @@ def axis_label(columns, name):
     return f"{name.replace('_', ' ')} [{c['unit']}]"
 
 
-def read_table(path, error_column, columns):
-    """Returns {system: {method: [(h, error), ...] sorted by h}} and the number of skipped rows."""
+def read_table(path, error_column, columns, h_column="h"):
+    """Returns {system: {method: [(h, error), ...] sorted by h}} and the number of skipped rows
+    (h from `h_column`)."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
         names = [c["name"] for c in columns]
@@ -85,7 +86,7 @@ def read_table(path, error_column, columns):
                 skipped += 1
                 continue
             try:
-                h, err = float(row["h"]), float(row[error_column])
+                h, err = float(row[h_column]), float(row[error_column])
             except ValueError as e:
                 raise ValueError(f"{path}:{line}: {e}") from None
             if not (math.isfinite(h) and math.isfinite(err) and h > 0 and err > 0):

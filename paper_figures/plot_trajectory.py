@@ -13,7 +13,9 @@ robot.name and robot.model_sha256 must match them), and writes into OUT_DIR:
                               and contact forces (normal solid, tangential
                               x dashed, y dotted) vs time, the mode boundaries marked and
                               the modes named, impulses annotated
-  <name>.gif                  the motion, animated (matplotlib + python3-pil)
+  <name>.gif                  the motion, animated (matplotlib + python3-pil), in
+                              real time, or slowed down to last 3 s (the
+                              speed is printed on it)
 
 Left links are blue, right ones red, arms purple, the rest black; a contact point is a
 filled green dot while its mode holds it, an open grey one otherwise.
@@ -45,6 +47,7 @@ import trajectory_io as ti  # noqa: E402
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SIDE_COLOURS = {"left": "tab:blue", "right": "tab:red", "arm": "tab:purple"}
 SAMPLES_PER_MODE = 60
+MIN_GIF_SECONDS = 3.0
 TANGENTIAL_STYLES = ("--", ":")  # contact force rows x, y; the normal (z) row is solid
 
 
@@ -326,6 +329,8 @@ def write_gif(traj, robot, terrain, out_gif, max_frames, fps):
     n = max(2, min(max_frames, int(round(duration * fps)) + 1))
     times = [traj.start_time + duration * i / (n - 1) for i in range(n)]
     qs = [q_at(traj, robot, t) for t in times]
+    play_seconds = max(duration, MIN_GIF_SECONDS)  # a short motion is slowed down to be seen
+    speed = duration / play_seconds
     vs = views(robot)
     boxes = [bounds(robot, qs, v[1], v[2]) for v in vs]
     fig, axes = plt.subplots(1, len(vs), figsize=(4.5 * len(vs), 4.0), squeeze=False)
@@ -346,15 +351,14 @@ def write_gif(traj, robot, terrain, out_gif, max_frames, fps):
 
     def frame(i):
         m = traj.mode_at(times[i])
-        label.set_text(f"t = {times[i]:.3f} s   {m.name}")
+        label.set_text(f"t = {times[i]:.3f} s   {m.name}" + (f"   (x{speed:.2g} speed)" if speed < 0.99 else ""))
         artists = [label]
         for s in sticks:
             artists += s.update(qs[i], set(m.contacts))
         return artists
 
     anim = animation.FuncAnimation(fig, frame, frames=n, blit=False)
-    anim.save(out_gif, writer=animation.PillowWriter(fps=max(1, round((n - 1) / duration)) if duration > 0 else fps),
-              dpi=80)
+    anim.save(out_gif, writer=animation.PillowWriter(fps=(n - 1) / play_seconds), dpi=100)
     plt.close(fig)
 
 
