@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds in Release, runs the quick
 # tier of the convergence-order experiment, checks it against its stored
-# baseline and draws its figure.
+# baseline and draws its figures (paper_figures/make_figures.py).
 #   results:  build/results-quick/convergence_order/{metrics.json,convergence.csv,provenance.json,...}
-#   figure:   build/results-quick/convergence_order/convergence.png
+#   figures:  build/results-quick/convergence_order/convergence{,_force,_phi_colloc,_hybrid}.png,
+#             build/results-quick/<experiment>/figures/<name>.{keyframes,timeseries}.png, <name>.gif
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -13,6 +14,7 @@ out="$BUILD_DIR/results-quick"
 "$BUILD_DIR/src/experiment/dircon" run experiments/convergence_order.yaml --tier quick --out "$out"
 "$BUILD_DIR/src/experiment/dircon" check "$out/convergence_order" \
     --baseline results/baselines/convergence_order.quick.json
-/usr/bin/python3 paper_figures/plot_convergence.py "$out/convergence_order/convergence.csv" \
-    "$out/convergence_order/convergence.png" --error max_state_error
+# Every figure of the results just made (convergence, across the impact, and
+# key frames / time series / GIF of every <name>.trajectory.json found).
+/usr/bin/python3 paper_figures/make_figures.py "$out"
 echo "main job done: $out/convergence_order"

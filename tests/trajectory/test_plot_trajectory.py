@@ -11,7 +11,10 @@
    the stored box landing file: the key frames, time series (PNG, PDF) and
    GIF exist, are real images and are not trivially small; the GIF has the
    requested frames.
-3. Bad input: a missing file, a truncated file, a state of the wrong size, an
+3. The results driver paper_figures/make_figures.py on a results tree: the
+   trajectory figures land in <tier>/figures/, and the terrain comes from the
+   run's config (provenance.json) by example name.
+4. Bad input: a missing file, a truncated file, a state of the wrong size, an
    unknown contact and an edited robot (model hash) each exit 1 with a
    message naming the file and the key.
 
@@ -175,7 +178,37 @@ def main(source_dir, work):
     check(r.returncode == 0, f"box landing: exit {r.returncode}: {r.stderr}")
     check_outputs([os.path.join(out, "box_landing.dircon.N8" + s) for s in (".keyframes.png", ".timeseries.png")])
 
-    # 3. Bad input: exit 1 and a message naming the file and the key.
+    # 3. The results driver (paper_figures/make_figures.py) on a results tree:
+    # a tier directory with a provenance.json whose config gives the climb's
+    # step, and the climb's trajectory file.
+    import make_figures
+    tier_dir = os.path.join(work, "results", "planar_climb", "quick")
+    os.makedirs(tier_dir, exist_ok=True)
+    with open(os.path.join(tier_dir, "planar_climb.seed0.trajectory.json"), "w") as f:
+        json.dump(climb_doc, f)
+    config = ("experiment: trajectory_optimization\nparams:\n  examples:\n"
+              "    - {name: planar_climb, terrain: {kind: step, step_x: 0.45, step_height: 0.3}}\n"
+              "    - {name: planar_biped_walk, terrain: {kind: flat}}\n"
+              "tiers:\n  quick: {}\n  full: {}\n")
+    with open(os.path.join(tier_dir, "provenance.json"), "w") as f:
+        json.dump({"tier": "quick", "config_text": config}, f)
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
+        rc = make_figures.main([os.path.join(work, "results"), "--no-gif", "--no-pdf"])
+    text = buf.getvalue()
+    print(text)
+    check(rc == 0 and "0 failure(s)" in text, f"make_figures.py: exit {rc}")
+    check("terrain inferred" not in text, "make_figures.py must take the climb's terrain from the config")
+    check_outputs([os.path.join(tier_dir, "figures", "planar_climb.seed0" + s)
+                   for s in (".keyframes.png", ".timeseries.png")])
+    terrains = make_figures.find_terrains(make_figures.merged_config(os.path.join(tier_dir, "provenance.json")))
+    t = make_figures.terrain_for("planar_climb.seed0", terrains)
+    check(t is not None and t.kind == "step" and t.step_x == 0.45 and t.step_height == 0.3,
+          f"climb terrain from the config: {t and t.describe()}")
+    t = make_figures.terrain_for("planar_biped_walk.seed1", terrains)
+    check(t is not None and t.kind == "flat", f"walk terrain from the config: {t and t.describe()}")
+
+    # 4. Bad input: exit 1 and a message naming the file and the key.
     bad = os.path.join(work, "bad.trajectory.json")
 
     def refused(doc_text, *expected):
