@@ -175,7 +175,7 @@ def main(argv):
                        for f in files):
                 continue
             seen += 1
-            out_dir = os.path.join(args.out, os.path.relpath(directory, root)) if args.out else directory
+            out_dir = os.path.normpath(os.path.join(args.out, os.path.relpath(directory, root))) if args.out else directory
             os.makedirs(out_dir, exist_ok=True)
             failures += figures_for(directory, out_dir, set(files), not args.no_gif, not args.no_pdf, print)
     print(f"make_figures.py: {seen} results director{'y' if seen == 1 else 'ies'}, {len(failures)} failure(s)")
