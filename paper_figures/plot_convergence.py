@@ -32,6 +32,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from figure_io import report_written, save_figure  # noqa: E402
+
 # The columns this script reads by name; the error columns come from the schema.
 KEY_COLUMNS = ["system", "method", "h", "status"]
 NOT_ERRORS = KEY_COLUMNS + ["N", "iterations", "solve_seconds"]
@@ -139,10 +142,7 @@ def plot(data, error_column, y_label, out_png, pdf=True):
         ax.legend(fontsize=7)
     axes[0][0].set_ylabel(y_label)
     fig.tight_layout()
-    fig.savefig(out_png, dpi=150)
-    if pdf:
-        fig.savefig(os.path.splitext(out_png)[0] + ".pdf")
-    plt.close(fig)
+    save_figure(fig, out_png, pdf)
 
 
 def main(argv):
@@ -164,9 +164,7 @@ def main(argv):
     except (OSError, ValueError) as e:
         print(f"plot_convergence.py: error: {e}", file=sys.stderr)
         return 1
-    if skipped:
-        print(f"plot_convergence.py: skipped {skipped} failed or non-positive row(s)", file=sys.stderr)
-    print(f"wrote {args.out}" + ("" if args.no_pdf else " and " + os.path.splitext(args.out)[0] + ".pdf"))
+    report_written("plot_convergence.py", args.out, not args.no_pdf, skipped)
     return 0
 
 

@@ -32,6 +32,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from figure_io import report_written, save_figure  # noqa: E402
 from plot_convergence import read_schema, read_table, reference_slopes  # noqa: E402
 
 REQUIRED = ["system", "method", "h_flight", "h_stance", "status", "state_error_before", "state_error_after",
@@ -115,10 +116,7 @@ def plot(tables, metrics, out_png, pdf=True):
             ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=2)
         axes[r][0].set_ylabel("max error over the knots")
     fig.tight_layout()
-    fig.savefig(out_png, dpi=150)
-    if pdf:
-        fig.savefig(os.path.splitext(out_png)[0] + ".pdf")
-    plt.close(fig)
+    save_figure(fig, out_png, pdf)
 
 
 def main(argv):
@@ -142,9 +140,7 @@ def main(argv):
     except (OSError, ValueError) as e:
         print(f"plot_convergence_hybrid.py: error: {e}", file=sys.stderr)
         return 1
-    if skipped:
-        print(f"plot_convergence_hybrid.py: skipped {skipped} failed or non-positive row(s)", file=sys.stderr)
-    print(f"wrote {args.out}" + ("" if args.no_pdf else " and " + os.path.splitext(args.out)[0] + ".pdf"))
+    report_written("plot_convergence_hybrid.py", args.out, not args.no_pdf, skipped)
     return 0
 
 

@@ -42,6 +42,7 @@ from matplotlib import animation  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import robot_kinematics as rk  # noqa: E402
+from figure_io import save_figure  # noqa: E402
 import trajectory_io as ti  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -236,7 +237,7 @@ def plot_keyframes(traj, robot, terrain, times, out_png, pdf):
             ax.set_xlabel("x [m]" if v[1] == 0 else "y [m]", fontsize=7)
     fig.suptitle(f"{traj.robot_name}: {os.path.basename(traj.path)} ({terrain.describe()})", fontsize=9)
     fig.tight_layout()
-    save(fig, out_png, pdf)
+    save_figure(fig, out_png, pdf, dpi=130, bbox_inches="tight")
 
 
 def mode_samples(m):
@@ -320,7 +321,7 @@ def plot_timeseries(traj, robot, out_png, pdf):
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"{traj.robot_name}: {os.path.basename(traj.path)}", fontsize=9, y=1.0)
     fig.tight_layout()
-    save(fig, out_png, pdf)
+    save_figure(fig, out_png, pdf, dpi=130, bbox_inches="tight")
 
 
 
@@ -359,13 +360,6 @@ def write_gif(traj, robot, terrain, out_gif, max_frames, fps):
 
     anim = animation.FuncAnimation(fig, frame, frames=n, blit=False)
     anim.save(out_gif, writer=animation.PillowWriter(fps=(n - 1) / play_seconds), dpi=100)
-    plt.close(fig)
-
-
-def save(fig, out_png, pdf):
-    fig.savefig(out_png, dpi=130, bbox_inches="tight")
-    if pdf:
-        fig.savefig(os.path.splitext(out_png)[0] + ".pdf", bbox_inches="tight")
     plt.close(fig)
 
 

@@ -19,6 +19,7 @@ import hashlib
 import math
 import os
 import re
+import sys
 import xml.etree.ElementTree as ET
 
 import yaml
@@ -34,31 +35,9 @@ class RobotError(ValueError):
     """A robot file that cannot be used; the message names the file and the key."""
 
 
-# --- small 3x3 / 3-vector algebra on lists (no numpy dependency) -------------
-
-def mat_mul(A, B):
-    return [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-
-
-def mat_vec(A, v):
-    return [sum(A[i][k] * v[k] for k in range(3)) for i in range(3)]
-
-
-def vec_add(a, b):
-    return [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-
-
-IDENTITY = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-
-
-def rot_axis(axis, angle):
-    """Rotation by `angle` about the unit vector `axis` (Rodrigues)."""
-    x, y, z = axis
-    c, s = math.cos(angle), math.sin(angle)
-    C = 1.0 - c
-    return [[c + x * x * C, x * y * C - z * s, x * z * C + y * s],
-            [y * x * C + z * s, c + y * y * C, y * z * C - x * s],
-            [z * x * C - y * s, z * y * C + x * s, c + z * z * C]]
+# The 3x3 / 3-vector algebra on lists of the robot generator (no numpy).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "robots"))
+from generate_robots import IDENTITY, matmul as mat_mul, matvec as mat_vec, rotation as rot_axis, vadd as vec_add  # noqa: E402,E501
 
 
 def rot_rpy(r, p, y):
