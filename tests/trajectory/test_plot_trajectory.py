@@ -2,7 +2,9 @@
 
 1. Forward kinematics (paper_figures/robot_kinematics.py) against facts of
    the C++ models: the coordinate order of robots/README.md, every foot
-   contact at z = 0 at the bipeds' home pose, and the stored DIRCON box
+   contact at z = 0 at the bipeds' home pose, every link pose at seeded
+   random configurations against robots/generate_robots.py's own forward
+   kinematics (to 1e-12), and the stored DIRCON box
    landing plan (written by the C++, results/convergence_order/) keeping its
    foot on the ground (< 1e-6 m) at every stance knot.
 2. Figures of hand-made trajectories in the documented format
@@ -132,6 +134,25 @@ def main(source_dir, work):
         for name, p in r.contact_positions(r.home).items():
             if name != "hand":
                 check(abs(p[2]) < 1e-9, f"{r.name}: {name} at home is at z = {p[2]}, expected 0")
+    # Every link pose at random configurations against the robot generator's own
+    # forward kinematics (robots/generate_robots.py, built from its tables, not
+    # from the URDF: the base conventions, joint origins, axes and order).
+    import random
+    import generate_robots
+    seed = 6
+    print(f"random configurations: seed {seed}")
+    rng = random.Random(seed)
+    for name in ("planar_biped", "planar_climber", "biped3d", "box_with_leg"):
+        r = rk.Robot(os.path.join(robots, name, "model.yaml"))
+        generated = getattr(generate_robots, name)()
+        for _ in range(5):
+            q = [rng.uniform(-1.0, 1.0) for _ in range(r.nq)]
+            ours, theirs = r.link_poses(q), generate_robots.forward_kinematics(generated, dict(zip(r.coordinates, q)))
+            check(set(ours) == set(theirs), f"{name}: links {sorted(ours)} vs the generator's {sorted(theirs)}")
+            for link, (R, p) in theirs.items():
+                err = max([abs(a - b) for a, b in zip(p, ours[link][1])] +
+                          [abs(R[i][j] - ours[link][0][i][j]) for i in range(3) for j in range(3)])
+                check(err < 1e-12, f"{name}: link {link} pose differs from the generator's by {err} at q = {q}")
     box_file = os.path.join(source_dir, "results", "convergence_order", "box_landing.dircon.N8.trajectory.json")
     box = rk.Robot(os.path.join(robots, "box_with_leg", "model.yaml"))
     plan = ti.load(box_file, lambda c: box.contact_rows(c)[1])
