@@ -86,7 +86,10 @@ class Terrain:
 
 
 def infer_terrain(traj, robot):
-    """Terrain from the heights of the active contacts at the knots (see the module doc)."""
+    """Terrain from the heights of the active contacts at the knots (see the module doc);
+    None for a robot without contacts (nothing is drawn)."""
+    if not robot.contacts:
+        return None
     pts = []
     for m in traj.modes:
         for t in m.knot_times:
@@ -186,6 +189,8 @@ def bounds(robot, qs, ix, iz):
 
 
 def draw_ground(ax, terrain, x_lo, x_hi, front=False):
+    if terrain is None:
+        return
     if front:  # y-z view: the ground level (and the step's top, dashed)
         ax.plot([x_lo, x_hi], [terrain.z0] * 2, color="0.3", linewidth=1)
         if terrain.kind == "step":
@@ -235,7 +240,8 @@ def plot_keyframes(traj, robot, terrain, times, out_png, pdf):
             if c == 0:
                 ax.set_ylabel(f"{v[0]}\nz [m]", fontsize=7)
             ax.set_xlabel("x [m]" if v[1] == 0 else "y [m]", fontsize=7)
-    fig.suptitle(f"{traj.robot_name}: {os.path.basename(traj.path)} ({terrain.describe()})", fontsize=9)
+    fig.suptitle(f"{traj.robot_name}: {os.path.basename(traj.path)}" + (f" ({terrain.describe()})" if terrain else ""),
+                 fontsize=9)
     fig.tight_layout()
     save_figure(fig, out_png, pdf, dpi=130, bbox_inches="tight")
 
@@ -306,7 +312,8 @@ def plot_timeseries(traj, robot, out_png, pdf):
             seen.add(name)
             if m.impulse:
                 imp = m.impulse[r0:r0 + robot.point_dim]
-                axes[a + 2].annotate(f"Λ {name}: " + ", ".join(f"{v:.3g}" for v in imp) + " N s",
+                axes[a + 2].annotate(f"Λ {name} ({', '.join('xyz'[k] for k in robot.axes)}) = ("
+                                     + ", ".join(f"{v:.3g}" for v in imp) + ") N s",
                                      (m.start_time, 0), xytext=(4, 4 + 10 * m.contacts.index(name)),
                                      textcoords="offset points", fontsize=6, color=c)
     for tr in range(robot.point_dim - 1 if seen else 0):  # the line styles' key, once
@@ -338,7 +345,7 @@ def write_gif(traj, robot, terrain, out_gif, max_frames, fps):
     sticks = []
     for ax, v, b in zip(axes[0], vs, boxes):
         x_lo, x_hi = b[0] - 0.15, b[1] + 0.15
-        z_lo, z_hi = min(b[2], terrain.z0) - 0.1, b[3] + 0.1
+        z_lo, z_hi = min(b[2], terrain.z0 if terrain else b[2]) - 0.1, b[3] + 0.1
         draw_ground(ax, terrain, x_lo, x_hi, front=v[1] == 1)
         ax.set_xlim(x_lo, x_hi)
         ax.set_ylim(z_lo, z_hi)
@@ -400,7 +407,8 @@ def make_figures(traj_path, out_dir, model=None, robots_dirs=None, terrain=None,
     traj = ti.load(traj_path, lambda contacts: robot.contact_rows(contacts)[1])
     if terrain is None:
         terrain = infer_terrain(traj, robot)
-        log(f"terrain inferred from the active contacts: {terrain.describe()} (set it with --terrain)")
+        if terrain:
+            log(f"terrain inferred from the active contacts: {terrain.describe()} (set it with --terrain)")
     os.makedirs(out_dir, exist_ok=True)
     base = os.path.join(out_dir, stem(traj_path))
     written = [base + ".keyframes.png", base + ".timeseries.png"]
