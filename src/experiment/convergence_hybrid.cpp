@@ -12,7 +12,7 @@
 #include "dircon/plan_trajectory.h"
 #include "experiment/convergence_analysis.h"
 #include "multibody/dynamics.h"
-#include "reference/ida_stepper.h"
+#include "reference/impact_map.h"
 
 namespace dircon::experiment {
 namespace {
@@ -36,25 +36,6 @@ double contactHeight(const mb::Model& m, mb::Data<double>& d, const std::string&
   return mb::pointPosition(d, m.contacts[m.contactIndex(contact)]).z();
 }
 
-/// The inelastic impact of eq. (16) onto `set` at x⁻: H(v⁺ − v⁻) = JᵀΛ,
-/// J v⁺ = 0 (on the independent rows; Λ least-norm over all d rows).
-void impactMap(const mb::Model& m, const mb::ConstraintSet& set, const Eigen::VectorXd& x_minus,
-               Eigen::VectorXd& x_plus, Eigen::VectorXd& impulse) {
-  mb::Data<double> d(m);
-  const Eigen::VectorXd q = x_minus.head(m.nq()), v = x_minus.tail(m.nv());
-  mb::forwardKinematics(m, d, q);
-  const Eigen::MatrixXd H = mb::massMatrix(m, d);
-  Eigen::MatrixXd J;
-  mb::constraintKinematics<double>(m, d, set, nullptr, &J, nullptr);
-  reference::StepperMode mode;
-  mode.set = set;
-  const reference::HeldRows held = reference::heldRows(m, mode, J);
-  const reference::HeldSolution sol = reference::solveHeld(H, held, H * v, Eigen::VectorXd::Zero(held.G.rows()));
-  x_plus = x_minus;
-  x_plus.tail(m.nv()) = sol.x;
-  impulse = reference::fullForces(m, mode, held, sol.force);
-}
-
 HybridReference integrateHybrid(const HybridSystem& s, const reference::IdaOptions& ida, int Nmax) {
   HybridReference r;
   r.flight = reference::integrateIda(s.model, s.flight_set, *s.flight_input, s.x0,
@@ -63,9 +44,9 @@ HybridReference integrateHybrid(const HybridSystem& s, const reference::IdaOptio
     r.failure = std::string("flight: ") + reference::toString(r.flight.status) + ": " + r.flight.message;
     return r;
   }
-  Eigen::VectorXd x_plus;
-  impactMap(s.model, s.stance_set, r.flight.x.col(Nmax), x_plus, r.impulse);
-  r.stance = reference::integrateIda(s.model, s.stance_set, *s.stance_input, x_plus,
+  const reference::ImpactResult impact = reference::impactMap(s.model, s.stance_set, r.flight.x.col(Nmax));
+  r.impulse = impact.impulse;
+  r.stance = reference::integrateIda(s.model, s.stance_set, *s.stance_input, impact.x_plus,
                                      Eigen::VectorXd::LinSpaced(Nmax + 1, s.T0, s.T0 + s.T1), ida);
   if (!r.stance.ok())
     r.failure = std::string("stance: ") + reference::toString(r.stance.status) + ": " + r.stance.message;

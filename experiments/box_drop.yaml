@@ -1,0 +1,44 @@
+# The smallest hybrid trajectory optimisation: robots/box_with_leg released
+# at rest 0.3 m above its landing pose falls (free time step), lands on its
+# foot (inelastic impact, eqs. 15-16) and stands still, at minimum effort.
+# Known answers: the fall takes sqrt(2 * 0.3 / g) = 0.247 s, the impulse is
+# M sqrt(2 g 0.3) = 14.55 N s. The format is in experiments/README.md,
+# "trajectory_optimization"; the quick tier runs in CI against
+# results/baselines/box_drop.quick.json.
+#   dircon run experiments/box_drop.yaml --tier quick --out /tmp/res
+experiment: trajectory_optimization
+description: box with a leg dropped onto its foot; DIRCON vs backward Euler from seeded guesses
+seed: 1
+params:
+  robot: box_with_leg
+  terrain: {kind: flat}
+  methods: [dircon, backward_euler]
+  modes:
+    - name: flight
+      contacts: []
+      knots: 8
+      h: 0.05
+      h_bounds: [0.005, 0.2]
+      q_nominal: {base_z: 0.5}      # the landing pose (foot on the ground), as in the home pose
+    - name: stand
+      contacts: [foot]
+      knots: 8
+      h: 0.05
+      friction: {foot: {mu: 0.8, model: cone}}
+  costs:
+    effort: {weight: 1.0}
+    force_regularization: 1.0e-6
+  forward_coordinate: base_x        # distance ~ 0: no COT is reported
+  initial_state:
+    at_rest: true
+    q: {base_x: 0.0, base_z: 0.8, base_pitch: 0.0, hip: 0.0}
+  final_state: {at_rest: true}
+  initial_guess: {input_amplitude: 5.0}
+  seeds: 10
+  solver: {tol: 1.0e-8, constr_viol_tol: 1.0e-9, max_iter: 500, max_cpu_time: 30.0, limited_memory_max_history: 20}
+  open_loop: {rtol: 1.0e-10}
+tiers:
+  quick:
+    seeds: 3
+    mode_overrides: {flight: {knots: 6}, stand: {knots: 6}}
+  full: {}

@@ -1,0 +1,83 @@
+#pragma once
+// The config of the trajectory-optimisation experiment (`experiment:
+// trajectory_optimization`; schema and examples in experiments/README.md,
+// "trajectory_optimization"): one robot, one contact-mode sequence, costs
+// and constraints, planned with one or more transcriptions from K seeded
+// initial guesses each.
+//
+// parseTrajectoryProblem reads and checks every key before anything is
+// solved: unknown contact or coordinate names, inconsistent bounds, a
+// nominal pose inside the terrain, a missing or bad mirror map, and
+// everything the Transcription itself refuses (its ArgumentError is
+// re-thrown as an InputError naming the config key of the mode it concerns).
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dircon/ipopt_solver.h"
+#include "dircon/transcription.h"
+#include "experiment/config.h"
+#include "multibody/model.h"
+#include "multibody/terrain.h"
+#include "reference/ida_reference.h"
+
+namespace dircon::experiment {
+
+/// `initial_state` / `final_state`: constraints on x at the first knot of
+/// the first mode / the last knot of the last mode.
+struct StateConstraint {
+  bool at_rest = false;         ///< v = 0
+  std::map<int, double> q, v;   ///< coordinate index -> fixed value
+  std::optional<Eigen::VectorXd> x;  ///< the whole state (from_trajectory), 2 nq
+  bool empty() const { return !at_rest && q.empty() && v.empty() && !x; }
+};
+
+/// Everything a sub-run needs, parsed and checked.
+struct TrajectoryProblem {
+  std::string robot;       ///< the robot's label (its directory name)
+  std::string model_file;  ///< its model.yaml (Config::robotModelFile)
+  multibody::Model model;
+  std::vector<transcription::Method> methods;  ///< the first is the primary
+  std::vector<transcription::ModeSpec> modes;
+  transcription::TranscriptionOptions options;  ///< terrain, limits (method set per sub-run)
+  // costs
+  Eigen::VectorXd effort_R;  ///< nu, diagonal of R
+  double effort_weight = 0.0, acceleration_weight = 0.0, force_regularization = 0.0;
+  // constraints
+  std::optional<multibody::MirrorMap> periodic_mirror;
+  std::vector<std::string> periodic_forward;  ///< coordinates left out of the periodicity rows
+  std::string forward_coordinate;  ///< distance, speed and COT along it; "" = none
+  int forward_index = -1;
+  std::optional<double> min_average_speed;
+  std::optional<std::pair<double, double>> total_duration;
+  StateConstraint initial, final;
+  // seeding and solving
+  double input_amplitude = 0.0;  ///< std. dev. of the white-noise input guess
+  int seeds = 1;                 ///< K per method
+  int workers = 0;               ///< 0: one per core
+  transcription::IpoptOptions ipopt;
+  bool accept_acceptable = false;
+  double success_violation = 1e-6;  ///< largest constraint violation of a success
+  // the open-loop accuracy check (absent: not run)
+  std::optional<reference::IdaOptions> open_loop;
+};
+
+/// The experiment's schema (validated by the runner on every tier).
+const Schema& trajectoryOptimizationSchema();
+
+/// Reads every key of `cfg` (marks them used), checks names and bounds, and
+/// builds each method's transcription once (then drops it): InputError
+/// "<file>: <key path>: <what>" for anything wrong, before any solve.
+TrajectoryProblem parseTrajectoryProblem(const Config& cfg);
+
+/// The NLP of one sub-run: the transcription of `method` with the costs,
+/// periodicity, speed, duration and state constraints of `p` (no initial
+/// guess yet: transcription::seedNominalGuess). Throws ArgumentError as
+/// the Transcription does (parseTrajectoryProblem has already caught those).
+std::unique_ptr<transcription::Transcription> buildTranscription(const TrajectoryProblem& p,
+                                                                 transcription::Method method);
+
+}  // namespace dircon::experiment

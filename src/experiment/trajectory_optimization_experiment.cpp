@@ -1,0 +1,157 @@
+// The trajectory-optimisation experiment (issue 6; paper §IV, §V): one
+// motion from a config (trajectory_config.h, experiments/README.md), each
+// method solved from K seeded initial guesses in worker processes
+// (worker_pool.h), per-sub-run metrics, the spread over the seeds, each
+// method's best plan saved as a trajectory file and checked open loop
+// against the IDA reference (reference/open_loop_check.h).
+#include <algorithm>
+#include <cmath>
+
+#include "experiment/registry.h"
+#include "experiment/trajectory_subrun.h"
+#include "experiment/worker_pool.h"
+#include "reference/open_loop_check.h"
+
+namespace dircon::experiment {
+namespace {
+
+namespace tr = transcription;
+
+const std::string kStateUnit = "m|rad (q), m/s|rad/s (v)";
+const std::vector<TableSpec> kTables = {
+    {"subruns",
+     {{"method", "", "transcription"},
+      {"seed_index", "1", "i = 0 .. K-1"},
+      {"seed", "1", "seed of the initial guess (nominal pose, white-noise inputs)"},
+      {"status", "", "ok, or why the sub-run failed (solver status or violation; its results are then nan)"},
+      {"ipopt_status", "", "the solver's status after the post-solve manifold check"},
+      {"iterations", "1", "Ipopt iterations"},
+      {"cpu_seconds", "s", "CPU time of the solve (user + system)"},
+      {"wall_seconds", "s", "wall time of the solve"},
+      {"max_violation", "mixed", "largest constraint violation of the final iterate"},
+      {"cost", "mixed", "optimal cost"},
+      {"cot", "1", "(1/(M g d)) integral of sum_i |u_i qdot_i| dt over the actuated joints; empty if |d| < 1 mm"},
+      {"duration", "s", "total duration of the plan"},
+      {"distance", "m", "d = displacement of forward_coordinate, end - start"},
+      {"average_speed", "m/s", "distance / duration"}},
+     "one sub-run: one method, one seeded initial guess"},
+    {"open_loop",
+     {{"method", "", "transcription of the plan (its best seed)"},
+      {"mode", "", "mode name, or jump:<mode> for the jump into it"},
+      {"knot", "1", "knot index within the mode (-1 for a jump)"},
+      {"t", "s", "time of the knot in the plan"},
+      {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at each mode's first knot"}},
+     "one knot (or jump) of the open-loop IDA replay of a best plan"},
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void spread(RunContext& ctx, const std::string& key, const std::vector<double>& v) {
+  if (v.empty()) return;
+  ctx.metric(key + ".min", *std::min_element(v.begin(), v.end()));
+  ctx.metric(key + ".median", median(v));
+  ctx.metric(key + ".max", *std::max_element(v.begin(), v.end()));
+}
+
+void recordOpenLoop(RunContext& ctx, Table& table, const std::string& key, const reference::OpenLoopCheck& check) {
+  for (const auto& m : check.modes) {
+    if (!m.failure.empty()) {
+      ctx.fail(key + ".open_loop." + m.mode, "IDA replay: " + m.failure);
+      continue;
+    }
+    for (int k = 0; k < m.deviation.size(); ++k) table.addRow({key, m.mode, k, m.knot_times(k), m.deviation(k)});
+    ctx.metric(key + ".open_loop." + m.mode + ".max_knot_deviation", m.max_deviation);
+    ctx.metric(key + ".open_loop." + m.mode + ".end_deviation", m.end_deviation);
+  }
+  for (const auto& j : check.jumps) {
+    table.addRow({key, "jump:" + check.modes[j.into].mode, -1, check.modes[j.into].knot_times(0), j.deviation});
+    ctx.metric(key + ".open_loop.jump" + std::to_string(j.into) + ".deviation", j.deviation);
+  }
+  if (check.ok()) ctx.metric(key + ".open_loop.max_deviation", check.max_deviation);
+}
+
+void run(const Config& cfg, RunContext& ctx) {
+  const TrajectoryProblem p = parseTrajectoryProblem(cfg);  // every check, before any solve
+  std::vector<SubRunSpec> specs;
+  for (tr::Method method : p.methods)
+    for (int i = 0; i < p.seeds; ++i) specs.push_back({method, i, subRunSeed(ctx.seed(), method, i)});
+  const int workers = resolveWorkers(p.workers);
+  ctx.log() << p.robot << ": " << p.modes.size() << " modes, " << specs.size() << " sub-runs (" << p.methods.size()
+            << " methods x " << p.seeds << " seeds) on " << workers << " worker process(es); sub-run seeds from run seed "
+            << ctx.seed() << "\n";
+  ProgressLine progress(ctx.name(), static_cast<int>(specs.size()));
+  int failed = 0;
+  const auto outcomes = runTasks(
+      static_cast<int>(specs.size()), workers, [&](int i) { return toJson(solveSubRun(p, specs[i])).dump(); },
+      [&](int, const TaskOutcome& o, int done) {
+        failed += !(o.ok && nlohmann::json::parse(o.output).at("success").get<bool>());
+        progress.update(done, failed);
+      });
+  progress.finish();
+
+  Table& table = ctx.table("subruns");
+  Table& open_loop = ctx.table("open_loop");
+  for (tr::Method method : p.methods) {
+    const std::string key = tr::toString(method);
+    std::vector<SubRunResult> ok;
+    for (size_t i = 0; i < specs.size(); ++i) {
+      if (specs[i].method != method) continue;
+      SubRunResult r;
+      if (outcomes[i].ok) {
+        r = subRunFromJson(nlohmann::json::parse(outcomes[i].output));
+      } else {
+        r.spec = specs[i];
+        r.status = r.ipopt_status = "worker failed: " + outcomes[i].error;
+        r.cpu_seconds = r.wall_seconds = r.max_violation = r.cost = NAN;
+      }
+      ctx.log() << r.log;
+      ctx.log() << r.spec.label() << " seed " << r.spec.seed << ": " << r.status << "\n";
+      const bool s = r.success;
+      const Cell cot = s && r.cot ? Cell(*r.cot) : Cell("");
+      table.addRow({key, r.spec.index, static_cast<long long>(r.spec.seed), r.status, r.ipopt_status, r.iterations,
+                    r.cpu_seconds, r.wall_seconds, r.max_violation, s ? r.cost : NAN, cot, s ? r.duration : NAN,
+                    s ? r.distance : NAN, s ? r.average_speed : NAN});
+      if (s) ok.push_back(r);
+      else ctx.fail(r.spec.label(), r.status + (r.message.empty() ? "" : ": " + r.message));
+    }
+    ctx.metric(key + ".successes", static_cast<double>(ok.size()));
+    ctx.metric(key + ".success_rate", static_cast<double>(ok.size()) / p.seeds);
+    if (ok.empty()) continue;
+    std::vector<double> its, cpu, cost;
+    for (const auto& r : ok) its.push_back(r.iterations), cpu.push_back(r.cpu_seconds), cost.push_back(r.cost);
+    spread(ctx, key + ".iterations", its);
+    spread(ctx, key + ".cpu_seconds", cpu);
+    spread(ctx, key + ".cost", cost);
+    // The best plan: least cost, the lowest seed index on a tie.
+    const SubRunResult& best = *std::min_element(ok.begin(), ok.end(), [](const auto& a, const auto& b) {
+      return a.cost < b.cost || (a.cost == b.cost && a.spec.index < b.spec.index);
+    });
+    ctx.log() << key << ": best plan from seed index " << best.spec.index << " (seed " << best.spec.seed << ")\n";
+    ctx.metric(key + ".best.seed_index", best.spec.index);
+    ctx.metric(key + ".best.cost", best.cost);
+    ctx.metric(key + ".best.max_violation", best.max_violation);
+    ctx.metric(key + ".best.duration", best.duration);
+    if (p.forward_index >= 0) {
+      ctx.metric(key + ".best.distance", best.distance);
+      ctx.metric(key + ".best.average_speed", best.average_speed);
+    }
+    if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
+    const trajectory::Trajectory plan = subRunPlan(p, best);
+    ctx.saveTrajectory(key + ".best", plan, p.model_file);
+    if (p.open_loop) {
+      reference::IdaOptions ida = *p.open_loop;
+      ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
+      recordOpenLoop(ctx, open_loop, key, reference::checkOpenLoop(p.model, plan, ida));
+    }
+  }
+}
+
+}  // namespace
+
+DIRCON_REGISTER_EXPERIMENT(trajectory_optimization, trajectoryOptimizationSchema(), run, kTables);
+
+}  // namespace dircon::experiment

@@ -1,0 +1,52 @@
+#pragma once
+// Independent sub-runs (e.g. seeds × methods of an experiment) on worker
+// processes: task(i) for i = 0 … n − 1, at most `workers` at a time, each in
+// a child process made by fork() (so solvers that are not thread-safe, and
+// their CPU time, stay apart). A task returns its result as text (e.g. JSON);
+// the results come back in task order, so what the caller makes of them
+// cannot depend on the worker count or on which task finished first, as
+// long as each task is seeded by its index and not by shared state.
+//
+// workers <= 1 runs every task in this process, in order (no fork).
+// A task that throws, or a child that dies (signal, nonzero exit), gives an
+// outcome with ok = false and the reason; the other tasks still run.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dircon::experiment {
+
+struct TaskOutcome {
+  bool ok = false;
+  std::string output;  ///< what task(i) returned (ok)
+  std::string error;   ///< why not (exception text, exit status or signal)
+};
+
+/// Called in the parent after each finished task: (index, its outcome,
+/// tasks done so far).
+using TaskProgress = std::function<void(int index, const TaskOutcome& outcome, int done)>;
+
+/// One per online core (at least 1) for workers == 0, else workers.
+int resolveWorkers(int workers);
+
+/// Runs the tasks; returns their outcomes by index.
+std::vector<TaskOutcome> runTasks(int n, int workers, const std::function<std::string(int)>& task,
+                                  const TaskProgress& progress = nullptr);
+
+/// "label: done/total, F failed, elapsed s" rewritten in place on stderr when
+/// stderr is a terminal (nothing otherwise), ended by a newline in finish().
+class ProgressLine {
+ public:
+  ProgressLine(std::string label, int total);
+  void update(int done, int failed);
+  void finish();
+
+ private:
+  std::string label_;
+  int total_;
+  bool tty_;
+  double start_;
+  int done_ = 0, failed_ = 0;
+};
+
+}  // namespace dircon::experiment

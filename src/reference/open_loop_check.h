@@ -1,0 +1,55 @@
+#pragma once
+// The open-loop accuracy check of a plan (issue 6): how well the plan's
+// states follow from its inputs under the true constrained dynamics.
+//
+// Per mode j: IDA (integrateIda through replayMode) from the plan's first
+// state of the mode, x(t_start,j), under the plan's first-order-hold input,
+// the mode's contacts held and the forces the reference's own constrained
+// dynamics give (the plan's forces are not used); deviation at knot k
+//   e_k = max_i |x_ref,i(t_k) − x_plan,i(t_k)|     (mixed units: m|rad, m/s|rad/s)
+// at every knot of the mode, and e at its end (the last knot).
+// Per jump into mode j: the reference's impact map (impact_map.h) applied to
+// the plan's pre-jump state x⁻ (end of mode j − 1) onto mode j's set if it
+// adds contacts (else v⁺ = v⁻), deviation max_i |x⁺_ref,i − x⁺_plan,i| from
+// the plan's first state of mode j.
+// Each mode restarts from the plan's state, so a deviation measures the
+// plan's own error over that mode, not one accumulated before it.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "multibody/model.h"
+#include "reference/ida_reference.h"
+#include "trajectory/trajectory.h"
+
+namespace dircon::reference {
+
+struct ModeDeviation {
+  std::string mode;
+  Eigen::VectorXd knot_times;  ///< the plan's knots of the mode
+  Eigen::VectorXd deviation;   ///< e_k at each knot (empty if the replay failed)
+  double max_deviation = 0.0;  ///< max_k e_k
+  double end_deviation = 0.0;  ///< e at the mode's last knot
+  std::string failure;         ///< empty, or why IDA failed (status and message)
+};
+
+struct JumpDeviation {
+  int into = 1;         ///< the jump into mode `into`
+  bool impact = false;  ///< mode `into` adds contacts
+  double deviation = 0.0;
+};
+
+struct OpenLoopCheck {
+  std::vector<ModeDeviation> modes;
+  std::vector<JumpDeviation> jumps;
+  double max_deviation = 0.0;  ///< over every knot of every mode and every jump
+  bool ok() const;             ///< no replay failed
+};
+
+/// Throws ArgumentError if the plan is not one of `model`; an IDA failure is
+/// recorded in the mode's `failure`, never thrown.
+OpenLoopCheck checkOpenLoop(const multibody::Model& model, const trajectory::Trajectory& plan,
+                            const IdaOptions& options);
+
+}  // namespace dircon::reference
