@@ -32,6 +32,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from figure_io import report_written, save_figure  # noqa: E402
+
 # The columns this script reads by name; the error columns come from the schema.
 KEY_COLUMNS = ["system", "method", "h", "status"]
 NOT_ERRORS = KEY_COLUMNS + ["N", "iterations", "solve_seconds"]
@@ -43,7 +46,7 @@ def schema_path(csv_path):
     return os.path.splitext(csv_path)[0] + ".schema.json"
 
 
-def read_schema(csv_path):
+def read_schema(csv_path, required=KEY_COLUMNS):
     """Returns the schema's columns [{name, unit, meaning}] (ValueError naming the file if unusable)."""
     path = schema_path(csv_path)
     try:
@@ -55,7 +58,7 @@ def read_schema(csv_path):
     except (OSError, ValueError, KeyError, TypeError) as e:
         raise ValueError(f"{path}: cannot read the table schema ({e}); it is written beside the CSV by dircon run") from None
     names = [c["name"] for c in columns]
-    missing = [c for c in KEY_COLUMNS if c not in names]
+    missing = [c for c in required if c not in names]
     if missing:
         raise ValueError(f"{path}: the schema lacks column(s) {', '.join(missing)}")
     return columns
@@ -71,8 +74,9 @@ def axis_label(columns, name):
     return f"{name.replace('_', ' ')} [{c['unit']}]"
 
 
-def read_table(path, error_column, columns):
-    """Returns {system: {method: [(h, error), ...] sorted by h}} and the number of skipped rows."""
+def read_table(path, error_column, columns, h_column="h"):
+    """Returns {system: {method: [(h, error), ...] sorted by h}} and the number of skipped rows
+    (h from `h_column`)."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
         names = [c["name"] for c in columns]
@@ -85,7 +89,7 @@ def read_table(path, error_column, columns):
                 skipped += 1
                 continue
             try:
-                h, err = float(row["h"]), float(row[error_column])
+                h, err = float(row[h_column]), float(row[error_column])
             except ValueError as e:
                 raise ValueError(f"{path}:{line}: {e}") from None
             if not (math.isfinite(h) and math.isfinite(err) and h > 0 and err > 0):
@@ -138,10 +142,7 @@ def plot(data, error_column, y_label, out_png, pdf=True):
         ax.legend(fontsize=7)
     axes[0][0].set_ylabel(y_label)
     fig.tight_layout()
-    fig.savefig(out_png, dpi=150)
-    if pdf:
-        fig.savefig(os.path.splitext(out_png)[0] + ".pdf")
-    plt.close(fig)
+    save_figure(fig, out_png, pdf)
 
 
 def main(argv):
@@ -163,9 +164,7 @@ def main(argv):
     except (OSError, ValueError) as e:
         print(f"plot_convergence.py: error: {e}", file=sys.stderr)
         return 1
-    if skipped:
-        print(f"plot_convergence.py: skipped {skipped} failed or non-positive row(s)", file=sys.stderr)
-    print(f"wrote {args.out}" + ("" if args.no_pdf else " and " + os.path.splitext(args.out)[0] + ".pdf"))
+    report_written("plot_convergence.py", args.out, not args.no_pdf, skipped)
     return 0
 
 
