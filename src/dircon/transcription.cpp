@@ -262,24 +262,43 @@ void Transcription::buildMode(int j) {
     L.targets.push_back(t);
   }
   L.num_anchors = static_cast<int>(anchor_keys.size());
-  // After a jump, the first knot holds only the rows of the new contacts that
-  // are independent of the rows already held (loops and contacts active
-  // before): those follow from q⁺ = q⁻ and the shared anchors.
+  // After a jump, the first knot holds only what q⁺ = q⁻ does not already
+  // give: the rows held at x⁻ are the previous mode's selected rows (and
+  // loops) of contacts still active, with their shared anchors. Of the
+  // others, a row whose anchor is new in this mode is always held (it
+  // defines the anchor; without it the contact could slide to the anchor by
+  // the next knot: a flat foot's corner row left out as dependent in the
+  // previous mode), and the remaining rows only where they are independent
+  // of the held ones.
   std::vector<RowTarget> first_targets = L.targets;
   if (j > 0) {
-    std::vector<int> held, fresh;
-    for (int row = 0; row < L.d; ++row) {
-      const bool old = row < loop_rows || activeIn(j - 1, L.set.contacts[(row - loop_rows) / pd]);
-      if (old) held.push_back(row);
-    }
-    std::vector<int> fresh_targets;
-    for (int i = 0; i < static_cast<int>(L.targets.size()); ++i)
-      if (std::find(held.begin(), held.end(), L.targets[i].row) == held.end()) {
-        fresh.push_back(L.targets[i].row);
-        fresh_targets.push_back(i);
+    const ModeLayout& A = layouts_[j - 1];
+    std::vector<int> held, candidates, candidate_targets;
+    for (int row : A.selected_rows) {
+      if (row < loop_rows) {
+        held.push_back(row);
+        continue;
       }
+      const int c = A.set.contacts[(row - loop_rows) / pd];
+      const auto it = std::find(L.set.contacts.begin(), L.set.contacts.end(), c);
+      if (it != L.set.contacts.end())
+        held.push_back(loop_rows + static_cast<int>(it - L.set.contacts.begin()) * pd + (row - loop_rows) % pd);
+    }
     first_targets.clear();
-    for (int i : multibody::independentRowsBeyond(J_nom, held, fresh)) first_targets.push_back(L.targets[fresh_targets[i]]);
+    for (int i = 0; i < static_cast<int>(L.targets.size()); ++i) {
+      const RowTarget& t = L.targets[i];
+      if (std::find(held.begin(), held.end(), t.row) != held.end()) continue;
+      if (t.anchor >= 0 && !anchor_index_.count(anchor_keys[t.anchor])) {
+        first_targets.push_back(t);
+        continue;
+      }
+      candidates.push_back(t.row);
+      candidate_targets.push_back(i);
+    }
+    for (int i : multibody::independentRowsBeyond(J_nom, held, candidates))
+      first_targets.push_back(L.targets[candidate_targets[i]]);
+    std::sort(first_targets.begin(), first_targets.end(),
+              [](const RowTarget& a, const RowTarget& b) { return a.row < b.row; });
   }
   const bool impact = j > 0 && [&] {
     for (int c : L.set.contacts)
@@ -632,6 +651,22 @@ void Transcription::addAverageSpeedBound(const std::string& coordinate, double v
   problem_.addConstraint(std::make_shared<LinearTerm>(A, "average_speed"), vars,
                          Eigen::VectorXd::Constant(1, v_min * fixed_time), Eigen::VectorXd::Constant(1, kInf),
                          "average_speed[" + coordinate + "]");
+}
+
+Eigen::VectorXd Transcription::variableScaling(double force, double input) const {
+  if (!(force > 0.0) || !(input > 0.0) || !std::isfinite(force) || !std::isfinite(input))
+    throw ArgumentError("Transcription::variableScaling: the force and input scales must be positive and finite, got " +
+                        std::to_string(force) + " and " + std::to_string(input));
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(problem_.numVariables());
+  for (const ModeLayout& L : layouts_)
+    for (int k = 0; k < L.K; ++k) {
+      s.segment(L.lambda[k], L.d).setConstant(force);
+      s.segment(L.u[k], L.m).setConstant(input);
+      if (k + 1 < L.K && L.lambda_c[k] >= 0) s.segment(L.lambda_c[k], L.d).setConstant(force);
+    }
+  for (const JumpLayout& J : jumps_)
+    if (J.impulse >= 0) s.segment(J.impulse, layouts_[J.to].d).setConstant(force);
+  return s;
 }
 
 ModeTrajectory Transcription::extract(int mode, const Eigen::VectorXd& z) const {

@@ -193,6 +193,13 @@ class Transcription {
   /// q_c(end) − q_c(start) − v_min Σ_j (K_j − 1) h_j ≥ 0 for coordinate c
   /// (e.g. "base_x"); linear in the variables.
   void addAverageSpeedBound(const std::string& coordinate, double v_min);
+  /// Scales of the variables for IpoptOptions::variable_scaling (Ipopt then
+  /// iterates on s_i z_i): `force` on the contact forces λ_k, λ̄_k and the
+  /// impulses Λ, `input` on the inputs u_k, 1 on everything else. E.g.
+  /// 1/(M g) and 1/(torque limit) put newtons and radians on one scale for
+  /// the L-BFGS Hessian (biped3d: 3000 iterations without, 140 with; README).
+  /// Throws ArgumentError unless both are positive and finite.
+  Eigen::VectorXd variableScaling(double force, double input) const;
   /// The running-cost rule of this transcription (see Quadrature).
   Quadrature quadrature() const;
 

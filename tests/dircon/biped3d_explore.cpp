@@ -71,20 +71,8 @@ int main(int argc, char** argv) {
   ip.limited_memory_max_history = std::stoi(a["mem"]);
   ip.tol = std::stod(a["tol"]);
   ip.bound_relax_factor = std::stod(a["relax"]);
-  if (std::stod(a["fscale"]) != 1.0 || std::stod(a["uscale"]) != 1.0) {
-    ip.variable_scaling = Eigen::VectorXd::Ones(tr.problem().numVariables());
-    const double fs = std::stod(a["fscale"]), us = std::stod(a["uscale"]);
-    for (int j = 0; j < tr.numModes(); ++j) {
-      const ModeLayout& L = tr.layout(j);
-      for (int k = 0; k < L.K; ++k) {
-        ip.variable_scaling.segment(L.lambda[k], L.d).setConstant(fs);
-        ip.variable_scaling.segment(L.u[k], L.m).setConstant(us);
-        if (k + 1 < L.K) ip.variable_scaling.segment(L.lambda_c[k], L.d).setConstant(fs);
-      }
-    }
-    for (int i = 0; i < tr.numJumps(); ++i)
-      if (tr.jump(i).impulse >= 0) ip.variable_scaling.segment(tr.jump(i).impulse, tr.layout(i + 1).d).setConstant(fs * 10);
-  }
+  if (std::stod(a["fscale"]) != 1.0 || std::stod(a["uscale"]) != 1.0)
+    ip.variable_scaling = tr.variableScaling(std::stod(a["fscale"]), std::stod(a["uscale"]));
   ManifoldCheck check;
   const SolveResult r = solveAndCheck(tr, ip, {}, &check);
   std::cout << "status " << toString(r.status) << " iterations " << r.iterations << " cpu " << r.cpu_total

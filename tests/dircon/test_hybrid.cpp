@@ -14,6 +14,7 @@
 #include "dircon/manifold_check.h"
 #include "dircon/periodic.h"
 #include "dircon/transcription.h"
+#include "biped3d_gaits.h"
 #include "hybrid_systems.h"
 #include "nlp_checks.h"
 
@@ -298,4 +299,44 @@ TEST(Hybrid, PeriodicWalkingCycleHasIndependentEqualities) {
   addPeriodicity(open_cycle, *model.mirror, {"base_x"});
   EXPECT_EQ(equalityRank(open_cycle.problem(), open_cycle.problem().initialGuess(), &open_rows), open_rows);
   EXPECT_EQ(open_rows - open_before, 2 * model.nq() - 1 - 5);
+}
+
+TEST(Hybrid, ContactRowsLeftOutAsDependentBeforeAJumpDoNotSlideAfterIt) {
+  // biped3d: left flat foot -> right heel + left toe -> right flat foot. A
+  // flat foot's 12 corner rows have rank 6 and a heel line's 6 rank 5, so
+  // the right heel's rows held in the strike mode are not all of those that
+  // the right flat foot selects. A row whose anchor is new after the jump
+  // must be held at the first knot, else the foot may slide to the new
+  // anchor by the second knot. Here every knot after the first of each
+  // mode j >= 1 is the home pose moved 0.1 m forward, with the mode's new
+  // anchors moved along: some position row of the mode must object (before
+  // the fix: right_flat's rows all vanished).
+  const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/biped3d/model.yaml");
+  dircon::testing::Biped3dOptions o;
+  o.knots = 3;
+  Transcription tr(model, dircon::testing::biped3dHalfCycle(model, o, 3), {});
+  const Problem& p = tr.problem();
+  for (int j = 1; j < tr.numModes(); ++j) {
+    Eigen::VectorXd z = p.initialGuess();
+    const ModeLayout& L = tr.layout(j);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(model.nx());
+    x.head(model.nq()) = model.q_home;
+    x(model.jointIndex("base_x")) += 0.1;
+    for (int k = 1; k < L.K; ++k) z.segment(L.x[k], model.nx()) = x;
+    const auto& before = tr.layout(j - 1).anchor_vars;
+    // The mode's new x anchors (tangential targets on a contact's x slot) move with the robot.
+    const int loop_rows = mb::constraintRows(model, mb::ConstraintSet{{}, true});
+    for (const RowTarget& t : L.targets)
+      if (t.anchor >= 0 && (t.row - loop_rows) % model.pointDim() == 0 &&
+          std::find(before.begin(), before.end(), L.anchor_vars[t.anchor]) == before.end())
+        z(L.anchor_vars[t.anchor]) = p.initialGuess()(L.anchor_vars[t.anchor]) + 0.1;
+    double worst = 0.0;
+    Eigen::VectorXd g;
+    p.constraints(z, g);
+    const std::string prefix = tr.modeSpec(j).name + ".manifold_position";
+    for (const Binding& b : p.constraints())
+      if (b.label.rfind(prefix, 0) == 0)
+        worst = std::max(worst, g.segment(b.row_start, b.term->rows()).cwiseAbs().maxCoeff());
+    EXPECT_NEAR(worst, 0.1, 1e-9) << "mode " << tr.modeSpec(j).name << ": its contacts can slide";
+  }
 }
