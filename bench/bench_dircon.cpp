@@ -1,7 +1,8 @@
 // Google Benchmark of the DIRCON NLP callbacks (issue: constraint values,
 // sparse Jacobian, cost gradient) for planar_biped and biped3d in one
 // contact mode with 20 knots; the Jacobian and the time per Ipopt iteration
-// against N and the robot (the scaling table); full solves with the measured
+// against N and the robot (the scaling table); full solves (planar_biped: a
+// converging periodic walking step; biped3d: 200 iterations) with the measured
 // split of their CPU time between our callbacks, MUMPS and the rest of Ipopt
 // (reported as counters; see bench/README.md).
 #include <benchmark/benchmark.h>
@@ -11,14 +12,17 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <string>
 #include <vector>
 
 #include "bench_context.h"
 #include "transcription_fixture.h"
 #include "common/cpu_time.h"
+#include "dircon/initial_guess.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
+#include "dircon/walking.h"
 
 namespace {
 using dircon::threadCpuSeconds;
@@ -148,8 +152,28 @@ void solveAndCount(benchmark::State& state, const Problem& problem, const IpoptO
   state.counters["ms_per_iteration"] = 1e3 * r.cpu_total / std::max(1, r.iterations);
 }
 
-/// A full solve from the home pose (standing still is feasible), 200
-/// iterations at most.
+/// A full solve of a well-posed problem: one periodic planar walking step
+/// (dircon/walking.h, the defaults of PlanarWalkSpec; the problem of
+/// experiments/planar_biped_walk.yaml) from the §V seed (home pose, white-noise
+/// inputs, seed 2, printed), to Ipopt's "Solve_Succeeded" (counter
+/// status_solved; walkingIpoptOptions()).
+void BM_FullSolvePlanarWalk(benchmark::State& state) {
+  static const mb::Model model =
+      mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml");
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto tr = planarWalkTranscription(model, PlanarWalkSpec{});
+    seedNominalGuess(*tr, 2, 1.0, &std::cout);
+    state.ResumeTiming();
+    IpoptOptions o = walkingIpoptOptions();
+    o.max_cpu_time = 120.0;
+    solveAndCount(state, tr->problem(), o);
+  }
+}
+
+/// biped3d: one stance mode from the home pose (standing still is
+/// feasible), 200 iterations at most (not a converging problem; its
+/// walking step belongs to experiments/biped3d_walk.yaml).
 void BM_FullSolve(benchmark::State& state, const std::string& robot) {
   auto& f = fixture(robot);
   for (auto _ : state) {
@@ -194,8 +218,7 @@ BENCHMARK(BM_IterationScaling)
     ->ArgNames({"robot", "N"})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_FullSolve, planar_biped, std::string("planar_biped"))
-    ->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_FullSolvePlanarWalk)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_FullSolve, biped3d, std::string("biped3d"))->Unit(benchmark::kSecond)->Iterations(1);
 
 DIRCON_BENCHMARK_MAIN()

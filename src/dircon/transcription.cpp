@@ -687,7 +687,7 @@ Eigen::VectorXd Transcription::variableScaling(double force, double input) const
     for (int k = 0; k < L.K; ++k) {
       s.segment(L.lambda[k], L.d).setConstant(force);
       s.segment(L.u[k], L.m).setConstant(input);
-      if (k + 1 < L.K && L.lambda_c[k] >= 0) s.segment(L.lambda_c[k], L.d).setConstant(force);
+      if (k + 1 < L.K && L.lambda_c[k] >= 0) s.segment(L.lambda_c[k], L.numSlack()).setConstant(force);
     }
   for (const JumpLayout& J : jumps_)
     if (J.impulse >= 0) s.segment(J.impulse, layouts_[J.to].d).setConstant(force);

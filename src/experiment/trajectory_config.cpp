@@ -131,6 +131,10 @@ Schema makeSchema() {
                      ParamSpec("limited_memory_max_history", ParamType::kInt, "L-BFGS pairs (default 6)")
                          .positive()
                          .optional(),
+                     ParamSpec("bound_relax_factor", ParamType::kDouble,
+                               "Ipopt's bound relaxation (default 1e-8; 0 keeps bounds exact, e.g. h at h_min)")
+                         .nonNegative()
+                         .optional(),
                      ParamSpec("accept_acceptable", ParamType::kBool,
                                "count Solved_To_Acceptable_Level as a success (default false)")
                          .optional()}),
@@ -345,6 +349,7 @@ void parseSolver(const Config& cfg, TrajectoryProblem& p) {
   if (sc.has("hessian")) p.ipopt.hessian_approximation = sc.getString("hessian") == "exact" ? "exact" : "limited-memory";
   if (sc.has("limited_memory_max_history"))
     p.ipopt.limited_memory_max_history = sc.getInt("limited_memory_max_history", Sign::kPositive);
+  if (sc.has("bound_relax_factor")) p.ipopt.bound_relax_factor = sc.getDouble("bound_relax_factor", Sign::kNonNegative);
   if (sc.has("accept_acceptable")) p.accept_acceptable = sc.getBool("accept_acceptable");
 }
 

@@ -51,10 +51,10 @@ int main(int argc, char** argv) {
   if (std::stod(a["greg"]) > 0)
     for (int j = 0; j < tr.numModes(); ++j) {
       const ModeLayout& L = tr.layout(j);
-      auto cost = std::make_shared<SquaredNormCost>(L.d, std::stod(a["greg"]), "gamma_regularization");
+      auto cost = std::make_shared<SquaredNormCost>(L.numSlack(), std::stod(a["greg"]), "gamma_regularization");
       for (int k = 0; k + 1 < L.K; ++k) {
-        std::vector<int> v(L.d);
-        for (int i = 0; i < L.d; ++i) v[i] = L.gamma_c[k] + i;
+        std::vector<int> v(L.numSlack());
+        for (int i = 0; i < L.numSlack(); ++i) v[i] = L.gamma_c[k] + i;
         tr.problem().addCost(cost, v, "gamma_reg");
       }
     }

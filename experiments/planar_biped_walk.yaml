@@ -1,0 +1,68 @@
+# Paper §IV-A: limit-cycle walking of the underactuated planar biped
+# (passive ankles 10 N m/rad, 2 N m s/rad: robots/planar_biped/model.yaml).
+# One step: double support (both feet flat, left ahead) -> left single
+# support (the right foot swings, released without impulse) -> double support
+# (the right foot strikes flat: impact, eqs. 15-16), periodic with the model's
+# mirror map, so that the right foot ahead at the end is the left foot ahead
+# at the start of the next step. The same problem as
+# dircon::transcription::planarWalkTranscription (src/dircon/walking.h),
+# whose parameters were measured to converge (README, "Planar walking").
+#   dircon run experiments/planar_biped_walk.yaml --tier quick --out /tmp/res
+experiment: trajectory_optimization
+description: planar biped periodic walking step, minimum effort, DIRCON vs backward Euler from seeded guesses
+seed: 1
+params:
+  robot: planar_biped
+  terrain: {kind: flat}
+  methods: [dircon, backward_euler]
+  modes:
+    # h >= 0.02 s per double-support step: each double-support phase lasts at
+    # least 2 x 0.02 = 0.04 s (the optimum ends there: effort prefers short
+    # double support); without a lower bound it collapses to an instant.
+    - name: double
+      contacts: [left_toe, left_heel, right_toe, right_heel]
+      knots: 3
+      h: 0.03
+      h_bounds: [0.02, 0.1]
+      friction: {all: {mu: 1.0, model: polyhedron}}   # in the plane the 2-facet polyhedron is the exact cone (and linear)
+    # 11 knots: with 7 the swing phase's h reaches 0.08-0.1 s and the stance
+    # foot leaves its manifold between knots by 1-2 mm (manifold check fails).
+    - name: left_stance
+      contacts: [left_toe, left_heel]
+      knots: 11
+      h: 0.05
+      h_bounds: [0.02, 0.15]
+      friction: {all: {mu: 1.0, model: polyhedron}}
+      clearance: {right_toe: 0.03, right_heel: 0.03}   # swing foot 3 cm above the ground at mid-swing
+    - name: double_again
+      contacts: [left_toe, left_heel, right_toe, right_heel]
+      knots: 3
+      h: 0.03
+      h_bounds: [0.02, 0.1]
+      friction: {all: {mu: 1.0, model: polyhedron}}
+  limits: {joints: true, torques: true}
+  costs:
+    effort: {weight: 1.0}        # h Σ uᵀu (Simpson), the paper's objective
+    acceleration: 1.0e-4         # the paper's smoothing term 1e-4 Σ ‖f̄(x_k, u_k, λ_k)‖²
+  forward_coordinate: base_x
+  periodic: {mirror: model, forward_coordinates: [base_x]}
+  # Without a speed bound minimum effort has no minimiser (the robot stands
+  # or falls with zero torque; README, "Why the planar biped step did not
+  # converge", item 1). The paper gives no speed; 0.3 m/s is a slow walk
+  # (measured optimum: a 0.19-0.23 m step in 0.64-0.76 s), slow enough for the
+  # 11-knot swing to keep the stance foot on its manifold between knots. The
+  # bound is active at the optimum (effort grows with speed).
+  min_average_speed: 0.3
+  initial_guess: {input_amplitude: 1.0}   # §V: home pose at every knot, white-noise inputs N(0, 1 N m)
+  seeds: 10
+  # tol 1e-6: L-BFGS's dual infeasibility levels off at 1e-7..1e-6 on costs of
+  # 1e2..1e3; bound_relax_factor 0: the double-support h ends at h_min, and
+  # Ipopt's 1e-8 relaxation of that bound became a 3e-5..2e-4 defect violation
+  # once projected back (walkingIpoptOptions in src/dircon/walking.h).
+  solver: {tol: 1.0e-6, constr_viol_tol: 1.0e-8, max_iter: 3000, max_cpu_time: 120.0, bound_relax_factor: 0.0}
+  success_violation: 1.0e-6
+  open_loop: {rtol: 1.0e-10}
+tiers:
+  quick:
+    seeds: 2
+  full: {}
