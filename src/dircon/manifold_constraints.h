@@ -138,4 +138,32 @@ class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
   int d_;
 };
 
+/// Static equilibrium at a knot: v̇ = f̄(q, v, u, λ) = H⁻¹(B u + Jᵀλ − C) = 0
+/// (eq. 2), n rows. Imposed with v = 0 (a knot at rest, ModeSpec::Rest), it
+/// says that the inputs and the contact forces of the knot, within their
+/// bounds and friction model, hold the robot still: it can stay there.
+/// It implies α = J̇v + J f̄ = 0 (eq. 5), which is then not imposed.
+/// Local variables: x (2n), u (m), λ (d). Jacobian exact, by AD.
+class StaticEquilibrium : public AutoDiffTerm<StaticEquilibrium> {
+ public:
+  StaticEquilibrium(const multibody::Model& model, const multibody::ConstraintSet& set)
+      : model_(model), set_(set), ws_(model), d_(multibody::constraintRows(model, set)) {}
+  std::string name() const override { return "static_equilibrium"; }
+  int rows() const override { return model_.nv(); }
+  int vars() const override { return 2 * model_.nq() + model_.nu() + d_; }
+  template <class S>
+  void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
+    const int n = model_.nq(), m = model_.nu();
+    auto& data = ws_.get<S>();
+    out = multibody::forwardDynamics(model_, data, set_, z.head(n), z.segment(n, n), z.segment(2 * n, m),
+                                     z.segment(2 * n + m, d_));
+  }
+
+ private:
+  const multibody::Model& model_;
+  multibody::ConstraintSet set_;
+  Workspace ws_;
+  int d_;
+};
+
 }  // namespace dircon::transcription

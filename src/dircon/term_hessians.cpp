@@ -35,6 +35,7 @@ template class AutoDiffTerm<MidpointAcceleration>;
 template class AutoDiffTerm<AccelerationConstraint>;
 template class AutoDiffTerm<VelocityConstraint>;
 template class AutoDiffTerm<PositionConstraint>;
+template class AutoDiffTerm<StaticEquilibrium>;
 template class AutoDiffTerm<AccelerationCost>;
 template class AutoDiffTerm<FrictionCone>;
 template class AutoDiffTerm<ImpactMap>;

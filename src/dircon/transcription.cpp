@@ -305,9 +305,12 @@ void Transcription::buildMode(int j) {
     }
   }
   const Eigen::VectorXd l_hi = Eigen::VectorXd::Constant(d, kInf);
+  auto rest = [&](int k) { return k == 0 ? s.start_rest : k == L.K - 1 ? s.end_rest : Rest::kFree; };
   for (int k = 0; k < L.K; ++k) {
     const std::string kk = "[" + std::to_string(k) + "]";
-    L.x.push_back(problem_.addVariables(prefix + "x" + kk, 2 * n, x_lo, x_hi, x0).start);
+    Eigen::VectorXd xk_lo = x_lo, xk_hi = x_hi;
+    if (rest(k) != Rest::kFree) xk_lo.tail(n).setZero(), xk_hi.tail(n).setZero();  // v = 0
+    L.x.push_back(problem_.addVariables(prefix + "x" + kk, 2 * n, xk_lo, xk_hi, x0).start);
     L.u.push_back(problem_.addVariables(prefix + "u" + kk, m, -u_lim, u_lim, Eigen::VectorXd::Zero(m)).start);
     L.lambda.push_back(
         problem_.addVariables(prefix + "lambda" + kk, d, l_lo, l_hi, l_lo.cwiseMax(0.0).cwiseMin(0.0)).start);
@@ -372,10 +375,12 @@ void Transcription::buildMode(int j) {
       const auto& pos_k = k == 0 ? position_first : position;
       if (pos && pos_k->rows() > 0)
         problem_.addEquality(pos_k, withAnchors(range(L.x[k], n)), prefix + position->name() + kk);
-      // After a jump without impact, v⁺ = v⁻ and ψ(x⁺) = 0 follows from ψ(x⁻) = 0.
-      if (vel && (k > 0 || j == 0 || impact))
+      // After a jump without impact, v⁺ = v⁻ and ψ(x⁺) = 0 follows from ψ(x⁻) = 0;
+      // at rest, v = 0 gives ψ = 0, and static equilibrium (below) gives α = 0.
+      if (vel && (k > 0 || j == 0 || impact) && rest(k) == Rest::kFree)
         problem_.addEquality(velocity, range(L.x[k], 2 * n), prefix + velocity->name() + kk);
-      if (acc) problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
+      if (acc && rest(k) != Rest::kStatic)
+        problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
     }
     if (method == Method::kNaiveHermiteSimpson || method == Method::kBaumgarteHermiteSimpson) {
       auto mid = std::make_shared<MidpointAcceleration>(model_, L.set, L.targets, a, s.free_time_step, s.h,
@@ -383,6 +388,11 @@ void Transcription::buildMode(int j) {
       for (int k = 0; k + 1 < L.K; ++k)
         problem_.addEquality(mid, segmentVars(L, k, false), prefix + mid->name() + "[" + std::to_string(k) + "]");
     }
+  }
+  for (int k : {0, L.K - 1}) {
+    if (rest(k) != Rest::kStatic) continue;
+    auto still = std::make_shared<StaticEquilibrium>(model_, L.set);
+    problem_.addEquality(still, range(L.x[k], 2 * n + m + d), prefix + still->name() + "[" + std::to_string(k) + "]");
   }
   L.lambda_lower = l_lo;
   layouts_.push_back(L);
@@ -608,6 +618,36 @@ void Transcription::addForceRegularization(double weight) {
     auto cost = std::make_shared<SquaredNormCost>(d, weight, "impulse_regularization");
     problem_.addCost(cost, range(J.impulse, d), modes_[J.to].name + ".impulse_regularization");
   }
+}
+
+void Transcription::addDurationBound(double t_min, double t_max) {
+  if (std::isnan(t_min) || std::isnan(t_max) || t_min > t_max)
+    throw ArgumentError("Transcription::addDurationBound: need t_min <= t_max, got [" + std::to_string(t_min) + ", " +
+                        std::to_string(t_max) + "]");
+  std::vector<int> vars;
+  std::vector<double> coeffs;
+  double fixed_time = 0.0;
+  for (int j = 0; j < numModes(); ++j) {
+    const ModeLayout& L = layouts_[j];
+    if (L.h >= 0) {
+      vars.push_back(L.h);
+      coeffs.push_back(L.K - 1);
+    } else {
+      fixed_time += (L.K - 1) * modes_[j].h;
+    }
+  }
+  if (vars.empty()) {
+    if (fixed_time < t_min || fixed_time > t_max)
+      throw ArgumentError("Transcription::addDurationBound: every time step is fixed and the duration " +
+                          std::to_string(fixed_time) + " s is outside [" + std::to_string(t_min) + ", " +
+                          std::to_string(t_max) + "]");
+    return;
+  }
+  Eigen::MatrixXd A(1, vars.size());
+  for (size_t i = 0; i < coeffs.size(); ++i) A(0, i) = coeffs[i];
+  problem_.addConstraint(std::make_shared<LinearTerm>(A, "duration"), vars,
+                         Eigen::VectorXd::Constant(1, t_min - fixed_time),
+                         Eigen::VectorXd::Constant(1, t_max - fixed_time), "duration");
 }
 
 void Transcription::addAverageSpeedBound(const std::string& coordinate, double v_min) {

@@ -69,6 +69,17 @@ struct ContactFriction {
   int facets = 4;  ///< N_d for kPolyhedral in 3D
 };
 
+/// A condition on the motion at a mode's first or last knot.
+enum class Rest {
+  kFree,    ///< none
+  kAtRest,  ///< v = 0 (variable bounds); J v = 0 there is implied and not imposed
+  /// v = 0 and v̇ = f̄(x, u, λ) = 0 (StaticEquilibrium, manifold_constraints.h):
+  /// the knot's inputs and contact forces, inside their bounds and friction
+  /// model, hold the robot still, so it can stay in that pose (statically
+  /// stable). Replaces α = 0 at the knot, which it implies.
+  kStatic,
+};
+
 /// One contact mode of the sequence.
 struct ModeSpec {
   std::string name = "mode";
@@ -87,6 +98,8 @@ struct ModeSpec {
   /// Friction model per contact; contacts not listed have only λ_n >= 0.
   std::map<std::string, ContactFriction> friction;
   bool unilateral = true;  ///< bound λ_n >= 0 at knots (and λ̄ at collocation points)
+  Rest start_rest = Rest::kFree;  ///< at the mode's first knot (e.g. starting at rest)
+  Rest end_rest = Rest::kFree;    ///< at its last knot (e.g. ending statically stable)
   /// Configuration used to choose the independent constraint rows (constant
   /// rank over the mode is assumed, §II-A); contacts that touch down at the
   /// jump into the mode must touch their surface there (to 1e-6 m), else
@@ -193,6 +206,11 @@ class Transcription {
   /// q_c(end) − q_c(start) − v_min Σ_j (K_j − 1) h_j ≥ 0 for coordinate c
   /// (e.g. "base_x"); linear in the variables.
   void addAverageSpeedBound(const std::string& coordinate, double v_min);
+  /// Total duration of the sequence in [t_min, t_max] [s]: Σ_j (K_j − 1) h_j,
+  /// linear in the free time steps (fixed ones add a constant). Throws
+  /// ArgumentError if t_min > t_max, a bound is NaN, or no step is free and
+  /// the fixed duration is outside the bounds.
+  void addDurationBound(double t_min, double t_max);
   /// The running-cost rule of this transcription (see Quadrature).
   Quadrature quadrature() const;
 
