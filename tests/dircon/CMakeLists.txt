@@ -6,3 +6,4 @@ dircon_add_test(test_dircon_fast_jacobians test_fast_jacobians.cpp LIBS dircon_t
 dircon_add_test(test_dircon_hybrid test_hybrid.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_two_coordinates test_two_coordinates.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_term_hessians test_term_hessians.cpp LIBS dircon_transcription)
+dircon_add_test(test_dircon_rest_conditions test_rest_conditions.cpp LIBS dircon_transcription)

@@ -18,6 +18,7 @@
 // mode and the states' constant seed in that mode (§V), are solved by
 // poseWithContactsAt() so that the contacts touching down at a jump touch
 // their surface there.
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -26,6 +27,7 @@
 #include <Eigen/QR>
 
 #include "common/error.h"
+#include "dircon/costs.h"
 #include "dircon/transcription.h"
 #include "multibody/constraints.h"
 #include "multibody/model.h"
@@ -46,6 +48,17 @@ struct ClimbOptions {
   double effort_weight = 1e-3;        ///< w in w ∫ uᵀu dt
   double acceleration_weight = 1e-4;  ///< paper §IV-A's smoothing term
   double force_regularization = 1e-8;
+  double gamma_regularization = 0.0;  ///< w Σ_k |γ̄_k|² (diagnosis)
+  transcription::Rest start_rest = transcription::Rest::kStatic, end_rest = transcription::Rest::kStatic;
+  bool heel_tangential_zero = false;  ///< fix the heel's x force (λ, λ̄, γ̄, Λ) at 0 where the toe is active too
+  /// Coordinate bounds at every knot: the knees stay bent (a straight knee is a
+  /// singular leg Jacobian, where DIRCON's γ̄ grows without bound), the arm
+  /// within one turn.
+  std::map<std::string, std::pair<double, double>> coordinate_bounds = {
+      {"left_knee", {0.2, 2.6}}, {"right_knee", {0.2, 2.6}}, {"shoulder", {-3.14, 3.14}}, {"elbow", {-2.6, 0.0}}};
+  /// Bounds at the very last knot: standing upright on the step top.
+  std::map<std::string, std::pair<double, double>> final_bounds = {{"base_pitch", {-0.2, 0.2}}};
+  double final_pelvis_height = 0.8;  ///< m above the step top, lower bound at the last knot
   int num_modes = 5;          ///< solve only the first modes (the last one then ends static), for diagnosis
 };
 
@@ -141,7 +154,9 @@ inline std::vector<transcription::ModeSpec> climbModes(const multibody::Model& m
     s.h_min = o.h_min;
     s.h_max = o.h_max;
     s.q_nominal = q_nom;
-    for (const auto& c : s.contacts) s.friction[c] = {o.mu, transcription::FrictionModel::kPolyhedral, 2};
+    for (const auto& c : s.contacts)
+      if (!(o.heel_tangential_zero && c.size() > 5 && c.substr(c.size() - 5) == "_heel"))
+        s.friction[c] = {o.mu, transcription::FrictionModel::kPolyhedral, 2};
     return s;
   };
   auto join = [](std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -150,7 +165,7 @@ inline std::vector<transcription::ModeSpec> climbModes(const multibody::Model& m
   };
   std::vector<ModeSpec> modes;
   modes.push_back(mode("stand", join(left, right), q[0]));
-  modes.back().start_rest = transcription::Rest::kStatic;
+  modes.back().start_rest = o.start_rest;
   modes.push_back(mode("reach", join(join(left, right), {"hand"}), q[1]));
   modes.push_back(mode("swing_left", join(right, {"hand"}), q[2]));
   for (const auto& c : left) modes.back().clearance[c] = o.clearance;
@@ -158,7 +173,7 @@ inline std::vector<transcription::ModeSpec> climbModes(const multibody::Model& m
   for (const auto& c : right) modes.back().clearance[c] = o.clearance;
   modes.push_back(mode("stand_top", join(left, right), q[4]));
   modes.resize(std::min<size_t>(modes.size(), std::max(1, o.num_modes)));
-  modes.back().end_rest = transcription::Rest::kStatic;
+  modes.back().end_rest = o.end_rest;
   return modes;
 }
 
@@ -174,10 +189,47 @@ inline std::unique_ptr<transcription::Transcription> buildClimb(const multibody:
     const double x = tr->problem().initialGuess()(a);
     tr->problem().setBounds(a, x, x);
   }
+  if (o.heel_tangential_zero)
+    for (int j = 0; j < tr->numModes(); ++j) {
+      const transcription::ModeLayout& M = tr->layout(j);
+      for (int c = 0; c < static_cast<int>(M.set.contacts.size()); ++c) {
+        const std::string& name = model.contacts[M.set.contacts[c]].name;
+        if (name.size() < 5 || name.substr(name.size() - 5) != "_heel") continue;
+        const int row = multibody::contactRowOffset(model, M.set, c);  // x is the first axis
+        auto zero = [&](int start) {
+          if (start >= 0) tr->problem().setBounds(start + row, 0.0, 0.0), tr->problem().setInitialGuess(start + row, 0.0);
+        };
+        for (int k = 0; k < M.K; ++k) zero(M.lambda[k]);
+        for (int k = 0; k + 1 < M.K; ++k) zero(M.lambda_c[k]), zero(M.gamma_c[k]);
+        if (j > 0) zero(tr->jump(j - 1).impulse);
+      }
+    }
+  for (int j = 0; j < tr->numModes(); ++j)
+    for (int k = 0; k < tr->layout(j).K; ++k)
+      for (const auto& [name, b] : o.coordinate_bounds)
+        tr->problem().setBounds(tr->layout(j).x[k] + model.jointIndex(name), b.first, b.second);
+  if (o.num_modes >= 5) {
+    const transcription::ModeLayout& F = tr->layout(tr->numModes() - 1);
+    const int x_end = F.x[F.K - 1];
+    for (const auto& [name, b] : o.final_bounds) tr->problem().setBounds(x_end + model.jointIndex(name), b.first, b.second);
+    tr->problem().setBounds(x_end + model.jointIndex("base_z"), o.step_height + o.final_pelvis_height,
+                            std::numeric_limits<double>::infinity());
+  }
   tr->addDurationBound(0.0, o.max_duration);
   tr->addEffortCost(Eigen::VectorXd::Ones(model.nu()), o.effort_weight);
   tr->addAccelerationCost(o.acceleration_weight);
   if (o.force_regularization > 0.0) tr->addForceRegularization(o.force_regularization);
+  if (o.gamma_regularization > 0.0)
+    for (int j = 0; j < tr->numModes(); ++j) {
+      const transcription::ModeLayout& M = tr->layout(j);
+      auto cost = std::make_shared<transcription::SquaredNormCost>(M.d, o.gamma_regularization, "gamma_regularization");
+      for (int k = 0; k + 1 < M.K; ++k)
+        if (M.gamma_c[k] >= 0) {
+          std::vector<int> v(M.d);
+          for (int i = 0; i < M.d; ++i) v[i] = M.gamma_c[k] + i;
+          tr->problem().addCost(cost, v, "gamma_regularization");
+        }
+    }
   return tr;
 }
 
