@@ -13,6 +13,16 @@ re-creating one with `dircon baseline` keeps the tolerances already there):
   *.check.gamma_velocity_ratio_max         must stay below 0.1 (the check's gamma_tol)
   anything else          errors, coefficients          rel 2 %
 
+trajectory_optimization baselines ("experiment" of the file), per method m:
+  m.successes, m.success_rate, m.best.seed_index   exact
+  m.iterations.*         loose: rel 50 % (not a regression target)
+  m.cpu_seconds.*        loose: lower_is_better, rel 1000 % (machine load)
+  m.cost.*, m.best.cost, m.best.duration            rel 1e-4
+  m.best.cot             rel 1e-3
+  m.best.distance, m.best.average_speed             abs 1e-6 + rel 1e-3
+  m.best.max_violation   must stay below 1e-6 (the success bound)
+  m.open_loop.*          lower_is_better, abs 1e-8 + rel 10 %
+
 usage: set_baseline_tolerances.py results/baselines/<name>.json
 """
 import json
@@ -39,11 +49,32 @@ def policy(name):
     return {"abs_tol": 1e-12, "rel_tol": 0.02}
 
 
+def trajectory_policy(name):
+    if name.endswith((".successes", ".success_rate", ".best.seed_index")):
+        return {"abs_tol": 0.0, "rel_tol": 0.0}
+    if ".iterations." in name:
+        return {"abs_tol": 0.0, "rel_tol": 0.5}
+    if ".cpu_seconds." in name:
+        return {"abs_tol": 0.0, "rel_tol": 10.0, "direction": "lower_is_better"}
+    if ".cost." in name or name.endswith((".best.cost", ".best.duration")):
+        return {"abs_tol": 0.0, "rel_tol": 1e-4}
+    if name.endswith(".best.cot"):
+        return {"abs_tol": 0.0, "rel_tol": 1e-3}
+    if name.endswith((".best.distance", ".best.average_speed")):
+        return {"abs_tol": 1e-6, "rel_tol": 1e-3}
+    if name.endswith(".best.max_violation"):
+        return {"abs_tol": 1e-6, "rel_tol": 0.0, "value": 0.0}
+    if ".open_loop." in name:
+        return {"abs_tol": 1e-8, "rel_tol": 0.1, "direction": "lower_is_better"}
+    return {"abs_tol": 1e-12, "rel_tol": 0.02}
+
+
 def main(path):
     with open(path) as f:
         baseline = json.load(f)
+    rule = trajectory_policy if baseline.get("experiment") == "trajectory_optimization" else policy
     for name, metric in baseline["metrics"].items():
-        metric.update(policy(name))
+        metric.update(rule(name))
     with open(path, "w") as f:
         json.dump(baseline, f, indent=2)
         f.write("\n")

@@ -126,9 +126,11 @@ void run(const Config& cfg, RunContext& ctx) {
     spread(ctx, key + ".iterations", its);
     spread(ctx, key + ".cpu_seconds", cpu);
     spread(ctx, key + ".cost", cost);
-    // The best plan: least cost, the lowest seed index on a tie.
-    const SubRunResult& best = *std::min_element(ok.begin(), ok.end(), [](const auto& a, const auto& b) {
-      return a.cost < b.cost || (a.cost == b.cost && a.spec.index < b.spec.index);
+    // The best plan: least cost; costs within a relative 1e-9 of the least
+    // are ties (round-off between platforms), won by the lowest seed index.
+    const double least = *std::min_element(cost.begin(), cost.end());
+    const SubRunResult& best = *std::find_if(ok.begin(), ok.end(), [&](const SubRunResult& r) {
+      return r.cost <= least + 1e-9 * std::abs(least) + 1e-15;
     });
     ctx.log() << key << ": best plan from seed index " << best.spec.index << " (seed " << best.spec.seed << ")\n";
     ctx.metric(key + ".best.seed_index", best.spec.index);

@@ -89,7 +89,8 @@ std::vector<TaskOutcome> runTasks(int n, int workers, const std::function<std::s
   if (workers <= 1) {
     for (int i = 0; i < n; ++i) {
       out[i] = runHere(task, i);
-      if (progress) progress(i, out[i], ++done);
+      ++done;
+      if (progress) progress(i, out[i], done);
     }
     return out;
   }
@@ -129,7 +130,8 @@ std::vector<TaskOutcome> runTasks(int n, int workers, const std::function<std::s
       Child c = running[i];  // end of file: the child is done
       running.erase(running.begin() + static_cast<long>(i));
       out[c.index] = reap(c);
-      if (progress) progress(c.index, out[c.index], ++done);
+      ++done;
+      if (progress) progress(c.index, out[c.index], done);
     }
   }
   return out;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/error.h"
 #include "reference/impact_map.h"
 
 namespace dircon::reference {
@@ -19,7 +20,13 @@ OpenLoopCheck checkOpenLoop(const multibody::Model& model, const trajectory::Tra
     ModeDeviation dev;
     dev.mode = M.name;
     dev.knot_times = M.knot_times;
-    const IdaResult ref = replayMode(model, plan, j, M.knot_times, options);
+    IdaResult ref;
+    try {
+      ref = replayMode(model, plan, j, M.knot_times, options);
+    } catch (const ArgumentError& e) {  // the plan's first state of the mode is off its manifold
+      ref.status = IntegratorStatus::kOther;
+      ref.message = e.what();
+    }
     if (!ref.ok()) {
       dev.failure = std::string(toString(ref.status)) + ": " + ref.message;
     } else {

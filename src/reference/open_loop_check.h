@@ -47,8 +47,10 @@ struct OpenLoopCheck {
   bool ok() const;             ///< no replay failed
 };
 
-/// Throws ArgumentError if the plan is not one of `model`; an IDA failure is
-/// recorded in the mode's `failure`, never thrown.
+/// Throws ArgumentError if the plan is not one of `model`; an IDA failure,
+/// or a mode whose first state is off its constraint manifold by more than
+/// options.manifold_tolerance, is recorded in the mode's `failure`, never
+/// thrown.
 OpenLoopCheck checkOpenLoop(const multibody::Model& model, const trajectory::Trajectory& plan,
                             const IdaOptions& options);
 

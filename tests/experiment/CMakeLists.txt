@@ -6,3 +6,19 @@ dircon_add_test(test_experiment_framework test_config.cpp test_runner.cpp test_b
 add_test(NAME python_plot_convergence
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_convergence.py
           ${DIRCON_SOURCE_DIR}/paper_figures/plot_convergence.py ${CMAKE_CURRENT_BINARY_DIR}/plot_convergence_test)
+
+# The trajectory-optimisation experiment: config errors by key, worker-count invariance.
+if(TARGET dircon_experiment_trajectory)
+  dircon_add_test(test_trajectory_experiment test_trajectory_experiment.cpp LIBS dircon_experiment_trajectory)
+endif()
+# The quick tier of experiments/box_drop.yaml against its baseline, with
+# the known answers: every DIRCON seed solves, its plan replays open loop
+# to 1e-6, backward Euler's deviates 1000x more.
+if(TARGET dircon)
+  add_test(NAME box_drop_quick_tier
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_trajectory_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/results-box-drop box_drop quick box_drop.quick.json
+                   "dircon.success_rate>=1" "dircon.open_loop.max_deviation<1e-6"
+                   "backward_euler.open_loop.max_deviation>1000*dircon.open_loop.max_deviation")
+  set_tests_properties(box_drop_quick_tier PROPERTIES TIMEOUT 300)
+endif()

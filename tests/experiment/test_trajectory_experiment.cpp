@@ -1,0 +1,171 @@
+// The trajectory-optimisation experiment (experiment/trajectory_config.h):
+// bad configs are refused naming the key, before any solve; the sub-runs'
+// results do not depend on the worker count.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/error.h"
+#include "experiment/trajectory_config.h"
+#include "experiment/trajectory_subrun.h"
+#include "experiment/worker_pool.h"
+
+namespace dircon::experiment {
+namespace {
+
+/// A tiny box drop (flight, landing on the foot, standing), 2 seeds.
+const std::string kBase = R"(experiment: trajectory_optimization
+params:
+  robot: box_with_leg
+  methods: [dircon]
+  modes:
+    - {name: flight, contacts: [], knots: 4, h: 0.08, h_bounds: [0.01, 0.2], q_nominal: {base_z: 0.5}}
+    - {name: stand, contacts: [foot], knots: 3, h: 0.05, friction: {foot: {mu: 0.8, model: cone}}}
+  costs: {effort: {weight: 1.0}, force_regularization: 1.0e-6}
+  forward_coordinate: base_x
+  initial_state: {at_rest: true, q: {base_x: 0.0, base_z: 0.8, base_pitch: 0.0, hip: 0.0}}
+  final_state: {at_rest: true}
+  initial_guess: {input_amplitude: 5.0}
+  seeds: 2
+  solver: {tol: 1.0e-8, constr_viol_tol: 1.0e-9, max_iter: 300, max_cpu_time: 20.0, limited_memory_max_history: 20}
+tiers: {quick: {}, full: {}}
+)";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not in the config";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+Config quickTier(const std::string& text) {
+  static const ExperimentFile* keep = nullptr;  // the tier's Config refers to the parsed file's nodes
+  delete keep;
+  keep = new ExperimentFile(ExperimentFile::parse(text, "/tmp/tiny.yaml", RobotSearchPath(DIRCON_ROBOTS_DIR)));
+  return keep->tier("quick");
+}
+
+TrajectoryProblem parse(const std::string& text) {
+  const Config cfg = quickTier(text);
+  cfg.validate(trajectoryOptimizationSchema(), "experiment 'trajectory_optimization'");
+  return parseTrajectoryProblem(cfg);
+}
+
+/// The parse fails with an InputError whose text contains every `part`.
+void expectRefused(const std::string& text, std::initializer_list<const char*> parts) {
+  try {
+    parse(text);
+    ADD_FAILURE() << "accepted; wanted an error containing '" << *parts.begin() << "'";
+  } catch (const InputError& e) {
+    for (const char* part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrajectoryConfig, TheBaseConfigParses) {
+  const TrajectoryProblem p = parse(kBase);
+  ASSERT_EQ(p.modes.size(), 2u);
+  EXPECT_TRUE(p.modes[0].free_time_step);
+  EXPECT_DOUBLE_EQ(p.modes[0].h_max, 0.2);
+  EXPECT_EQ(p.modes[1].friction.at("foot").mu, 0.8);
+  EXPECT_EQ(p.initial.q.size(), 4u);
+  EXPECT_TRUE(p.final.at_rest);
+  EXPECT_EQ(p.forward_coordinate, "base_x");
+}
+
+TEST(TrajectoryConfig, ModeOverridesReplaceFieldsAndMergeMappings) {
+  const TrajectoryProblem p = parse(replaced(kBase, "tiers: {quick: {}", "tiers: {quick: {mode_overrides: "
+                                             "{flight: {knots: 6, q_nominal: {hip: 0.1}}}}"));
+  EXPECT_EQ(p.modes[0].num_knots, 6);
+  EXPECT_DOUBLE_EQ(p.modes[0].q_nominal(3), 0.1);  // hip from the override
+  EXPECT_DOUBLE_EQ(p.modes[0].q_nominal(1), 0.5);  // base_z from the entry
+  expectRefused(replaced(kBase, "tiers: {quick: {}", "tiers: {quick: {mode_overrides: {fly: {knots: 6}}}"),
+                {"tiers.quick.mode_overrides.fly", "no mode named 'fly'"});
+}
+
+TEST(TrajectoryConfig, BadInputNamesTheKey) {
+  expectRefused(replaced(kBase, "contacts: [foot]", "contacts: [hand]"),
+                {"params.modes[1].contacts[0]", "no contact 'hand'"});
+  expectRefused(replaced(kBase, "q_nominal: {base_z: 0.5}", "q_nominal: {base_y: 0.5}"),
+                {"params.modes[0].q_nominal.base_y", "no coordinate 'base_y'"});
+  expectRefused(replaced(kBase, "h_bounds: [0.01, 0.2]", "h_bounds: [0.2, 0.01]"),
+                {"params.modes[0].h_bounds", "min 0.2", "> max"});
+  expectRefused(replaced(kBase, "h_bounds: [0.01, 0.2]", "duration_bounds: [0.5, 0.3]"),
+                {"params.modes[0].duration_bounds", "> max"});
+  expectRefused(replaced(kBase, "h_bounds: [0.01, 0.2]", "h_bounds: [0.1, 0.2]"), {"params.modes[0].h", "outside"});
+  expectRefused(replaced(kBase, "knots: 3", "knots: 1"), {"params.modes[1].knots", "at least 2"});
+  // The nominal pose inside the terrain.
+  expectRefused(replaced(kBase, "q_nominal: {base_z: 0.5}", "q_nominal: {base_z: 0.4}"),
+                {"params.modes[0].q_nominal", "foot", "below the terrain"});
+  // A jump into a mode whose contact does not touch the terrain at its nominal pose (the Transcription's check).
+  expectRefused(replaced(kBase, "knots: 3, h: 0.05,", "knots: 3, h: 0.05, q_nominal: {base_z: 0.6},"),
+                {"params.modes[1]", "touches down", "above"});
+  expectRefused(replaced(kBase, "friction: {foot:", "friction: {corner_front:"),
+                {"params.modes[1].friction.corner_front", "not active"});
+  expectRefused(replaced(kBase, "model: cone", "model: pyramid"), {"friction.foot.model", "cone, polyhedron"});
+  expectRefused(replaced(kBase, "  forward_coordinate: base_x\n", "  min_average_speed: 0.5\n"),
+                {"params.min_average_speed", "needs forward_coordinate"});
+  expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  periodic: {mirror: model, forward_coordinates: [base_x]}\n"),
+                {"params.periodic.mirror", "no mirror map"});
+  expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [2.0, 1.0]\n"),
+                {"params.total_duration_bounds", "> max"});
+}
+
+TEST(TrajectoryConfig, SchemaErrorsComeFromTheRunnersValidation) {
+  expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  terrain: {kind: step, step_x: 1.0}\n"),
+                {"params.terrain.kind", "step_height"});
+  expectRefused(replaced(kBase, "seeds: 2", "seeds: 0"), {"params.seeds", "positive integer"});
+  expectRefused(replaced(kBase, "methods: [dircon]", "methods: [rk4]"), {"params.methods[0]", "rk4"});
+  expectRefused(replaced(kBase, "knots: 4, h: 0.08", "knots: 4, hh: 0.08"), {"params.modes[0].hh", "unknown key"});
+  const std::string empty = replaced(replaced(kBase, "    - {name: flight, contacts: [], knots: 4, h: 0.08, h_bounds: "
+                                                     "[0.01, 0.2], q_nominal: {base_z: 0.5}}\n", ""),
+                                     "    - {name: stand, contacts: [foot], knots: 3, h: 0.05, friction: {foot: {mu: "
+                                     "0.8, model: cone}}}\n", "");
+  expectRefused(replaced(empty, "  modes:\n", "  modes: []\n"), {"params.modes", "non-empty"});
+  expectRefused(replaced(kBase, "name: stand", "name: flight"), {"params.modes[1]", "duplicate entry 'flight'"});
+  expectRefused(replaced(kBase, "costs: {effort: {weight: 1.0}, force_regularization: 1.0e-6}", "costs: {}"),
+                {"params.costs", "nothing to optimise"});
+}
+
+TEST(TrajectorySubRuns, ResultsDoNotDependOnTheWorkerCount) {
+  const TrajectoryProblem p = parse(kBase);
+  std::vector<SubRunSpec> specs;
+  for (int i = 0; i < 2; ++i) specs.push_back({p.methods[0], i, subRunSeed(1, p.methods[0], i)});
+  EXPECT_NE(specs[0].seed, specs[1].seed);
+  const auto task = [&](int i) { return toJson(solveSubRun(p, specs[i])).dump(); };
+  const auto one = runTasks(2, 1, task), two = runTasks(2, 2, task);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(one[i].ok) << one[i].error;
+    ASSERT_TRUE(two[i].ok) << two[i].error;
+    const SubRunResult a = subRunFromJson(nlohmann::json::parse(one[i].output));
+    const SubRunResult b = subRunFromJson(nlohmann::json::parse(two[i].output));
+    EXPECT_TRUE(a.success) << a.status << ": " << a.message;
+    EXPECT_EQ(a.spec.seed, b.spec.seed);
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.cost, b.cost);  // the same computation, bit for bit
+    EXPECT_EQ(a.z, b.z);
+    // Known answer: the drop of 0.3 m takes sqrt(2 * 0.3 / g) (Hermite–Simpson is exact on the parabola).
+    const double flight = a.duration - 2 * 0.05;
+    EXPECT_NEAR(flight, std::sqrt(2 * 0.3 / 9.81), 1e-6);
+  }
+}
+
+TEST(TrajectorySubRuns, AFailingTaskIsAnOutcomeNotAnException) {
+  const auto task = [](int i) -> std::string {
+    if (i == 1) throw std::runtime_error("task 1 failed");
+    return "r" + std::to_string(i);
+  };
+  for (int workers : {1, 2}) {
+    int calls = 0;
+    const auto out = runTasks(3, workers, task, [&](int, const TaskOutcome&, int done) { calls = done; });
+    EXPECT_EQ(calls, 3);
+    EXPECT_TRUE(out[0].ok);
+    EXPECT_EQ(out[0].output, "r0");
+    EXPECT_FALSE(out[1].ok);
+    EXPECT_EQ(out[1].error, "task 1 failed");
+    EXPECT_EQ(out[2].output, "r2");
+  }
+}
+
+}  // namespace
+}  // namespace dircon::experiment

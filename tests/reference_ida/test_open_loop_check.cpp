@@ -1,0 +1,109 @@
+// The open-loop check of a plan (reference/open_loop_check.h) on hand-made
+// plans of robots/box_with_leg with known answers: a free fall (a parabola,
+// which the plan's cubic Hermite state holds exactly), the landing on the
+// foot (the impact stops the upright robot: v⁺ = 0) and standing at rest in
+// balance (u = 0 is an equilibrium).
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "multibody/constraints.h"
+#include "reference/impact_map.h"
+#include "reference/open_loop_check.h"
+
+namespace dircon::reference {
+namespace {
+
+namespace tj = trajectory;
+
+multibody::Model boxWithLeg() { return multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/box_with_leg/model.yaml"); }
+
+constexpr double kT0 = 0.3, kT1 = 0.2;
+
+/// Flight over [0, T0] falling at g_plan from rest, the foot at z = 0 at T0,
+/// then standing on the foot at rest over [T0, T0 + T1]; the plan's post-jump
+/// vertical velocity is `v_plus_z`.
+tj::Trajectory dropPlan(const multibody::Model& m, double g_plan, double v_plus_z) {
+  const int nq = m.nq(), iz = m.jointIndex("base_z");
+  const double z0 = m.q_home(iz) + 0.5 * g_plan * kT0 * kT0;
+  const Eigen::VectorXd t0 = Eigen::VectorXd::LinSpaced(5, 0.0, kT0), t1 = Eigen::VectorXd::LinSpaced(5, kT0, kT0 + kT1);
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(2 * nq, 5), xdot = x;
+  for (int k = 0; k < 5; ++k) {
+    x.col(k).head(nq) = m.q_home;
+    x(iz, k) = z0 - 0.5 * g_plan * t0(k) * t0(k);
+    x(nq + iz, k) = xdot(iz, k) = -g_plan * t0(k);
+    xdot(nq + iz, k) = -g_plan;
+  }
+  Eigen::MatrixXd xs = Eigen::MatrixXd::Zero(2 * nq, 5);
+  for (int k = 0; k < 5; ++k) xs.col(k).head(nq) = x.col(4).head(nq);
+  xs.row(nq + iz).setConstant(v_plus_z);
+  Eigen::MatrixXd xs_dot = Eigen::MatrixXd::Zero(2 * nq, 5);
+  xs_dot.row(iz).setConstant(v_plus_z);
+  tj::Mode flight{"flight", {}, tj::CubicHermiteSpline(t0, x, xdot), tj::FirstOrderHold(t0, Eigen::MatrixXd::Zero(1, 5)),
+                  tj::FirstOrderHold(t0, Eigen::MatrixXd(0, 5)), t0};
+  Eigen::MatrixXd lambda = Eigen::MatrixXd::Zero(2, 5);
+  lambda.row(1).setConstant(m.totalMass() * 9.81);
+  tj::Mode stand{"stand", {"foot"}, tj::CubicHermiteSpline(t1, xs, xs_dot),
+                 tj::FirstOrderHold(t1, Eigen::MatrixXd::Zero(1, 5)), tj::FirstOrderHold(t1, lambda), t1};
+  return tj::Trajectory(m.name, nq, m.nu(), {flight, stand});
+}
+
+IdaOptions tight() {
+  IdaOptions o;
+  o.rtol = o.atol = 1e-10;
+  return o;
+}
+
+TEST(OpenLoopCheck, ExactPlanHasNoDeviation) {
+  const multibody::Model m = boxWithLeg();
+  const OpenLoopCheck c = checkOpenLoop(m, dropPlan(m, 9.81, 0.0), tight());
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.modes.size(), 2u);
+  ASSERT_EQ(c.jumps.size(), 1u);
+  EXPECT_TRUE(c.jumps[0].impact);
+  EXPECT_LT(c.modes[0].max_deviation, 1e-8);
+  EXPECT_LT(c.modes[1].max_deviation, 1e-8);
+  EXPECT_LT(c.jumps[0].deviation, 1e-12);
+  EXPECT_LT(c.max_deviation, 1e-8);
+}
+
+TEST(OpenLoopCheck, WrongGravityDeviatesByTheVelocityError) {
+  // The plan falls at 9.0 instead of 9.81 m/s²: at knot t_k the reference is
+  // faster by 0.81 t_k (velocity) and lower by 0.405 t_k² (position); the
+  // larger, the velocity, is the deviation. The jump (v⁺ = 0 both) and the
+  // stance (restarted from the plan's state) are still exact.
+  const multibody::Model m = boxWithLeg();
+  const OpenLoopCheck c = checkOpenLoop(m, dropPlan(m, 9.0, 0.0), tight());
+  ASSERT_TRUE(c.ok());
+  const ModeDeviation& f = c.modes[0];
+  for (int k = 0; k < f.knot_times.size(); ++k) EXPECT_NEAR(f.deviation(k), 0.81 * f.knot_times(k), 1e-7) << k;
+  EXPECT_NEAR(f.end_deviation, 0.81 * kT0, 1e-7);
+  EXPECT_LT(c.jumps[0].deviation, 1e-12);
+  EXPECT_LT(c.modes[1].max_deviation, 1e-8);
+  EXPECT_NEAR(c.max_deviation, 0.81 * kT0, 1e-7);
+}
+
+TEST(OpenLoopCheck, MissingImpactIsTheJumpDeviation) {
+  // The plan keeps falling through the touchdown (no impact): the reference's
+  // impact map stops the robot, so the jump deviates by g T0.
+  const multibody::Model m = boxWithLeg();
+  const OpenLoopCheck c = checkOpenLoop(m, dropPlan(m, 9.81, -9.81 * kT0), tight());
+  ASSERT_EQ(c.jumps.size(), 1u);
+  EXPECT_NEAR(c.jumps[0].deviation, 9.81 * kT0, 1e-9);
+  // Its stance starts off the manifold (the held foot moves): a recorded failure, not a result.
+  EXPECT_FALSE(c.ok());
+  EXPECT_NE(c.modes[1].failure.find("off the constraint manifold"), std::string::npos) << c.modes[1].failure;
+  // The impact map itself: Λ_z = M sqrt(2 g drop) with drop = g T0² / 2.
+  Eigen::VectorXd x_minus = dropPlan(m, 9.81, 0.0).mode(0).state.value(kT0);
+  const ImpactResult r = impactMap(m, multibody::makeConstraintSet(m, {"foot"}), x_minus);
+  EXPECT_LT(r.x_plus.tail(m.nv()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(r.impulse(1), m.totalMass() * 9.81 * kT0, 1e-9);
+}
+
+TEST(OpenLoopCheck, RefusesAPlanOfAnotherRobot) {
+  const multibody::Model m = boxWithLeg();
+  const multibody::Model other = multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/acrobot/model.yaml");
+  EXPECT_THROW(checkOpenLoop(other, dropPlan(m, 9.81, 0.0), tight()), ArgumentError);
+}
+
+}  // namespace
+}  // namespace dircon::reference
