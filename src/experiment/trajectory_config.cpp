@@ -316,8 +316,7 @@ StateConstraint parseState(const Config& cfg, const std::string& key, const Traj
   }
   if (s.at_rest && !s.v.empty()) c.invalid("v", "", "at_rest already fixes every velocity at 0");
   if (c.has("from_trajectory")) {
-    if (s.at_rest || !s.q.empty() || !s.v.empty())
-      c.invalid("from_trajectory", "", "fixes the whole state; drop at_rest, q and v beside it");
+    if (s.at_rest) c.invalid("from_trajectory", "", "fixes the whole state (q and v may override entries of it); drop at_rest");
     const Config f = c.child("from_trajectory");
     const std::filesystem::path file = std::filesystem::path(c.file()).parent_path() / f.getString("file");
     const double t = f.getDouble("time");
@@ -424,7 +423,13 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
   };
   const auto constrain = [&](const StateConstraint& s, int mode, int k) {
     const tr::ModeLayout& L = T->layout(mode);
-    if (s.x) T->fixState(mode, k, *s.x);
+    if (s.x) {  // the whole state, with the q and v entries over it
+      Eigen::VectorXd x = *s.x;
+      for (const auto& [i, value] : s.q) x(i) = value;
+      for (const auto& [i, value] : s.v) x(L.n + i) = value;
+      T->fixState(mode, k, x);
+      return;
+    }
     for (int i = 0; s.at_rest && i < L.n; ++i) pin(L.x[k] + L.n + i, 0.0);
     for (const auto& [i, value] : s.q) pin(L.x[k] + i, value);
     for (const auto& [i, value] : s.v) pin(L.x[k] + L.n + i, value);

@@ -31,7 +31,7 @@ namespace dircon::experiment {
 struct StateConstraint {
   bool at_rest = false;         ///< v = 0
   std::map<int, double> q, v;   ///< coordinate index -> fixed value
-  std::optional<Eigen::VectorXd> x;  ///< the whole state (from_trajectory), 2 nq
+  std::optional<Eigen::VectorXd> x;  ///< the whole state (from_trajectory), 2 nq; q, v entries override it
   bool empty() const { return !at_rest && q.empty() && v.empty() && !x; }
 };
 

@@ -85,6 +85,7 @@ void run(const Config& cfg, RunContext& ctx) {
             << ctx.seed() << "\n";
   ProgressLine progress(ctx.name(), static_cast<int>(specs.size()));
   int failed = 0;
+  progress.update(0, 0);
   const auto outcomes = runTasks(
       static_cast<int>(specs.size()), workers, [&](int i) { return toJson(solveSubRun(p, specs[i])).dump(); },
       [&](int, const TaskOutcome& o, int done) {

@@ -6,6 +6,9 @@
 #include <string>
 
 #include "common/error.h"
+#include "dircon/initial_guess.h"
+#include "dircon/plan_trajectory.h"
+#include "trajectory/trajectory_file.h"
 #include "experiment/trajectory_config.h"
 #include "experiment/trajectory_subrun.h"
 #include "experiment/worker_pool.h"
@@ -124,6 +127,30 @@ TEST(TrajectoryConfig, SchemaErrorsComeFromTheRunnersValidation) {
   expectRefused(replaced(kBase, "name: stand", "name: flight"), {"params.modes[1]", "duplicate entry 'flight'"});
   expectRefused(replaced(kBase, "costs: {effort: {weight: 1.0}, force_regularization: 1.0e-6}", "costs: {}"),
                 {"params.costs", "nothing to optimise"});
+}
+
+TEST(TrajectoryConfig, InitialStateFromAnotherPlansTrajectoryFile) {
+  // A plan of the robot (here the seeded guess of the base problem), saved as a trajectory file.
+  const TrajectoryProblem base = parse(kBase);
+  auto T = buildTranscription(base, base.methods[0]);
+  transcription::seedNominalGuess(*T, 3, 1.0, nullptr);
+  const trajectory::Trajectory plan = transcription::planTrajectory(*T, T->problem().initialGuess());
+  const std::string file = "/tmp/trajexp_test_" + std::to_string(::getpid()) + ".trajectory.json";
+  trajectory::saveTrajectory(file, plan, base.model_file);
+  const std::string from = "initial_state: {from_trajectory: {file: " + file + ", time: 0.1}, q: {base_x: 0.25}}";
+  const std::string text = replaced(kBase, "initial_state: {at_rest: true, q: {base_x: 0.0, base_z: 0.8, base_pitch: 0.0, hip: 0.0}}", from);
+  const TrajectoryProblem p = parse(text);
+  ASSERT_TRUE(p.initial.x.has_value());
+  EXPECT_EQ(*p.initial.x, plan.state(0.1));
+  EXPECT_EQ(p.initial.q.at(0), 0.25);  // overrides base_x of that state
+  auto Tp = buildTranscription(p, p.methods[0]);
+  const int x0 = Tp->layout(0).x[0];
+  EXPECT_EQ(Tp->problem().variableLower()(x0), 0.25);
+  EXPECT_EQ(Tp->problem().variableUpper()(x0 + 1), plan.state(0.1)(1));
+  expectRefused(replaced(text, "time: 0.1", "time: 5.0"), {"params.initial_state.from_trajectory.time", "outside"});
+  expectRefused(replaced(text, "q: {base_x: 0.25}", "at_rest: true"), {"params.initial_state.from_trajectory", "at_rest"});
+  std::remove(file.c_str());
+  expectRefused(text, {"params.initial_state.from_trajectory.file", "cannot"});
 }
 
 TEST(TrajectorySubRuns, ResultsDoNotDependOnTheWorkerCount) {
