@@ -22,3 +22,10 @@ if(TARGET dircon)
                    "backward_euler.open_loop.max_deviation>1000*dircon.open_loop.max_deviation")
   set_tests_properties(box_drop_quick_tier PROPERTIES TIMEOUT 300)
 endif()
+
+# The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
+# synthetic table and on the stored full tier; skipped (77) without matplotlib.
+add_test(NAME python_plot_convergence_hybrid
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_convergence_hybrid.py ${DIRCON_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/plot_convergence_hybrid_test)
+set_tests_properties(python_plot_convergence_hybrid PROPERTIES SKIP_RETURN_CODE 77)
