@@ -131,14 +131,6 @@ Schema makeSchema() {
                      ParamSpec("limited_memory_max_history", ParamType::kInt, "L-BFGS pairs (default 6)")
                          .positive()
                          .optional(),
-                     ParamSpec("force_scale", ParamType::kDouble,
-                               "Ipopt iterates on force_scale * lambda (e.g. 1/(M g)); with input_scale")
-                         .positive()
-                         .optional(),
-                     ParamSpec("input_scale", ParamType::kDouble,
-                               "... and input_scale * u (e.g. 1/torque limit); Transcription::variableScaling")
-                         .positive()
-                         .optional(),
                      ParamSpec("accept_acceptable", ParamType::kBool,
                                "count Solved_To_Acceptable_Level as a success (default false)")
                          .optional()}),
@@ -353,10 +345,6 @@ void parseSolver(const Config& cfg, TrajectoryProblem& p) {
   if (sc.has("limited_memory_max_history"))
     p.ipopt.limited_memory_max_history = sc.getInt("limited_memory_max_history", Sign::kPositive);
   if (sc.has("accept_acceptable")) p.accept_acceptable = sc.getBool("accept_acceptable");
-  if (sc.has("force_scale") != sc.has("input_scale"))
-    sc.invalid(sc.has("force_scale") ? "force_scale" : "input_scale", "", "give force_scale and input_scale together");
-  if (sc.has("force_scale"))
-    p.variable_scaling = {sc.getDouble("force_scale", Sign::kPositive), sc.getDouble("input_scale", Sign::kPositive)};
 }
 
 void parseCosts(const Config& cfg, TrajectoryProblem& p) {

@@ -60,8 +60,6 @@ struct TrajectoryProblem {
   int workers = 0;               ///< 0: one per core
   transcription::IpoptOptions ipopt;
   bool accept_acceptable = false;
-  /// (force, input) scales for IpoptOptions::variable_scaling (Transcription::variableScaling); none: unscaled
-  std::optional<std::pair<double, double>> variable_scaling;
   double success_violation = 1e-6;  ///< largest constraint violation of a success
   // the open-loop accuracy check (absent: not run)
   std::optional<reference::IdaOptions> open_loop;

@@ -109,8 +109,6 @@ TEST(TrajectoryConfig, BadInputNamesTheKey) {
                 {"params.min_average_speed", "needs forward_coordinate"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  periodic: {mirror: model, forward_coordinates: [base_x]}\n"),
                 {"params.periodic.mirror", "no mirror map"});
-  expectRefused(replaced(kBase, "max_cpu_time: 20.0,", "max_cpu_time: 20.0, force_scale: 0.01,"),
-                {"params.solver.force_scale", "together"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [2.0, 1.0]\n"),
                 {"params.total_duration_bounds", "> max"});
 }
