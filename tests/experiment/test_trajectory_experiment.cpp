@@ -73,6 +73,10 @@ TEST(TrajectoryConfig, TheBaseConfigParses) {
   EXPECT_EQ(p.initial.q.size(), 4u);
   EXPECT_TRUE(p.final.at_rest);
   EXPECT_EQ(p.forward_coordinate, "base_x");
+  EXPECT_FALSE(p.variable_scaling);
+  const TrajectoryProblem q = parse(replaced(kBase, "max_cpu_time: 20.0,", "max_cpu_time: 20.0, variable_scaling: {forces: 0.017, inputs: 0.02},"));
+  ASSERT_TRUE(q.variable_scaling);
+  EXPECT_EQ(q.variable_scaling->first, 0.017);
 }
 
 TEST(TrajectoryConfig, ModeOverridesReplaceFieldsAndMergeMappings) {
@@ -109,6 +113,8 @@ TEST(TrajectoryConfig, BadInputNamesTheKey) {
                 {"params.min_average_speed", "needs forward_coordinate"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  periodic: {mirror: model, forward_coordinates: [base_x]}\n"),
                 {"params.periodic.mirror", "no mirror map"});
+  expectRefused(replaced(kBase, "max_cpu_time: 20.0,", "max_cpu_time: 20.0, variable_scaling: {forces: 0.01},"),
+                {"params.solver.variable_scaling.inputs", "missing required key"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [2.0, 1.0]\n"),
                 {"params.total_duration_bounds", "> max"});
 }
