@@ -16,8 +16,8 @@ endif()
 # to 1e-6, backward Euler's deviates 1000x more.
 if(TARGET dircon)
   add_test(NAME box_drop_quick_tier
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_trajectory_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/results-box-drop box_drop quick box_drop.quick.json
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/results-box-drop-quick box_drop quick box_drop.quick.json
                    "dircon.success_rate>=1" "dircon.open_loop.max_deviation<1e-6"
                    "backward_euler.open_loop.max_deviation>1000*dircon.open_loop.max_deviation")
   set_tests_properties(box_drop_quick_tier PROPERTIES TIMEOUT 300)

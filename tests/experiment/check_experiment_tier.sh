@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
-# One tier of a trajectory_optimization experiment, as CI runs it:
-#  1. run it into a scratch results dir (tier in the path),
+# One tier of an experiment, as CI runs it:
+#  1. run it into a scratch results dir <out>/<config name> (give the tier in <out>),
 #  2. compare its metrics with the stored baseline (dircon check),
 #  3. assert claims on its metrics, each "metric<op>number" (op: >=, <=, >, <)
 #     or "metricA<op>factor*metricB", e.g. "dircon.success_rate>=0.9".
-# usage: check_trajectory_tier.sh <dircon> <source dir> <scratch dir> <config name> <tier> <baseline.json> [claim...]
+# usage: check_experiment_tier.sh <dircon> <source dir> <scratch dir> <config name> <tier> <baseline.json> [claim...]
 set -euo pipefail
 dircon=$1 src=$2 out=$3 name=$4 tier=$5 baseline=$6
 shift 6
 rm -rf "$out"
-"$dircon" run "$src/experiments/$name.yaml" --tier "$tier" --out "$out/$tier"
-"$dircon" check "$out/$tier/$name" --baseline "$src/results/baselines/$baseline"
-/usr/bin/python3 - "$out/$tier/$name/metrics.json" "$@" <<'PY'
+"$dircon" run "$src/experiments/$name.yaml" --tier "$tier" --out "$out"
+"$dircon" check "$out/$name" --baseline "$src/results/baselines/$baseline"
+/usr/bin/python3 - "$out/$name/metrics.json" "$@" <<'PY'
 import json, operator, re, sys
 m = json.load(open(sys.argv[1]))
 ops = {">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt}
