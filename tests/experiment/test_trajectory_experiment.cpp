@@ -183,6 +183,18 @@ TEST(TrajectorySubRuns, ResultsDoNotDependOnTheWorkerCount) {
   }
 }
 
+TEST(TrajectorySubRuns, AFailedSolveIsRecordedWithItsStatusAndNoResult) {
+  const TrajectoryProblem p = parse(replaced(kBase, "max_iter: 300", "max_iter: 2"));
+  const SubRunResult r = subRunFromJson(toJson(solveSubRun(p, {p.methods[0], 0, 7})));
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, "max_iterations");
+  EXPECT_EQ(r.ipopt_status, "max_iterations");
+  EXPECT_EQ(r.iterations, 2);
+  EXPECT_EQ(r.z.size(), 0);  // no solution travels back, so none can be saved or measured
+  EXPECT_FALSE(r.cot);
+  EXPECT_NE(r.log.find("FAILED"), std::string::npos) << r.log;
+}
+
 TEST(TrajectorySubRuns, AFailingTaskIsAnOutcomeNotAnException) {
   const auto task = [](int i) -> std::string {
     if (i == 1) throw std::runtime_error("task 1 failed");
