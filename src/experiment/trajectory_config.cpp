@@ -133,7 +133,17 @@ Schema makeSchema() {
                          .optional(),
                      ParamSpec("accept_acceptable", ParamType::kBool,
                                "count Solved_To_Acceptable_Level as a success (default false)")
-                         .optional()}),
+                         .optional(),
+                     ParamSpec("bound_relax_factor", ParamType::kDouble,
+                               "Ipopt's bound relaxation (default 1e-8; 0 keeps active bounds exact)")
+                         .nonNegative()
+                         .optional(),
+                     ParamSpec("variable_scaling", ParamType::kMap,
+                               "Ipopt iterates on scaled forces/impulses and inputs (Transcription::variableScaling)")
+                         .optional()
+                         .withFields({ParamSpec("forces", ParamType::kDouble, "scale of λ, λ̄, Λ (e.g. 1/(M g))").positive(),
+                                      ParamSpec("inputs", ParamType::kDouble, "scale of u (e.g. 1/torque limit)")
+                                          .positive()})}),
     ParamSpec("success_violation", ParamType::kDouble, "largest constraint violation of a success (default 1e-6)")
         .positive()
         .optional(),
@@ -316,8 +326,7 @@ StateConstraint parseState(const Config& cfg, const std::string& key, const Traj
   }
   if (s.at_rest && !s.v.empty()) c.invalid("v", "", "at_rest already fixes every velocity at 0");
   if (c.has("from_trajectory")) {
-    if (s.at_rest || !s.q.empty() || !s.v.empty())
-      c.invalid("from_trajectory", "", "fixes the whole state; drop at_rest, q and v beside it");
+    if (s.at_rest) c.invalid("from_trajectory", "", "fixes the whole state (q and v may override entries of it); drop at_rest");
     const Config f = c.child("from_trajectory");
     const std::filesystem::path file = std::filesystem::path(c.file()).parent_path() / f.getString("file");
     const double t = f.getDouble("time");
@@ -346,6 +355,11 @@ void parseSolver(const Config& cfg, TrajectoryProblem& p) {
   if (sc.has("limited_memory_max_history"))
     p.ipopt.limited_memory_max_history = sc.getInt("limited_memory_max_history", Sign::kPositive);
   if (sc.has("accept_acceptable")) p.accept_acceptable = sc.getBool("accept_acceptable");
+  if (sc.has("bound_relax_factor")) p.ipopt.bound_relax_factor = sc.getDouble("bound_relax_factor", Sign::kNonNegative);
+  if (sc.has("variable_scaling")) {
+    const Config vs = sc.child("variable_scaling");
+    p.variable_scaling = std::make_pair(vs.getDouble("forces", Sign::kPositive), vs.getDouble("inputs", Sign::kPositive));
+  }
 }
 
 void parseCosts(const Config& cfg, TrajectoryProblem& p) {
@@ -424,7 +438,13 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
   };
   const auto constrain = [&](const StateConstraint& s, int mode, int k) {
     const tr::ModeLayout& L = T->layout(mode);
-    if (s.x) T->fixState(mode, k, *s.x);
+    if (s.x) {  // the whole state, with the q and v entries over it
+      Eigen::VectorXd x = *s.x;
+      for (const auto& [i, value] : s.q) x(i) = value;
+      for (const auto& [i, value] : s.v) x(L.n + i) = value;
+      T->fixState(mode, k, x);
+      return;
+    }
     for (int i = 0; s.at_rest && i < L.n; ++i) pin(L.x[k] + L.n + i, 0.0);
     for (const auto& [i, value] : s.q) pin(L.x[k] + i, value);
     for (const auto& [i, value] : s.v) pin(L.x[k] + L.n + i, value);
