@@ -133,7 +133,17 @@ Schema makeSchema() {
                          .optional(),
                      ParamSpec("accept_acceptable", ParamType::kBool,
                                "count Solved_To_Acceptable_Level as a success (default false)")
-                         .optional()}),
+                         .optional(),
+                     ParamSpec("bound_relax_factor", ParamType::kDouble,
+                               "Ipopt's bound relaxation (default 1e-8; 0 keeps active bounds exact)")
+                         .nonNegative()
+                         .optional(),
+                     ParamSpec("variable_scaling", ParamType::kMap,
+                               "Ipopt iterates on scaled forces/impulses and inputs (Transcription::variableScaling)")
+                         .optional()
+                         .withFields({ParamSpec("forces", ParamType::kDouble, "scale of λ, λ̄, Λ (e.g. 1/(M g))").positive(),
+                                      ParamSpec("inputs", ParamType::kDouble, "scale of u (e.g. 1/torque limit)")
+                                          .positive()})}),
     ParamSpec("success_violation", ParamType::kDouble, "largest constraint violation of a success (default 1e-6)")
         .positive()
         .optional(),
@@ -346,6 +356,11 @@ void parseSolver(const Config& cfg, TrajectoryProblem& p) {
   if (sc.has("limited_memory_max_history"))
     p.ipopt.limited_memory_max_history = sc.getInt("limited_memory_max_history", Sign::kPositive);
   if (sc.has("accept_acceptable")) p.accept_acceptable = sc.getBool("accept_acceptable");
+  if (sc.has("bound_relax_factor")) p.ipopt.bound_relax_factor = sc.getDouble("bound_relax_factor", Sign::kNonNegative);
+  if (sc.has("variable_scaling")) {
+    const Config vs = sc.child("variable_scaling");
+    p.variable_scaling = std::make_pair(vs.getDouble("forces", Sign::kPositive), vs.getDouble("inputs", Sign::kPositive));
+  }
 }
 
 void parseCosts(const Config& cfg, TrajectoryProblem& p) {

@@ -60,6 +60,9 @@ struct TrajectoryProblem {
   int workers = 0;               ///< 0: one per core
   transcription::IpoptOptions ipopt;
   bool accept_acceptable = false;
+  /// solver.variable_scaling (forces, inputs): IpoptOptions::variable_scaling
+  /// from Transcription::variableScaling per sub-run; absent: none.
+  std::optional<std::pair<double, double>> variable_scaling;
   double success_violation = 1e-6;  ///< largest constraint violation of a success
   // the open-loop accuracy check (absent: not run)
   std::optional<reference::IdaOptions> open_loop;

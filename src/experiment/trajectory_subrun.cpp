@@ -61,7 +61,9 @@ SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec) {
   log << spec.label() << ": ";
   tr::seedNominalGuess(*T, spec.seed, p.input_amplitude, &log);
   tr::ManifoldCheck check;
-  const tr::SolveResult sol = tr::solveAndCheck(*T, p.ipopt, {}, &check);
+  tr::IpoptOptions ipopt = p.ipopt;
+  if (p.variable_scaling) ipopt.variable_scaling = T->variableScaling(p.variable_scaling->first, p.variable_scaling->second);
+  const tr::SolveResult sol = tr::solveAndCheck(*T, ipopt, {}, &check);
   r.ipopt_status = tr::toString(sol.status);
   r.message = sol.message;
   r.iterations = sol.iterations;

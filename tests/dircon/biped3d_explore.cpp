@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
                                           {"speed", "1.0"},  {"seed", "1"},  {"cpu", "120"},  {"sigma", "10"},
                                           {"effort", "1e-3"}, {"accel", "1e-4"}, {"friction", "poly"},
                                           {"print", "0"}, {"mem", "6"}, {"clear", "0.05"}, {"mu", "1.0"},
-                                          {"last", "2"}, {"hmin", "0.01"}, {"greg", "0"}, {"iter", "3000"}, {"hess", "limited-memory"}, {"fscale", "1"}, {"uscale", "1"}, {"tol", "1e-8"}, {"relax", "1e-8"}};
+                                          {"last", "2"}, {"hmin", "0.01"}, {"greg", "0"}, {"iter", "3000"}, {"hess", "limited-memory"}, {"fscale", "1"}, {"uscale", "1"}, {"tol", "1e-8"}, {"relax", "1e-8"}, {"hknots", "5"}};
   for (int i = 1; i < argc; ++i) {
     std::string s = argv[i];
     const auto eq = s.find('=');
@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   o.mu = std::stod(a["mu"]);
   o.h_min = std::stod(a["hmin"]);
   std::vector<ModeSpec> modes = a["problem"] == "ss" ? dircon::testing::biped3dSingleSupport(model, o)
+                                                     
                                                      : dircon::testing::biped3dHalfCycle(model, o, std::stoi(a["last"]));
   Transcription tr(model, modes, {});
   tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()), std::stod(a["effort"]));
@@ -109,5 +110,36 @@ int main(int argc, char** argv) {
   const double dist = last.x(ix, last.x.cols() - 1) - first.x(ix, 0);
   std::cout << "duration " << T << " distance " << dist << " speed " << dist / T
             << " COT " << work / (model.totalMass() * 9.81 * dist) << "\n";
-  return isSuccess(r.status) ? 0 : 1;
+  if (a["problem"] != "halt" || !isSuccess(r.status)) return isSuccess(r.status) ? 0 : 1;
+  // The halt from mid-swing: the walk's state at the middle knot of left_stance.
+  const ModeLayout& W = tr.layout(0);
+  const int mid = W.K / 2;
+  const Eigen::VectorXd x_mid = r.z.segment(W.x[mid], model.nx());
+  std::cout << "halt from the walk's state at t = " << mid * first.h << " s (mid-swing knot " << mid << ")\n";
+  dircon::testing::Biped3dOptions oh = o;
+  oh.knots = std::stoi(a["hknots"]);
+  Transcription th(model, dircon::testing::biped3dHalt(model, oh), {});
+  th.addEffortCost(Eigen::VectorXd::Ones(model.nu()), std::stod(a["effort"]));
+  if (std::stod(a["accel"]) > 0) th.addAccelerationCost(std::stod(a["accel"]));
+  if (std::stod(a["reg"]) > 0) th.addForceRegularization(std::stod(a["reg"]));
+  seedNominalGuess(th, std::stoull(a["seed"]), std::stod(a["sigma"]), &std::cout);
+  th.fixState(0, 0, x_mid);
+  const ModeLayout& S = th.layout(1);
+  for (int i = model.nq(); i < model.nx(); ++i) th.problem().setBounds(S.x[S.K - 1] + i, 0.0, 0.0);
+  if (ip.variable_scaling.size()) ip.variable_scaling = th.variableScaling(std::stod(a["fscale"]), std::stod(a["uscale"]));
+  ManifoldCheck hc;
+  const SolveResult rh = solveAndCheck(th, ip, {}, &hc);
+  std::cout << "halt status " << toString(rh.status) << " iterations " << rh.iterations << " cpu " << rh.cpu_total
+            << " s violation " << rh.max_violation << " at " << rh.worst_constraint << " cost " << rh.cost << "\n"
+            << "check: " << hc.summary() << "\n";
+  double Th = 0.0;
+  for (int j = 0; j < th.numModes(); ++j) {
+    const ModeTrajectory m = th.extract(j, rh.z);
+    Th += m.h * (m.x.cols() - 1);
+    std::cout << "halt mode " << th.modeSpec(j).name << ": duration " << m.h * (m.x.cols() - 1) << "\n";
+  }
+  const ModeTrajectory hl = th.extract(1, rh.z);
+  std::cout << "halt duration " << Th << " distance " << hl.x(ix, hl.x.cols() - 1) - x_mid(ix)
+            << " (walk half cycle " << T << " s, " << dist << " m)\n";
+  return isSuccess(rh.status) ? 0 : 1;
 }

@@ -82,3 +82,19 @@ inline std::vector<transcription::ModeSpec> biped3dHalfCycle(const multibody::Mo
 }
 
 }  // namespace dircon::testing
+
+namespace dircon::testing {
+
+/// The halt from mid-swing (paper §IV-C, Fig. 7): the rest of the left flat
+/// stance with the right foot swinging forward, then the right foot lands flat
+/// (impact) while the left heel lifts, and the robot comes to rest on the
+/// forward foot flat and the rear toe corners.
+inline std::vector<transcription::ModeSpec> biped3dHalt(const multibody::Model& model, const Biped3dOptions& o) {
+  auto swing = biped3dMode(model, "swing", footCorners("left", "flat"), o);
+  std::vector<std::string> stop_contacts = footCorners("right", "flat");
+  appendCorners(stop_contacts, "left", "toe");
+  auto stop = biped3dMode(model, "stop", stop_contacts, o);
+  return {swing, stop};
+}
+
+}  // namespace dircon::testing
