@@ -5,11 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <limits>
-#include <thread>
 
 #include "common/error.h"
-#include "dircon/costs.h"
 #include "dircon/periodic.h"
 #include "multibody/kinematics.h"
 #include "trajectory/trajectory_file.h"
@@ -19,7 +16,6 @@ namespace {
 
 namespace mb = multibody;
 namespace tr = transcription;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 /// How far [m] below the terrain a contact may be at a mode's nominal pose.
 constexpr double kPenetrationTolerance = 1e-6;
 
@@ -58,7 +54,10 @@ std::vector<ParamSpec> frictionFields() {
 }
 
 std::vector<ParamSpec> stateFields() {
-  return {ParamSpec("at_rest", ParamType::kBool, "v = 0").optional(),
+  return {ParamSpec("at_rest", ParamType::kBool, "v = 0 (Rest::kAtRest)").optional(),
+          ParamSpec("static", ParamType::kBool,
+                    "v = 0 and vdot = fbar(x, u, lambda) = 0: statically stable (Rest::kStatic)")
+              .optional(),
           ParamSpec("q", ParamType::kMap, "coordinate -> fixed value [m|rad]").optional(),
           ParamSpec("v", ParamType::kMap, "coordinate -> fixed velocity [m/s|rad/s]").optional(),
           ParamSpec("from_trajectory", ParamType::kMap, "the whole state of a trajectory file at a time")
@@ -319,14 +318,17 @@ StateConstraint parseState(const Config& cfg, const std::string& key, const Traj
   if (!cfg.has(key)) return s;
   const Config c = cfg.child(key);
   if (c.has("at_rest")) s.at_rest = c.getBool("at_rest");
+  if (c.has("static")) s.is_static = c.getBool("static");
+  if (s.at_rest && s.is_static) c.invalid("static", "", "static already holds the robot at rest; drop at_rest");
   for (const char* part : {"q", "v"}) {
     if (!c.has(part)) continue;
     const Config m = c.child(part);
     for (const auto& k : m.keys()) (part[0] == 'q' ? s.q : s.v)[coordinateIndex(p.model, m, k, k)] = m.getDouble(k);
   }
-  if (s.at_rest && !s.v.empty()) c.invalid("v", "", "at_rest already fixes every velocity at 0");
+  if ((s.at_rest || s.is_static) && !s.v.empty()) c.invalid("v", "", "at_rest / static already fix every velocity at 0");
   if (c.has("from_trajectory")) {
-    if (s.at_rest) c.invalid("from_trajectory", "", "fixes the whole state (q and v may override entries of it); drop at_rest");
+    if (s.at_rest || s.is_static)
+      c.invalid("from_trajectory", "", "fixes the whole state (q and v may override entries of it); drop at_rest / static");
     const Config f = c.child("from_trajectory");
     const std::filesystem::path file = std::filesystem::path(c.file()).parent_path() / f.getString("file");
     const double t = f.getDouble("time");
@@ -412,25 +414,10 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
     throw KeyedError("periodic", e.what());
   }
   if (p.min_average_speed) T->addAverageSpeedBound(p.forward_coordinate, *p.min_average_speed);
-  if (p.total_duration) {  // lo <= Σ_j (K_j − 1) h_j <= hi, free h_j as variables
-    std::vector<int> vars;
-    std::vector<double> coeffs;
-    double fixed = 0.0;
-    for (int j = 0; j < T->numModes(); ++j) {
-      const tr::ModeLayout& L = T->layout(j);
-      if (L.h >= 0) vars.push_back(L.h), coeffs.push_back(L.K - 1);
-      else fixed += (L.K - 1) * p.modes[j].h;
-    }
-    if (vars.empty()) {
-      if (fixed < p.total_duration->first || fixed > p.total_duration->second)
-        throw KeyedError("total_duration_bounds", "every time step is fixed and the total duration " +
-                                                      std::to_string(fixed) + " s is outside the bounds");
-    } else {
-      Eigen::MatrixXd A = Eigen::Map<Eigen::RowVectorXd>(coeffs.data(), coeffs.size());
-      T->problem().addConstraint(std::make_shared<tr::LinearTerm>(A, "total_duration"), vars,
-                                 Eigen::VectorXd::Constant(1, p.total_duration->first - fixed),
-                                 Eigen::VectorXd::Constant(1, p.total_duration->second - fixed), "total_duration");
-    }
+  try {
+    if (p.total_duration) T->addDurationBound(p.total_duration->first, p.total_duration->second);
+  } catch (const ArgumentError& e) {
+    throw KeyedError("total_duration_bounds", e.what());
   }
   const auto pin = [&](int index, double value) {
     T->problem().setBounds(index, value, value);
@@ -445,7 +432,6 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
       T->fixState(mode, k, x);
       return;
     }
-    for (int i = 0; s.at_rest && i < L.n; ++i) pin(L.x[k] + L.n + i, 0.0);
     for (const auto& [i, value] : s.q) pin(L.x[k] + i, value);
     for (const auto& [i, value] : s.v) pin(L.x[k] + L.n + i, value);
   };
@@ -517,6 +503,12 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
   if (cfg.has("total_duration_bounds")) p.total_duration = bounds(cfg, "total_duration_bounds");
   p.initial = parseState(cfg, "initial_state", p);
   p.final = parseState(cfg, "final_state", p);
+  // At rest (v = 0) and static (also v̇ = f̄ = 0): the transcription's Rest conditions.
+  const auto rest = [](const StateConstraint& s) {
+    return s.is_static ? tr::Rest::kStatic : s.at_rest ? tr::Rest::kAtRest : tr::Rest::kFree;
+  };
+  p.modes.front().start_rest = rest(p.initial);
+  p.modes.back().end_rest = rest(p.final);
   p.input_amplitude = cfg.child("initial_guess").getDouble("input_amplitude", Sign::kNonNegative);
   p.seeds = cfg.getInt("seeds", Sign::kPositive);
   p.workers = cfg.has("workers") ? cfg.getInt("workers", Sign::kNonNegative) : 0;

@@ -29,10 +29,11 @@ namespace dircon::experiment {
 /// `initial_state` / `final_state`: constraints on x at the first knot of
 /// the first mode / the last knot of the last mode.
 struct StateConstraint {
-  bool at_rest = false;         ///< v = 0
+  bool at_rest = false;         ///< v = 0 (transcription::Rest::kAtRest at that knot)
+  bool is_static = false;       ///< v = 0 and f̄ = 0 (Rest::kStatic): statically stable
   std::map<int, double> q, v;   ///< coordinate index -> fixed value
   std::optional<Eigen::VectorXd> x;  ///< the whole state (from_trajectory), 2 nq; q, v entries override it
-  bool empty() const { return !at_rest && q.empty() && v.empty() && !x; }
+  bool empty() const { return !at_rest && !is_static && q.empty() && v.empty() && !x; }
 };
 
 /// Everything a sub-run needs, parsed and checked.

@@ -73,6 +73,12 @@ TEST(TrajectoryConfig, TheBaseConfigParses) {
   EXPECT_EQ(p.initial.q.size(), 4u);
   EXPECT_TRUE(p.final.at_rest);
   EXPECT_EQ(p.forward_coordinate, "base_x");
+  EXPECT_EQ(p.modes.front().start_rest, transcription::Rest::kAtRest);
+  EXPECT_EQ(p.modes.back().end_rest, transcription::Rest::kAtRest);
+  const TrajectoryProblem st = parse(replaced(kBase, "final_state: {at_rest: true}", "final_state: {static: true}"));
+  EXPECT_EQ(st.modes.back().end_rest, transcription::Rest::kStatic);
+  expectRefused(replaced(kBase, "final_state: {at_rest: true}", "final_state: {at_rest: true, static: true}"),
+                {"params.final_state.static", "drop at_rest"});
   EXPECT_FALSE(p.variable_scaling);
   const TrajectoryProblem q = parse(replaced(kBase, "max_cpu_time: 20.0,", "max_cpu_time: 20.0, variable_scaling: {forces: 0.017, inputs: 0.02},"));
   ASSERT_TRUE(q.variable_scaling);
