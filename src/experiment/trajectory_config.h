@@ -29,10 +29,11 @@ namespace dircon::experiment {
 /// `initial_state` / `final_state`: constraints on x at the first knot of
 /// the first mode / the last knot of the last mode.
 struct StateConstraint {
-  bool at_rest = false;         ///< v = 0
+  bool at_rest = false;         ///< v = 0 (transcription::Rest::kAtRest at that knot)
+  bool is_static = false;       ///< v = 0 and f̄ = 0 (Rest::kStatic): statically stable
   std::map<int, double> q, v;   ///< coordinate index -> fixed value
-  std::optional<Eigen::VectorXd> x;  ///< the whole state (from_trajectory), 2 nq
-  bool empty() const { return !at_rest && q.empty() && v.empty() && !x; }
+  std::optional<Eigen::VectorXd> x;  ///< the whole state (from_trajectory), 2 nq; q, v entries override it
+  bool empty() const { return !at_rest && !is_static && q.empty() && v.empty() && !x; }
 };
 
 /// Everything a sub-run needs, parsed and checked.
@@ -60,6 +61,9 @@ struct TrajectoryProblem {
   int workers = 0;               ///< 0: one per core
   transcription::IpoptOptions ipopt;
   bool accept_acceptable = false;
+  /// solver.variable_scaling (forces, inputs): IpoptOptions::variable_scaling
+  /// from Transcription::variableScaling per sub-run; absent: none.
+  std::optional<std::pair<double, double>> variable_scaling;
   double success_violation = 1e-6;  ///< largest constraint violation of a success
   // the open-loop accuracy check (absent: not run)
   std::optional<reference::IdaOptions> open_loop;
