@@ -21,6 +21,14 @@ if(TARGET dircon)
                    "dircon.success_rate>=1" "dircon.open_loop.max_deviation<1e-6"
                    "backward_euler.open_loop.max_deviation>1000*dircon.open_loop.max_deviation")
   set_tests_properties(box_drop_quick_tier PROPERTIES TIMEOUT 300)
+  # The paper's planar walking step (§IV-A), quick tier (2 seeds per method):
+  # the best DIRCON plan meets the violation and speed bounds; the success
+  # counts are held to the baseline exactly (README, "Planar walking").
+  add_test(NAME planar_biped_walk_quick_tier
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/results-planar-biped-walk-quick planar_biped_walk quick planar_biped_walk.quick.json
+                   "dircon.successes>=1" "dircon.best.max_violation<1e-6" "dircon.best.average_speed>=0.2999999")
+  set_tests_properties(planar_biped_walk_quick_tier PROPERTIES TIMEOUT 600)
 endif()
 
 # The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
