@@ -97,6 +97,30 @@ Transcription::Transcription(const multibody::Model& model, std::vector<ModeSpec
     if (j > 0) buildJump(j);
     addGuards(j);
   }
+  if (options_.initial_state.size()) checkAndFixInitialState();
+}
+
+void Transcription::checkAndFixInitialState() {
+  const Eigen::VectorXd& x = options_.initial_state;
+  const std::string where = "TranscriptionOptions::initial_state";
+  checkSize(where.c_str(), "initial_state", x.size(), model_.nx());
+  checkFinite(where.c_str(), "initial_state", x);
+  const ModeLayout& L = layouts_.front();
+  multibody::Data<double> data(model_);
+  multibody::forwardKinematics(model_, data, x.head(model_.nq()));
+  Eigen::VectorXd phi;
+  Eigen::MatrixXd J;
+  multibody::constraintKinematics<double>(model_, data, L.set, &phi, &J, nullptr);
+  const Eigen::VectorXd psi = J * x.tail(model_.nv());
+  for (int row = 0; row < L.d; ++row) {
+    const double off = L.rows[row].tangential ? 0.0 : phi(row) - L.rows[row].value;
+    if (!(std::abs(off) <= kTouchTolerance) || !(std::abs(psi(row)) <= kTouchTolerance))
+      throw ArgumentError(where + ": the state is off the manifold of mode '" + modes_.front().name + "' at row " +
+                          std::to_string(row) + " (phi off its target by " + std::to_string(off) + " m, J v = " +
+                          std::to_string(psi(row)) + " m/s; tolerance 1e-6): a state from another plan must lie "
+                          "on this mode's constraints (take it at a knot)");
+  }
+  fixState(0, 0, x);
 }
 
 std::string Transcription::costPrefix(int j) const { return modes_.size() > 1 ? modes_[j].name + "." : ""; }
@@ -386,13 +410,21 @@ void Transcription::buildMode(int j) {
     auto velocity = std::make_shared<VelocityConstraint>(model_, L.set, L.selected_rows, L.knot_cache);
     const double a = method == Method::kBaumgarteHermiteSimpson ? options_.baumgarte_rate : 0.0;
     auto accel = std::make_shared<AccelerationConstraint>(model_, L.set, L.targets, a, L.knot_cache);
+    // A fixed initial state (TranscriptionOptions::initial_state): only the rows defining anchors.
+    const bool fixed_start = j == 0 && options_.initial_state.size() > 0;
+    if (fixed_start) {
+      std::vector<RowTarget> anchored;
+      for (const RowTarget& t : L.targets)
+        if (t.anchor >= 0) anchored.push_back(t);
+      position_first = std::make_shared<PositionConstraint>(model_, L.set, anchored, L.num_anchors);
+    }
     for (int k = 0; k < L.K; ++k) {
       const std::string kk = "[" + std::to_string(k) + "]";
       const auto& pos_k = k == 0 ? position_first : position;
       if (pos && pos_k->rows() > 0)
         problem_.addEquality(pos_k, withAnchors(range(L.x[k], n)), prefix + position->name() + kk);
       // After a jump without impact, v⁺ = v⁻ and ψ(x⁺) = 0 follows from ψ(x⁻) = 0.
-      if (vel && (k > 0 || j == 0 || impact))
+      if (vel && !(k == 0 && fixed_start) && (k > 0 || j == 0 || impact))
         problem_.addEquality(velocity, range(L.x[k], 2 * n), prefix + velocity->name() + kk);
       if (acc) problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
     }

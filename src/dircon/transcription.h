@@ -109,6 +109,15 @@ struct TranscriptionOptions {
   /// at terrain gap ≥ 0 at its knots (a mode's nominal pose must not put one
   /// more than 1e-6 m below the terrain); a single mode has no such guards.
   bool inactive_contacts_above_terrain = true;
+  /// If non-empty (2n), the state at the first knot of the first mode is
+  /// fixed to it (e.g. another plan's state at a time: a halt from
+  /// mid-swing). That knot then imposes only the position rows that define
+  /// new contact anchors; its φ rows with fixed targets and ψ = J v would
+  /// constrain fixed variables only (rows of zero gradient: Ipopt's equality
+  /// Jacobian loses rank and its restoration fails). Instead the state is
+  /// checked: every row of φ with a fixed target and every row of ψ of the
+  /// first mode within 1e-6 (m, m/s), else ArgumentError naming the row.
+  Eigen::VectorXd initial_state;
 };
 
 /// What a row of φ (any of the d rows, selected or not) is held at, from
@@ -214,6 +223,8 @@ class Transcription {
   /// Friction cones of mode j's contacts on the force vectors starting at `starts`.
   void addFrictionCones(int j, const std::vector<int>& starts, const std::string& what);
   void addGuards(int j);
+  /// TranscriptionOptions::initial_state: checked on mode 0's manifold, then fixed.
+  void checkAndFixInitialState();
   /// First mode of the stance of contact c (model index) containing mode j.
   int stanceStart(int j, int c) const;
   bool activeIn(int j, int c) const;

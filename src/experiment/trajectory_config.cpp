@@ -403,6 +403,7 @@ const Schema& trajectoryOptimizationSchema() {
 std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p, tr::Method method) {
   tr::TranscriptionOptions opt = p.options;
   opt.method = method;
+  if (p.initial.x) opt.initial_state = *p.initial.x;  // the whole first state (from_trajectory)
   auto T = std::make_unique<tr::Transcription>(p.model, p.modes, opt);
   if (p.effort_weight > 0) T->addEffortCost(p.effort_R, p.effort_weight);
   if (p.acceleration_weight > 0) T->addAccelerationCost(p.acceleration_weight);
@@ -439,7 +440,7 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
   };
   const auto constrain = [&](const StateConstraint& s, int mode, int k) {
     const tr::ModeLayout& L = T->layout(mode);
-    if (s.x) T->fixState(mode, k, *s.x);
+    if (s.x && !(mode == 0 && k == 0)) T->fixState(mode, k, *s.x);  // the first state: opt.initial_state
     for (int i = 0; s.at_rest && i < L.n; ++i) pin(L.x[k] + L.n + i, 0.0);
     for (const auto& [i, value] : s.q) pin(L.x[k] + i, value);
     for (const auto& [i, value] : s.v) pin(L.x[k] + L.n + i, value);

@@ -14,6 +14,9 @@
 #include "dircon/initial_guess.h"
 #include "dircon/manifold_check.h"
 #include "dircon/periodic.h"
+#include "multibody/constraints.h"
+#include "multibody/kinematics.h"
+#include "multibody/kkt.h"
 #include "multibody/model.h"
 
 using namespace dircon::transcription;
@@ -24,7 +27,7 @@ int main(int argc, char** argv) {
                                           {"speed", "1.0"},  {"seed", "1"},  {"cpu", "120"},  {"sigma", "10"},
                                           {"effort", "1e-3"}, {"accel", "1e-4"}, {"friction", "poly"},
                                           {"print", "0"}, {"mem", "6"}, {"clear", "0.05"}, {"mu", "1.0"},
-                                          {"last", "2"}, {"hmin", "0.01"}, {"greg", "0"}, {"iter", "3000"}, {"hess", "limited-memory"}, {"fscale", "1"}, {"uscale", "1"}, {"tol", "1e-8"}, {"relax", "1e-8"}, {"hknots", "5"}};
+                                          {"last", "2"}, {"hmin", "0.01"}, {"greg", "0"}, {"iter", "3000"}, {"hess", "limited-memory"}, {"fscale", "1"}, {"uscale", "1"}, {"tol", "1e-8"}, {"relax", "1e-8"}, {"hknots", "5"}, {"rest", "sub"}};
   for (int i = 1; i < argc; ++i) {
     std::string s = argv[i];
     const auto eq = s.find('=');
@@ -118,14 +121,35 @@ int main(int argc, char** argv) {
   std::cout << "halt from the walk's state at t = " << mid * first.h << " s (mid-swing knot " << mid << ")\n";
   dircon::testing::Biped3dOptions oh = o;
   oh.knots = std::stoi(a["hknots"]);
-  Transcription th(model, dircon::testing::biped3dHalt(model, oh), {});
+  TranscriptionOptions hopt;
+  hopt.initial_state = x_mid;
+  Transcription th(model, dircon::testing::biped3dHalt(model, oh), hopt);
   th.addEffortCost(Eigen::VectorXd::Ones(model.nu()), std::stod(a["effort"]));
   if (std::stod(a["accel"]) > 0) th.addAccelerationCost(std::stod(a["accel"]));
   if (std::stod(a["reg"]) > 0) th.addForceRegularization(std::stod(a["reg"]));
   seedNominalGuess(th, std::stoull(a["seed"]), std::stod(a["sigma"]), &std::cout);
-  th.fixState(0, 0, x_mid);
   const ModeLayout& S = th.layout(1);
-  for (int i = model.nq(); i < model.nx(); ++i) th.problem().setBounds(S.x[S.K - 1] + i, 0.0, 0.0);
+  if (a["rest"] == "all") {
+    for (int i = model.nq(); i < model.nx(); ++i) th.problem().setBounds(S.x[S.K - 1] + i, 0.0, 0.0);
+  } else {  // v = 0 only on coordinates complementary to the selected J rows (J v = 0 is imposed there)
+    mb::Data<double> data(model);
+    mb::forwardKinematics(model, data, model.q_home);
+    Eigen::VectorXd phi;
+    Eigen::MatrixXd J;
+    mb::constraintKinematics<double>(model, data, S.set, &phi, &J, nullptr);
+    Eigen::MatrixXd W(S.selected_rows.size() + model.nv(), model.nv());
+    std::vector<int> base, cand;
+    for (size_t i = 0; i < S.selected_rows.size(); ++i) {
+      W.row(i) = J.row(S.selected_rows[i]);
+      base.push_back(i);
+    }
+    W.bottomRows(model.nv()) = Eigen::MatrixXd::Identity(model.nv(), model.nv());
+    for (int i = 0; i < model.nv(); ++i) cand.push_back(S.selected_rows.size() + i);
+    for (int i : mb::independentRowsBeyond(W, base, cand)) {
+      std::cout << "rest: v = 0 on " << model.coordinateNames()[i] << "\n";
+      th.problem().setBounds(S.x[S.K - 1] + model.nq() + i, 0.0, 0.0);
+    }
+  }
   if (ip.variable_scaling.size()) ip.variable_scaling = th.variableScaling(std::stod(a["fscale"]), std::stod(a["uscale"]));
   ManifoldCheck hc;
   const SolveResult rh = solveAndCheck(th, ip, {}, &hc);

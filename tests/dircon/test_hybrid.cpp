@@ -340,3 +340,93 @@ TEST(Hybrid, ContactRowsLeftOutAsDependentBeforeAJumpDoNotSlideAfterIt) {
     EXPECT_NEAR(worst, 0.1, 1e-9) << "mode " << tr.modeSpec(j).name << ": its contacts can slide";
   }
 }
+
+TEST(Hybrid, VariableScalingSolvesTheSameLanding) {
+  // IpoptOptions::variable_scaling (Transcription::variableScaling): Ipopt
+  // iterates on scaled forces and inputs; the solution is the same landing.
+  const mb::Model model = dircon::testing::boxWithLeg();
+  Transcription tr(model, dircon::testing::footDropModes(6), TranscriptionOptions{});
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
+  x0.head(4) << 0.0, 0.8, 0.0, 0.0;
+  tr.fixState(0, 0, x0);
+  tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+  tr.addForceRegularization(1e-6);
+  seedNominalGuess(tr, 1, 5.0, nullptr);
+  const Eigen::VectorXd s = tr.variableScaling(1.0 / (model.totalMass() * 9.81), 0.1);
+  const ModeLayout& L = tr.layout(1);
+  EXPECT_DOUBLE_EQ(s(L.lambda[2]), 1.0 / (model.totalMass() * 9.81));
+  EXPECT_DOUBLE_EQ(s(L.lambda_c[0]), 1.0 / (model.totalMass() * 9.81));
+  EXPECT_DOUBLE_EQ(s(tr.jump(0).impulse), 1.0 / (model.totalMass() * 9.81));
+  EXPECT_DOUBLE_EQ(s(L.u[1]), 0.1);
+  EXPECT_DOUBLE_EQ(s(L.x[1]), 1.0);
+  EXPECT_THROW(tr.variableScaling(0.0, 1.0), dircon::ArgumentError);
+  EXPECT_THROW(tr.variableScaling(1.0, std::nan("")), dircon::ArgumentError);
+  IpoptOptions ipopt;
+  ipopt.limited_memory_max_history = 20;
+  ipopt.variable_scaling = s;
+  const SolveResult r = solveAndCheck(tr, ipopt);
+  ASSERT_TRUE(isSuccess(r.status)) << r.message;
+  EXPECT_NEAR(tr.impulse(0, r.z)(1), model.totalMass() * std::sqrt(2.0 * 9.81 * 0.3), 1e-4);
+  ipopt.variable_scaling = Eigen::VectorXd::Ones(3);  // wrong size
+  EXPECT_EQ(solveWithIpopt(tr.problem(), ipopt).status, SolverStatus::kInvalidProblem);
+  ipopt.variable_scaling = -s;
+  EXPECT_EQ(solveWithIpopt(tr.problem(), ipopt).status, SolverStatus::kInvalidProblem);
+}
+
+/// Rank and count of the equality rows of p's Jacobian at z over the free
+/// variables only (lower < upper: Ipopt takes fixed ones out as parameters).
+std::pair<int, int> freeEqualityRank(const Problem& p, const Eigen::VectorXd& z) {
+  const Eigen::MatrixXd J = dircon::testing::denseJacobian(p, z);
+  const Eigen::VectorXd lo = p.constraintLower(), hi = p.constraintUpper();
+  std::vector<int> eq, free;
+  for (int i = 0; i < p.numConstraints(); ++i)
+    if (lo(i) == hi(i)) eq.push_back(i);
+  for (int i = 0; i < p.numVariables(); ++i)
+    if (p.variableLower()(i) < p.variableUpper()(i)) free.push_back(i);
+  Eigen::MatrixXd Je(eq.size(), free.size());
+  for (size_t r = 0; r < eq.size(); ++r)
+    for (size_t c = 0; c < free.size(); ++c) Je(r, c) = J(eq[r], free[c]);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Je);
+  const Eigen::VectorXd& s = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < s.size(); ++i) rank += s(i) > 1e-9 * s(0);
+  return {rank, static_cast<int>(eq.size())};
+}
+
+TEST(Hybrid, FixedInitialStateKeepsTheEqualitiesIndependent) {
+  // A first state fixed from another plan (a halt from mid-swing): pinning it
+  // by bounds (fixState) leaves φ's normal rows and ψ = J v at that knot with
+  // zero gradient in the free variables (here 2 + 6 dependent rows of the
+  // planar biped in double support); TranscriptionOptions::initial_state
+  // imposes only the rows defining the anchors there and checks the rest.
+  const mb::Model model = planarBiped();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(model.nx());
+  x.head(model.nq()) = model.q_home;
+  x(model.jointIndex("base_x")) = 0.3;
+  Transcription pinned(model, dircon::testing::bipedStepModes(model), {});
+  pinned.fixState(0, 0, x);
+  const auto [rank_pinned, rows_pinned] = freeEqualityRank(pinned.problem(), pinned.problem().initialGuess());
+  EXPECT_LT(rank_pinned, rows_pinned);
+  TranscriptionOptions options;
+  options.initial_state = x;
+  Transcription fixed(model, dircon::testing::bipedStepModes(model), options);
+  const Eigen::VectorXd z = fixed.problem().initialGuess();
+  EXPECT_EQ(z.segment(fixed.layout(0).x[0], model.nx()), x);
+  EXPECT_EQ(fixed.problem().variableLower().segment(fixed.layout(0).x[0], model.nx()), x);
+  const auto [rank, rows] = freeEqualityRank(fixed.problem(), z);
+  EXPECT_EQ(rank, rows);
+  EXPECT_EQ(rows_pinned - rows, rows_pinned - rank_pinned) << "only the dependent rows are left out";
+  // Off the first mode's manifold: refused, naming the option.
+  options.initial_state(model.jointIndex("base_z")) += 0.01;
+  try {
+    Transcription bad(model, dircon::testing::bipedStepModes(model), options);
+    ADD_FAILURE() << "expected ArgumentError";
+  } catch (const dircon::ArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("initial_state"), std::string::npos) << e.what();
+  }
+  options.initial_state = x;
+  options.initial_state(model.nq() + model.jointIndex("base_x")) = 0.5;  // the feet would slide
+  EXPECT_THROW(Transcription(model, dircon::testing::bipedStepModes(model), options), dircon::ArgumentError);
+  options.initial_state = Eigen::VectorXd::Zero(3);
+  EXPECT_THROW(Transcription(model, dircon::testing::bipedStepModes(model), options), dircon::ArgumentError);
+}
