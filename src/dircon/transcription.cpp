@@ -171,11 +171,11 @@ std::vector<int> Transcription::knotPair(const std::vector<int>& starts, int k, 
 std::vector<int> Transcription::segmentVars(const ModeLayout& L, int k, bool with_gamma) const {
   std::vector<int> v = knotPair(L.x, k, 2 * L.n + L.m + L.d);  // (x, u, λ) of knots k and k + 1
   if (L.lambda_c[k] >= 0) {
-    const auto lc = range(L.lambda_c[k], L.d);
+    const auto lc = range(L.lambda_c[k], L.numSlack());
     v.insert(v.end(), lc.begin(), lc.end());
   }
   if (with_gamma && L.gamma_c[k] >= 0) {
-    const auto gc = range(L.gamma_c[k], L.d);
+    const auto gc = range(L.gamma_c[k], L.numSlack());
     v.insert(v.end(), gc.begin(), gc.end());
   }
   if (L.h >= 0) v.push_back(L.h);
@@ -348,19 +348,33 @@ void Transcription::buildMode(int j) {
     }
   }
   const Eigen::VectorXd l_hi = Eigen::VectorXd::Constant(d, kInf);
+  auto rest = [&](int k) { return k == 0 ? s.start_rest : k == L.K - 1 ? s.end_rest : Rest::kFree; };
   for (int k = 0; k < L.K; ++k) {
     const std::string kk = "[" + std::to_string(k) + "]";
-    L.x.push_back(problem_.addVariables(prefix + "x" + kk, 2 * n, x_lo, x_hi, x0).start);
+    Eigen::VectorXd xk_lo = x_lo, xk_hi = x_hi;
+    if (rest(k) != Rest::kFree) xk_lo.tail(n).setZero(), xk_hi.tail(n).setZero();  // v = 0
+    L.x.push_back(problem_.addVariables(prefix + "x" + kk, 2 * n, xk_lo, xk_hi, x0).start);
     L.u.push_back(problem_.addVariables(prefix + "u" + kk, m, -u_lim, u_lim, Eigen::VectorXd::Zero(m)).start);
     L.lambda.push_back(
         problem_.addVariables(prefix + "lambda" + kk, d, l_lo, l_hi, l_lo.cwiseMax(0.0).cwiseMin(0.0)).start);
   }
+  // DIRCON's λ̄, γ̄ on the independent rows only (collocation_defect.h);
+  // the baselines pin all d rows of λ̄ by their midpoint acceleration.
+  if (method == Method::kDircon && options_.slack_on_independent_rows) {
+    L.slack_rows = L.selected_rows;
+  } else {
+    for (int i = 0; i < d; ++i) L.slack_rows.push_back(i);
+  }
+  const int ds = L.numSlack();
+  Eigen::VectorXd lc_lo(ds);
+  for (int i = 0; i < ds; ++i) lc_lo(i) = l_lo(L.slack_rows[i]);
   for (int k = 0; k + 1 < L.K; ++k) {
     const std::string kk = "[" + std::to_string(k) + "]";
-    L.lambda_c.push_back(hs ? problem_.addVariables(prefix + "lambda_c" + kk, d, l_lo, l_hi,
-                                                        Eigen::VectorXd::Zero(d)).start
-                                : -1);
-    L.gamma_c.push_back(method == Method::kDircon ? problem_.addVariables(prefix + "gamma_c" + kk, d).start : -1);
+    L.lambda_c.push_back(hs ? problem_.addVariables(prefix + "lambda_c" + kk, ds, lc_lo,
+                                                        Eigen::VectorXd::Constant(ds, kInf), Eigen::VectorXd::Zero(ds))
+                                  .start
+                            : -1);
+    L.gamma_c.push_back(method == Method::kDircon ? problem_.addVariables(prefix + "gamma_c" + kk, ds).start : -1);
   }
   std::vector<int> fresh_anchors;  // anchors first needed in this mode
   for (int i = 0; i < L.num_anchors; ++i)
@@ -391,7 +405,8 @@ void Transcription::buildMode(int j) {
                           : method == Method::kBackwardEuler ? DefectKind::kBackwardEuler
                                                              : DefectKind::kHermiteSimpson;
   L.knot_cache = std::make_shared<KnotDynamicsCache>(L.K + 2, 2 * L.n);
-  auto defect = std::make_shared<CollocationDefect>(model_, L.set, kind, s.free_time_step, s.h, L.knot_cache);
+  auto defect = std::make_shared<CollocationDefect>(model_, L.set, kind, s.free_time_step, s.h, L.knot_cache,
+                                                    kind == DefectKind::kDircon ? L.slack_rows : std::vector<int>{});
   for (int k = 0; k + 1 < L.K; ++k)
     problem_.addEquality(defect, segmentVars(L, k, true), prefix + defect->name() + "[" + std::to_string(k) + "]");
 
@@ -423,10 +438,13 @@ void Transcription::buildMode(int j) {
       const auto& pos_k = k == 0 ? position_first : position;
       if (pos && pos_k->rows() > 0)
         problem_.addEquality(pos_k, withAnchors(range(L.x[k], n)), prefix + position->name() + kk);
-      // After a jump without impact, v⁺ = v⁻ and ψ(x⁺) = 0 follows from ψ(x⁻) = 0.
-      if (vel && !(k == 0 && fixed_start) && (k > 0 || j == 0 || impact))
+      // After a jump without impact, v⁺ = v⁻ and ψ(x⁺) = 0 follows from ψ(x⁻) = 0;
+      // at rest, v = 0 gives ψ = 0, and static equilibrium (below) gives α = 0;
+      // a fixed initial state is checked instead (checkAndFixInitialState).
+      if (vel && (k > 0 || j == 0 || impact) && rest(k) == Rest::kFree && !(k == 0 && fixed_start))
         problem_.addEquality(velocity, range(L.x[k], 2 * n), prefix + velocity->name() + kk);
-      if (acc) problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
+      if (acc && rest(k) != Rest::kStatic)
+        problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
     }
     if (method == Method::kNaiveHermiteSimpson || method == Method::kBaumgarteHermiteSimpson) {
       auto mid = std::make_shared<MidpointAcceleration>(model_, L.set, L.targets, a, s.free_time_step, s.h,
@@ -434,6 +452,11 @@ void Transcription::buildMode(int j) {
       for (int k = 0; k + 1 < L.K; ++k)
         problem_.addEquality(mid, segmentVars(L, k, false), prefix + mid->name() + "[" + std::to_string(k) + "]");
     }
+  }
+  for (int k : {0, L.K - 1}) {
+    if (rest(k) != Rest::kStatic) continue;
+    auto still = std::make_shared<StaticEquilibrium>(model_, L.set);
+    problem_.addEquality(still, range(L.x[k], 2 * n + m + d), prefix + still->name() + "[" + std::to_string(k) + "]");
   }
   L.lambda_lower = l_lo;
   layouts_.push_back(L);
@@ -591,9 +614,21 @@ void Transcription::setForceGuess(int mode, int k, const Eigen::VectorXd& lambda
   const ModeLayout& L = layout(mode);
   checkSize("Transcription::setForceGuess", "lambda", lambda.size(), L.d);
   if (k < 0 || k >= L.K) throw ArgumentError("Transcription::setForceGuess: knot out of range");
-  for (int i = 0; i < L.d; ++i) {
-    problem_.setInitialGuess(L.lambda[k] + i, lambda(i));
-    if (k + 1 < L.K && L.lambda_c[k] >= 0) problem_.setInitialGuess(L.lambda_c[k] + i, lambda(i));
+  for (int i = 0; i < L.d; ++i) problem_.setInitialGuess(L.lambda[k] + i, lambda(i));
+  if (k + 1 < L.K && L.lambda_c[k] >= 0) {
+    // λ̄_S with J_Sᵀλ̄_S = Jᵀλ at the mode's nominal rank (least squares on the selected rows).
+    if (L.numSlack() == L.d) {
+      for (int i = 0; i < L.d; ++i) problem_.setInitialGuess(L.lambda_c[k] + i, lambda(i));
+    } else {
+      multibody::Data<double> data(model_);
+      const Eigen::VectorXd x = problem_.initialGuess().segment(L.x[k], 2 * L.n);
+      multibody::forwardKinematics(model_, data, Eigen::VectorXd(x.head(L.n)));
+      Eigen::MatrixXd J;
+      multibody::constraintKinematics<double>(model_, data, L.set, nullptr, &J, nullptr);
+      const Eigen::MatrixXd J_S = J(L.slack_rows, Eigen::all);
+      const Eigen::VectorXd lc = J_S.transpose().colPivHouseholderQr().solve(J.transpose() * lambda);
+      for (int i = 0; i < L.numSlack(); ++i) problem_.setInitialGuess(L.lambda_c[k] + i, lc(i));
+    }
   }
 }
 
@@ -642,11 +677,12 @@ void Transcription::addForceRegularization(double weight) {
     const Quadrature rule = quadrature();
     const bool mid = rule.wc > 0.0 && L.lambda_c[0] >= 0;
     auto cost = std::make_shared<QuadraticSegmentCost>("force_regularization", Eigen::VectorXd::Ones(L.d), rule, mid,
-                                                       L.h >= 0, modes_[j].h, weight);
+                                                       L.h >= 0, modes_[j].h, weight,
+                                                       L.numSlack() < L.d ? L.slack_rows : std::vector<int>{});
     for (int k = 0; k + 1 < L.K; ++k) {
       auto v = knotPair(L.lambda, k, L.d);
       if (mid) {
-        const auto vc = range(L.lambda_c[k], L.d);
+        const auto vc = range(L.lambda_c[k], L.numSlack());
         v.insert(v.end(), vc.begin(), vc.end());
       }
       if (L.h >= 0) v.push_back(L.h);
@@ -659,6 +695,36 @@ void Transcription::addForceRegularization(double weight) {
     auto cost = std::make_shared<SquaredNormCost>(d, weight, "impulse_regularization");
     problem_.addCost(cost, range(J.impulse, d), modes_[J.to].name + ".impulse_regularization");
   }
+}
+
+void Transcription::addDurationBound(double t_min, double t_max) {
+  if (std::isnan(t_min) || std::isnan(t_max) || t_min > t_max)
+    throw ArgumentError("Transcription::addDurationBound: need t_min <= t_max, got [" + std::to_string(t_min) + ", " +
+                        std::to_string(t_max) + "]");
+  std::vector<int> vars;
+  std::vector<double> coeffs;
+  double fixed_time = 0.0;
+  for (int j = 0; j < numModes(); ++j) {
+    const ModeLayout& L = layouts_[j];
+    if (L.h >= 0) {
+      vars.push_back(L.h);
+      coeffs.push_back(L.K - 1);
+    } else {
+      fixed_time += (L.K - 1) * modes_[j].h;
+    }
+  }
+  if (vars.empty()) {
+    if (fixed_time < t_min || fixed_time > t_max)
+      throw ArgumentError("Transcription::addDurationBound: every time step is fixed and the duration " +
+                          std::to_string(fixed_time) + " s is outside [" + std::to_string(t_min) + ", " +
+                          std::to_string(t_max) + "]");
+    return;
+  }
+  Eigen::MatrixXd A(1, vars.size());
+  for (size_t i = 0; i < coeffs.size(); ++i) A(0, i) = coeffs[i];
+  problem_.addConstraint(std::make_shared<LinearTerm>(A, "duration"), vars,
+                         Eigen::VectorXd::Constant(1, t_min - fixed_time),
+                         Eigen::VectorXd::Constant(1, t_max - fixed_time), "duration");
 }
 
 void Transcription::addAverageSpeedBound(const std::string& coordinate, double v_min) {
@@ -720,8 +786,10 @@ ModeTrajectory Transcription::extract(int mode, const Eigen::VectorXd& z) const 
   T.gamma_c.setZero(L.d, L.K - 1);
   multibody::Data<double> data(model_);
   for (int k = 0; k + 1 < L.K; ++k) {
-    if (L.lambda_c[k] >= 0) T.lambda_c.col(k) = z.segment(L.lambda_c[k], L.d);
-    if (L.gamma_c[k] >= 0) T.gamma_c.col(k) = z.segment(L.gamma_c[k], L.d);
+    for (int i = 0; i < L.numSlack(); ++i) {  // scattered into the d rows
+      if (L.lambda_c[k] >= 0) T.lambda_c(L.slack_rows[i], k) = z(L.lambda_c[k] + i);
+      if (L.gamma_c[k] >= 0) T.gamma_c(L.slack_rows[i], k) = z(L.gamma_c[k] + i);
+    }
     const std::vector<int> vars = segmentVars(L, k, false);
     Eigen::VectorXd zl(vars.size());
     for (size_t i = 0; i < vars.size(); ++i) zl(i) = z(vars[i]);

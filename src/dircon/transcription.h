@@ -16,7 +16,8 @@
 //                            a² term on tangential contact rows)
 //
 // Decision variables per mode (K knots): x_k (2n), u_k (m), λ_k (d) for every
-// knot; λ̄_k (d) and, for DIRCON, γ̄_k (d) for every segment; the tangential
+// knot; λ̄_k and, for DIRCON, γ̄_k for every segment (d rows, or for DIRCON
+// the r independent rows, ModeLayout::slack_rows); the tangential
 // positions of the contacts (anchors) that first need one in this mode; and
 // h, if the time step is free (the mode's duration is (K − 1) h, bounded by
 // (K − 1) h_min and (K − 1) h_max). After mode j ≥ 1 come the impulse Λ of
@@ -69,6 +70,17 @@ struct ContactFriction {
   int facets = 4;  ///< N_d for kPolyhedral in 3D
 };
 
+/// A condition on the motion at a mode's first or last knot.
+enum class Rest {
+  kFree,    ///< none
+  kAtRest,  ///< v = 0 (variable bounds); J v = 0 there is implied and not imposed
+  /// v = 0 and v̇ = f̄(x, u, λ) = 0 (StaticEquilibrium, manifold_constraints.h):
+  /// the knot's inputs and contact forces, inside their bounds and friction
+  /// model, hold the robot still, so it can stay in that pose (statically
+  /// stable). Replaces α = 0 at the knot, which it implies.
+  kStatic,
+};
+
 /// One contact mode of the sequence.
 struct ModeSpec {
   std::string name = "mode";
@@ -87,6 +99,8 @@ struct ModeSpec {
   /// Friction model per contact; contacts not listed have only λ_n >= 0.
   std::map<std::string, ContactFriction> friction;
   bool unilateral = true;  ///< bound λ_n >= 0 at knots (and λ̄ at collocation points)
+  Rest start_rest = Rest::kFree;  ///< at the mode's first knot (e.g. starting at rest)
+  Rest end_rest = Rest::kFree;    ///< at its last knot (e.g. ending statically stable)
   /// Configuration used to choose the independent constraint rows (constant
   /// rank over the mode is assumed, §II-A); contacts that touch down at the
   /// jump into the mode must touch their surface there (to 1e-6 m), else
@@ -118,6 +132,11 @@ struct TranscriptionOptions {
   /// checked: every row of φ with a fixed target and every row of ψ of the
   /// first mode within 1e-6 (m, m/s), else ArgumentError naming the row.
   Eigen::VectorXd initial_state;
+  /// DIRCON's collocation slack λ̄, γ̄ on the mode's independent rows only
+  /// (ModeLayout::slack_rows = selected_rows; collocation_defect.h says why:
+  /// the full J(q_c)ᵀ of a rank-deficient set has O(h⁴) singular values).
+  /// false: all d rows, as before (identical where J has full row rank).
+  bool slack_on_independent_rows = true;
 };
 
 /// What a row of φ (any of the d rows, selected or not) is held at, from
@@ -134,7 +153,11 @@ struct ModeLayout {
   int K = 0;
   int n = 0, m = 0, d = 0;
   std::vector<int> x, u, lambda;   ///< start of x_k, u_k, λ_k (k = 0..K-1)
-  std::vector<int> lambda_c, gamma_c;  ///< start of λ̄_k, γ̄_k (k = 0..K-2; -1 if absent)
+  std::vector<int> lambda_c, gamma_c;  ///< start of λ̄_k, γ̄_k (k = 0..K-2; -1 if absent), numSlack() rows each
+  /// The rows of φ that λ̄ and γ̄ hold (increasing): DIRCON's selected rows
+  /// (TranscriptionOptions::slack_on_independent_rows), else all d.
+  std::vector<int> slack_rows;
+  int numSlack() const { return static_cast<int>(slack_rows.size()); }
   /// Global index of each anchor the mode's targets refer to (RowTarget::anchor
   /// indexes this list); shared with the other modes of a contact's stance.
   std::vector<int> anchor_vars;
@@ -161,7 +184,9 @@ struct JumpLayout {
 struct ModeTrajectory {
   Eigen::VectorXd t;         ///< knot times, K (mode starts at 0)
   Eigen::MatrixXd x, u, lambda;  ///< 2n x K, m x K, d x K
-  Eigen::MatrixXd x_c, lambda_c, gamma_c;  ///< 2n x (K-1), d x (K-1), d x (K-1)
+  /// 2n x (K-1), d x (K-1), d x (K-1); λ̄, γ̄ scattered into all d rows
+  /// (0 on rows outside ModeLayout::slack_rows).
+  Eigen::MatrixXd x_c, lambda_c, gamma_c;
   double h = 0.0;
 };
 
@@ -202,6 +227,11 @@ class Transcription {
   /// q_c(end) − q_c(start) − v_min Σ_j (K_j − 1) h_j ≥ 0 for coordinate c
   /// (e.g. "base_x"); linear in the variables.
   void addAverageSpeedBound(const std::string& coordinate, double v_min);
+  /// Total duration of the sequence in [t_min, t_max] [s]: Σ_j (K_j − 1) h_j,
+  /// linear in the free time steps (fixed ones add a constant). Throws
+  /// ArgumentError if t_min > t_max, a bound is NaN, or no step is free and
+  /// the fixed duration is outside the bounds.
+  void addDurationBound(double t_min, double t_max);
   /// Scales of the variables for IpoptOptions::variable_scaling (Ipopt then
   /// iterates on s_i z_i): `force` on the contact forces λ_k, λ̄_k and the
   /// impulses Λ, `input` on the inputs u_k, 1 on everything else. E.g.

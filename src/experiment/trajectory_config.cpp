@@ -326,8 +326,7 @@ StateConstraint parseState(const Config& cfg, const std::string& key, const Traj
   }
   if (s.at_rest && !s.v.empty()) c.invalid("v", "", "at_rest already fixes every velocity at 0");
   if (c.has("from_trajectory")) {
-    if (s.at_rest || !s.q.empty() || !s.v.empty())
-      c.invalid("from_trajectory", "", "fixes the whole state; drop at_rest, q and v beside it");
+    if (s.at_rest) c.invalid("from_trajectory", "", "fixes the whole state (q and v may override entries of it); drop at_rest");
     const Config f = c.child("from_trajectory");
     const std::filesystem::path file = std::filesystem::path(c.file()).parent_path() / f.getString("file");
     const double t = f.getDouble("time");
@@ -400,10 +399,22 @@ const Schema& trajectoryOptimizationSchema() {
   return schema;
 }
 
+namespace {
+/// A from_trajectory state with the q and v entries of the constraint over it.
+Eigen::VectorXd withOverrides(const StateConstraint& s) {
+  Eigen::VectorXd x = *s.x;
+  const auto n = x.size() / 2;
+  for (const auto& [i, value] : s.q) x(i) = value;
+  for (const auto& [i, value] : s.v) x(n + i) = value;
+  return x;
+}
+}  // namespace
+
 std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p, tr::Method method) {
   tr::TranscriptionOptions opt = p.options;
   opt.method = method;
-  if (p.initial.x) opt.initial_state = *p.initial.x;  // the whole first state (from_trajectory)
+  // The whole first state (from_trajectory, q and v over it): fixed and checked by the transcription.
+  if (p.initial.x) opt.initial_state = withOverrides(p.initial);
   auto T = std::make_unique<tr::Transcription>(p.model, p.modes, opt);
   if (p.effort_weight > 0) T->addEffortCost(p.effort_R, p.effort_weight);
   if (p.acceleration_weight > 0) T->addAccelerationCost(p.acceleration_weight);
@@ -440,7 +451,11 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
   };
   const auto constrain = [&](const StateConstraint& s, int mode, int k) {
     const tr::ModeLayout& L = T->layout(mode);
-    if (s.x && !(mode == 0 && k == 0)) T->fixState(mode, k, *s.x);  // the first state: opt.initial_state
+    if (s.x) {  // the whole state, with the q and v entries over it
+      if (mode == 0 && k == 0) return;  // the first state: TranscriptionOptions::initial_state
+      T->fixState(mode, k, withOverrides(s));
+      return;
+    }
     for (int i = 0; s.at_rest && i < L.n; ++i) pin(L.x[k] + L.n + i, 0.0);
     for (const auto& [i, value] : s.q) pin(L.x[k] + i, value);
     for (const auto& [i, value] : s.v) pin(L.x[k] + L.n + i, value);
