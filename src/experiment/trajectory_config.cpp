@@ -401,9 +401,22 @@ const Schema& trajectoryOptimizationSchema() {
   return schema;
 }
 
+namespace {
+/// A from_trajectory state with the q and v entries of the constraint over it.
+Eigen::VectorXd withOverrides(const StateConstraint& s) {
+  Eigen::VectorXd x = *s.x;
+  const auto n = x.size() / 2;
+  for (const auto& [i, value] : s.q) x(i) = value;
+  for (const auto& [i, value] : s.v) x(n + i) = value;
+  return x;
+}
+}  // namespace
+
 std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p, tr::Method method) {
   tr::TranscriptionOptions opt = p.options;
   opt.method = method;
+  // The whole first state (from_trajectory, q and v over it): fixed and checked by the transcription.
+  if (p.initial.x) opt.initial_state = withOverrides(p.initial);
   auto T = std::make_unique<tr::Transcription>(p.model, p.modes, opt);
   if (p.effort_weight > 0) T->addEffortCost(p.effort_R, p.effort_weight);
   if (p.acceleration_weight > 0) T->addAccelerationCost(p.acceleration_weight);
@@ -426,10 +439,8 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
   const auto constrain = [&](const StateConstraint& s, int mode, int k) {
     const tr::ModeLayout& L = T->layout(mode);
     if (s.x) {  // the whole state, with the q and v entries over it
-      Eigen::VectorXd x = *s.x;
-      for (const auto& [i, value] : s.q) x(i) = value;
-      for (const auto& [i, value] : s.v) x(L.n + i) = value;
-      T->fixState(mode, k, x);
+      if (mode == 0 && k == 0) return;  // the first state: TranscriptionOptions::initial_state
+      T->fixState(mode, k, withOverrides(s));
       return;
     }
     for (const auto& [i, value] : s.q) pin(L.x[k] + i, value);
