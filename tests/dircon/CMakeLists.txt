@@ -11,3 +11,4 @@ dircon_add_test(test_dircon_rest_conditions test_rest_conditions.cpp LIBS dircon
 # biped3d walking exploration driver (not a test; see biped3d_gaits.h).
 add_executable(biped3d_explore biped3d_explore.cpp)
 target_link_libraries(biped3d_explore PRIVATE dircon_transcription)
+dircon_add_test(test_dircon_planar_climb test_planar_climb.cpp LIBS dircon_transcription)
