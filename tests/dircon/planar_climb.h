@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 // The paper's multi-contact climb (§IV-B, Fig. 6): planar_climber climbs a
 // step of 0.3 m with its hand and feet through five contact modes, from
 // standing at rest on the ground before the step to standing statically
@@ -200,7 +201,16 @@ inline std::unique_ptr<transcription::Transcription> buildClimb(const multibody:
           if (start >= 0) tr->problem().setBounds(start + row, 0.0, 0.0), tr->problem().setInitialGuess(start + row, 0.0);
         };
         for (int k = 0; k < M.K; ++k) zero(M.lambda[k]);
-        for (int k = 0; k + 1 < M.K; ++k) zero(M.lambda_c[k]), zero(M.gamma_c[k]);
+        // λ̄, γ̄ hold only M.slack_rows (independent-row slack): the heel's x
+        // row may not be among them, then there is nothing to fix.
+        const auto slack = std::find(M.slack_rows.begin(), M.slack_rows.end(), row);
+        if (slack != M.slack_rows.end()) {
+          const int i = static_cast<int>(slack - M.slack_rows.begin());
+          for (int k = 0; k + 1 < M.K; ++k) {
+            if (M.lambda_c[k] >= 0) tr->problem().setBounds(M.lambda_c[k] + i, 0.0, 0.0), tr->problem().setInitialGuess(M.lambda_c[k] + i, 0.0);
+            if (M.gamma_c[k] >= 0) tr->problem().setBounds(M.gamma_c[k] + i, 0.0, 0.0), tr->problem().setInitialGuess(M.gamma_c[k] + i, 0.0);
+          }
+        }
         if (j > 0) zero(tr->jump(j - 1).impulse);
       }
     }
