@@ -29,6 +29,13 @@ if(TARGET dircon)
                    ${CMAKE_BINARY_DIR}/results-planar-biped-walk-quick planar_biped_walk quick planar_biped_walk.quick.json
                    "dircon.successes>=1" "dircon.best.max_violation<1e-6" "dircon.best.average_speed>=0.2999999")
   set_tests_properties(planar_biped_walk_quick_tier PROPERTIES TIMEOUT 600)
+  # The paper's 3D walking half cycle (§IV-C), quick tier (2 seeds, DIRCON):
+  # both solve at the 1 m/s bound (README, "biped3d walking and halting").
+  add_test(NAME biped3d_walk_quick_tier
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/results-biped3d-walk-quick biped3d_walk quick biped3d_walk.quick.json
+                   "dircon.success_rate>=1" "dircon.best.max_violation<1e-6" "dircon.best.average_speed>=0.9999999")
+  set_tests_properties(biped3d_walk_quick_tier PROPERTIES TIMEOUT 900)
 endif()
 
 # The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
