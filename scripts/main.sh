@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds in Release, runs the quick
-# tier of the convergence-order experiment, checks it against its stored
-# baseline and draws its figures (paper_figures/make_figures.py).
+# tier of the convergence-order experiment and of the planar walk, checks them
+# against their stored baselines and draws their figures (paper_figures/make_figures.py).
 #   results:  build/results-quick/convergence_order/{metrics.json,convergence.csv,provenance.json,...}
 #   figures:  build/results-quick/convergence_order/convergence{,_force,_phi_colloc,_hybrid}.png,
 #             build/results-quick/<experiment>/figures/<name>.{keyframes,timeseries}.png, <name>.gif
@@ -14,6 +14,11 @@ out="$BUILD_DIR/results-quick"
 "$BUILD_DIR/src/experiment/dircon" run experiments/convergence_order.yaml --tier quick --out "$out"
 "$BUILD_DIR/src/experiment/dircon" check "$out/convergence_order" \
     --baseline results/baselines/convergence_order.quick.json
+# The paper's planar walking step (§IV-A), quick tier: 2 seeds per method,
+# checked against its baseline; its best plan is drawn below.
+"$BUILD_DIR/src/experiment/dircon" run experiments/planar_biped_walk.yaml --tier quick --out "$out"
+"$BUILD_DIR/src/experiment/dircon" check "$out/planar_biped_walk" \
+    --baseline results/baselines/planar_biped_walk.quick.json
 # Every figure of the results just made (convergence, across the impact, and
 # key frames / time series / GIF of every <name>.trajectory.json found).
 /usr/bin/python3 paper_figures/make_figures.py "$out"
