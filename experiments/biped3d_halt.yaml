@@ -10,8 +10,8 @@
 # on the stance manifold, which TranscriptionOptions::initial_state checks).
 # After re-running the walk, set `time` to 2 h of its left_stance (its
 # trajectory file's mode list) or the run refuses an off-manifold state.
-# Duration bounded by the walk's half cycle (0.476 s): a stop within half a
-# stride. Solver settings as for the walk.
+# Duration bounded by 0.476 s, the half cycle of the walk's slower optimum
+# (the stored best plan's half cycle is 0.283 s): a stop within half a stride. Solver settings as for the walk.
 #   dircon run experiments/biped3d_halt.yaml --tier quick --out /tmp/res
 experiment: trajectory_optimization
 description: biped3d halt from mid-swing of the walk within half a stride (paper Sec. IV-C, Fig. 7)
@@ -40,7 +40,7 @@ params:
   forward_coordinate: base_x
   total_duration_bounds: [0.0, 0.476]
   initial_state:
-    from_trajectory: {file: ../results/biped3d_walk/dircon.best.trajectory.json, time: 0.0906367}
+    from_trajectory: {file: ../results/biped3d_walk/dircon.best.trajectory.json, time: 0.07128991770129021}   # 2 h of the stored plan's left_stance (results/biped3d_walk, 3c6fe27)
   final_state: {at_rest: true}
   initial_guess: {input_amplitude: 10.0}
   seeds: 10
