@@ -19,7 +19,12 @@
 // contact that becomes active touches the terrain at the transition (its
 // normal row of φ at the terrain height, imposed at the new mode's first
 // knot). TerrainGap gives g for a list of contacts; it also serves the
-// swing-foot clearance (g ≥ c at a mode's middle knot).
+// swing-foot clearance (g ≥ c at a mode's middle knot). On a step, a contact
+// standing on the top (or the ground) must also stand beyond (before) the
+// riser: RiserSide gives s (p_x − step_x) ≥ 0 at its stance's first knot
+// (no slip keeps it there) for the contacts whose x position is no anchor
+// variable (bounded there instead): a flat foot's heel, whose x row repeats
+// the toe's.
 #include <string>
 #include <vector>
 
@@ -82,6 +87,34 @@ class TerrainGap : public AutoDiffTerm<TerrainGap> {
   const multibody::Model& model_;
   std::vector<int> contacts_;
   multibody::Terrain terrain_;
+  Workspace ws_;
+};
+
+/// The signed horizontal distance r_i = s_i (p_x,i − step_x) of each listed
+/// contact from the step's riser (one row each) [m], s_i = +1 for a contact
+/// on the top (it must stand at x ≥ step_x), −1 on the ground. Local
+/// variables: q (n). Exact by AD.
+class RiserSide : public AutoDiffTerm<RiserSide> {
+ public:
+  RiserSide(const multibody::Model& model, std::vector<int> contacts, std::vector<double> sides, double step_x)
+      : model_(model), contacts_(std::move(contacts)), sides_(std::move(sides)), step_x_(step_x), ws_(model) {}
+  std::string name() const override { return "riser_side"; }
+  int rows() const override { return static_cast<int>(contacts_.size()); }
+  int vars() const override { return model_.nq(); }
+  template <class S>
+  void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
+    auto& data = ws_.get<S>();
+    multibody::forwardKinematics(model_, data, z);
+    out.resize(rows());
+    for (int i = 0; i < rows(); ++i)
+      out(i) = S(sides_[i]) * (multibody::pointPosition(data, model_.contacts[contacts_[i]])(0) - S(step_x_));
+  }
+
+ private:
+  const multibody::Model& model_;
+  std::vector<int> contacts_;
+  std::vector<double> sides_;
+  double step_x_;
   Workspace ws_;
 };
 

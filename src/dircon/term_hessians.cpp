@@ -40,6 +40,7 @@ template class AutoDiffTerm<AccelerationCost>;
 template class AutoDiffTerm<FrictionCone>;
 template class AutoDiffTerm<ImpactMap>;
 template class AutoDiffTerm<TerrainGap>;
+template class AutoDiffTerm<RiserSide>;
 
 void SquaredNormCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
   // c = w_ Σ z_i²: ∇²c = 2 w_ I.

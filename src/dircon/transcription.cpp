@@ -572,6 +572,30 @@ void Transcription::addGuards(int j) {
     bind(above, k, 0.0, "terrain_gap");
   }
   for (const auto& [name, gap] : s.clearance) bind({model_.contactIndex(name)}, mid, gap, "clearance_" + name);
+  // On a step: each contact whose stance starts here stands on its side of
+  // the riser (the side of its nominal position, whose height its normal row
+  // holds). Contacts with an x anchor have that as the anchor's bound
+  // (buildMode); the others (a flat foot's heel) get RiserSide at knot 0.
+  if (options_.terrain.kind != multibody::Terrain::Kind::kStep || L.d == 0) return;
+  const int loop_rows = multibody::constraintRows(model_, multibody::ConstraintSet{{}, true});
+  const int pd = model_.pointDim();
+  std::vector<int> contacts;
+  std::vector<double> sides;
+  for (int c : L.set.contacts) {
+    if (stanceStart(j, c) != j) continue;
+    bool anchored = false;
+    for (const RowTarget& t : L.targets)
+      if (t.anchor >= 0 && L.set.contacts[(t.row - loop_rows) / pd] == c &&
+          model_.constraint_axes[(t.row - loop_rows) % pd] == 0)
+        anchored = true;
+    if (anchored) continue;
+    contacts.push_back(c);
+    sides.push_back(multibody::pointPosition(data, model_.contacts[c]).x() >= options_.terrain.step_x ? 1.0 : -1.0);
+  }
+  if (contacts.empty()) return;
+  auto side = std::make_shared<RiserSide>(model_, contacts, sides, options_.terrain.step_x);
+  problem_.addConstraint(side, range(L.x[0], L.n), Eigen::VectorXd::Zero(side->rows()),
+                         Eigen::VectorXd::Constant(side->rows(), kInf), prefix + "riser_side[0]");
 }
 
 void Transcription::fixState(int mode, int k, const Eigen::VectorXd& x) {

@@ -12,3 +12,7 @@ dircon_add_test(test_dircon_rest_conditions test_rest_conditions.cpp LIBS dircon
 add_executable(biped3d_explore biped3d_explore.cpp)
 target_link_libraries(biped3d_explore PRIVATE dircon_transcription)
 dircon_add_test(test_dircon_planar_climb test_planar_climb.cpp LIBS dircon_transcription)
+
+# planar climb exploration driver (not a test; see planar_climb.h).
+add_executable(climb_explore climb_explore.cpp)
+target_link_libraries(climb_explore PRIVATE dircon_transcription)

@@ -42,16 +42,23 @@ struct ClimbOptions {
   double hand_x = 0.25;       ///< m, where the hand lands on the step top, beyond the riser
   double left_foot_x = 0.10;  ///< m, the left (first) foot's heel beyond the riser on the step top
   int knots = 6;              ///< K per mode
+  int swing_knots = 0;        ///< K of swing_left and swing_right (0: knots)
   double h = 0.1, h_min = 0.02, h_max = 0.3;  ///< free time step per mode [s]
   double max_duration = 3.0;  ///< s (paper: "less than 3 seconds")
   double mu = 1.0;            ///< friction coefficient, feet and hand
   double clearance = 0.05;    ///< m, swing toe and heel at mid-swing above the terrain under them
   double effort_weight = 1e-3;        ///< w in w ∫ uᵀu dt
-  double acceleration_weight = 1e-4;  ///< paper §IV-A's smoothing term
-  double force_regularization = 1e-8;
+  /// w of paper §IV-A's smoothing term w ∫|v̇|² dt. Measured (K = 6, seed
+  /// 1, forces ×1e-3 and torques ×1e-2 variable scaling): 1e-4 (the paper's
+  /// value beside an effort weight of 1) Solved in 2073 iterations but off
+  /// the manifold between knots (the hand 1.4 mm off the step top in the last
+  /// segment of swing_right, where the arm and the right leg are thrown at
+  /// 8–17 rad/s into the impact); 1e-3: 401 iterations, still off (2.7 mm);
+  /// 1e-2: 235–749 iterations, 4–18 s CPU, seeds 1–6 all pass.
+  double acceleration_weight = 1e-2;
+  double force_regularization = 1e-5;  ///< w ∫|λ|² dt + w|Λ|²: least-norm forces of the flat feet
   double gamma_regularization = 0.0;  ///< w Σ_k |γ̄_k|² (diagnosis)
   transcription::Rest start_rest = transcription::Rest::kStatic, end_rest = transcription::Rest::kStatic;
-  bool heel_tangential_zero = false;  ///< fix the heel's x force (λ, λ̄, γ̄, Λ) at 0 where the toe is active too
   /// Coordinate bounds at every knot: the knees stay bent (a straight knee is a
   /// singular leg Jacobian, where DIRCON's γ̄ grows without bound), the arm
   /// within one turn.
@@ -60,6 +67,10 @@ struct ClimbOptions {
   /// Bounds at the very last knot: standing upright on the step top.
   std::map<std::string, std::pair<double, double>> final_bounds = {{"base_pitch", {-0.2, 0.2}}};
   double final_pelvis_height = 0.8;  ///< m above the step top, lower bound at the last knot
+  /// true: the feet's start positions are pinned (their anchors in mode 1);
+  /// false: only the pelvis's start x (base_x at the first knot), as
+  /// experiments/planar_climb.yaml does with initial_state.q.
+  bool pin_feet = true;
   int num_modes = 5;          ///< solve only the first modes (the last one then ends static), for diagnosis
 };
 
@@ -155,9 +166,7 @@ inline std::vector<transcription::ModeSpec> climbModes(const multibody::Model& m
     s.h_min = o.h_min;
     s.h_max = o.h_max;
     s.q_nominal = q_nom;
-    for (const auto& c : s.contacts)
-      if (!(o.heel_tangential_zero && c.size() > 5 && c.substr(c.size() - 5) == "_heel"))
-        s.friction[c] = {o.mu, transcription::FrictionModel::kPolyhedral, 2};
+    for (const auto& c : s.contacts) s.friction[c] = {o.mu, transcription::FrictionModel::kPolyhedral, 2};
     return s;
   };
   auto join = [](std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -170,8 +179,10 @@ inline std::vector<transcription::ModeSpec> climbModes(const multibody::Model& m
   modes.push_back(mode("reach", join(join(left, right), {"hand"}), q[1]));
   modes.push_back(mode("swing_left", join(right, {"hand"}), q[2]));
   for (const auto& c : left) modes.back().clearance[c] = o.clearance;
+  if (o.swing_knots > 0) modes.back().num_knots = o.swing_knots;
   modes.push_back(mode("swing_right", join(left, {"hand"}), q[3]));
   for (const auto& c : right) modes.back().clearance[c] = o.clearance;
+  if (o.swing_knots > 0) modes.back().num_knots = o.swing_knots;
   modes.push_back(mode("stand_top", join(left, right), q[4]));
   modes.resize(std::min<size_t>(modes.size(), std::max(1, o.num_modes)));
   modes.back().end_rest = o.end_rest;
@@ -186,34 +197,15 @@ inline std::unique_ptr<transcription::Transcription> buildClimb(const multibody:
   opt.terrain = multibody::Terrain::step(o.step_x, o.step_height);
   auto tr = std::make_unique<transcription::Transcription>(model, climbModes(model, o), opt);
   const transcription::ModeLayout& L = tr->layout(0);
-  for (int a : L.anchor_vars) {
-    const double x = tr->problem().initialGuess()(a);
-    tr->problem().setBounds(a, x, x);
-  }
-  if (o.heel_tangential_zero)
-    for (int j = 0; j < tr->numModes(); ++j) {
-      const transcription::ModeLayout& M = tr->layout(j);
-      for (int c = 0; c < static_cast<int>(M.set.contacts.size()); ++c) {
-        const std::string& name = model.contacts[M.set.contacts[c]].name;
-        if (name.size() < 5 || name.substr(name.size() - 5) != "_heel") continue;
-        const int row = multibody::contactRowOffset(model, M.set, c);  // x is the first axis
-        auto zero = [&](int start) {
-          if (start >= 0) tr->problem().setBounds(start + row, 0.0, 0.0), tr->problem().setInitialGuess(start + row, 0.0);
-        };
-        for (int k = 0; k < M.K; ++k) zero(M.lambda[k]);
-        // λ̄, γ̄ hold only M.slack_rows (independent-row slack): the heel's x
-        // row may not be among them, then there is nothing to fix.
-        const auto slack = std::find(M.slack_rows.begin(), M.slack_rows.end(), row);
-        if (slack != M.slack_rows.end()) {
-          const int i = static_cast<int>(slack - M.slack_rows.begin());
-          for (int k = 0; k + 1 < M.K; ++k) {
-            if (M.lambda_c[k] >= 0) tr->problem().setBounds(M.lambda_c[k] + i, 0.0, 0.0), tr->problem().setInitialGuess(M.lambda_c[k] + i, 0.0);
-            if (M.gamma_c[k] >= 0) tr->problem().setBounds(M.gamma_c[k] + i, 0.0, 0.0), tr->problem().setInitialGuess(M.gamma_c[k] + i, 0.0);
-          }
-        }
-        if (j > 0) zero(tr->jump(j - 1).impulse);
-      }
+  if (o.pin_feet) {
+    for (int a : L.anchor_vars) {
+      const double x = tr->problem().initialGuess()(a);
+      tr->problem().setBounds(a, x, x);
     }
+  } else {
+    const int i = L.x[0] + model.jointIndex("base_x");
+    tr->problem().setBounds(i, tr->problem().initialGuess()(i), tr->problem().initialGuess()(i));
+  }
   for (int j = 0; j < tr->numModes(); ++j)
     for (int k = 0; k < tr->layout(j).K; ++k)
       for (const auto& [name, b] : o.coordinate_bounds)
@@ -232,11 +224,12 @@ inline std::unique_ptr<transcription::Transcription> buildClimb(const multibody:
   if (o.gamma_regularization > 0.0)
     for (int j = 0; j < tr->numModes(); ++j) {
       const transcription::ModeLayout& M = tr->layout(j);
-      auto cost = std::make_shared<transcription::SquaredNormCost>(M.d, o.gamma_regularization, "gamma_regularization");
+      auto cost = std::make_shared<transcription::SquaredNormCost>(M.numSlack(), o.gamma_regularization,
+                                                                   "gamma_regularization");
       for (int k = 0; k + 1 < M.K; ++k)
         if (M.gamma_c[k] >= 0) {
-          std::vector<int> v(M.d);
-          for (int i = 0; i < M.d; ++i) v[i] = M.gamma_c[k] + i;
+          std::vector<int> v(M.numSlack());
+          for (int i = 0; i < M.numSlack(); ++i) v[i] = M.gamma_c[k] + i;
           tr->problem().addCost(cost, v, "gamma_regularization");
         }
     }

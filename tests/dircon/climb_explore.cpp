@@ -1,0 +1,109 @@
+// Exploration driver for the planar climb (not a test; builder in
+// planar_climb.h): builds the climb from the command line, solves it
+// single-threaded and prints status, iterations, CPU time, violation, the
+// manifold check and the mode durations.
+//   climb_explore [modes=5] [knots=6] [swing_knots=0] [seed=1] [sigma=1] [cpu=300]
+//                 [iter=3000] [hess=limited-memory] [fscale=1e-3] [uscale=1e-2] [tol=1e-6]
+//                 [h=0.1] [hmin=0.02] [hmax=0.3] [reg=1e-5] [greg=0] [effort=1e-3] [accel=1e-2]
+//                 [clear=0.05] [cb=all|none|knees|arm] [final=bounds|none] [pin=feet|base_x]
+//                 [print=0] [out=ipopt.log] [mem=6] [dump=<mode index>]
+// (fscale = uscale = 1: no variable scaling.)
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "dircon/initial_guess.h"
+#include "dircon/manifold_check.h"
+#include "planar_climb.h"
+
+using namespace dircon::transcription;
+namespace mb = dircon::multibody;
+
+int main(int argc, char** argv) {
+  std::map<std::string, std::string> a = {
+      {"modes", "5"},  {"knots", "6"},   {"swing_knots", "0"}, {"seed", "1"},    {"sigma", "1"},
+      {"cpu", "300"},  {"iter", "3000"}, {"hess", "limited-memory"},            {"fscale", "1e-3"},
+      {"uscale", "1e-2"}, {"tol", "1e-6"},  {"hmin", "0.02"},     {"hmax", "0.3"}, {"reg", "1e-5"},
+      {"greg", "0"},   {"print", "0"},       {"mem", "6"},    {"effort", "1e-3"},
+      {"out", ""}, {"dump", ""}, {"accel", "1e-2"}, {"cb", "all"}, {"pin", "feet"}, {"final", "bounds"}, {"clear", "0.05"},     {"h", "0.1"}};
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || !a.count(s.substr(0, eq))) {
+      std::cerr << "bad argument " << s << "\n";
+      return 2;
+    }
+    a[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_climber/model.yaml");
+  dircon::testing::ClimbOptions o;
+  o.num_modes = std::stoi(a["modes"]);
+  o.knots = std::stoi(a["knots"]);
+  o.swing_knots = std::stoi(a["swing_knots"]);
+  o.h = std::stod(a["h"]);
+  o.h_min = std::stod(a["hmin"]);
+  o.h_max = std::stod(a["hmax"]);
+  o.force_regularization = std::stod(a["reg"]);
+  o.gamma_regularization = std::stod(a["greg"]);
+  o.effort_weight = std::stod(a["effort"]);
+  o.acceleration_weight = std::stod(a["accel"]);
+  o.clearance = std::stod(a["clear"]);
+  if (a["cb"] == "none") o.coordinate_bounds.clear();
+  if (a["cb"] == "knees") o.coordinate_bounds.erase("elbow"), o.coordinate_bounds.erase("shoulder");
+  if (a["cb"] == "arm") o.coordinate_bounds.erase("left_knee"), o.coordinate_bounds.erase("right_knee");
+  if (a["final"] == "none") o.final_bounds.clear(), o.final_pelvis_height = -10.0;
+  o.pin_feet = a["pin"] == "feet";
+  auto tr = dircon::testing::buildClimb(model, o);
+  seedNominalGuess(*tr, std::stoull(a["seed"]), std::stod(a["sigma"]), &std::cout);
+  std::cout << "variables " << tr->problem().numVariables() << ", constraints " << tr->problem().numConstraints()
+            << "\n";
+  IpoptOptions ip;
+  ip.bound_relax_factor = 0.0;
+  ip.hessian_approximation = a["hess"];
+  ip.max_iter = std::stoi(a["iter"]);
+  ip.max_cpu_time = std::stod(a["cpu"]);
+  ip.print_level = std::stoi(a["print"]);
+  ip.output_file = a["out"];
+  ip.limited_memory_max_history = std::stoi(a["mem"]);
+  ip.tol = std::stod(a["tol"]);
+  if (std::stod(a["fscale"]) != 1.0 || std::stod(a["uscale"]) != 1.0)  // forces ×fscale, torques ×uscale
+    ip.variable_scaling = tr->variableScaling(std::stod(a["fscale"]), std::stod(a["uscale"]));
+  ManifoldCheck check;
+  const SolveResult r = solveAndCheck(*tr, ip, {}, &check);
+  std::cout << "status " << toString(r.status) << " iterations " << r.iterations << " cpu " << r.cpu_total
+            << " s (callbacks " << r.cpu_callbacks << ") violation " << r.max_violation << " at "
+            << r.worst_constraint << " cost " << r.cost << "\n"
+            << "check: " << check.summary() << "\n";
+  double T = 0.0;
+  for (int j = 0; j < tr->numModes(); ++j) {
+    const ModeTrajectory m = tr->extract(j, r.z);
+    T += m.h * (m.x.cols() - 1);
+    std::cout << "mode " << tr->modeSpec(j).name << ": h " << m.h << " duration " << m.h * (m.x.cols() - 1) << "\n";
+  }
+  std::cout << "duration " << T << "\n";
+  if (a["dump"] != "") {
+    const int j = std::stoi(a["dump"]);
+    const ModeTrajectory m = tr->extract(j, r.z);
+    Eigen::IOFormat f(6, 0, " ", " ");
+    std::cout << "mode " << tr->modeSpec(j).name << " coordinates:";
+    for (const auto& n : model.coordinateNames()) std::cout << " " << n;
+    std::cout << "\n";
+    for (int k = 0; k < m.x.cols(); ++k)
+      std::cout << "k " << k << "\n  q " << m.x.col(k).head(model.nq()).transpose().format(f) << "\n  v "
+                << m.x.col(k).tail(model.nv()).transpose().format(f) << "\n  u " << m.u.col(k).transpose().format(f)
+                << "\n  lambda " << m.lambda.col(k).transpose().format(f) << "\n";
+    for (int k = 0; k + 1 < m.x.cols(); ++k) {
+      std::cout << "segment " << k << " contact points at q_c:";
+      for (const auto& c : tr->modeSpec(j).contacts)
+        std::cout << " " << c << " " << dircon::testing::contactPoint(model, m.x_c.col(k).head(model.nq()), c).transpose().format(f);
+      std::cout << "\n  knot " << k << ":";
+      for (const auto& c : tr->modeSpec(j).contacts)
+        std::cout << " " << c << " " << dircon::testing::contactPoint(model, m.x.col(k).head(model.nq()), c).transpose().format(f);
+      std::cout << "\n";
+    }
+    for (int k = 0; k + 1 < m.x.cols(); ++k)
+      std::cout << "c " << k << " gamma " << m.gamma_c.col(k).transpose().format(f) << " lambda_c "
+                << m.lambda_c.col(k).transpose().format(f) << "\n";
+  }
+  return isSuccess(r.status) ? 0 : 1;
+}
