@@ -55,7 +55,11 @@ params:
   min_average_speed: 1.0
   initial_guess: {input_amplitude: 10.0}
   seeds: 10
-  solver: {tol: 1.0e-6, constr_viol_tol: 1.0e-8, max_iter: 4000, max_cpu_time: 600.0,
+  # max_iter 12000: with 4000, seeds 3 and 4 stopped at the limit (93 and
+  # 105 s CPU); with 12000 seed 3 solves in 5482 iterations (126 s) and seed 4
+  # ends in Restoration_Failed after 6987 (173 s): 8 of 10 instead of 7. The
+  # CPU cap stays at the issue's 10-minute target per solve.
+  solver: {tol: 1.0e-6, constr_viol_tol: 1.0e-8, max_iter: 12000, max_cpu_time: 600.0,
            bound_relax_factor: 0.0, variable_scaling: {forces: 1.0e-3, inputs: 1.0e-2}}
   open_loop: {rtol: 1.0e-8}
 tiers:
