@@ -13,6 +13,7 @@
 #include "dircon/initial_guess.h"
 #include "dircon/manifold_check.h"
 #include "dircon/periodic.h"
+#include "dircon/plan_trajectory.h"
 #include "dircon/transcription.h"
 #include "dircon/walking.h"
 #include "biped3d_gaits.h"
@@ -430,6 +431,64 @@ TEST(Hybrid, ContactRowsLeftOutAsDependentBeforeAJumpDoNotSlideAfterIt) {
         worst = std::max(worst, g.segment(b.row_start, b.term->rows()).cwiseAbs().maxCoeff());
     EXPECT_NEAR(worst, 0.1, 1e-9) << "mode " << tr.modeSpec(j).name << ": its contacts can slide";
   }
+}
+
+TEST(Hybrid, GuessFromAnotherMethodsPlanSeedsTheSameLanding) {
+  // seedFromPlan: backward Euler seeded from DIRCON's solved landing (the
+  // same modes and knots) starts at DIRCON's knots, time steps and impulse,
+  // and solves; a plan of other modes is refused naming them.
+  const mb::Model model = dircon::testing::boxWithLeg();
+  auto make = [&](Method method, int knots) {
+    TranscriptionOptions opt;
+    opt.method = method;
+    auto tr = std::make_unique<Transcription>(model, dircon::testing::footDropModes(knots), opt);
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
+    x0.head(4) << 0.0, 0.8, 0.0, 0.0;
+    tr->fixState(0, 0, x0);
+    tr->addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+    tr->addForceRegularization(1e-6);
+    return tr;
+  };
+  IpoptOptions ipopt;
+  ipopt.limited_memory_max_history = 20;
+  auto dircon = make(Method::kDircon, 6);
+  seedNominalGuess(*dircon, 1, 5.0, nullptr);
+  const SolveResult solved = solveAndCheck(*dircon, ipopt);
+  ASSERT_TRUE(isSuccess(solved.status)) << solved.message;
+  const dircon::trajectory::Trajectory plan = planTrajectory(*dircon, solved.z);
+
+  auto be = make(Method::kBackwardEuler, 6);
+  std::ostringstream log;
+  seedFromPlan(*be, plan, 7, 0.0, &log);
+  EXPECT_NE(log.str().find("from a plan"), std::string::npos);
+  const Eigen::VectorXd& guess = be->problem().initialGuess();
+  for (int j = 0; j < 2; ++j) {
+    const ModeTrajectory want = dircon->extract(j, solved.z), got = be->extract(j, guess);
+    EXPECT_NEAR(got.h, want.h, 1e-12) << "mode " << j;
+    EXPECT_LT((got.x - want.x).cwiseAbs().maxCoeff(), 1e-9) << "mode " << j;
+    EXPECT_LT((got.u - want.u).cwiseAbs().maxCoeff(), 1e-9) << "mode " << j;
+    if (want.lambda.size()) EXPECT_LT((got.lambda - want.lambda).cwiseAbs().maxCoeff(), 1e-9) << "mode " << j;
+  }
+  EXPECT_LT((be->impulse(0, guess) - dircon->impulse(0, solved.z)).cwiseAbs().maxCoeff(), 1e-12);
+  auto noisy = make(Method::kBackwardEuler, 6);
+  seedFromPlan(*noisy, plan, 7, 1.0, nullptr);
+  const ModeLayout& L = be->layout(1);
+  EXPECT_NE(noisy->problem().initialGuess()(L.u[2]), guess(L.u[2]));  // inputs + white noise
+  EXPECT_EQ(noisy->problem().initialGuess()(L.x[2] + 1), guess(L.x[2] + 1));
+  ipopt.tol = 1e-6;  // at 1e-8 Ipopt stops at its acceptable level (177 iterations, violation 2e-12)
+  const SolveResult r = solveAndCheck(*be, ipopt);
+  std::cout << "backward Euler from DIRCON's plan: " << toString(r.status) << ", " << r.iterations << " iterations\n";
+  ASSERT_TRUE(isSuccess(r.status)) << r.message;
+  EXPECT_NEAR(be->impulse(0, r.z)(1), model.totalMass() * std::sqrt(2.0 * 9.81 * 0.3),
+              0.1 * model.totalMass() * std::sqrt(2.0 * 9.81 * 0.3));  // first order (see the landing above)
+  // Another mesh is sampled; other modes are refused.
+  auto finer = make(Method::kBackwardEuler, 9);
+  EXPECT_NO_THROW(seedFromPlan(*finer, plan, 7, 0.0, nullptr));
+  EXPECT_NEAR(finer->extract(0, finer->problem().initialGuess()).h * 8, dircon->extract(0, solved.z).h * 5, 1e-12);
+  TranscriptionOptions one_mode;
+  Transcription flight_only(model, {dircon::testing::footDropModes(6)[0]}, one_mode);
+  EXPECT_THROW(seedFromPlan(flight_only, plan, 7, 0.0, nullptr), dircon::ArgumentError);
+  EXPECT_THROW(seedFromPlan(*finer, plan, 7, -1.0, nullptr), dircon::ArgumentError);
 }
 
 TEST(Hybrid, VariableScalingSolvesTheSameLanding) {
