@@ -116,7 +116,11 @@ Schema makeSchema() {
     ParamSpec("initial_state", ParamType::kMap, "constraints on x at the first knot").optional().withFields(stateFields()),
     ParamSpec("final_state", ParamType::kMap, "constraints on x at the last knot").optional().withFields(stateFields()),
     ParamSpec("initial_guess", ParamType::kMap, "paper §V: nominal pose, white-noise inputs")
-        .withFields({ParamSpec("input_amplitude", ParamType::kDouble, "std. dev. of u [N m|N]").nonNegative()}),
+        .withFields({ParamSpec("input_amplitude", ParamType::kDouble, "std. dev. of u [N m|N]").nonNegative(),
+                     ParamSpec("from_method", ParamType::kMap,
+                               "method -> another of `methods` whose best plan of this run seeds it "
+                               "(plus the seed's input noise; transcription::seedFromPlan)")
+                         .optional()}),
     ParamSpec("seeds", ParamType::kInt, "K seeded initial guesses per method").positive(),
     ParamSpec("workers", ParamType::kInt, "worker processes (0: one per core); never changes the metrics")
         .nonNegative()
@@ -451,6 +455,37 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
   return T;
 }
 
+namespace {
+
+/// initial_guess.from_method: method -> source method, both in `methods`, the
+/// source seeded at random (no chains, so the order of the solves is fixed).
+void parseSeedFromMethod(const Config& guess, TrajectoryProblem& p) {
+  if (!guess.has("from_method")) return;
+  const Config f = guess.child("from_method");
+  auto listed = [&](const std::string& key, const std::string& name) {
+    tr::Method m = tr::Method::kDircon;
+    try {
+      m = tr::parseMethod(name);
+    } catch (const ArgumentError& e) {
+      f.invalid(key, "", e.what());
+    }
+    if (std::find(p.methods.begin(), p.methods.end(), m) == p.methods.end())
+      f.invalid(key, "", "method '" + name + "' is not in methods");
+    return m;
+  };
+  for (const auto& name : f.keys()) {
+    const tr::Method target = listed(name, name), source = listed(name, f.getString(name));
+    if (source == target) f.invalid(name, "", "a method cannot be seeded from its own plan");
+    p.seed_from_method[target] = source;
+  }
+  for (const auto& [target, source] : p.seed_from_method)
+    if (p.seed_from_method.count(source))
+      f.invalid(tr::toString(target), "",
+                "its source '" + tr::toString(source) + "' is itself seeded from a plan; seed it from a randomly seeded method");
+}
+
+}  // namespace
+
 TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
   TrajectoryProblem p;
   const std::string robot = cfg.getRobot("robot");
@@ -521,6 +556,7 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
   p.modes.front().start_rest = rest(p.initial);
   p.modes.back().end_rest = rest(p.final);
   p.input_amplitude = cfg.child("initial_guess").getDouble("input_amplitude", Sign::kNonNegative);
+  parseSeedFromMethod(cfg.child("initial_guess"), p);
   p.seeds = cfg.getInt("seeds", Sign::kPositive);
   p.workers = cfg.has("workers") ? cfg.getInt("workers", Sign::kNonNegative) : 0;
   parseSolver(cfg, p);

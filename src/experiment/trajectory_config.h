@@ -57,6 +57,11 @@ struct TrajectoryProblem {
   StateConstraint initial, final;
   // seeding and solving
   double input_amplitude = 0.0;  ///< std. dev. of the white-noise input guess
+  /// initial_guess.from_method: method -> the method whose best plan of the
+  /// same run seeds its sub-runs (transcription::seedFromPlan, plus each
+  /// seed's white noise of input_amplitude on the inputs); the others start
+  /// from the nominal pose (seedNominalGuess).
+  std::map<transcription::Method, transcription::Method> seed_from_method;
   int seeds = 1;                 ///< K per method
   int workers = 0;               ///< 0: one per core
   transcription::IpoptOptions ipopt;

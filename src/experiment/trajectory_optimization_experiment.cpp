@@ -6,6 +6,8 @@
 // against the IDA reference (reference/open_loop_check.h).
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 
 #include "experiment/registry.h"
 #include "experiment/trajectory_subrun.h"
@@ -74,81 +76,121 @@ void recordOpenLoop(RunContext& ctx, Table& table, const std::string& key, const
   if (check.ok()) ctx.metric(key + ".open_loop.max_deviation", check.max_deviation);
 }
 
+/// A sub-run that produced no solve (its worker failed, or there was no plan to seed it from).
+SubRunResult unsolved(const SubRunSpec& spec, const std::string& status) {
+  SubRunResult r;
+  r.spec = spec;
+  r.status = r.ipopt_status = status;
+  r.cpu_seconds = r.wall_seconds = r.max_violation = r.cost = NAN;
+  return r;
+}
+
+/// Tables, metrics, the saved best plan and its open-loop check of one
+/// method's sub-runs (`results` in seed order); returns its best plan, if any.
+std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, RunContext& ctx, Table& table,
+                                                   Table& open_loop, tr::Method method,
+                                                   const std::vector<SubRunResult>& results) {
+  const std::string key = tr::toString(method);
+  std::vector<SubRunResult> ok;
+  for (const SubRunResult& r : results) {
+    ctx.log() << r.log;
+    ctx.log() << r.spec.label() << " seed " << r.spec.seed << ": " << r.status << "\n";
+    const bool s = r.success;
+    const Cell cot = s && r.cot ? Cell(*r.cot) : Cell("");
+    table.addRow({key, r.spec.index, static_cast<long long>(r.spec.seed), r.status, r.ipopt_status, r.iterations,
+                  r.cpu_seconds, r.wall_seconds, r.max_violation, s ? r.cost : NAN, cot, s ? r.duration : NAN,
+                  s ? r.distance : NAN, s ? r.average_speed : NAN});
+    if (s) ok.push_back(r);
+    else ctx.fail(r.spec.label(), r.status + (r.message.empty() ? "" : ": " + r.message));
+  }
+  ctx.metric(key + ".successes", static_cast<double>(ok.size()));
+  ctx.metric(key + ".success_rate", static_cast<double>(ok.size()) / p.seeds);
+  if (ok.empty()) return std::nullopt;
+  std::vector<double> its, cpu, cost;
+  for (const auto& r : ok) its.push_back(r.iterations), cpu.push_back(r.cpu_seconds), cost.push_back(r.cost);
+  spread(ctx, key + ".iterations", its);
+  spread(ctx, key + ".cpu_seconds", cpu);
+  spread(ctx, key + ".cost", cost);
+  // The best plan: least cost; costs within a relative 1e-9 of the least
+  // are ties (round-off between platforms), won by the lowest seed index.
+  const double least = *std::min_element(cost.begin(), cost.end());
+  const SubRunResult& best = *std::find_if(ok.begin(), ok.end(), [&](const SubRunResult& r) {
+    return r.cost <= least + 1e-9 * std::abs(least) + 1e-15;
+  });
+  ctx.log() << key << ": best plan from seed index " << best.spec.index << " (seed " << best.spec.seed << ")\n";
+  ctx.metric(key + ".best.seed_index", best.spec.index);
+  ctx.metric(key + ".best.cost", best.cost);
+  ctx.metric(key + ".best.max_violation", best.max_violation);
+  ctx.metric(key + ".best.duration", best.duration);
+  if (p.forward_index >= 0) {
+    ctx.metric(key + ".best.distance", best.distance);
+    ctx.metric(key + ".best.average_speed", best.average_speed);
+  }
+  if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
+  trajectory::Trajectory plan = subRunPlan(p, best);
+  ctx.saveTrajectory(key + ".best", plan, p.model_file);
+  if (p.open_loop) {
+    reference::IdaOptions ida = *p.open_loop;
+    ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
+    recordOpenLoop(ctx, open_loop, key, reference::checkOpenLoop(p.model, plan, ida));
+  }
+  return plan;
+}
+
 void run(const Config& cfg, RunContext& ctx) {
   const TrajectoryProblem p = parseTrajectoryProblem(cfg);  // every check, before any solve
-  std::vector<SubRunSpec> specs;
-  for (tr::Method method : p.methods)
-    for (int i = 0; i < p.seeds; ++i) specs.push_back({method, i, subRunSeed(ctx.seed(), method, i)});
   const int workers = resolveWorkers(p.workers);
-  ctx.log() << p.robot << ": " << p.modes.size() << " modes, " << specs.size() << " sub-runs (" << p.methods.size()
-            << " methods x " << p.seeds << " seeds) on " << workers << " worker process(es); sub-run seeds from run seed "
-            << ctx.seed() << "\n";
-  ProgressLine progress(ctx.name(), static_cast<int>(specs.size()));
-  int failed = 0;
-  progress.update(0, 0);
-  const auto outcomes = runTasks(
-      static_cast<int>(specs.size()), workers, [&](int i) { return toJson(solveSubRun(p, specs[i])).dump(); },
-      [&](int, const TaskOutcome& o, int done) {
-        failed += !(o.ok && nlohmann::json::parse(o.output).at("success").get<bool>());
-        progress.update(done, failed);
-      });
-  progress.finish();
-
+  ctx.log() << p.robot << ": " << p.modes.size() << " modes, " << p.methods.size() * p.seeds << " sub-runs ("
+            << p.methods.size() << " methods x " << p.seeds << " seeds) on " << workers
+            << " worker process(es); sub-run seeds from run seed " << ctx.seed() << "\n";
   Table& table = ctx.table("subruns");
   Table& open_loop = ctx.table("open_loop");
-  for (tr::Method method : p.methods) {
-    const std::string key = tr::toString(method);
-    std::vector<SubRunResult> ok;
-    for (size_t i = 0; i < specs.size(); ++i) {
-      if (specs[i].method != method) continue;
-      SubRunResult r;
-      if (outcomes[i].ok) {
-        r = subRunFromJson(nlohmann::json::parse(outcomes[i].output));
-      } else {
-        r.spec = specs[i];
-        r.status = r.ipopt_status = "worker failed: " + outcomes[i].error;
-        r.cpu_seconds = r.wall_seconds = r.max_violation = r.cost = NAN;
+  // Phase 0: the methods seeded at random (§V); phase 1: those seeded from
+  // another method's best plan of this run (initial_guess.from_method).
+  std::map<tr::Method, trajectory::Trajectory> best_plans;
+  for (int phase : {0, 1}) {
+    std::vector<tr::Method> methods;
+    for (tr::Method m : p.methods)
+      if (p.seed_from_method.count(m) == static_cast<size_t>(phase)) methods.push_back(m);
+    if (methods.empty()) continue;
+    std::vector<SubRunSpec> specs;
+    std::vector<const trajectory::Trajectory*> plans;
+    for (tr::Method method : methods) {
+      const trajectory::Trajectory* plan = nullptr;
+      if (phase == 1) {
+        const tr::Method source = p.seed_from_method.at(method);
+        const auto it = best_plans.find(source);
+        plan = it == best_plans.end() ? nullptr : &it->second;
+        ctx.log() << tr::toString(method) << ": seeded from " << tr::toString(source) << "'s best plan"
+                  << (plan ? "" : " (none: its sub-runs fail unsolved)") << " plus white-noise inputs\n";
       }
-      ctx.log() << r.log;
-      ctx.log() << r.spec.label() << " seed " << r.spec.seed << ": " << r.status << "\n";
-      const bool s = r.success;
-      const Cell cot = s && r.cot ? Cell(*r.cot) : Cell("");
-      table.addRow({key, r.spec.index, static_cast<long long>(r.spec.seed), r.status, r.ipopt_status, r.iterations,
-                    r.cpu_seconds, r.wall_seconds, r.max_violation, s ? r.cost : NAN, cot, s ? r.duration : NAN,
-                    s ? r.distance : NAN, s ? r.average_speed : NAN});
-      if (s) ok.push_back(r);
-      else ctx.fail(r.spec.label(), r.status + (r.message.empty() ? "" : ": " + r.message));
+      for (int i = 0; i < p.seeds; ++i) {
+        specs.push_back({method, i, subRunSeed(ctx.seed(), method, i)});
+        plans.push_back(plan);
+      }
     }
-    ctx.metric(key + ".successes", static_cast<double>(ok.size()));
-    ctx.metric(key + ".success_rate", static_cast<double>(ok.size()) / p.seeds);
-    if (ok.empty()) continue;
-    std::vector<double> its, cpu, cost;
-    for (const auto& r : ok) its.push_back(r.iterations), cpu.push_back(r.cpu_seconds), cost.push_back(r.cost);
-    spread(ctx, key + ".iterations", its);
-    spread(ctx, key + ".cpu_seconds", cpu);
-    spread(ctx, key + ".cost", cost);
-    // The best plan: least cost; costs within a relative 1e-9 of the least
-    // are ties (round-off between platforms), won by the lowest seed index.
-    const double least = *std::min_element(cost.begin(), cost.end());
-    const SubRunResult& best = *std::find_if(ok.begin(), ok.end(), [&](const SubRunResult& r) {
-      return r.cost <= least + 1e-9 * std::abs(least) + 1e-15;
-    });
-    ctx.log() << key << ": best plan from seed index " << best.spec.index << " (seed " << best.spec.seed << ")\n";
-    ctx.metric(key + ".best.seed_index", best.spec.index);
-    ctx.metric(key + ".best.cost", best.cost);
-    ctx.metric(key + ".best.max_violation", best.max_violation);
-    ctx.metric(key + ".best.duration", best.duration);
-    if (p.forward_index >= 0) {
-      ctx.metric(key + ".best.distance", best.distance);
-      ctx.metric(key + ".best.average_speed", best.average_speed);
-    }
-    if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
-    const trajectory::Trajectory plan = subRunPlan(p, best);
-    ctx.saveTrajectory(key + ".best", plan, p.model_file);
-    if (p.open_loop) {
-      reference::IdaOptions ida = *p.open_loop;
-      ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
-      recordOpenLoop(ctx, open_loop, key, reference::checkOpenLoop(p.model, plan, ida));
+    ProgressLine progress(ctx.name(), static_cast<int>(specs.size()));
+    int failed = 0;
+    progress.update(0, 0);
+    const auto outcomes = runTasks(
+        static_cast<int>(specs.size()), workers,
+        [&](int i) {
+          if (phase == 1 && !plans[i]) return toJson(unsolved(specs[i], "no plan to seed from")).dump();
+          return toJson(solveSubRun(p, specs[i], plans[i])).dump();
+        },
+        [&](int, const TaskOutcome& o, int done) {
+          failed += !(o.ok && nlohmann::json::parse(o.output).at("success").get<bool>());
+          progress.update(done, failed);
+        });
+    progress.finish();
+    for (tr::Method method : methods) {
+      std::vector<SubRunResult> results;
+      for (size_t i = 0; i < specs.size(); ++i) {
+        if (specs[i].method != method) continue;
+        results.push_back(outcomes[i].ok ? subRunFromJson(nlohmann::json::parse(outcomes[i].output))
+                                         : unsolved(specs[i], "worker failed: " + outcomes[i].error));
+      }
+      if (auto plan = recordMethod(p, ctx, table, open_loop, method, results)) best_plans.emplace(method, std::move(*plan));
     }
   }
 }

@@ -53,13 +53,14 @@ SubRunResult subRunFromJson(const nlohmann::json& j) {
   return r;
 }
 
-SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec) {
+SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, const trajectory::Trajectory* seed_plan) {
   SubRunResult r;
   r.spec = spec;
   std::ostringstream log;
   auto T = buildTranscription(p, spec.method);
   log << spec.label() << ": ";
-  tr::seedNominalGuess(*T, spec.seed, p.input_amplitude, &log);
+  if (seed_plan) tr::seedFromPlan(*T, *seed_plan, spec.seed, p.input_amplitude, &log);
+  else tr::seedNominalGuess(*T, spec.seed, p.input_amplitude, &log);
   tr::ManifoldCheck check;
   tr::IpoptOptions ipopt = p.ipopt;
   if (p.variable_scaling) ipopt.variable_scaling = T->variableScaling(p.variable_scaling->first, p.variable_scaling->second);

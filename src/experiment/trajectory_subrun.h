@@ -41,9 +41,11 @@ struct SubRunResult {
 nlohmann::json toJson(const SubRunResult& r);
 SubRunResult subRunFromJson(const nlohmann::json& j);
 
-/// Builds, seeds (seedNominalGuess), solves (solveAndCheck) and measures.
+/// Builds, seeds (seedNominalGuess, or seedFromPlan from `seed_plan` if
+/// given: p.seed_from_method), solves (solveAndCheck) and measures.
 /// Never throws on a solver failure (the status says it).
-SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec);
+SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec,
+                         const trajectory::Trajectory* seed_plan = nullptr);
 
 /// The plan of a sub-run's solution (rebuilds the transcription).
 trajectory::Trajectory subRunPlan(const TrajectoryProblem& p, const SubRunResult& r);

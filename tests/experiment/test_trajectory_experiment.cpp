@@ -165,6 +165,33 @@ TEST(TrajectoryConfig, InitialStateFromAnotherPlansTrajectoryFile) {
   expectRefused(text, {"params.initial_state.from_trajectory.file", "cannot"});
 }
 
+TEST(TrajectoryConfig, FromMethodSeedsAMethodFromAnotherMethodsPlan) {
+  const std::string two = replaced(kBase, "methods: [dircon]", "methods: [dircon, backward_euler]");
+  const std::string text = replaced(two, "initial_guess: {input_amplitude: 5.0}",
+                                    "initial_guess: {input_amplitude: 5.0, from_method: {backward_euler: dircon}}");
+  const TrajectoryProblem p = parse(text);
+  ASSERT_EQ(p.seed_from_method.size(), 1u);
+  EXPECT_EQ(p.seed_from_method.at(transcription::Method::kBackwardEuler), transcription::Method::kDircon);
+  EXPECT_TRUE(parse(two).seed_from_method.empty());
+  expectRefused(replaced(text, "{backward_euler: dircon}", "{backward_euler: naive_hs}"),
+                {"params.initial_guess.from_method.backward_euler", "'naive_hs' is not in methods"});
+  expectRefused(replaced(text, "{backward_euler: dircon}", "{backward_euler: rk4}"),
+                {"params.initial_guess.from_method.backward_euler", "rk4"});
+  expectRefused(replaced(text, "{backward_euler: dircon}", "{backward_euler: backward_euler}"),
+                {"params.initial_guess.from_method.backward_euler", "its own plan"});
+  expectRefused(replaced(text, "{backward_euler: dircon}", "{backward_euler: dircon, dircon: backward_euler}"),
+                {"params.initial_guess.from_method", "itself seeded from a plan"});
+
+  // A sub-run of backward Euler starts from DIRCON's solved plan.
+  const SubRunResult d = solveSubRun(p, {transcription::Method::kDircon, 0, 3});
+  ASSERT_TRUE(d.success) << d.status;
+  const trajectory::Trajectory plan = subRunPlan(p, subRunFromJson(toJson(d)));
+  TrajectoryProblem stop = parse(replaced(text, "max_iter: 300", "max_iter: 1"));
+  const SubRunResult r = solveSubRun(stop, {transcription::Method::kBackwardEuler, 0, 5}, &plan);
+  EXPECT_NE(r.log.find("initial guess from a plan, input noise seed 5"), std::string::npos) << r.log;
+  EXPECT_EQ(r.iterations, 1);
+}
+
 TEST(TrajectorySubRuns, ResultsDoNotDependOnTheWorkerCount) {
   const TrajectoryProblem p = parse(kBase);
   std::vector<SubRunSpec> specs;
