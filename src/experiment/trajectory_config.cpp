@@ -60,6 +60,7 @@ std::vector<ParamSpec> stateFields() {
               .optional(),
           ParamSpec("q", ParamType::kMap, "coordinate -> fixed value [m|rad]").optional(),
           ParamSpec("v", ParamType::kMap, "coordinate -> fixed velocity [m/s|rad/s]").optional(),
+          ParamSpec("q_bounds", ParamType::kMap, "coordinate -> [min, max] at that knot [m|rad]").optional(),
           ParamSpec("from_trajectory", ParamType::kMap, "the whole state of a trajectory file at a time")
               .optional()
               .withFields({ParamSpec("file", ParamType::kString, "trajectory file, relative to the config file"),
@@ -112,6 +113,9 @@ Schema makeSchema() {
         .optional(),
     ParamSpec("total_duration_bounds", ParamType::kDoubles, "[min, max] [s] of the whole sequence")
         .nonNegative()
+        .optional(),
+    ParamSpec("coordinate_bounds", ParamType::kMap,
+              "coordinate -> [min, max] at every knot of every mode [m|rad], within the model's joint limits")
         .optional(),
     ParamSpec("initial_state", ParamType::kMap, "constraints on x at the first knot").optional().withFields(stateFields()),
     ParamSpec("final_state", ParamType::kMap, "constraints on x at the last knot").optional().withFields(stateFields()),
@@ -203,6 +207,21 @@ std::pair<double, double> bounds(const Config& c, const std::string& key) {
   if (b.size() != 2) c.invalid(key, "", "expected [min, max], got " + std::to_string(b.size()) + " numbers");
   if (b[0] > b[1]) c.invalid(key, "", "min " + std::to_string(b[0]) + " > max " + std::to_string(b[1]));
   return {b[0], b[1]};
+}
+
+/// A mapping coordinate -> [min, max] (any sign, min <= max), e.g. coordinate_bounds.
+std::map<int, std::pair<double, double>> coordinateBounds(const mb::Model& model, const Config& c, const std::string& key) {
+  std::map<int, std::pair<double, double>> out;
+  if (!c.has(key)) return out;
+  const Config m = c.child(key);
+  for (const auto& k : m.keys()) {
+    const int i = coordinateIndex(model, m, k, k);
+    const auto b = m.getDoubles(k);
+    if (b.size() != 2) m.invalid(k, "", "expected [min, max], got " + std::to_string(b.size()) + " numbers");
+    if (b[0] > b[1]) m.invalid(k, "", "min " + std::to_string(b[0]) + " > max " + std::to_string(b[1]));
+    out[i] = {b[0], b[1]};
+  }
+  return out;
 }
 
 /// One mode's fields: its entry in `modes`, with mode_overrides.<name> over it.
@@ -330,6 +349,10 @@ StateConstraint parseState(const Config& cfg, const std::string& key, const Traj
     for (const auto& k : m.keys()) (part[0] == 'q' ? s.q : s.v)[coordinateIndex(p.model, m, k, k)] = m.getDouble(k);
   }
   if ((s.at_rest || s.is_static) && !s.v.empty()) c.invalid("v", "", "at_rest / static already fix every velocity at 0");
+  s.q_bounds = coordinateBounds(p.model, c, "q_bounds");
+  for (const auto& [i, b] : s.q_bounds)
+    if (s.q.count(i))
+      c.child("q_bounds").invalid(p.model.coordinateNames()[i], "", "the coordinate is also fixed by q; give one of them");
   if (c.has("from_trajectory")) {
     if (s.at_rest || s.is_static)
       c.invalid("from_trajectory", "", "fixes the whole state (q and v may override entries of it); drop at_rest / static");
@@ -440,6 +463,20 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
     T->problem().setBounds(index, value, value);
     T->problem().setInitialGuess(index, value);
   };
+  // Bounds [lo, hi] on coordinate i at knot k of a mode, within those it has.
+  const auto narrow = [&](int index, std::pair<double, double> b, const std::string& key, const std::string& name) {
+    const double lo = std::max(b.first, T->problem().variableLower()(index));
+    const double hi = std::min(b.second, T->problem().variableUpper()(index));
+    if (lo > hi)
+      throw KeyedError(key, "'" + name + "': [" + std::to_string(b.first) + ", " + std::to_string(b.second) +
+                                "] does not meet the bounds it already has (joint limits, or a fixed value: [" +
+                                std::to_string(T->problem().variableLower()(index)) + ", " +
+                                std::to_string(T->problem().variableUpper()(index)) + "])");
+    T->problem().setBounds(index, lo, hi);
+    const double guess = T->problem().initialGuess()(index);
+    if (guess < lo || guess > hi) T->problem().setInitialGuess(index, std::clamp(guess, lo, hi));
+  };
+  const auto names = p.model.coordinateNames();
   const auto constrain = [&](const StateConstraint& s, int mode, int k) {
     const tr::ModeLayout& L = T->layout(mode);
     if (s.x) {  // the whole state, with the q and v entries over it
@@ -450,8 +487,17 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
     for (const auto& [i, value] : s.q) pin(L.x[k] + i, value);
     for (const auto& [i, value] : s.v) pin(L.x[k] + L.n + i, value);
   };
+  const auto bound = [&](const StateConstraint& s, int mode, int k, const std::string& key) {
+    for (const auto& [i, b] : s.q_bounds) narrow(T->layout(mode).x[k] + i, b, key + ".q_bounds", names[i]);
+  };
   constrain(p.initial, 0, 0);
   constrain(p.final, T->numModes() - 1, T->layout(T->numModes() - 1).K - 1);
+  bound(p.initial, 0, 0, "initial_state");
+  bound(p.final, T->numModes() - 1, T->layout(T->numModes() - 1).K - 1, "final_state");
+  // After the fixed values, so that a bound missing one is refused.
+  for (int j = 0; j < T->numModes(); ++j)
+    for (int k = 0; k < T->layout(j).K; ++k)
+      for (const auto& [i, b] : p.coordinate_bounds) narrow(T->layout(j).x[k] + i, b, "coordinate_bounds", names[i]);
   return T;
 }
 
@@ -547,6 +593,7 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
     p.min_average_speed = cfg.getDouble("min_average_speed", Sign::kNonNegative);
   }
   if (cfg.has("total_duration_bounds")) p.total_duration = bounds(cfg, "total_duration_bounds");
+  p.coordinate_bounds = coordinateBounds(p.model, cfg, "coordinate_bounds");
   p.initial = parseState(cfg, "initial_state", p);
   p.final = parseState(cfg, "final_state", p);
   // At rest (v = 0) and static (also v̇ = f̄ = 0): the transcription's Rest conditions.

@@ -32,8 +32,9 @@ struct StateConstraint {
   bool at_rest = false;         ///< v = 0 (transcription::Rest::kAtRest at that knot)
   bool is_static = false;       ///< v = 0 and f̄ = 0 (Rest::kStatic): statically stable
   std::map<int, double> q, v;   ///< coordinate index -> fixed value
+  std::map<int, std::pair<double, double>> q_bounds;  ///< coordinate index -> [min, max] (q_bounds)
   std::optional<Eigen::VectorXd> x;  ///< the whole state (from_trajectory), 2 nq; q, v entries override it
-  bool empty() const { return !at_rest && !is_static && q.empty() && v.empty() && !x; }
+  bool empty() const { return !at_rest && !is_static && q.empty() && v.empty() && q_bounds.empty() && !x; }
 };
 
 /// Everything a sub-run needs, parsed and checked.
@@ -54,6 +55,9 @@ struct TrajectoryProblem {
   int forward_index = -1;
   std::optional<double> min_average_speed;
   std::optional<std::pair<double, double>> total_duration;
+  /// coordinate_bounds: coordinate index -> [min, max] at every knot of every
+  /// mode (intersected with the joint limits; e.g. the climb's bent knees).
+  std::map<int, std::pair<double, double>> coordinate_bounds;
   StateConstraint initial, final;
   // seeding and solving
   double input_amplitude = 0.0;  ///< std. dev. of the white-noise input guess

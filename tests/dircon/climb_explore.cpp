@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       {"cpu", "300"},  {"iter", "3000"}, {"hess", "limited-memory"},            {"fscale", "1e-3"},
       {"uscale", "1e-2"}, {"tol", "1e-6"},  {"hmin", "0.02"},     {"hmax", "0.3"}, {"reg", "1e-5"},
       {"greg", "0"},   {"print", "0"},       {"mem", "6"},    {"effort", "1e-3"},
-      {"out", ""}, {"dump", ""}, {"accel", "1e-2"}, {"cb", "all"}, {"pin", "feet"}, {"final", "bounds"}, {"clear", "0.05"},     {"h", "0.1"}};
+      {"out", ""}, {"dump", ""}, {"accel", "1e-2"}, {"cb", "all"}, {"poses", "0"}, {"pin", "feet"}, {"final", "bounds"}, {"clear", "0.05"},     {"h", "0.1"}};
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
     const auto eq = s.find('=');
@@ -48,6 +48,17 @@ int main(int argc, char** argv) {
   o.effort_weight = std::stod(a["effort"]);
   o.acceleration_weight = std::stod(a["accel"]);
   o.clearance = std::stod(a["clear"]);
+  if (a["poses"] == "1") {  // the nominal poses as q_nominal entries (experiments/planar_climb.yaml)
+    const auto q = dircon::testing::climbPoses(model, o);
+    const auto names = model.coordinateNames();
+    std::cout.precision(17);
+    for (const auto& qi : q) {
+      std::cout << "q_nominal: {";
+      for (int i = 0; i < model.nq(); ++i) std::cout << (i ? ", " : "") << names[i] << ": " << qi(i);
+      std::cout << "}\n";
+    }
+    return 0;
+  }
   if (a["cb"] == "none") o.coordinate_bounds.clear();
   if (a["cb"] == "knees") o.coordinate_bounds.erase("elbow"), o.coordinate_bounds.erase("shoulder");
   if (a["cb"] == "arm") o.coordinate_bounds.erase("left_knee"), o.coordinate_bounds.erase("right_knee");

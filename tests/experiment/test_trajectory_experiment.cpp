@@ -3,6 +3,7 @@
 // results do not depend on the worker count.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 
 #include "common/error.h"
@@ -123,6 +124,37 @@ TEST(TrajectoryConfig, BadInputNamesTheKey) {
                 {"params.solver.variable_scaling.inputs", "missing required key"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [2.0, 1.0]\n"),
                 {"params.total_duration_bounds", "> max"});
+}
+
+TEST(TrajectoryConfig, CoordinateBoundsAtEveryKnotAndStateBoundsAtTheEnds) {
+  const std::string text = replaced(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  coordinate_bounds: {hip: [-0.5, 0.4]}\n"),
+                                    "final_state: {at_rest: true}",
+                                    "final_state: {at_rest: true, q_bounds: {base_pitch: [-0.2, 0.1]}}");
+  const TrajectoryProblem p = parse(text);
+  ASSERT_EQ(p.coordinate_bounds.size(), 1u);
+  ASSERT_EQ(p.final.q_bounds.size(), 1u);
+  const auto T = buildTranscription(p, transcription::Method::kDircon);
+  const int hip = p.model.jointIndex("hip"), pitch = p.model.jointIndex("base_pitch");
+  for (int j = 0; j < T->numModes(); ++j)
+    for (int k = j == 0 ? 1 : 0; k < T->layout(j).K; ++k) {  // (the first knot's hip is fixed at 0)
+      EXPECT_EQ(T->problem().variableLower()(T->layout(j).x[k] + hip), -0.5);
+      EXPECT_EQ(T->problem().variableUpper()(T->layout(j).x[k] + hip), 0.4);
+    }
+  const transcription::ModeLayout& L = T->layout(1);
+  EXPECT_EQ(T->problem().variableLower()(L.x[L.K - 1] + pitch), -0.2);
+  EXPECT_EQ(T->problem().variableUpper()(L.x[L.K - 1] + pitch), 0.1);
+  EXPECT_EQ(T->problem().variableUpper()(L.x[0] + pitch), std::numeric_limits<double>::infinity());
+  // Bad input names the key.
+  expectRefused(replaced(text, "hip: [-0.5, 0.4]", "hip: [0.5, 0.4]"), {"params.coordinate_bounds.hip", "> max"});
+  expectRefused(replaced(text, "hip: [-0.5, 0.4]", "hip: [0.5]"), {"params.coordinate_bounds.hip", "[min, max]"});
+  expectRefused(replaced(text, "hip: [-0.5, 0.4]", "knee: [-0.5, 0.4]"),
+                {"params.coordinate_bounds.knee", "no coordinate 'knee'"});
+  expectRefused(replaced(text, "base_pitch: [-0.2, 0.1]", "base_pitch: [0.3, 0.1]"),
+                {"params.final_state.q_bounds.base_pitch", "> max"});
+  // A bound that misses the fixed initial value hip = 0.
+  expectRefused(replaced(text, "hip: [-0.5, 0.4]", "hip: [0.1, 0.4]"), {"params.coordinate_bounds", "'hip'"});
+  expectRefused(replaced(text, "final_state: {at_rest: true, q_bounds:", "final_state: {at_rest: true, q: {base_pitch: 0.0}, q_bounds:"),
+                {"params.final_state.q_bounds.base_pitch", "also fixed by q"});
 }
 
 TEST(TrajectoryConfig, SchemaErrorsComeFromTheRunnersValidation) {

@@ -1,0 +1,131 @@
+# Paper §IV-B, Fig. 6: the planar climber climbs a 0.3 m step with its hand
+# and feet through five contact modes, from standing at rest before the step
+# to standing statically stable on its top, in under 3 s. The contact
+# sequence (the paper does not list it; README, "The planar climb"):
+#   stand        both feet flat on the ground (static start)
+#   reach        + the hand on the step top (impact of the hand)
+#   swing_left   hand + right foot; the left foot swings up (lift-off, no impulse)
+#   swing_right  hand + left foot flat on the top (impact); the right foot
+#                lifts off at the same instant and swings up
+#   stand_top    both feet flat on the top (impact of the right foot, the hand
+#                releases), ending statically stable: v = 0 and vdot = 0
+# The same problem as dircon::testing::buildClimb (tests/dircon/planar_climb.h,
+# test_dircon_planar_climb) with pin_feet = false, whose parameters were
+# measured there (README, "The planar climb").
+#   dircon run experiments/planar_climb.yaml --tier quick --out /tmp/res
+experiment: trajectory_optimization
+description: planar climber climbs a 0.3 m step with hand and feet in five contact modes (paper Sec. IV-B, Fig. 6)
+seed: 1
+params:
+  robot: planar_climber
+  # The riser at x = 0.35 m; the toes start 8 cm before it (stand's nominal pose).
+  terrain: {kind: step, step_x: 0.35, step_height: 0.3}
+  methods: [dircon]
+  # Nominal poses (each mode's constant state seed, paper §V; the touchdowns
+  # touch their surface there, which the transcription requires) are
+  # climbPoses() of planar_climb.h, printed by `climb_explore poses=1`: the
+  # home pose before the step; bent forward with the hand 0.25 m beyond the
+  # riser on the top; the left heel 0.10 m beyond the riser on the top; the
+  # home pose on the top. Every mode: free h in [0.02, 0.3] s (the optimum
+  # chooses 0.02 s in stand and reach, where nothing moves much, and
+  # 0.2-0.3 s in the swings); 2-facet friction = the exact planar cone, mu 1.
+  # K = 6 per mode: measured (climb_explore, seeds 1-3) K = 6 Solved and passes
+  # the manifold check from every seed; at K = 8 two of three seeds fail the
+  # between-knots check (the stance foot 1.4 mm into the ground in the last
+  # segment of swing_left, before the left foot's impact) and at K = 10 the
+  # check fails or restoration fails: the optimum sharpens its motion at the
+  # mode boundaries as h shrinks, so a finer mesh does not lower that error.
+  modes:
+    - name: stand
+      contacts: [left_toe, left_heel, right_toe, right_heel]
+      knots: 6
+      h: 0.1
+      h_bounds: [0.02, 0.3]
+      q_nominal: {base_x: 0.13288506889706214}
+      friction: {all: {mu: 1.0, model: polyhedron}}
+    - name: reach
+      contacts: [left_toe, left_heel, right_toe, right_heel, hand]
+      knots: 6
+      h: 0.1
+      h_bounds: [0.02, 0.3]
+      q_nominal: {base_x: 0.38851989906637008, base_z: 0.89232285803498501, base_pitch: 0.8413921403793122,
+                  left_hip: -0.81939687564429764, left_knee: 0.51870826254996649, left_ankle: -0.54070352728498106,
+                  right_hip: -0.81939687564429686, right_knee: 0.51870826254996527, right_ankle: -0.54070352728498061,
+                  shoulder: -0.44041062761552502, elbow: -0.23449844221480151}
+      friction: {all: {mu: 1.0, model: polyhedron}}
+    - name: swing_left
+      contacts: [right_toe, right_heel, hand]
+      knots: 6
+      h: 0.1
+      h_bounds: [0.02, 0.3]
+      q_nominal: {base_x: 0.38851989906637008, base_z: 0.89232285803498501, base_pitch: 0.8413921403793122,
+                  left_hip: -0.81939687564429764, left_knee: 0.51870826254996649, left_ankle: -0.54070352728498106,
+                  right_hip: -0.81939687564429686, right_knee: 0.51870826254996527, right_ankle: -0.54070352728498061,
+                  shoulder: -0.44041062761552502, elbow: -0.23449844221480151}
+      friction: {all: {mu: 1.0, model: polyhedron}}
+      clearance: {left_toe: 0.05, left_heel: 0.05}   # the swing foot 5 cm above the terrain under it at mid-swing
+    - name: swing_right
+      contacts: [left_toe, left_heel, hand]
+      knots: 6
+      h: 0.1
+      h_bounds: [0.02, 0.3]
+      q_nominal: {base_x: 0.41900367057657567, base_z: 0.88525315302434104, base_pitch: 0.83851365847567194,
+                  left_hip: -2.3365220590226579, left_knee: 2.0889793541814119, left_ankle: -0.59097095363442609,
+                  right_hip: -0.7409366951605183, right_knee: 0.45069818869402423, right_ankle: -0.54827515200917787,
+                  shoulder: -0.43868919379314386, elbow: -0.17389477117880178}
+      friction: {all: {mu: 1.0, model: polyhedron}}
+      clearance: {right_toe: 0.05, right_heel: 0.05}
+    - name: stand_top
+      contacts: [left_toe, left_heel, right_toe, right_heel]
+      knots: 6
+      h: 0.1
+      h_bounds: [0.02, 0.3]
+      q_nominal: {base_x: 0.5732850688970621, base_z: 1.2154106200870167}
+      friction: {all: {mu: 1.0, model: polyhedron}}
+  limits: {joints: true, torques: true}   # the model's joints are continuous; torque limits bind (elbow)
+  # Measured (planar_climb.h, climb_explore cb=none|knees|arm): without these
+  # bounds seeds reach max_iter 3000 (the knees straighten, the leg Jacobian
+  # turns singular and gamma grows; the elbow bends backwards): the knees stay
+  # bent, the arm within one turn, the elbow one way.
+  coordinate_bounds: {left_knee: [0.2, 2.6], right_knee: [0.2, 2.6], shoulder: [-3.14, 3.14], elbow: [-2.6, 0.0]}
+  costs:
+    effort: {weight: 1.0e-3}     # w ∫ uᵀu dt, scaled so that the cost is O(100)
+    # The smoothing term at 10x the effort weight, not the paper's 1e-4 x:
+    # measured at K = 6 (planar_climb.h, acceleration_weight): 1e-4 Solved in
+    # 2073 iterations but the hand left the step top by 1.4 mm between the
+    # last knots of swing_right (arm and leg thrown at 8-17 rad/s into the
+    # impact; manifold check failed); 1e-3 still off (2.7 mm); 1e-2 Solved
+    # in 235-749 iterations from seeds 1-6, all passing the check.
+    acceleration: 1.0e-2
+    force_regularization: 1.0e-5 # least-norm forces of the flat feet (their x rows coincide)
+  forward_coordinate: base_x
+  total_duration_bounds: [0.0, 3.0]   # paper: "less than 3 seconds"
+  # Static start with the pelvis's x fixed at stand's nominal value (the
+  # problem is otherwise free to slide the start along the ground); the feet
+  # find their places from it.
+  initial_state: {static: true, q: {base_x: 0.13288506889706214}}
+  # Statically stable on the top, upright: pelvis at least 0.8 m above the
+  # top (home pose 0.915 m), torso pitch within 0.2 rad.
+  final_state: {static: true, q_bounds: {base_z: [1.1, 1.6], base_pitch: [-0.2, 0.2]}}
+  initial_guess: {input_amplitude: 1.0}   # §V: nominal poses, white-noise inputs N(0, 1 N m)
+  seeds: 10
+  # tol 1e-6 and bound_relax_factor 0 as for the walks (v = 0 exact at the
+  # static knots); forces x1e-3 and torques x1e-2 in Ipopt's iterates
+  # (Transcription::variableScaling): the robot weighs ~1.5 kN, torques reach
+  # 100-200 N m.
+  solver: {tol: 1.0e-6, constr_viol_tol: 1.0e-8, max_iter: 3000, max_cpu_time: 170.0,
+           bound_relax_factor: 0.0, variable_scaling: {forces: 1.0e-3, inputs: 1.0e-2}}
+  success_violation: 1.0e-6
+  open_loop: {rtol: 1.0e-8}
+  workers: 1
+tiers:
+  # K = 5 per mode: the unit test's size, ~5 s per seed.
+  quick:
+    seeds: 2
+    mode_overrides:
+      stand: {knots: 5}
+      reach: {knots: 5}
+      swing_left: {knots: 5}
+      swing_right: {knots: 5}
+      stand_top: {knots: 5}
+  full: {}
