@@ -36,6 +36,13 @@ if(TARGET dircon)
                    ${CMAKE_BINARY_DIR}/results-biped3d-walk-quick biped3d_walk quick biped3d_walk.quick.json
                    "dircon.success_rate>=1" "dircon.best.max_violation<1e-6" "dircon.best.average_speed>=0.9999999")
   set_tests_properties(biped3d_walk_quick_tier PROPERTIES TIMEOUT 900)
+  # The paper's climb (§IV-B, Fig. 6), quick tier (2 seeds, K = 5): both
+  # solve, within 3 s, ending statically on the step (README, "The planar climb").
+  add_test(NAME planar_climb_quick_tier
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/results-planar-climb-quick planar_climb quick planar_climb.quick.json
+                   "dircon.success_rate>=1" "dircon.best.max_violation<1e-6" "dircon.best.duration<=3")
+  set_tests_properties(planar_climb_quick_tier PROPERTIES TIMEOUT 600)
 endif()
 
 # The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
