@@ -90,13 +90,16 @@ params:
   coordinate_bounds: {left_knee: [0.2, 2.6], right_knee: [0.2, 2.6], shoulder: [-3.14, 3.14], elbow: [-2.6, 0.0]}
   costs:
     effort: {weight: 1.0e-3}     # w ∫ uᵀu dt, scaled so that the cost is O(100)
-    # The smoothing term at 10x the effort weight, not the paper's 1e-4 x:
+    # The smoothing term at 30x the effort weight, not the paper's 1e-4 x:
     # measured at K = 6 (planar_climb.h, acceleration_weight): 1e-4 Solved in
     # 2073 iterations but the hand left the step top by 1.4 mm between the
     # last knots of swing_right (arm and leg thrown at 8-17 rad/s into the
     # impact; manifold check failed); 1e-3 still off (2.7 mm); 1e-2 Solved
-    # in 235-749 iterations from seeds 1-6, all passing the check.
-    acceleration: 1.0e-2
+    # from every seed but 4 of this file's 10 seeds reached a second optimum
+    # whose stance foot leaves the ground by 2.08 mm between the last knots
+    # of swing_left (bound 1.99 mm); 3e-2: 10 of 10 pass (the 3 s duration
+    # bound is then active: smoother means slower).
+    acceleration: 3.0e-2
     force_regularization: 1.0e-5 # least-norm forces of the flat feet (their x rows coincide)
   forward_coordinate: base_x
   total_duration_bounds: [0.0, 3.0]   # paper: "less than 3 seconds"

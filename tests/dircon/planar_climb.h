@@ -54,8 +54,12 @@ struct ClimbOptions {
   /// the manifold between knots (the hand 1.4 mm off the step top in the last
   /// segment of swing_right, where the arm and the right leg are thrown at
   /// 8–17 rad/s into the impact); 1e-3: 401 iterations, still off (2.7 mm);
-  /// 1e-2: 235–749 iterations, 4–18 s CPU, seeds 1–6 all pass.
-  double acceleration_weight = 1e-2;
+  /// 1e-2: 235–749 iterations, 4–18 s CPU, seeds 1–6 all pass, but in the
+  /// config's 10 seeds (experiments/planar_climb.yaml) 4 reach a second
+  /// optimum whose stance foot leaves the ground by 2.08 mm between the last
+  /// knots of swing_left (bound 1.99 mm); 3e-2: 10 of 10 pass (the duration
+  /// bound of 3 s is then active).
+  double acceleration_weight = 3e-2;
   double force_regularization = 1e-5;  ///< w ∫|λ|² dt + w|Λ|²: least-norm forces of the flat feet
   double gamma_regularization = 0.0;  ///< w Σ_k |γ̄_k|² (diagnosis)
   transcription::Rest start_rest = transcription::Rest::kStatic, end_rest = transcription::Rest::kStatic;
