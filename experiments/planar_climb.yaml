@@ -122,13 +122,8 @@ params:
   open_loop: {rtol: 1.0e-8}
   workers: 1
 tiers:
-  # K = 5 per mode: the unit test's size, ~5 s per seed.
+  # The full tier's mesh with its first 2 seeds (the same sub-run seeds):
+  # measured, K = 5 at acceleration 3e-2 reached max_iter from one of them.
   quick:
     seeds: 2
-    mode_overrides:
-      stand: {knots: 5}
-      reach: {knots: 5}
-      swing_left: {knots: 5}
-      swing_right: {knots: 5}
-      stand_top: {knots: 5}
   full: {}
