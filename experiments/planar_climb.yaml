@@ -87,7 +87,11 @@ params:
   # bounds seeds reach max_iter 3000 (the knees straighten, the leg Jacobian
   # turns singular and gamma grows; the elbow bends backwards): the knees stay
   # bent, the arm within one turn, the elbow one way.
-  coordinate_bounds: {left_knee: [0.2, 2.6], right_knee: [0.2, 2.6], shoulder: [-3.14, 3.14], elbow: [-2.6, 0.0]}
+  # The hips within [-2.6, 0.8] rad (flexion up to 150 deg): without it the
+  # optimum swings the left leg up over the head (hip -3.5 rad; the model's
+  # joints are continuous).
+  coordinate_bounds: {left_knee: [0.2, 2.6], right_knee: [0.2, 2.6], shoulder: [-3.14, 3.14], elbow: [-2.6, 0.0],
+                      left_hip: [-2.6, 0.8], right_hip: [-2.6, 0.8]}
   costs:
     effort: {weight: 1.0e-3}     # w ∫ uᵀu dt, scaled so that the cost is O(100)
     # The smoothing term at 30x the effort weight, not the paper's 1e-4 x:

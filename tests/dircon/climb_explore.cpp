@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       {"cpu", "300"},  {"iter", "3000"}, {"hess", "limited-memory"},            {"fscale", "1e-3"},
       {"uscale", "1e-2"}, {"tol", "1e-6"},  {"hmin", "0.02"},     {"hmax", "0.3"}, {"reg", "1e-5"},
       {"greg", "0"},   {"print", "0"},       {"mem", "6"},    {"effort", "1e-3"},
-      {"out", ""}, {"dump", ""}, {"accel", "1e-2"}, {"cb", "all"}, {"poses", "0"}, {"pin", "feet"}, {"final", "bounds"}, {"clear", "0.05"},     {"h", "0.1"}};
+      {"out", ""}, {"dump", ""}, {"accel", "1e-2"}, {"cb", "all"}, {"poses", "0"}, {"hip_lo", ""}, {"hip_hi", "0.8"}, {"pin", "feet"}, {"final", "bounds"}, {"clear", "0.05"},     {"h", "0.1"}};
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
     const auto eq = s.find('=');
@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  if (!a["hip_lo"].empty())
+    for (const char* hip : {"left_hip", "right_hip"}) o.coordinate_bounds[hip] = {std::stod(a["hip_lo"]), std::stod(a["hip_hi"])};
   if (a["cb"] == "none") o.coordinate_bounds.clear();
   if (a["cb"] == "knees") o.coordinate_bounds.erase("elbow"), o.coordinate_bounds.erase("shoulder");
   if (a["cb"] == "arm") o.coordinate_bounds.erase("left_knee"), o.coordinate_bounds.erase("right_knee");

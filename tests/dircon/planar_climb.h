@@ -65,9 +65,11 @@ struct ClimbOptions {
   transcription::Rest start_rest = transcription::Rest::kStatic, end_rest = transcription::Rest::kStatic;
   /// Coordinate bounds at every knot: the knees stay bent (a straight knee is a
   /// singular leg Jacobian, where DIRCON's γ̄ grows without bound), the arm
-  /// within one turn.
+  /// within one turn, the hips within [-2.6, 0.8] (else the optimum swings
+  /// the left leg up over the head, hip -3.5 rad: the joints are continuous).
   std::map<std::string, std::pair<double, double>> coordinate_bounds = {
-      {"left_knee", {0.2, 2.6}}, {"right_knee", {0.2, 2.6}}, {"shoulder", {-3.14, 3.14}}, {"elbow", {-2.6, 0.0}}};
+      {"left_knee", {0.2, 2.6}}, {"right_knee", {0.2, 2.6}}, {"shoulder", {-3.14, 3.14}}, {"elbow", {-2.6, 0.0}},
+      {"left_hip", {-2.6, 0.8}}, {"right_hip", {-2.6, 0.8}}};
   /// Bounds at the very last knot: standing upright on the step top.
   std::map<std::string, std::pair<double, double>> final_bounds = {{"base_pitch", {-0.2, 0.2}}};
   double final_pelvis_height = 0.8;  ///< m above the step top, lower bound at the last knot

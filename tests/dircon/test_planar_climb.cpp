@@ -94,7 +94,7 @@ TEST(PlanarClimb, FiveModeClimbSolvesAndEndsStaticallyOnTheStep) {
   IpoptOptions ipopt = climbIpopt();
   // Forces ×1e-3, torques ×1e-2: without it L-BFGS mixes newtons and radians.
   ipopt.variable_scaling = tr->variableScaling(1e-3, 1e-2);
-  ipopt.max_cpu_time = 120.0;  // measured: 319 iterations, ~6.5 s CPU (load 3-4)
+  ipopt.max_cpu_time = 120.0;  // measured: 564 iterations, ~9 s CPU (load 3-4)
   ManifoldCheck check;
   const SolveResult r = solveClimb(*tr, ipopt, seed, &check);
   ASSERT_EQ(r.status, SolverStatus::kSolved) << r.message;  // includes the manifold check
