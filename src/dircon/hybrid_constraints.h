@@ -64,58 +64,64 @@ class ImpactMap : public AutoDiffTerm<ImpactMap> {
   Workspace ws_;
 };
 
-/// The terrain gap g_i = p_z − h(p_x, p_y) of each listed contact (one row
-/// each) [m]. Local variables: q (n). h is piecewise constant (flat, step), so
-/// ∂g/∂q = ∂p_z/∂q away from a riser; exact by AD.
-class TerrainGap : public AutoDiffTerm<TerrainGap> {
+/// One row per listed contact, a function of its world position p_W(q):
+/// Derived::row<S>(i, p_W). Local variables: q (n). Exact by AD.
+template <class Derived>
+class ContactPointRows : public AutoDiffTerm<Derived> {
  public:
-  TerrainGap(const multibody::Model& model, std::vector<int> contacts, const multibody::Terrain& terrain)
-      : model_(model), contacts_(std::move(contacts)), terrain_(terrain), ws_(model) {}
-  std::string name() const override { return "terrain_gap"; }
+  ContactPointRows(const multibody::Model& model, std::vector<int> contacts)
+      : model_(model), contacts_(std::move(contacts)), ws_(model) {}
   int rows() const override { return static_cast<int>(contacts_.size()); }
   int vars() const override { return model_.nq(); }
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
-    auto& data = ws_.get<S>();
+    auto& data = ws_.template get<S>();
     multibody::forwardKinematics(model_, data, z);
     out.resize(rows());
     for (int i = 0; i < rows(); ++i)
-      out(i) = terrain_.gap<S>(multibody::pointPosition(data, model_.contacts[contacts_[i]]));
+      out(i) = static_cast<const Derived&>(*this).template row<S>(
+          i, multibody::pointPosition(data, model_.contacts[contacts_[i]]));
+  }
+
+ protected:
+  const multibody::Model& model_;
+  std::vector<int> contacts_;
+  Workspace ws_;
+};
+
+/// The terrain gap g_i = p_z − h(p_x, p_y) of each listed contact (one row
+/// each) [m]. h is piecewise constant (flat, step), so ∂g/∂q = ∂p_z/∂q away
+/// from a riser.
+class TerrainGap : public ContactPointRows<TerrainGap> {
+ public:
+  TerrainGap(const multibody::Model& model, std::vector<int> contacts, const multibody::Terrain& terrain)
+      : ContactPointRows(model, std::move(contacts)), terrain_(terrain) {}
+  std::string name() const override { return "terrain_gap"; }
+  template <class S>
+  S row(int, const Eigen::Matrix<S, 3, 1>& p_W) const {
+    return terrain_.gap<S>(p_W);
   }
 
  private:
-  const multibody::Model& model_;
-  std::vector<int> contacts_;
   multibody::Terrain terrain_;
-  Workspace ws_;
 };
 
 /// The signed horizontal distance r_i = s_i (p_x,i − step_x) of each listed
 /// contact from the step's riser (one row each) [m], s_i = +1 for a contact
-/// on the top (it must stand at x ≥ step_x), −1 on the ground. Local
-/// variables: q (n). Exact by AD.
-class RiserSide : public AutoDiffTerm<RiserSide> {
+/// on the top (it must stand at x ≥ step_x), −1 on the ground.
+class RiserSide : public ContactPointRows<RiserSide> {
  public:
   RiserSide(const multibody::Model& model, std::vector<int> contacts, std::vector<double> sides, double step_x)
-      : model_(model), contacts_(std::move(contacts)), sides_(std::move(sides)), step_x_(step_x), ws_(model) {}
+      : ContactPointRows(model, std::move(contacts)), sides_(std::move(sides)), step_x_(step_x) {}
   std::string name() const override { return "riser_side"; }
-  int rows() const override { return static_cast<int>(contacts_.size()); }
-  int vars() const override { return model_.nq(); }
   template <class S>
-  void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
-    auto& data = ws_.get<S>();
-    multibody::forwardKinematics(model_, data, z);
-    out.resize(rows());
-    for (int i = 0; i < rows(); ++i)
-      out(i) = S(sides_[i]) * (multibody::pointPosition(data, model_.contacts[contacts_[i]])(0) - S(step_x_));
+  S row(int i, const Eigen::Matrix<S, 3, 1>& p_W) const {
+    return S(sides_[i]) * (p_W(0) - S(step_x_));
   }
 
  private:
-  const multibody::Model& model_;
-  std::vector<int> contacts_;
   std::vector<double> sides_;
   double step_x_;
-  Workspace ws_;
 };
 
 }  // namespace dircon::transcription

@@ -12,6 +12,7 @@
 #include "biped3d_gaits.h"
 #include "dircon/costs.h"
 #include "dircon/initial_guess.h"
+#include "explore_args.h"
 #include "dircon/manifold_check.h"
 #include "dircon/periodic.h"
 #include "multibody/constraints.h"
@@ -28,15 +29,7 @@ int main(int argc, char** argv) {
                                           {"effort", "1e-3"}, {"accel", "1e-4"}, {"friction", "poly"},
                                           {"print", "0"}, {"mem", "6"}, {"clear", "0.05"}, {"mu", "1.0"},
                                           {"last", "2"}, {"hmin", "0.01"}, {"greg", "0"}, {"iter", "3000"}, {"hess", "limited-memory"}, {"fscale", "1"}, {"uscale", "1"}, {"tol", "1e-8"}, {"relax", "1e-8"}, {"hknots", "5"}, {"rest", "sub"}};
-  for (int i = 1; i < argc; ++i) {
-    std::string s = argv[i];
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || !a.count(s.substr(0, eq))) {
-      std::cerr << "bad argument " << s << "\n";
-      return 2;
-    }
-    a[s.substr(0, eq)] = s.substr(eq + 1);
-  }
+  if (!dircon::testing::parseExploreArgs(argc, argv, a)) return 2;
   const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/biped3d/model.yaml");
   dircon::testing::Biped3dOptions o;
   o.knots = std::stoi(a["knots"]);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "dircon/initial_guess.h"
+#include "explore_args.h"
 #include "dircon/manifold_check.h"
 #include "planar_climb.h"
 
@@ -26,15 +27,7 @@ int main(int argc, char** argv) {
       {"uscale", "1e-2"}, {"tol", "1e-6"},  {"hmin", "0.02"},     {"hmax", "0.3"}, {"reg", "1e-5"},
       {"greg", "0"},   {"print", "0"},       {"mem", "6"},    {"effort", "1e-3"},
       {"out", ""}, {"dump", ""}, {"accel", "1e-2"}, {"cb", "all"}, {"poses", "0"}, {"hip_lo", ""}, {"hip_hi", "0.8"}, {"pin", "feet"}, {"final", "bounds"}, {"clear", "0.05"},     {"h", "0.1"}};
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || !a.count(s.substr(0, eq))) {
-      std::cerr << "bad argument " << s << "\n";
-      return 2;
-    }
-    a[s.substr(0, eq)] = s.substr(eq + 1);
-  }
+  if (!dircon::testing::parseExploreArgs(argc, argv, a)) return 2;
   const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_climber/model.yaml");
   dircon::testing::ClimbOptions o;
   o.num_modes = std::stoi(a["modes"]);
