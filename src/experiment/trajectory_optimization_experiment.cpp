@@ -42,6 +42,13 @@ const std::vector<TableSpec> kTables = {
       {"t", "s", "time of the knot in the plan"},
       {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at each mode's first knot"}},
      "one knot (or jump) of the open-loop IDA replay of a best plan"},
+    {"open_loop_segments",
+     {{"method", "", "transcription of the plan (its best seed)"},
+      {"mode", "", "mode name"},
+      {"segment", "1", "segment k within the mode, from knot k to knot k + 1"},
+      {"t", "s", "time of knot k + 1 in the plan"},
+      {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at knot k"}},
+     "one segment of the per-segment open-loop IDA replay of a best plan (its one-step error)"},
 };
 
 double median(std::vector<double> v) {
@@ -57,21 +64,28 @@ void spread(RunContext& ctx, const std::string& key, const std::vector<double>& 
   ctx.metric(key + ".max", *std::max_element(v.begin(), v.end()));
 }
 
-void recordOpenLoop(RunContext& ctx, Table& table, const std::string& key, const reference::OpenLoopCheck& check) {
+void recordOpenLoop(RunContext& ctx, Table& table, Table& segments, const std::string& key,
+                    const reference::OpenLoopCheck& check) {
   for (const auto& m : check.modes) {
     if (!m.failure.empty()) {
       ctx.fail(key + ".open_loop." + m.mode, "IDA replay: " + m.failure);
       continue;
     }
     for (int k = 0; k < m.deviation.size(); ++k) table.addRow({key, m.mode, k, m.knot_times(k), m.deviation(k)});
+    for (int k = 0; k < m.segment_deviation.size(); ++k)
+      segments.addRow({key, m.mode, k, m.knot_times(k + 1), m.segment_deviation(k)});
     ctx.metric(key + ".open_loop." + m.mode + ".max_knot_deviation", m.max_deviation);
     ctx.metric(key + ".open_loop." + m.mode + ".end_deviation", m.end_deviation);
+    ctx.metric(key + ".open_loop." + m.mode + ".max_segment_deviation", m.max_segment_deviation);
   }
   for (const auto& j : check.jumps) {
     table.addRow({key, "jump:" + check.modes[j.into].mode, -1, check.modes[j.into].knot_times(0), j.deviation});
     ctx.metric(key + ".open_loop.jump" + std::to_string(j.into) + ".deviation", j.deviation);
   }
-  if (check.ok()) ctx.metric(key + ".open_loop.max_deviation", check.max_deviation);
+  if (check.ok()) {
+    ctx.metric(key + ".open_loop.max_deviation", check.max_deviation);
+    ctx.metric(key + ".open_loop.max_segment_deviation", check.max_segment_deviation);
+  }
 }
 
 void run(const Config& cfg, RunContext& ctx) {
@@ -96,6 +110,7 @@ void run(const Config& cfg, RunContext& ctx) {
 
   Table& table = ctx.table("subruns");
   Table& open_loop = ctx.table("open_loop");
+  Table& open_loop_segments = ctx.table("open_loop_segments");
   for (tr::Method method : p.methods) {
     const std::string key = tr::toString(method);
     std::vector<SubRunResult> ok;
@@ -148,7 +163,7 @@ void run(const Config& cfg, RunContext& ctx) {
     if (p.open_loop) {
       reference::IdaOptions ida = *p.open_loop;
       ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
-      recordOpenLoop(ctx, open_loop, key, reference::checkOpenLoop(p.model, plan, ida));
+      recordOpenLoop(ctx, open_loop, open_loop_segments, key, reference::checkOpenLoop(p.model, plan, ida));
     }
   }
 }

@@ -3,9 +3,43 @@
 #include <algorithm>
 
 #include "common/error.h"
+#include "multibody/constraints.h"
 #include "reference/impact_map.h"
 
 namespace dircon::reference {
+
+namespace {
+
+/// The plan's input restricted to [t0, t1] (its breakpoints inside, and the
+/// values at both ends): the same signal over that interval.
+FirstOrderHold restricted(const FirstOrderHold& u, double t0, double t1) {
+  std::vector<double> times{t0};
+  for (int i = 0; i < u.numKnots(); ++i)
+    if (u.times()(i) > t0 && u.times()(i) < t1) times.push_back(u.times()(i));
+  times.push_back(t1);
+  const Eigen::VectorXd t = Eigen::Map<const Eigen::VectorXd>(times.data(), static_cast<Eigen::Index>(times.size()));
+  Eigen::MatrixXd values(u.nu(), t.size());
+  for (Eigen::Index i = 0; i < t.size(); ++i) values.col(i) = u.value(t(i));
+  return FirstOrderHold(t, values);
+}
+
+/// IDA over [t_k, t_{k+1}] from the plan's state at t_k; a start off the
+/// manifold (ArgumentError) becomes a failed result, never an exception.
+IdaResult replaySegment(const multibody::Model& model, const multibody::ConstraintSet& set,
+                        const trajectory::Mode& M, int k, const IdaOptions& options) {
+  const double t0 = M.knot_times(k), t1 = M.knot_times(k + 1);
+  try {
+    return integrateIda(model, set, restricted(M.input, t0, t1), M.state.value(t0), Eigen::VectorXd::Constant(1, t1),
+                        options);
+  } catch (const ArgumentError& e) {
+    IdaResult r;
+    r.status = IntegratorStatus::kOther;
+    r.message = "segment " + std::to_string(k) + ": " + e.what();
+    return r;
+  }
+}
+
+}  // namespace
 
 bool OpenLoopCheck::ok() const {
   return std::all_of(modes.begin(), modes.end(), [](const ModeDeviation& m) { return m.failure.empty(); });
@@ -36,6 +70,22 @@ OpenLoopCheck checkOpenLoop(const multibody::Model& model, const trajectory::Tra
       dev.max_deviation = dev.deviation.maxCoeff();
       dev.end_deviation = dev.deviation(dev.deviation.size() - 1);
       check.max_deviation = std::max(check.max_deviation, dev.max_deviation);
+      const multibody::ConstraintSet set = multibody::makeConstraintSet(model, M.contacts);
+      const Eigen::Index segments = M.knot_times.size() - 1;
+      Eigen::VectorXd s(segments);
+      for (Eigen::Index k = 0; k < segments && dev.failure.empty(); ++k) {
+        const IdaResult seg = replaySegment(model, set, M, static_cast<int>(k), options);
+        if (!seg.ok()) {
+          dev.failure = std::string(toString(seg.status)) + ": " + seg.message;
+          break;
+        }
+        s(k) = (seg.x.col(0) - M.state.value(M.knot_times(k + 1))).cwiseAbs().maxCoeff();
+      }
+      if (dev.failure.empty() && segments > 0) {
+        dev.segment_deviation = s;
+        dev.max_segment_deviation = s.maxCoeff();
+        check.max_segment_deviation = std::max(check.max_segment_deviation, dev.max_segment_deviation);
+      }
     }
     check.modes.push_back(dev);
     if (j == 0) continue;

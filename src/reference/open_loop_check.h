@@ -14,6 +14,16 @@
 // the plan's first state of mode j.
 // Each mode restarts from the plan's state, so a deviation measures the
 // plan's own error over that mode, not one accumulated before it.
+//
+// Per segment [t_k, t_{k+1}] of mode j: IDA from the plan's knot state
+// x(t_k) under the segment's first-order-hold input; deviation at the next knot
+//   s_k = max_i |x_ref,i(t_{k+1}) − x_plan,i(t_{k+1})|        (k = 0 … K − 2).
+// Over a mode, an open-loop replay amplifies any error like the mode's
+// unstable dynamics, e^{μ t} (the planar walk's single support: μ ≈ 40/s,
+// ×e^{26} over 0.65 s, so e_k reaches O(1) whatever the plan), whereas s_k
+// sees one step only: the plan's local (one-step) error, which is what
+// distinguishes transcriptions of the same gait (a plan of order p has
+// s_k = O(h^{p+1})).
 #include <string>
 #include <vector>
 
@@ -31,7 +41,11 @@ struct ModeDeviation {
   Eigen::VectorXd deviation;   ///< e_k at each knot (empty if the replay failed)
   double max_deviation = 0.0;  ///< max_k e_k
   double end_deviation = 0.0;  ///< e at the mode's last knot
-  std::string failure;         ///< empty, or why IDA failed (status and message)
+  /// s_k, k = 0 … K − 2: each segment replayed from its own first knot,
+  /// deviation at its last (empty if a segment's replay failed).
+  Eigen::VectorXd segment_deviation;
+  double max_segment_deviation = 0.0;  ///< max_k s_k
+  std::string failure;         ///< empty, or why IDA failed (status and message), mode or segment replay
 };
 
 struct JumpDeviation {
@@ -44,6 +58,7 @@ struct OpenLoopCheck {
   std::vector<ModeDeviation> modes;
   std::vector<JumpDeviation> jumps;
   double max_deviation = 0.0;  ///< over every knot of every mode and every jump
+  double max_segment_deviation = 0.0;  ///< max of s_k over every segment of every mode
   bool ok() const;             ///< no replay failed
 };
 

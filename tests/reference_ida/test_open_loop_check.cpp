@@ -64,6 +64,11 @@ TEST(OpenLoopCheck, ExactPlanHasNoDeviation) {
   EXPECT_LT(c.modes[1].max_deviation, 1e-8);
   EXPECT_LT(c.jumps[0].deviation, 1e-12);
   EXPECT_LT(c.max_deviation, 1e-8);
+  for (const ModeDeviation& d : c.modes) {
+    ASSERT_EQ(d.segment_deviation.size(), d.knot_times.size() - 1) << d.mode;
+    EXPECT_LT(d.max_segment_deviation, 1e-8) << d.mode;
+  }
+  EXPECT_LT(c.max_segment_deviation, 1e-8);
 }
 
 TEST(OpenLoopCheck, WrongGravityDeviatesByTheVelocityError) {
@@ -80,6 +85,14 @@ TEST(OpenLoopCheck, WrongGravityDeviatesByTheVelocityError) {
   EXPECT_LT(c.jumps[0].deviation, 1e-12);
   EXPECT_LT(c.modes[1].max_deviation, 1e-8);
   EXPECT_NEAR(c.max_deviation, 0.81 * kT0, 1e-7);
+  // Replayed per segment from each knot, the error is one step's: 0.81 Δt
+  // at every next knot (Δt = T0 / 4), not the 0.81 t_k accumulated since the
+  // mode's start.
+  ASSERT_EQ(f.segment_deviation.size(), 4);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(f.segment_deviation(k), 0.81 * kT0 / 4.0, 1e-7) << k;
+  EXPECT_NEAR(f.max_segment_deviation, 0.81 * kT0 / 4.0, 1e-7);
+  EXPECT_LT(c.modes[1].max_segment_deviation, 1e-8);
+  EXPECT_NEAR(c.max_segment_deviation, 0.81 * kT0 / 4.0, 1e-7);
 }
 
 TEST(OpenLoopCheck, MissingImpactIsTheJumpDeviation) {
