@@ -4,9 +4,11 @@
 # support (the right foot swings, released without impulse) -> double support
 # (the right foot strikes flat: impact, eqs. 15-16), periodic with the model's
 # mirror map, so that the right foot ahead at the end is the left foot ahead
-# at the start of the next step. The same problem as
-# dircon::transcription::planarWalkTranscription (src/dircon/walking.h),
-# whose parameters were measured to converge (README, "Planar walking").
+# at the start of the next step. The problem of
+# dircon::transcription::planarWalkTranscription (src/dircon/walking.h) on a
+# finer mesh: 31 single-support knots (not 11) and double-support steps of at
+# most 0.04 s (not 0.1 s), which the between-knots manifold check needs
+# (README, "Planar walking": 2 of 10 seeds pass with 11 knots, 10 of 10 here).
 #   dircon run experiments/planar_biped_walk.yaml --tier quick --out /tmp/res
 experiment: trajectory_optimization
 description: planar biped periodic walking step, minimum effort, DIRCON vs backward Euler from seeded guesses
@@ -19,17 +21,27 @@ params:
     # h >= 0.02 s per double-support step: each double-support phase lasts at
     # least 2 x 0.02 = 0.04 s (the optimum ends there: effort prefers short
     # double support); without a lower bound it collapses to an instant.
+    # h <= 0.04 s: seeds whose double-support h ran to 0.1 s used a large
+    # velocity correction gamma (12-22) there and left the manifold between
+    # knots by 2-12 mm (rejected; open-loop replay of that segment off by 10).
     - name: double
       contacts: [left_toe, left_heel, right_toe, right_heel]
       knots: 3
       h: 0.03
-      h_bounds: [0.02, 0.1]
+      h_bounds: [0.02, 0.04]
       friction: {all: {mu: 1.0, model: polyhedron}}   # in the plane the 2-facet polyhedron is the exact cone (and linear)
-    # 11 knots: with 7 the swing phase's h reaches 0.08-0.1 s and the stance
-    # foot leaves its manifold between knots by 1-2 mm (manifold check fails).
+    # 31 knots (h ~ 0.02 s): with 11 (h ~ 0.065 s) most seeds put a torque
+    # and acceleration spike (|u_1 - u_0| ~ 100 N m, |a_1 - a_0| ~ 800
+    # rad/s^2) into the first swing segment, which Hermite-Simpson resolves
+    # poorly (single support has real eigenvalues near +-40 /s: h mu ~ 2.6);
+    # the stance foot is 1 mm off its manifold at that segment's collocation
+    # point and the IDA replay of that one segment is off by 6 (README,
+    # "Planar walking"). Measured: 11 knots 2/10 seeds pass the check, 21
+    # knots 4/10, 31 knots 4/10; with the h <= 0.04 s above, 21 knots 7/10
+    # and 31 knots 10/10.
     - name: left_stance
       contacts: [left_toe, left_heel]
-      knots: 11
+      knots: 31
       h: 0.05
       h_bounds: [0.02, 0.15]
       friction: {all: {mu: 1.0, model: polyhedron}}
@@ -38,7 +50,7 @@ params:
       contacts: [left_toe, left_heel, right_toe, right_heel]
       knots: 3
       h: 0.03
-      h_bounds: [0.02, 0.1]
+      h_bounds: [0.02, 0.04]
       friction: {all: {mu: 1.0, model: polyhedron}}
   limits: {joints: true, torques: true}
   costs:
@@ -50,7 +62,7 @@ params:
   # or falls with zero torque; README, "Why the planar biped step did not
   # converge", item 1). The paper gives no speed; 0.3 m/s is a slow walk
   # (measured optimum: a 0.19-0.23 m step in 0.64-0.76 s), slow enough for the
-  # 11-knot swing to keep the stance foot on its manifold between knots. The
+  # swing mesh to keep the stance foot on its manifold between knots. The
   # bound is active at the optimum (effort grows with speed).
   min_average_speed: 0.3
   initial_guess: {input_amplitude: 1.0}   # §V: home pose at every knot, white-noise inputs N(0, 1 N m)
@@ -65,4 +77,4 @@ params:
 tiers:
   quick:
     seeds: 2
-  full: {}
+  full: {workers: 1}   # one solve at a time on the shared 2-core machine (metrics do not depend on it)
