@@ -1,6 +1,9 @@
 #pragma once
 // The planar walking cycle of paper §IV-A as plain transcription values, so
-// that tests, the benchmark and the experiment runner build the same problem:
+// that tests and the benchmark build the same problem (the experiment
+// experiments/planar_biped_walk.yaml uses a finer mesh, 31 single-support
+// knots and double-support h <= 0.04 s, which the between-knots manifold
+// check needs: README, "Planar walking"):
 //
 //   double support (both feet flat, left ahead)  -> left single support
 //   (right foot swings, released without impulse) -> double support again
