@@ -169,19 +169,25 @@ TEST(Hybrid, RefusesBadSequences) {
   }
 }
 
+/// The box dropped from 0.8 m onto its foot (footDropModes), first state
+/// pinned, minimum effort with a 1e-6 force regularisation.
+std::unique_ptr<Transcription> boxLanding(const mb::Model& model, Method method, int knots) {
+  TranscriptionOptions opt;
+  opt.method = method;
+  auto tr = std::make_unique<Transcription>(model, dircon::testing::footDropModes(knots), opt);
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
+  x0.head(4) << 0.0, 0.8, 0.0, 0.0;
+  tr->fixState(0, 0, x0);
+  tr->addEffortCost(Eigen::VectorXd::Ones(model.nu()));
+  tr->addForceRegularization(1e-6);
+  return tr;
+}
+
 TEST(Hybrid, SeededNominalGuessReplaysAndSolves) {
   // §V: constant nominal pose, white-noise inputs; the same seed gives the
   // same guess, and the landing solves from each of three seeds.
   const mb::Model model = dircon::testing::boxWithLeg();
-  auto make = [&] {
-    auto tr = std::make_unique<Transcription>(model, dircon::testing::footDropModes(6), TranscriptionOptions{});
-    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
-    x0.head(4) << 0.0, 0.8, 0.0, 0.0;
-    tr->fixState(0, 0, x0);
-    tr->addEffortCost(Eigen::VectorXd::Ones(model.nu()));
-    tr->addForceRegularization(1e-6);
-    return tr;
-  };
+  auto make = [&] { return boxLanding(model, Method::kDircon, 6); };
   auto a = make(), b = make();
   std::ostringstream log;
   seedNominalGuess(*a, 11, 5.0, &log);
@@ -438,17 +444,7 @@ TEST(Hybrid, GuessFromAnotherMethodsPlanSeedsTheSameLanding) {
   // same modes and knots) starts at DIRCON's knots, time steps and impulse,
   // and solves; a plan of other modes is refused naming them.
   const mb::Model model = dircon::testing::boxWithLeg();
-  auto make = [&](Method method, int knots) {
-    TranscriptionOptions opt;
-    opt.method = method;
-    auto tr = std::make_unique<Transcription>(model, dircon::testing::footDropModes(knots), opt);
-    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
-    x0.head(4) << 0.0, 0.8, 0.0, 0.0;
-    tr->fixState(0, 0, x0);
-    tr->addEffortCost(Eigen::VectorXd::Ones(model.nu()));
-    tr->addForceRegularization(1e-6);
-    return tr;
-  };
+  auto make = [&](Method method, int knots) { return boxLanding(model, method, knots); };
   IpoptOptions ipopt;
   ipopt.limited_memory_max_history = 20;
   auto dircon = make(Method::kDircon, 6);

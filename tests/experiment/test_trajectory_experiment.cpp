@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <tuple>
 
 #include "common/error.h"
 #include "dircon/initial_guess.h"
@@ -173,14 +174,13 @@ TEST(TrajectoryConfig, FromMethodSeedsAMethodFromAnotherMethodsPlan) {
   ASSERT_EQ(p.seed_from_method.size(), 1u);
   EXPECT_EQ(p.seed_from_method.at(transcription::Method::kBackwardEuler), transcription::Method::kDircon);
   EXPECT_TRUE(parse(two).seed_from_method.empty());
-  expectRefused(replaced(text, "{backward_euler: dircon}", "{backward_euler: naive_hs}"),
-                {"params.initial_guess.from_method.backward_euler", "'naive_hs' is not in methods"});
-  expectRefused(replaced(text, "{backward_euler: dircon}", "{backward_euler: rk4}"),
-                {"params.initial_guess.from_method.backward_euler", "rk4"});
-  expectRefused(replaced(text, "{backward_euler: dircon}", "{backward_euler: backward_euler}"),
-                {"params.initial_guess.from_method.backward_euler", "its own plan"});
-  expectRefused(replaced(text, "{backward_euler: dircon}", "{backward_euler: dircon, dircon: backward_euler}"),
-                {"params.initial_guess.from_method", "itself seeded from a plan"});
+  const std::string key = "params.initial_guess.from_method.";
+  for (const auto& [map, entry, what] :
+       {std::tuple{"{backward_euler: naive_hs}", "backward_euler", "'naive_hs' is not in methods"},
+        {"{backward_euler: rk4}", "backward_euler", "rk4"},
+        {"{backward_euler: backward_euler}", "backward_euler", "its own plan"},
+        {"{backward_euler: dircon, dircon: backward_euler}", "dircon", "itself seeded from a plan"}})
+    expectRefused(replaced(text, "{backward_euler: dircon}", map), {(key + entry).c_str(), what});
 
   // A sub-run of backward Euler starts from DIRCON's solved plan.
   const SubRunResult d = solveSubRun(p, {transcription::Method::kDircon, 0, 3});
