@@ -44,6 +44,13 @@ const std::vector<TableSpec> kTables = {
       {"t", "s", "time of the knot in the plan"},
       {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at each mode's first knot"}},
      "one knot (or jump) of the open-loop IDA replay of a best plan"},
+    {"open_loop_segments",
+     {{"method", "", "transcription of the plan (its best seed)"},
+      {"mode", "", "mode name"},
+      {"segment", "1", "segment k within the mode, from knot k to knot k + 1"},
+      {"t", "s", "time of knot k + 1 in the plan"},
+      {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at knot k"}},
+     "one segment of the per-segment open-loop IDA replay of a best plan (its one-step error)"},
 };
 
 double median(std::vector<double> v) {
@@ -59,21 +66,28 @@ void spread(RunContext& ctx, const std::string& key, const std::vector<double>& 
   ctx.metric(key + ".max", *std::max_element(v.begin(), v.end()));
 }
 
-void recordOpenLoop(RunContext& ctx, Table& table, const std::string& key, const reference::OpenLoopCheck& check) {
+void recordOpenLoop(RunContext& ctx, Table& table, Table& segments, const std::string& key,
+                    const reference::OpenLoopCheck& check) {
   for (const auto& m : check.modes) {
     if (!m.failure.empty()) {
       ctx.fail(key + ".open_loop." + m.mode, "IDA replay: " + m.failure);
       continue;
     }
     for (int k = 0; k < m.deviation.size(); ++k) table.addRow({key, m.mode, k, m.knot_times(k), m.deviation(k)});
+    for (int k = 0; k < m.segment_deviation.size(); ++k)
+      segments.addRow({key, m.mode, k, m.knot_times(k + 1), m.segment_deviation(k)});
     ctx.metric(key + ".open_loop." + m.mode + ".max_knot_deviation", m.max_deviation);
     ctx.metric(key + ".open_loop." + m.mode + ".end_deviation", m.end_deviation);
+    ctx.metric(key + ".open_loop." + m.mode + ".max_segment_deviation", m.max_segment_deviation);
   }
   for (const auto& j : check.jumps) {
     table.addRow({key, "jump:" + check.modes[j.into].mode, -1, check.modes[j.into].knot_times(0), j.deviation});
     ctx.metric(key + ".open_loop.jump" + std::to_string(j.into) + ".deviation", j.deviation);
   }
-  if (check.ok()) ctx.metric(key + ".open_loop.max_deviation", check.max_deviation);
+  if (check.ok()) {
+    ctx.metric(key + ".open_loop.max_deviation", check.max_deviation);
+    ctx.metric(key + ".open_loop.max_segment_deviation", check.max_segment_deviation);
+  }
 }
 
 /// A sub-run that produced no solve (its worker failed, or there was no plan to seed it from).
@@ -88,7 +102,7 @@ SubRunResult unsolved(const SubRunSpec& spec, const std::string& status) {
 /// Tables, metrics, the saved best plan and its open-loop check of one
 /// method's sub-runs (`results` in seed order); returns its best plan, if any.
 std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, RunContext& ctx, Table& table,
-                                                   Table& open_loop, tr::Method method,
+                                                   Table& open_loop, Table& open_loop_segments, tr::Method method,
                                                    const std::vector<SubRunResult>& results) {
   const std::string key = tr::toString(method);
   std::vector<SubRunResult> ok;
@@ -132,7 +146,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   if (p.open_loop) {
     reference::IdaOptions ida = *p.open_loop;
     ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
-    recordOpenLoop(ctx, open_loop, key, reference::checkOpenLoop(p.model, plan, ida));
+    recordOpenLoop(ctx, open_loop, open_loop_segments, key, reference::checkOpenLoop(p.model, plan, ida));
   }
   return plan;
 }
@@ -145,6 +159,7 @@ void run(const Config& cfg, RunContext& ctx) {
             << " worker process(es); sub-run seeds from run seed " << ctx.seed() << "\n";
   Table& table = ctx.table("subruns");
   Table& open_loop = ctx.table("open_loop");
+  Table& open_loop_segments = ctx.table("open_loop_segments");
   // Phase 0: the methods seeded at random (§V); phase 1: those seeded from
   // another method's best plan of this run (initial_guess.from_method).
   std::map<tr::Method, trajectory::Trajectory> best_plans;
@@ -190,7 +205,7 @@ void run(const Config& cfg, RunContext& ctx) {
         results.push_back(outcomes[i].ok ? subRunFromJson(nlohmann::json::parse(outcomes[i].output))
                                          : unsolved(specs[i], "worker failed: " + outcomes[i].error));
       }
-      if (auto plan = recordMethod(p, ctx, table, open_loop, method, results)) best_plans.emplace(method, std::move(*plan));
+      if (auto plan = recordMethod(p, ctx, table, open_loop, open_loop_segments, method, results)) best_plans.emplace(method, std::move(*plan));
     }
   }
 }
