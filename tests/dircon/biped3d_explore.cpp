@@ -61,21 +61,8 @@ int main(int argc, char** argv) {
   std::cout << "variables " << tr.problem().numVariables() << ", constraints " << tr.problem().numConstraints()
             << "\n";
   IpoptOptions ip;
-  ip.hessian_approximation = a["hess"];
-  ip.max_iter = std::stoi(a["iter"]);
-  ip.max_cpu_time = std::stod(a["cpu"]);
-  ip.print_level = std::stoi(a["print"]);
-  ip.limited_memory_max_history = std::stoi(a["mem"]);
-  ip.tol = std::stod(a["tol"]);
   ip.bound_relax_factor = std::stod(a["relax"]);
-  if (std::stod(a["fscale"]) != 1.0 || std::stod(a["uscale"]) != 1.0)
-    ip.variable_scaling = tr.variableScaling(std::stod(a["fscale"]), std::stod(a["uscale"]));
-  ManifoldCheck check;
-  const SolveResult r = solveAndCheck(tr, ip, {}, &check);
-  std::cout << "status " << toString(r.status) << " iterations " << r.iterations << " cpu " << r.cpu_total
-            << " s (callbacks " << r.cpu_callbacks << ") violation " << r.max_violation << " at "
-            << r.worst_constraint << " cost " << r.cost << "\n"
-            << "check: " << check.summary() << "\n";
+  const SolveResult r = dircon::testing::exploreSolve(tr, a, ip);
   // Speed, duration, COT = (1/Mgd) ∫ Σ|u_i v_i| dt (Simpson over knots and collocation points).
   for (int i = 0; i < tr.problem().numVariables(); ++i) {
     const double lo = tr.problem().variableLower()(i), hi = tr.problem().variableUpper()(i);

@@ -65,21 +65,8 @@ int main(int argc, char** argv) {
             << "\n";
   IpoptOptions ip;
   ip.bound_relax_factor = 0.0;
-  ip.hessian_approximation = a["hess"];
-  ip.max_iter = std::stoi(a["iter"]);
-  ip.max_cpu_time = std::stod(a["cpu"]);
-  ip.print_level = std::stoi(a["print"]);
   ip.output_file = a["out"];
-  ip.limited_memory_max_history = std::stoi(a["mem"]);
-  ip.tol = std::stod(a["tol"]);
-  if (std::stod(a["fscale"]) != 1.0 || std::stod(a["uscale"]) != 1.0)  // forces ×fscale, torques ×uscale
-    ip.variable_scaling = tr->variableScaling(std::stod(a["fscale"]), std::stod(a["uscale"]));
-  ManifoldCheck check;
-  const SolveResult r = solveAndCheck(*tr, ip, {}, &check);
-  std::cout << "status " << toString(r.status) << " iterations " << r.iterations << " cpu " << r.cpu_total
-            << " s (callbacks " << r.cpu_callbacks << ") violation " << r.max_violation << " at "
-            << r.worst_constraint << " cost " << r.cost << "\n"
-            << "check: " << check.summary() << "\n";
+  const SolveResult r = dircon::testing::exploreSolve(*tr, a, ip);
   double T = 0.0;
   for (int j = 0; j < tr->numModes(); ++j) {
     const ModeTrajectory m = tr->extract(j, r.z);
