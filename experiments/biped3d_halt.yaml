@@ -48,5 +48,9 @@ params:
            bound_relax_factor: 0.0, variable_scaling: {forces: 1.0e-3, inputs: 1.0e-2}}
   open_loop: {rtol: 1.0e-8}
 tiers:
-  quick: {seeds: 2}
+  # Quick tier (CI): seeds 0 and 1 of the full tier with at most 1000
+  # iterations: seed 0 solves in 510, seed 1 stops at the limit (in the full
+  # tier it runs to 3000 and is a recorded failure), so the tier checks both
+  # a solved halt and a recorded failure in ~35 s CPU.
+  quick: {seeds: 2, solver: {max_iter: 1000}}
   full: {}
