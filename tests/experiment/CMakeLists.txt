@@ -43,6 +43,14 @@ if(TARGET dircon)
                    ${CMAKE_BINARY_DIR}/results-planar-climb-quick planar_climb quick planar_climb.quick.json
                    "dircon.success_rate>=1" "dircon.best.max_violation<1e-6" "dircon.best.duration<=3")
   set_tests_properties(planar_climb_quick_tier PROPERTIES TIMEOUT 600)
+  # The halt from the stored walk's mid-swing (paper Fig. 7), quick tier: seed 0
+  # ends at rest, seed 1 is a recorded max_iterations failure at 1000
+  # iterations (experiments/biped3d_halt.yaml).
+  add_test(NAME biped3d_halt_quick_tier
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/results-biped3d-halt-quick biped3d_halt quick biped3d_halt.quick.json
+                   "dircon.successes>=1" "dircon.best.max_violation<1e-6" "dircon.best.duration<=0.476000001")
+  set_tests_properties(biped3d_halt_quick_tier PROPERTIES TIMEOUT 600)
 endif()
 
 # The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
