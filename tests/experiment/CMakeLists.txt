@@ -11,46 +11,52 @@ add_test(NAME python_plot_convergence
 if(TARGET dircon_experiment_trajectory)
   dircon_add_test(test_trajectory_experiment test_trajectory_experiment.cpp LIBS dircon_experiment_trajectory)
 endif()
-# The quick tier of experiments/box_drop.yaml against its baseline, with
-# the known answers: every DIRCON seed solves, its plan replays open loop
-# to 1e-6, backward Euler's deviates 1000x more.
-if(TARGET dircon)
-  add_test(NAME box_drop_quick_tier
+# dircon_quick_tier_test(<example> <timeout s> [claims...]): the quick tier of
+# experiments/<example>.yaml run into build/results-<example>-quick (dashes
+# for underscores) and checked against results/baselines/<example>.quick.json
+# plus the claims (check_experiment_tier.sh).
+function(dircon_quick_tier_test example timeout)
+  string(REPLACE "_" "-" scratch "${example}")
+  add_test(NAME ${example}_quick_tier
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/results-box-drop-quick box_drop quick box_drop.quick.json
-                   "dircon.success_rate>=1" "dircon.open_loop.max_deviation<1e-6"
-                   "backward_euler.open_loop.max_deviation>1000*dircon.open_loop.max_deviation")
-  set_tests_properties(box_drop_quick_tier PROPERTIES TIMEOUT 300)
+                   ${CMAKE_BINARY_DIR}/results-${scratch}-quick ${example} quick ${example}.quick.json ${ARGN})
+  set_tests_properties(${example}_quick_tier PROPERTIES TIMEOUT ${timeout})
+endfunction()
+
+if(TARGET dircon)
+  # The quick tier of experiments/box_drop.yaml against its baseline, with
+  # the known answers: every DIRCON seed solves, its plan replays open loop
+  # to 1e-6, backward Euler's deviates 1000x more.
+  dircon_quick_tier_test(box_drop 300
+                         "dircon.success_rate>=1"
+                         "dircon.open_loop.max_deviation<1e-6"
+                         "backward_euler.open_loop.max_deviation>1000*dircon.open_loop.max_deviation")
   # The paper's planar walking step (§IV-A), quick tier (2 seeds per method):
   # the best DIRCON plan meets the violation and speed bounds; the success
   # counts are held to the baseline exactly (README, "Planar walking").
-  add_test(NAME planar_biped_walk_quick_tier
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/results-planar-biped-walk-quick planar_biped_walk quick planar_biped_walk.quick.json
-                   "dircon.successes>=1" "dircon.best.max_violation<1e-6" "dircon.best.average_speed>=0.2999999")
-  set_tests_properties(planar_biped_walk_quick_tier PROPERTIES TIMEOUT 600)
+  dircon_quick_tier_test(planar_biped_walk 600
+                         "dircon.successes>=1"
+                         "dircon.best.max_violation<1e-6"
+                         "dircon.best.average_speed>=0.2999999")
   # The paper's 3D walking half cycle (§IV-C), quick tier (2 seeds, DIRCON):
   # both solve at the 1 m/s bound (README, "biped3d walking and halting").
-  add_test(NAME biped3d_walk_quick_tier
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/results-biped3d-walk-quick biped3d_walk quick biped3d_walk.quick.json
-                   "dircon.success_rate>=1" "dircon.best.max_violation<1e-6" "dircon.best.average_speed>=0.9999999")
-  set_tests_properties(biped3d_walk_quick_tier PROPERTIES TIMEOUT 900)
-  # The paper's climb (§IV-B, Fig. 6), quick tier (2 seeds, K = 5): both
+  dircon_quick_tier_test(biped3d_walk 900
+                         "dircon.success_rate>=1"
+                         "dircon.best.max_violation<1e-6"
+                         "dircon.best.average_speed>=0.9999999")
+  # The paper's climb (§IV-B, Fig. 6), quick tier (2 seeds, K = 6): both
   # solve, within 3 s, ending statically on the step (README, "The planar climb").
-  add_test(NAME planar_climb_quick_tier
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/results-planar-climb-quick planar_climb quick planar_climb.quick.json
-                   "dircon.success_rate>=1" "dircon.best.max_violation<1e-6" "dircon.best.duration<=3")
-  set_tests_properties(planar_climb_quick_tier PROPERTIES TIMEOUT 600)
+  dircon_quick_tier_test(planar_climb 600
+                         "dircon.success_rate>=1"
+                         "dircon.best.max_violation<1e-6"
+                         "dircon.best.duration<=3")
   # The halt from the stored walk's mid-swing (paper Fig. 7), quick tier: seed 0
   # ends at rest, seed 1 is a recorded max_iterations failure at 1000
   # iterations (experiments/biped3d_halt.yaml).
-  add_test(NAME biped3d_halt_quick_tier
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment_tier.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/results-biped3d-halt-quick biped3d_halt quick biped3d_halt.quick.json
-                   "dircon.successes>=1" "dircon.best.max_violation<1e-6" "dircon.best.duration<=0.476000001")
-  set_tests_properties(biped3d_halt_quick_tier PROPERTIES TIMEOUT 600)
+  dircon_quick_tier_test(biped3d_halt 600
+                         "dircon.successes>=1"
+                         "dircon.best.max_violation<1e-6"
+                         "dircon.best.duration<=0.476000001")
 endif()
 
 # The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
