@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Configures and builds in Release into ./build (or $BUILD_DIR).
+#   bash scripts/build.sh            every target (libraries, CLI, tests, benchmarks, examples)
+#   bash scripts/build.sh dircon     only the named targets and what they need
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
-cmake --build "$BUILD_DIR" -j "$(nproc)"
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
+cmake --build "$BUILD_DIR" -j "$(nproc)" "${targets[@]}"

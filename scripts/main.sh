@@ -8,7 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-bash scripts/build.sh
+# Only the `dircon` CLI and the libraries it links: the tests, benchmarks and
+# examples are built by scripts/test.sh.
+bash scripts/build.sh dircon
 BUILD_DIR=${BUILD_DIR:-build}
 out="$BUILD_DIR/results-quick"
 "$BUILD_DIR/src/experiment/dircon" run experiments/convergence_order.yaml --tier quick --out "$out"
