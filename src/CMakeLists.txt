@@ -20,17 +20,13 @@ target_include_directories(dircon_multibody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} $
 target_link_libraries(dircon_multibody PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE yaml-cpp)
 target_compile_definitions(dircon_multibody PUBLIC DIRCON_ROBOTS_DIR="${DIRCON_ROBOTS_DIR}")
 
+# Every module is required: a missing folder is a configure error, never a
+# silently smaller build.
 foreach(sub trajectory qp reference sim dircon lqr control experiment)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
+  add_subdirectory(${sub})
 endforeach()
 
 # Convenience target for tools, benchmarks and examples.
 add_library(dircon_all INTERFACE)
-target_link_libraries(dircon_all INTERFACE dircon_multibody)
-foreach(lib dircon_trajectory dircon_qp dircon_reference dircon_sim dircon_transcription dircon_lqr dircon_control dircon_experiment)
-  if(TARGET ${lib})
-    target_link_libraries(dircon_all INTERFACE ${lib})
-  endif()
-endforeach()
+target_link_libraries(dircon_all INTERFACE dircon_multibody dircon_trajectory dircon_qp dircon_reference
+  dircon_sim dircon_transcription dircon_lqr dircon_control dircon_experiment)

@@ -38,12 +38,7 @@ target_link_libraries(dircon PRIVATE dircon_experiment)
 # (trajectory_config.h), a library so that the tests can use them.
 add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_subrun.cpp worker_pool.cpp)
 target_link_libraries(dircon_experiment_trajectory PUBLIC dircon_experiment dircon_transcription dircon_reference)
-target_link_libraries(dircon PRIVATE dircon_experiment_trajectory)
-foreach(lib dircon_transcription dircon_reference)
-  if(TARGET ${lib})
-    target_link_libraries(dircon PRIVATE ${lib})
-  endif()
-endforeach()
+target_link_libraries(dircon PRIVATE dircon_experiment_trajectory dircon_transcription dircon_reference)
 
 # The commit the program was built from, compiled in (provenance "build").
 set(DIRCON_BUILD_INFO_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/dircon_build_info.h)
