@@ -3,7 +3,6 @@
 // experiment runner (metrics, baselines, provenance, failures) and the
 // trajectory files (trajectory/trajectory_file.h). Needs nlohmann_json.
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -12,22 +11,15 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "common/text_file.h"
 
 namespace dircon {
-
-/// The whole file; InputError "<path>: cannot open <what>" if unreadable.
-inline std::string readTextFile(const std::filesystem::path& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open " + what);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Parses `text` (the content of file `path`): InputError "<path>: malformed
 /// JSON: ..." on a parse error (a truncated file among them), and "<path>:
 /// <key path>: duplicate key" for an object key given twice (nlohmann would
-/// silently keep the last).
+/// silently keep the last), and "<path>: <key path>: a number out of the
+/// range of a double" for a literal such as 1e999.
 inline nlohmann::json parseJsonStrict(const std::string& text, const std::filesystem::path& path) {
   using nlohmann::json;
   // The keys seen in each open object (innermost last) and the key path.
@@ -56,6 +48,11 @@ inline nlohmann::json parseJsonStrict(const std::string& text, const std::filesy
     return json::parse(text, check);
   } catch (const json::parse_error& e) {
     throw InputError(path.string() + ": malformed JSON: " + e.what());
+  } catch (const json::exception& e) {  // out_of_range.406: a number such as 1e999 beyond a double
+    std::string at;
+    for (const auto& k : keys) at += (at.empty() || k.empty() ? "" : ".") + k;
+    throw InputError(path.string() + ": " + (at.empty() ? std::string("(top level)") : at) +
+                     ": a number out of the range of a double (" + e.what() + ")");
   }
 }
 

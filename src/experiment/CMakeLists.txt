@@ -3,7 +3,7 @@
 
 add_library(dircon_experiment
   config.cpp run_context.cpp registry.cpp files.cpp provenance.cpp runner.cpp baseline.cpp cli.cpp
-  memory_budget.cpp build_info.cpp)
+  memory_budget.cpp build_info.cpp worker_pool.cpp)
 target_include_directories(dircon_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dircon_experiment PUBLIC dircon_multibody dircon_trajectory yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE OpenSSL::Crypto)
@@ -34,9 +34,11 @@ file(GLOB dircon_experiment_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/convergence_*.cpp)
 add_executable(dircon main.cpp ${dircon_experiment_sources})
 target_link_libraries(dircon PRIVATE dircon_experiment)
-# The trajectory-optimisation experiment's config, sub-runs and worker pool
-# (trajectory_config.h), a library so that the tests can use them.
-add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_subrun.cpp worker_pool.cpp)
+# The trajectory-optimisation experiment's config and sub-runs
+# (trajectory_config.h), a library so that the tests can use them. (The
+# worker pool is in dircon_experiment: the staging directories' signal
+# handler kills the workers.)
+add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_size.cpp trajectory_subrun.cpp)
 target_link_libraries(dircon_experiment_trajectory PUBLIC dircon_experiment dircon_transcription dircon_reference)
 target_link_libraries(dircon PRIVATE dircon_experiment_trajectory)
 foreach(lib dircon_transcription dircon_reference)

@@ -65,10 +65,18 @@ std::string num(double x) {
 
 Baseline readBaseline(const fs::path& file) {
   const json j = readJsonFile(file, "the baseline file");
-  checkKeys(j, {"experiment", "tier", "metrics"}, file, "");
+  checkKeys(j, {"experiment", "tier", "config", "metrics"}, file, "");
   Baseline b;
   b.experiment = stringAt(j, "experiment", file);
   b.tier = stringAt(j, "tier", file);
+  if (j.contains("config")) {
+    const json& c = j.at("config");
+    checkKeys(c, {"name", "sha256"}, file, "config");
+    for (const char* key : {"name", "sha256"})
+      if (!c.contains(key) || !c.at(key).is_string() || c.at(key).get<std::string>().empty())
+        fail(file, std::string("config.") + key, "expected a non-empty string");
+    b.config = ConfigIdentity{c.at("name").get<std::string>(), c.at("sha256").get<std::string>()};
+  }
   const json& metrics = member(j, "metrics", file, "");
   if (!metrics.is_object()) fail(file, "metrics", "expected an object of name -> {value, abs_tol, rel_tol}");
   if (metrics.empty())
@@ -102,6 +110,8 @@ RunResults readResults(const fs::path& dir) {
   const json p = readJsonFile(pfile, "the provenance of a results directory");
   r.experiment = stringAt(p, "experiment", pfile);
   r.tier = stringAt(p, "tier", pfile);
+  if (p.contains("name") && p.contains("config_sha256"))  // else unknown (older results)
+    r.config = ConfigIdentity{stringAt(p, "name", pfile), stringAt(p, "config_sha256", pfile)};
   const fs::path ffile = dir / "failures.json";
   if (fs::exists(ffile)) {
     const json f = readJsonFile(ffile, "the failures of a results directory");
@@ -123,17 +133,43 @@ void writeBaseline(const Baseline& b, const fs::path& file) {
     metrics[name] = {{"value", m.value}, {"abs_tol", m.abs_tol}, {"rel_tol", m.rel_tol}};
     if (m.direction != Direction::kTwoSided) metrics[name]["direction"] = toString(m.direction);
   }
-  const json j = {{"experiment", b.experiment}, {"tier", b.tier}, {"metrics", metrics}};
+  json j = {{"experiment", b.experiment}, {"tier", b.tier}, {"metrics", metrics}};
+  if (b.config) j["config"] = {{"name", b.config->name}, {"sha256", b.config->sha256}};
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
-  writeTextFileAtomic(file, j.dump(2) + "\n");
+  writeTextFileAtomic(file, j.dump(2) + "\n", "the baseline file");
 }
 
-CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& b) {
+namespace {
+/// Errors (or, allowed, warnings) for a run of another config than the baseline's.
+void checkConfigIdentity(const RunResults& run, const Baseline& b, bool allow, CheckReport& rep) {
+  if (!b.config) {
+    rep.warnings.push_back("the baseline records no config identity (unknown: written before baselines had one); "
+                           "re-create it with `dircon baseline` to check that the run is of the same config");
+    return;
+  }
+  if (!run.config) {
+    rep.warnings.push_back("the run's provenance records no config identity (unknown); the baseline is for config '" +
+                           b.config->name + "'");
+    return;
+  }
+  std::vector<std::string>& out = allow ? rep.warnings : rep.errors;
+  const std::string hint = allow ? " (allowed by --allow-config-mismatch)" : " (pass --allow-config-mismatch to compare anyway)";
+  if (run.config->name != b.config->name)
+    out.push_back("baseline is for config '" + b.config->name + "', the run is of config '" + run.config->name + "'" + hint);
+  else if (run.config->sha256 != b.config->sha256)
+    out.push_back("baseline is for config '" + b.config->name + "' with sha256 " + b.config->sha256.substr(0, 12) +
+                  ", the run's config has sha256 " + run.config->sha256.substr(0, 12) +
+                  ": the config changed since the baseline; re-create it with `dircon baseline`" + hint);
+}
+}  // namespace
+
+CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& b, bool allow_config_mismatch) {
   CheckReport rep;
   if (run.experiment != b.experiment)
     rep.errors.push_back("baseline is for experiment '" + b.experiment + "', the run is '" + run.experiment + "'");
   if (run.tier != b.tier)
     rep.errors.push_back("baseline is for tier '" + b.tier + "', the run is tier '" + run.tier + "'");
+  checkConfigIdentity(run, b, allow_config_mismatch, rep);
   if (b.metrics.empty()) rep.errors.push_back("the baseline has no metrics, so it checks nothing");
   for (const auto& [name, m] : b.metrics) {
     CheckRow row;
@@ -210,6 +246,7 @@ Baseline makeBaseline(const RunResults& run, const std::optional<Baseline>& exis
   Baseline b;
   b.experiment = run.experiment;
   b.tier = run.tier;
+  b.config = run.config;
   for (const auto& [name, v] : run.metrics) {
     BaselineMetric m{v, abs_tol, rel_tol};
     if (existing) {

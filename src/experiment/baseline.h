@@ -2,7 +2,13 @@
 // Regression baselines: a results directory's metrics.json compared, metric
 // by metric, with results/baselines/<name>.json:
 //   {"experiment": <kind>, "tier": <tier>,
+//    "config": {"name": <config name>, "sha256": <hash of the config file>},
 //    "metrics": {"<name>": {"value": v, "abs_tol": a, "rel_tol": r}, ...}}
+// The config identity (README "Baselines") makes a check against another
+// config's baseline, or against a baseline of an edited config, fail by
+// name instead of on values; allow_config_mismatch turns that into a
+// warning. A baseline without "config" (written before it existed) has an
+// unknown identity: it is checked with a warning.
 // A metric passes if |x - v| <= abs_tol + rel_tol * |v|. A metric may also
 // say which way is better ("direction": "lower_is_better" or
 // "higher_is_better"; the default, "two_sided", omitted in the file): a
@@ -33,10 +39,18 @@ struct BaselineMetric {
   double tolerance() const;  ///< abs_tol + rel_tol * |value|
 };
 
+/// Which config a baseline or a run comes from: its name (the results
+/// directory's, the config file's stem) and the SHA-256 of its text.
+struct ConfigIdentity {
+  std::string name;
+  std::string sha256;
+};
+
 struct Baseline {
   std::string experiment;
   std::string tier;
   std::map<std::string, BaselineMetric> metrics;
+  std::optional<ConfigIdentity> config;  ///< absent: unknown (an older baseline)
 };
 
 /// What `dircon check` needs from a results directory.
@@ -44,6 +58,7 @@ struct RunResults {
   std::string experiment, tier;
   std::map<std::string, double> metrics;
   std::map<std::string, std::string> failures;  ///< sub-run name -> reason
+  std::optional<ConfigIdentity> config;  ///< from provenance.json (name, config_sha256)
 };
 
 /// Strict readers: InputError naming the file and key path.
@@ -63,7 +78,7 @@ struct CheckRow {
 
 struct CheckReport {
   std::vector<CheckRow> rows;         ///< one per baseline metric, sorted by name
-  std::vector<std::string> errors;    ///< experiment/tier mismatches (failures)
+  std::vector<std::string> errors;    ///< experiment/tier/config mismatches (failures)
   std::vector<std::string> warnings;  ///< extra metrics, failed sub-runs without baseline
   bool passed() const;
   size_t improvedCount() const;
@@ -72,7 +87,9 @@ struct CheckReport {
   std::string text() const;
 };
 
-CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& baseline);
+/// allow_config_mismatch: a different config name or hash is a warning,
+/// not an error (comparing across configs on purpose).
+CheckReport checkAgainstBaseline(const RunResults& run, const Baseline& baseline, bool allow_config_mismatch = false);
 
 /// A baseline from a run: value = the run's metric; tolerances and direction
 /// from `existing` for metrics it has, else (abs_tol, rel_tol, two-sided).

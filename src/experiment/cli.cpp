@@ -43,7 +43,8 @@ const std::vector<Command>& commands() {
                               defaultRobotsDir() + ")",
          true}}},
       {"check", "<results-dir>", "compare a run's metrics.json with a baseline; exit 1 on any failure", true,
-       {{"baseline", "FILE", "the baseline JSON (required)"}}},
+       {{"baseline", "FILE", "the baseline JSON (required)"},
+        {"allow-config-mismatch", "", "a baseline of another config (name or hash) is a warning, not a failure"}}},
       {"baseline", "<results-dir>", "(re)create a baseline from a run, keeping existing per-metric tolerances", true,
        {{"out", "FILE", "the baseline JSON to write (required)"},
         {"abs-tol", "A", "absolute tolerance of new metrics (default 1e-12)"},
@@ -66,10 +67,11 @@ const Command* findCommand(const std::string& name) {
 
 std::string commandHelp(const Command& c) {
   std::string s = "usage: dircon " + c.name + " " + c.positional;
-  for (const auto& o : c.options) s += " [--" + o.name + " " + o.arg + "]" + (o.repeatable ? "..." : "");
+  for (const auto& o : c.options)
+    s += " [--" + o.name + (o.arg.empty() ? "" : " " + o.arg) + "]" + (o.repeatable ? "..." : "");
   s += "\n  " + c.summary + "\n";
   if (!c.options.empty()) s += "options:\n";
-  for (const auto& o : c.options) s += "  --" + o.name + " " + o.arg + "\n      " + o.doc + "\n";
+  for (const auto& o : c.options) s += "  --" + o.name + (o.arg.empty() ? "" : " " + o.arg) + "\n      " + o.doc + "\n";
   s += "  -h, --help\n      show this help\n";
   return s;
 }
@@ -120,7 +122,10 @@ Parsed parse(const Command& c, const std::vector<std::string>& args) {
       }
       const Option* o = option(key);
       if (!o) throw UsageError("dircon " + c.name + ": unknown option '" + a + "'");
-      if (eq == std::string::npos) {
+      if (o->arg.empty()) {  // a flag
+        if (eq != std::string::npos) throw UsageError("dircon " + c.name + ": option --" + key + " takes no value");
+        value = "1";
+      } else if (eq == std::string::npos) {
         if (i + 1 >= args.size()) throw UsageError("dircon " + c.name + ": option --" + key + " needs a value");
         value = args[++i];
       }
@@ -184,7 +189,7 @@ int cmdRun(const Parsed& p, const Registry& registry, const std::vector<std::str
 
 int cmdCheck(const Parsed& p, std::ostream& out) {
   const Baseline baseline = readBaseline(required(p, "check", "baseline"));
-  const CheckReport report = checkAgainstBaseline(readResults(*p.positional), baseline);
+  const CheckReport report = checkAgainstBaseline(readResults(*p.positional), baseline, p.has("allow-config-mismatch"));
   out << "dircon check " << *p.positional << " against " << p.at("baseline") << "\n" << report.text();
   reportModifiedTree(*p.positional, out);
   return report.passed() ? 0 : 1;
@@ -192,6 +197,9 @@ int cmdCheck(const Parsed& p, std::ostream& out) {
 
 int cmdBaseline(const Parsed& p, std::ostream& out) {
   const fs::path file = required(p, "baseline", "out");
+  std::error_code ec;
+  if (fs::exists(file, ec) && !fs::is_regular_file(file, ec))  // e.g. /dev/full: neither read nor written
+    throw InputError(file.string() + ": --out: not a regular file (a device or a directory); give the path of a baseline file");
   const double abs_tol = p.has("abs-tol") ? parseTolerance("abs-tol", p.at("abs-tol")) : 1e-12;
   const double rel_tol = p.has("rel-tol") ? parseTolerance("rel-tol", p.at("rel-tol")) : 1e-6;
   const RunResults run = readResults(*p.positional);
@@ -202,6 +210,9 @@ int cmdBaseline(const Parsed& p, std::ostream& out) {
     if (existing->tier != b.tier || existing->experiment != b.experiment)
       out << "warning: " << file.string() << " was for experiment '" << existing->experiment << "', tier '"
           << existing->tier << "'; now '" << b.experiment << "', tier '" << b.tier << "'\n";
+    if (existing->config && b.config && existing->config->name != b.config->name)
+      out << "warning: " << file.string() << " was for config '" << existing->config->name << "'; now '"
+          << b.config->name << "'\n";
     for (const auto& [name, m] : existing->metrics)
       if (!b.metrics.count(name)) out << "note: metric '" << name << "' is not in the run; dropped\n";
   }

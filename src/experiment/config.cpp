@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
 #include "common/error.h"
+#include "common/text_file.h"
+#include "common/yaml_budget.h"
 #include "experiment/run_context.h"  // isValidMetricName
 
 namespace dircon::experiment {
@@ -417,11 +418,7 @@ void Config::checkAllUsed() const {
 // ----------------------------------------------------- ExperimentFile ----
 
 ExperimentFile ExperimentFile::load(const std::string& path, const RobotSearchPath& robots) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the experiment file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path, robots);
+  return parse(readTextFile(path, "the experiment file"), path, robots);
 }
 
 ExperimentFile ExperimentFile::parse(const std::string& text, const std::string& path, const RobotSearchPath& robots) {
@@ -436,6 +433,7 @@ ExperimentFile ExperimentFile::parse(const std::string& text, const std::string&
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": malformed YAML: " + e.what());
   }
+  checkYamlBudget(root, path);  // before any walk over it (an alias bomb)
   if (!root.IsMap()) throw InputError(path + ": expected a mapping with keys experiment, params, tiers");
   checkMapping(root, path, "(top level)");
   const std::vector<std::string> top = {"experiment", "description", "seed", "params", "tiers"};

@@ -18,16 +18,12 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "experiment/worker_pool.h"
 
 namespace dircon::experiment {
 namespace fs = std::filesystem;
 
 namespace {
-std::string uniqueSuffix() {
-  static std::atomic<unsigned> counter{0};
-  return std::to_string(::getpid()) + "-" + std::to_string(counter++);
-}
-
 // ---- Deleting live staging directories on SIGINT / SIGTERM / SIGHUP ----
 // The handler may only make async-signal-safe calls: the paths live in fixed
 // buffers, and the directory is emptied with open/getdents64/unlinkat (a
@@ -39,6 +35,7 @@ volatile sig_atomic_t g_used[kSlots];
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 struct sigaction g_previous[3];
 int g_live = 0;  // slots in use; guarded by g_mutex
+volatile pid_t g_owner = 0;  // the process that installed the handler
 std::mutex g_mutex;
 
 void removeFlatDirectory(const char* path) {
@@ -72,8 +69,14 @@ void removeFlatDirectory(const char* path) {
 }
 
 void onTerminationSignal(int sig) {
-  for (int i = 0; i < kSlots; ++i)
-    if (g_used[i]) removeFlatDirectory(g_paths[i]);
+  // Only the process that made the staging directories deletes them: a
+  // forked child (a worker, worker_pool.h) that still runs this handler
+  // just dies. The owner first kills its workers, which die with it anyway.
+  if (::getpid() == g_owner) {
+    killWorkers();
+    for (int i = 0; i < kSlots; ++i)
+      if (g_used[i]) removeFlatDirectory(g_paths[i]);
+  }
   ::signal(sig, SIG_DFL);  // then die of the same signal (exit status 128 + sig)
   ::raise(sig);
 }
@@ -89,6 +92,7 @@ int registerForSignals(const fs::path& dir) {
     if (g_live++ == 0) {
       struct sigaction sa {};
       sa.sa_handler = onTerminationSignal;
+      g_owner = ::getpid();
       sigemptyset(&sa.sa_mask);
       for (int k = 0; k < 3; ++k) ::sigaction(kSignals[k], &sa, &g_previous[k]);
     }
@@ -128,7 +132,7 @@ std::vector<fs::path> sweepStaleStagingDirs(const fs::path& parent) {
 StagingDir::StagingDir(const fs::path& parent, const std::string& name) : destination_(parent / name) {
   fs::create_directories(parent);
   swept_ = sweepStaleStagingDirs(parent);
-  staging_ = parent / ("." + name + ".tmp-" + uniqueSuffix());
+  staging_ = parent / ("." + name + ".tmp-" + uniqueFileSuffix());
   if (!fs::create_directory(staging_))
     throw std::runtime_error(staging_.string() + ": staging directory already exists");
   signal_slot_ = registerForSignals(fs::absolute(staging_));
@@ -162,25 +166,6 @@ void StagingDir::commit() {
     }
   }
   committed_ = true;
-}
-
-void writeTextFile(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
-}
-
-void writeTextFileAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp-" + uniqueSuffix());
-  try {
-    writeTextFile(tmp, text);
-    fs::rename(tmp, path);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
 }
 
 }  // namespace dircon::experiment

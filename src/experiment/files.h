@@ -21,6 +21,8 @@ namespace dircon::experiment {
 /// Signals: while a StagingDir exists, SIGINT, SIGTERM and SIGHUP delete it
 /// (its files and then the directory, with async-signal-safe calls only)
 /// and then terminate the process with the same signal (default action).
+/// The handler first kills the process's workers (worker_pool.h); in a
+/// forked child it deletes nothing (the parent owns its staging directories).
 /// Only SIGKILL, a crash or a power cut can leave one behind, and those are
 /// swept at the next start: the constructor deletes every
 /// <parent>/.<any>.tmp-<pid>-<n> directory whose process <pid> no longer
@@ -49,10 +51,12 @@ class StagingDir {
 /// is gone; returns them.
 std::vector<std::filesystem::path> sweepStaleStagingDirs(const std::filesystem::path& parent);
 
-/// Writes `text` to `path`; std::runtime_error naming the file on failure.
-void writeTextFile(const std::filesystem::path& path, const std::string& text);
-/// Writes to a temporary file next to `path`, then renames over it.
-void writeTextFileAtomic(const std::filesystem::path& path, const std::string& text);
+/// writeTextFile, writeTextFileAtomic (temp file + rename; refuses a
+/// destination that is not a regular file) and uniqueFileSuffix, shared with
+/// the trajectory files: common/text_file.h.
+using dircon::uniqueFileSuffix;
+using dircon::writeTextFile;
+using dircon::writeTextFileAtomic;
 /// readTextFile (InputError "<path>: cannot open <what>") and readJsonFile
 /// (also "<path>: malformed JSON: ..." and "<path>: <key path>: duplicate
 /// key"), shared with the trajectory files: common/json_file.h.

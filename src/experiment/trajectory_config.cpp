@@ -1,6 +1,7 @@
 // Schema and parser of the trajectory-optimisation experiment (see
 // trajectory_config.h and experiments/README.md, "trajectory_optimization").
 #include "experiment/trajectory_config.h"
+#include "experiment/trajectory_size.h"
 
 #include <algorithm>
 #include <cmath>
@@ -294,6 +295,8 @@ tr::ModeSpec parseMode(const mb::Model& model, const ModeView& v, const mb::Terr
     cf.mu = f.getDouble("mu", Sign::kPositive);
     cf.model = f.getString("model") == "cone" ? tr::FrictionModel::kCone : tr::FrictionModel::kPolyhedral;
     if (f.has("facets")) cf.facets = f.getInt("facets", Sign::kPositive);
+    if (cf.facets > kMaxFacets)
+      f.invalid("facets", "", "at most " + std::to_string(kMaxFacets) + " (kMaxFacets); use model: cone for the exact cone");
     if (cf.model == tr::FrictionModel::kPolyhedral && model.pointDim() == 3 && cf.facets < 3)
       f.invalid("facets", "", "a polyhedron in 3D needs at least 3 facets");
     if (k == "all") {
@@ -558,11 +561,13 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
       overrides.emplace(name, o.child(name));
     }
   }
+  std::vector<ModeView> views;
   for (const Config& e : entries) {
     ModeView v{e, std::nullopt};
     const auto it = overrides.find(e.getString("name"));
     if (it != overrides.end()) v.over = it->second;
     p.modes.push_back(parseMode(p.model, v, p.options.terrain));
+    views.push_back(v);
   }
   parseCosts(cfg, p);
   if (cfg.has("forward_coordinate")) {
@@ -605,6 +610,7 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
   p.input_amplitude = cfg.child("initial_guess").getDouble("input_amplitude", Sign::kNonNegative);
   parseSeedFromMethod(cfg.child("initial_guess"), p);
   p.seeds = cfg.getInt("seeds", Sign::kPositive);
+  if (p.seeds > kMaxSeeds) cfg.invalid("seeds", "", "at most " + std::to_string(kMaxSeeds) + " per method (kMaxSeeds)");
   p.workers = cfg.has("workers") ? cfg.getInt("workers", Sign::kNonNegative) : 0;
   parseSolver(cfg, p);
   if (cfg.has("success_violation")) p.success_violation = cfg.getDouble("success_violation", Sign::kPositive);
@@ -615,6 +621,7 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
     ida.atol = o.has("atol") ? o.getDouble("atol", Sign::kPositive) : ida.rtol;
     p.open_loop = ida;
   }
+  if (const auto big = nlpSizeExcess(p)) views[big->mode].pick("knots").invalid("knots", "", big->what);
   // Everything the Transcription checks (touchdowns at the nominal pose,
   // ranks, friction, guards), per method, before any solve.
   for (tr::Method method : p.methods) {

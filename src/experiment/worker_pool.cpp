@@ -1,9 +1,12 @@
 #include "experiment/worker_pool.h"
 
 #include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -46,6 +49,39 @@ struct Child {
   std::string data;
 };
 
+// ---- The live workers, for killWorkers() in a signal handler ----
+// Fixed slots of atomic pids (lock-free, so async-signal-safe to read).
+// Workers beyond kWorkerSlots are not listed; they still die with the
+// parent by PR_SET_PDEATHSIG.
+constexpr int kWorkerSlots = 256;
+std::atomic<pid_t> g_workers[kWorkerSlots];
+
+void listWorker(pid_t pid) {
+  for (auto& slot : g_workers) {
+    pid_t empty = 0;
+    if (slot.compare_exchange_strong(empty, pid)) return;
+  }
+}
+
+void unlistWorker(pid_t pid) {
+  for (auto& slot : g_workers) {
+    pid_t mine = pid;
+    if (slot.compare_exchange_strong(mine, 0)) return;
+  }
+}
+
+/// In the child, first thing after fork(): the parent's termination handlers
+/// (the staging directories' cleanup, files.h) are not the worker's, so
+/// SIGINT, SIGTERM and SIGHUP get their default action again; and the
+/// worker dies (SIGKILL) when the parent does, even if the parent is
+/// SIGKILLed. getppid() after prctl() catches a parent that died in between.
+void detachFromParentHandlers(pid_t parent) {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::signal(sig, SIG_DFL);
+  for (auto& slot : g_workers) slot.store(0);  // the parent's list, not ours
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(4);
+}
+
 /// The child: run the task, send "1" + output or "0" + error, exit without
 /// running the parent's atexit handlers or flushing its stdio buffers.
 [[noreturn]] void childMain(const std::function<std::string(int)>& task, int i, int fd) {
@@ -61,9 +97,11 @@ TaskOutcome reap(Child& c) {
   while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
   }
   ::close(c.fd);
+  unlistWorker(c.pid);
   TaskOutcome o;
   if (WIFSIGNALED(status)) {
-    o.error = "worker process killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+    o.error = "worker process " + std::to_string(c.pid) + " killed by signal " + std::to_string(WTERMSIG(status)) +
+              " (" + strsignal(WTERMSIG(status)) + ") before its sub-run finished";
   } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || c.data.empty()) {
     o.error = "worker process exited with status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
               " without a result";
@@ -74,7 +112,25 @@ TaskOutcome reap(Child& c) {
   return o;
 }
 
+/// Kills and reaps the children still running (runTasks left by an exception).
+struct KillOnUnwind {
+  std::vector<Child>& running;
+  ~KillOnUnwind() {
+    for (Child& c : running) {
+      ::kill(c.pid, SIGKILL);
+      reap(c);
+    }
+  }
+};
+
 }  // namespace
+
+void killWorkers() {
+  for (auto& slot : g_workers) {
+    const pid_t pid = slot.load();
+    if (pid > 0) ::kill(pid, SIGKILL);
+  }
+}
 
 int resolveWorkers(int workers) {
   if (workers > 0) return workers;
@@ -97,6 +153,8 @@ std::vector<TaskOutcome> runTasks(int n, int workers, const std::function<std::s
   std::fflush(stdout);  // no buffered output duplicated into the children
   std::fflush(stderr);
   std::vector<Child> running;
+  const KillOnUnwind kill_on_unwind{running};
+  const pid_t parent = ::getpid();
   int next = 0;
   while (done < n) {
     while (next < n && static_cast<int>(running.size()) < workers) {
@@ -105,11 +163,13 @@ std::vector<TaskOutcome> runTasks(int n, int workers, const std::function<std::s
       const pid_t pid = ::fork();
       if (pid < 0) throw std::runtime_error(std::string("runTasks: fork: ") + std::strerror(errno));
       if (pid == 0) {
+        detachFromParentHandlers(parent);
         ::close(fds[0]);
         for (const Child& c : running) ::close(c.fd);
         childMain(task, next, fds[1]);
       }
       ::close(fds[1]);
+      listWorker(pid);
       running.push_back({next++, pid, fds[0], {}});
     }
     std::vector<pollfd> polls;

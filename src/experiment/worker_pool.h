@@ -10,6 +10,13 @@
 // workers <= 1 runs every task in this process, in order (no fork).
 // A task that throws, or a child that dies (signal, nonzero exit), gives an
 // outcome with ok = false and the reason; the other tasks still run.
+//
+// Signals: a worker does not inherit the parent's termination handlers (a
+// worker's SIGTERM must not delete the parent's staging directory,
+// files.h): it restores the default action of SIGINT, SIGTERM and SIGHUP.
+// A worker dies with its parent: PR_SET_PDEATHSIG (SIGKILL) covers every
+// death of the parent, SIGKILL included, and the parent's own termination
+// handler calls killWorkers().
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,6 +32,10 @@ struct TaskOutcome {
 /// Called in the parent after each finished task: (index, its outcome,
 /// tasks done so far).
 using TaskProgress = std::function<void(int index, const TaskOutcome& outcome, int done)>;
+
+/// SIGKILL to every live worker of this process (async-signal-safe: for a
+/// signal handler).
+void killWorkers();
 
 /// One per online core (at least 1) for workers == 0, else workers.
 int resolveWorkers(int workers);

@@ -3,13 +3,13 @@
 // the key path; no yaml-cpp exception escapes unwrapped.
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include "common/error.h"
+#include "common/text_file.h"
+#include "common/yaml_budget.h"
 #include "multibody/model.h"
 
 namespace dircon::multibody {
@@ -236,17 +236,17 @@ ModelOptions readOptions(const YAML::Node& root, const std::string& file) {
 
 Model loadModel(const std::string& model_file) {
   namespace fs = std::filesystem;
+  const std::string text = readTextFile(model_file, "the model file");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(model_file);
-  } catch (const YAML::BadFile&) {
-    fail(model_file, "cannot open the model file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     fail(model_file, std::string("malformed YAML: ") + e.what());
   }
   ModelOptions opt;
   std::string urdf_name;
   try {
+    checkYamlBudget(root, model_file);  // before any walk over it (an alias bomb)
     checkTree(root, model_file, "");
     checkKeys(root,
               {"name", "urdf", "floating_base", "planar", "gravity", "actuated", "torque_limits", "springs",
@@ -261,13 +261,15 @@ Model loadModel(const std::string& model_file) {
     fail(model_file, std::string("unexpected YAML structure: ") + e.what());
   }
   const fs::path urdf_path = fs::path(model_file).parent_path() / urdf_name;
-  std::ifstream in(urdf_path);
-  if (!in) fail(model_file, "urdf: cannot open '" + urdf_path.string() + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string urdf_text;
+  try {
+    urdf_text = readTextFile(urdf_path, "the URDF");
+  } catch (const InputError& e) {
+    fail(model_file, std::string("urdf: ") + e.what());
+  }
   Model m;
   try {
-    m = buildModel(ss.str(), opt, urdf_path.string());
+    m = buildModel(urdf_text, opt, urdf_path.string());
   } catch (const InputError& e) {  // keys such as home/springs come from the model file: name it too
     fail(model_file, e.what());
   }

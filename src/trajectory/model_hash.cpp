@@ -14,13 +14,13 @@ ModelFileHash hashModelFiles(const std::string& model_file) {
   const fs::path model_path(model_file);
   std::vector<std::pair<std::string, fs::path>> files = {{model_path.filename().string(), model_path}};
   try {
-    const YAML::Node model = YAML::LoadFile(model_file);
+    const YAML::Node model = YAML::Load(readTextFile(model_path, "the model file"));
     if (model.IsMap() && model["urdf"] && model["urdf"].IsScalar()) {
       const std::string urdf = model["urdf"].Scalar();
       files.emplace_back(urdf, fs::path(urdf).is_absolute() ? fs::path(urdf) : model_path.parent_path() / urdf);
     }
-  } catch (const YAML::Exception&) {
-    // The loader reports a malformed model file; hash what there is.
+  } catch (const std::exception&) {
+    // The loader reports a malformed or oversized model file; hash what there is.
   }
   ModelFileHash out;
   std::string all;

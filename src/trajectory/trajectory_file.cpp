@@ -132,8 +132,7 @@ void saveTrajectory(const std::filesystem::path& file, const Trajectory& plan, c
   plan.checkModel("saveTrajectory", multibody::loadModel(model_file));
   // Compact (one line): a plan holds thousands of numbers.
   const std::string text = trajectoryToJson(plan, hashModelFiles(model_file).sha256).dump() + "\n";
-  std::ofstream out(file, std::ios::binary);
-  if (!(out << text) || !(out.flush())) throw std::runtime_error(file.string() + ": cannot write the trajectory file");
+  writeTextFileAtomic(file, text, "the trajectory file");  // nothing half-written on a full disk
 }
 
 Trajectory loadTrajectory(const std::filesystem::path& file, const std::string& model_file) {

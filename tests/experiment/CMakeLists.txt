@@ -1,5 +1,5 @@
 dircon_add_test(test_experiment_framework test_config.cpp test_runner.cpp test_baseline.cpp test_workflow.cpp
-                test_staging.cpp LIBS dircon_experiment)
+                test_staging.cpp test_workers.cpp test_input_budget.cpp LIBS dircon_experiment)
 
 # The convergence figure script on a synthetic table (matplotlib is a
 # declared dependency: a missing one fails this test).

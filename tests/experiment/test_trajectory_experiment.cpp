@@ -127,6 +127,23 @@ TEST(TrajectoryConfig, BadInputNamesTheKey) {
                 {"params.total_duration_bounds", "> max"});
 }
 
+// Sizes beyond the budgets (trajectory_size.h) are refused naming the key,
+// before any transcription is built (before: std::bad_alloc or killed).
+TEST(TrajectoryConfig, SizesBeyondTheBudgetNameTheKey) {
+  expectRefused(replaced(kBase, "knots: 3", "knots: 10000000"),
+                {"params.modes[1].knots", "one sub-run would need about", "lower the knots (mode 'stand'"});
+  expectRefused(replaced(kBase, "knots: 4", "knots: 100000000"),
+                {"params.modes[0].knots", "238 GiB", "lower the knots (mode 'flight'"});
+  expectRefused(replaced(kBase, "knots: 4", "knots: 1000000000"),
+                {"params.modes[0].knots", "more than Ipopt's int index allows", "mode 'flight'"});
+  expectRefused(replaced(kBase, "seeds: 2", "seeds: 1000000000"), {"params.seeds", "at most 10000 per method"});
+  expectRefused(replaced(kBase, "model: cone", "model: polyhedron, facets: 2147483647"),
+                {"params.modes[1].friction.foot.facets", "at most 64"});
+  expectRefused(replaced(kBase, "initial_state: {at_rest: true, q: {base_x: 0.0, base_z: 0.8, base_pitch: 0.0, hip: 0.0}}",
+                         "initial_state: {from_trajectory: {file: /dev/zero, time: 0.1}}"),
+                {"params.initial_state.from_trajectory.file", "/dev/zero", "larger than the input budget"});
+}
+
 TEST(TrajectoryConfig, CoordinateBoundsAtEveryKnotAndStateBoundsAtTheEnds) {
   const std::string text = replaced(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  coordinate_bounds: {hip: [-0.5, 0.4]}\n"),
                                     "final_state: {at_rest: true}",

@@ -473,6 +473,39 @@ TEST_F(BadArguments, NonFiniteInputsToDerivatives) {
       {"forwardDynamicsDerivatives", "'lambda'", "index 0"}));
 }
 
+// ----------------------------------------------------- size budgets ----
+
+/// A "billion laughs" YAML document: 9 levels of 10 aliases of the level
+/// before, 10^9 nodes once its aliases are followed (a few hundred bytes).
+std::string aliasBomb(const std::string& under_key) {
+  std::string s = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 8; ++i) {
+    const std::string prev = "*l" + std::to_string(i - 1);
+    s += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [" + prev;
+    for (int k = 1; k < 10; ++k) s += ", " + prev;
+    s += "]\n";
+  }
+  return s + under_key + ": *l8\n";
+}
+
+// An alias bomb in a model file is refused by the node budget (before, the
+// recursive duplicate-key check walked its 10^9 nodes for hours).
+TEST_F(BadInput, ModelFileAliasBombIsRefusedByTheNodeBudget) {
+  const std::string f = writeArm(ArmUrdf{}.text(), std::string(kGoodModel) + aliasBomb("description"));
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, {"model.yaml", "100000 nodes", "alias"}));
+}
+
+// /dev/zero as the model file or as the URDF: refused by the input file
+// budget, naming the file (before: memory grew to std::bad_alloc).
+TEST_F(BadInput, DevZeroAsModelFileOrUrdfIsRefusedByTheFileBudget) {
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel("/dev/zero"); },
+                                       {"/dev/zero", "the model file", "larger than the input budget of 64 MiB"}));
+  const std::string f = write("model.yaml", "urdf: /dev/zero\nplanar: true\n");
+  EXPECT_TRUE(throwsNaming<InputError>(
+      [&] { loadModel(f); }, {"model.yaml", "urdf", "/dev/zero", "the URDF", "larger than the input budget"}));
+  EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(dir_.string()); }, {dir_.string(), "is a directory"}));
+}
+
 // The public dynamics entry points refuse a NaN or infinite state, input or
 // force instead of returning NaN (or a plausible λ of zeros).
 TEST_F(BadArguments, NonFiniteInputsToDynamics) {
