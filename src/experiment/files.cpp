@@ -7,14 +7,10 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <mutex>
 #include <regex>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/error.h"
