@@ -2,7 +2,7 @@
 // Size budgets of the trajectory-optimisation experiment, checked by
 // parseTrajectoryProblem before any transcription is built: `knots: 1e8`,
 // `seeds: 1e9` or `facets: 2147483647` are refused naming the key instead
-// of ending in std::bad_alloc (README "Size budgets").
+// of ending in std::bad_alloc (experiments/README.md, "Config format").
 #include <cstddef>
 #include <optional>
 #include <string>

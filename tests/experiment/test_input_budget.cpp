@@ -79,6 +79,9 @@ TEST(InputBudget, BaselineOutToADeviceIsRefusedNamingIt) {
   expectThrowWith<std::runtime_error>([&] { writeTextFileAtomic(dir.path() / "no" / "such" / "b.json", "x", "the baseline file"); },
                                       {"b.json: cannot write the baseline file", "left unchanged"});
   for (const auto& name : listDir(dir.path())) EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
+  // A write that fails on the way (the device is full) names the file and the reason.
+  expectThrowWith<std::runtime_error>([&] { writeTextFile("/dev/full", std::string(1 << 20, 'x'), "the metrics"); },
+                                      {"/dev/full: cannot write the metrics: No space left on device"});
 }
 
 // A baseline records its config's name and hash; a check of another
