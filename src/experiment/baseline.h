@@ -4,10 +4,10 @@
 //   {"experiment": <kind>, "tier": <tier>,
 //    "config": {"name": <config name>, "sha256": <hash of the config file>},
 //    "metrics": {"<name>": {"value": v, "abs_tol": a, "rel_tol": r}, ...}}
-// The config identity (README "Baselines") makes a check against another
-// config's baseline, or against a baseline of an edited config, fail by
-// name instead of on values; allow_config_mismatch turns that into a
-// warning. A baseline without "config" (written before it existed) has an
+// The config identity (experiments/README.md, "Baselines") makes a check
+// against another config's baseline, or against a baseline of an edited
+// config, fail by name instead of on values; allow_config_mismatch turns
+// that into a warning. A baseline without "config" (written before it existed) has an
 // unknown identity: it is checked with a warning.
 // A metric passes if |x - v| <= abs_tol + rel_tol * |v|. A metric may also
 // say which way is better ("direction": "lower_is_better" or
