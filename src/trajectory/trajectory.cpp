@@ -39,6 +39,12 @@ Trajectory::Trajectory(std::string robot, int nq, int nu, std::vector<Mode> mode
         !sameTime(M.force.startTime(), M.startTime()) || !sameTime(M.force.endTime(), M.endTime()))
       fail(where, j, "arguments 'input' and 'force' must span the state's times");
     const Eigen::VectorXd& tb = M.state.times();
+    for (Eigen::Index k = 1; k < M.knot_times.size(); ++k)
+      if (!(M.knot_times(k) > M.knot_times(k - 1))) {
+        os << "argument 'knot_times' is not strictly increasing: entry " << k << " = " << M.knot_times(k)
+           << " follows " << M.knot_times(k - 1);
+        fail(where, j, os.str());
+      }
     for (Eigen::Index k = 0; k < M.knot_times.size(); ++k) {
       if (!std::any_of(tb.data(), tb.data() + tb.size(), [&](double t) { return t == M.knot_times(k); })) {
         os << "argument 'knot_times' entry " << k << " = " << M.knot_times(k) << " is not a breakpoint of the state";

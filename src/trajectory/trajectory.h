@@ -32,7 +32,7 @@ struct Mode {
   CubicHermiteSpline state;           ///< x = (q, v), 2n
   FirstOrderHold input;               ///< u, m
   FirstOrderHold force;               ///< λ, d
-  Eigen::VectorXd knot_times;         ///< the transcription's knots (a subset of state.times())
+  Eigen::VectorXd knot_times;         ///< the transcription's knots, strictly increasing (a subset of state.times())
   /// Λ of the impact into this mode (eq. 16: H(v⁺ − v⁻) = JᵀΛ at its start),
   /// d rows of this mode's set; empty if the mode starts without one (mode
   /// 0, or a change that only releases contacts).

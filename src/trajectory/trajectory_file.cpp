@@ -193,6 +193,13 @@ Trajectory trajectoryFromJson(const json& doc, const std::filesystem::path& file
     const Samples u = readSamples(r, m["input"], key + ".input", nu, "nu = " + std::to_string(nu), false);
     const Samples f = readSamples(r, m["force"], key + ".force", d, d_name, false);
     M.knot_times = r.vector(m["knot_times"], key + ".knot_times", -1, "");
+    for (Eigen::Index k = 1; k < M.knot_times.size(); ++k)
+      if (!(M.knot_times(k) > M.knot_times(k - 1))) {
+        std::ostringstream os;
+        os.precision(17);
+        os << M.knot_times(k) << " does not follow " << M.knot_times(k - 1) << ": knot times must be strictly increasing";
+        r.fail(Reader::at(key + ".knot_times", k), os.str());
+      }
     M.impulse = r.vector(m["impulse"], key + ".impulse", -1, "");
     if (M.impulse.size() != 0 && M.impulse.size() != d)
       r.fail(key + ".impulse", "has " + std::to_string(M.impulse.size()) + " numbers, expected 0 (no impact) or " + d_name);

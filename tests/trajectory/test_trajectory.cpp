@@ -110,4 +110,6 @@ TEST(Trajectory, ModeLookupAndConsecutiveModes) {
   Mode m = constantMode("a", 0.0, 1.0, 1, 1, 0);
   m.knot_times = (VectorXd(2) << 0.0, 0.5).finished();
   expectArgumentError([&] { Trajectory("r", 1, 1, {m}); }, "'knot_times'");
+  m.knot_times = (VectorXd(2) << 1.0, 0.0).finished();  // both breakpoints, out of order (issue 23)
+  expectArgumentError([&] { Trajectory("r", 1, 1, {m}); }, "'knot_times' is not strictly increasing");
 }

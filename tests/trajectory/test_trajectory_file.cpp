@@ -180,6 +180,9 @@ TEST(TrajectoryFile, RefusesWrongSizesAndKeys) {
                 {"modes[0].input.values", "expected one per time (5)"});
   expectRefused([](auto& d) { d["modes"][1]["impulse"] = {1.0, 2.0, 3.0}; }, {"modes[1].impulse", "has 3 numbers"});
   expectRefused([](auto& d) { d["modes"][0].erase("knot_times"); }, {"modes[0].knot_times", "missing"});
+  // Knot times out of order (each still a breakpoint of the state): issue 23.
+  expectRefused([](auto& d) { std::swap(d["modes"][0]["knot_times"][1], d["modes"][0]["knot_times"][2]); },
+                {"modes[0].knot_times[2]", "strictly increasing"});
   expectRefused([](auto& d) { d["modes"][0]["colour"] = "red"; }, {"modes[0].colour", "unknown key"});
   expectRefused([](auto& d) { d["robot"]["nq"] = 5; }, {"robot", "nq = 5"});
   expectRefused([](auto& d) { d["version"] = 2; }, {"version", "2 is not supported"});
