@@ -44,6 +44,7 @@ void validate(const multibody::Model& model, const ModeSpec& s) {
     model.contactIndex(c);  // unknown name: ArgumentError
     if (active(c)) throw ArgumentError(where + "clearance given for '" + c + "', which is active in the mode");
     if (!std::isfinite(gap)) throw ArgumentError(where + "clearance of '" + c + "' is not finite");
+    if (gap < 0) throw ArgumentError(where + "clearance of '" + c + "' is negative (a gap below the terrain)");
   }
 }
 
@@ -727,23 +728,27 @@ void Transcription::addDurationBound(double t_min, double t_max) {
                         std::to_string(t_max) + "]");
   std::vector<int> vars;
   std::vector<double> coeffs;
-  double fixed_time = 0.0;
+  double fixed_time = 0.0, shortest = 0.0, longest = 0.0;  // the durations the time steps allow
   for (int j = 0; j < numModes(); ++j) {
     const ModeLayout& L = layouts_[j];
     if (L.h >= 0) {
       vars.push_back(L.h);
       coeffs.push_back(L.K - 1);
+      shortest += (L.K - 1) * problem_.variableLower()(L.h);
+      longest += (L.K - 1) * problem_.variableUpper()(L.h);
     } else {
       fixed_time += (L.K - 1) * modes_[j].h;
     }
   }
-  if (vars.empty()) {
-    if (fixed_time < t_min || fixed_time > t_max)
-      throw ArgumentError("Transcription::addDurationBound: every time step is fixed and the duration " +
-                          std::to_string(fixed_time) + " s is outside [" + std::to_string(t_min) + ", " +
-                          std::to_string(t_max) + "]");
-    return;
-  }
+  shortest += fixed_time;
+  longest += fixed_time;
+  const double slack = 1e-9 * std::max(1.0, shortest);  // round-off in the sums
+  if (shortest > t_max + slack || longest < t_min - slack)
+    throw ArgumentError("Transcription::addDurationBound: [" + std::to_string(t_min) + ", " + std::to_string(t_max) +
+                        "] s cannot be met: the modes' time steps allow a duration in [" + std::to_string(shortest) +
+                        ", " + std::to_string(longest) + "] s (sum of (K - 1) h_min and (K - 1) h_max" +
+                        (vars.empty() ? "; every time step is fixed)" : ")"));
+  if (vars.empty()) return;
   Eigen::MatrixXd A(1, vars.size());
   for (size_t i = 0; i < coeffs.size(); ++i) A(0, i) = coeffs[i];
   problem_.addConstraint(std::make_shared<LinearTerm>(A, "duration"), vars,

@@ -229,8 +229,8 @@ class Transcription {
   void addAverageSpeedBound(const std::string& coordinate, double v_min);
   /// Total duration of the sequence in [t_min, t_max] [s]: Σ_j (K_j − 1) h_j,
   /// linear in the free time steps (fixed ones add a constant). Throws
-  /// ArgumentError if t_min > t_max, a bound is NaN, or no step is free and
-  /// the fixed duration is outside the bounds.
+  /// ArgumentError if t_min > t_max, a bound is NaN, or [t_min, t_max] misses
+  /// the durations the time steps allow (Σ (K_j − 1) h_min,j .. h_max,j).
   void addDurationBound(double t_min, double t_max);
   /// Scales of the variables for IpoptOptions::variable_scaling (Ipopt then
   /// iterates on s_i z_i): `force` on the contact forces λ_k, λ̄_k and the
