@@ -1,6 +1,8 @@
 #include "multibody/mirror.h"
 
+#include <cmath>
 #include <map>
+#include <sstream>
 
 #include "common/error.h"
 #include "multibody/model.h"
@@ -54,6 +56,43 @@ MirrorMap MirrorMap::fromNames(const Model& model, const std::vector<std::pair<s
   return M;
 }
 
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string range(const Model& m, int i) { return "[" + num(m.q_lower(i)) + ", " + num(m.q_upper(i)) + "]"; }
+
+/// q_i = s q_j maps joint j onto joint i: the two must be of one kind (type,
+/// axis in the parent's frame up to its sign) and s q_j must cover exactly
+/// joint i's limits whenever q_j covers joint j's (else a mirrored state
+/// breaks a limit the original meets).
+void checkMirroredJoint(const Model& model, int i, int j, double s, const std::string& where) {
+  const Body& a = model.bodies[i + 1];
+  const Body& b = model.bodies[j + 1];
+  const std::string pair = "'" + a.joint_name + "' <-> '" + b.joint_name + "'";
+  const Eigen::Vector3d axis_a = a.R_PJ * a.axis_J, axis_b = b.R_PJ * b.axis_J;
+  if (a.joint_type != b.joint_type || std::abs(axis_a.dot(axis_b)) < 1.0 - 1e-9) {
+    const auto kind = [](const Body& body, const Eigen::Vector3d& axis) {
+      return std::string(body.joint_type == JointType::kRevolute ? "revolute about (" : "prismatic along (") +
+             num(axis.x()) + ", " + num(axis.y()) + ", " + num(axis.z()) + ")";
+    };
+    throw ArgumentError(where + ": swaps " + pair + ", joints of different kinds (" + kind(a, axis_a) + " vs " +
+                        kind(b, axis_b) + " in their parents' frames)");
+  }
+  const double lo = s > 0 ? model.q_lower(j) : -model.q_upper(j), hi = s > 0 ? model.q_upper(j) : -model.q_lower(j);
+  const auto same = [](double x, double y) { return x == y || std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(x)); };
+  if (!same(lo, model.q_lower(i)) || !same(hi, model.q_upper(i)))
+    throw ArgumentError(where + ": maps " + pair + (s > 0 ? "" : " with a sign flip") + ", but their limits " +
+                        range(model, i) + " and " + range(model, j) + " do not match" +
+                        (s > 0 ? "" : " (a flipped joint needs [lower, upper] = [-upper', -lower'] of its mirror)"));
+}
+
+}  // namespace
+
 void MirrorMap::validate(const Model& model, const std::string& where) const {
   const int n = model.nq();
   if (static_cast<int>(permutation.size()) != n || sign.size() != n)
@@ -69,6 +108,7 @@ void MirrorMap::validate(const Model& model, const std::string& where) const {
       throw ArgumentError(where + ": not an involution (mirroring twice must give the identity) at coordinate " +
                           std::to_string(i) + " <-> " + std::to_string(j));
   }
+  for (int i = 0; i < n; ++i) checkMirroredJoint(model, i, permutation[i], sign(i), where);
 }
 
 bool MirrorMap::isIdentity() const {

@@ -283,13 +283,15 @@ TEST_F(BadInput, UnknownModelKey) {
 
 TEST_F(BadInput, MirrorMap) {
   const std::string head = "urdf: arm.urdf\n";
-  const Model m = loadModel(writeArm(ArmUrdf{}.text(), head + "mirror:\n  swap: [[j1, j2]]\n  flip: [j1, j2]\n"));
+  ArmUrdf same_limits;  // j2 with j1's limits, so that the two may swap
+  same_limits.elbow_limit = R"(<limit lower="-3" upper="3" effort="10" velocity="5"/>)";
+  const Model m = loadModel(writeArm(same_limits.text(), head + "mirror:\n  swap: [[j1, j2]]\n  flip: [j1, j2]\n"));
   ASSERT_TRUE(m.mirror.has_value());
   EXPECT_EQ(m.mirror->permutation, (std::vector<int>{1, 0}));
   EXPECT_EQ(m.mirror->sign, Eigen::Vector2d(-1.0, -1.0));
   EXPECT_FALSE(loadModel(writeArm(ArmUrdf{}.text(), head)).mirror.has_value());
   auto bad = [&](const std::string& mirror, const std::vector<std::string>& needles) {
-    const std::string f = writeArm(ArmUrdf{}.text(), head + mirror);
+    const std::string f = writeArm(same_limits.text(), head + mirror);
     std::vector<std::string> all = needles;
     all.insert(all.begin(), "model.yaml");
     EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, all)) << mirror;
@@ -303,6 +305,36 @@ TEST_F(BadInput, MirrorMap) {
   bad("mirror:\n  swap: [[j1, j2]]\n  flip: [j1]\n", {"mirror.flip", "'j1' flips but its mirror 'j2'", "involution"});
   bad("mirror:\n  swaps: [[j1, j2]]\n", {"mirror", "unknown key 'swaps'"});
   bad("mirror: [j1, j2]\n", {"mirror", "mapping"});
+}
+
+// Maps the limits or the kinematics do not allow (issue 23): a mirrored
+// state must meet the limits the original meets, and a joint maps onto one
+// of its kind.
+TEST_F(BadInput, MirrorMapOfJointsThatDoNotCorrespond) {
+  const auto refused = [&](const std::string& urdf, const std::string& yaml, const std::vector<std::string>& needles) {
+    std::vector<std::string> all = needles;
+    all.insert(all.begin(), "model.yaml");
+    const std::string f = writeArm(urdf, yaml);
+    EXPECT_TRUE(throwsNaming<InputError>([&] { loadModel(f); }, all)) << yaml;
+  };
+  const std::string head = "urdf: arm.urdf\n";
+  // j1 in [-3, 3], j2 in [-2, 2].
+  refused(ArmUrdf{}.text(), head + "mirror:\n  swap: [[j1, j2]]\n",
+          {"mirror", "'j1' <-> 'j2'", "[-3, 3]", "[-2, 2]", "do not match"});
+  ArmUrdf one_sided;  // j2 in [0, 2]: flipping it alone maps 1 to -1, outside its limits
+  one_sided.elbow_limit = R"(<limit lower="0" upper="2" effort="10" velocity="5"/>)";
+  refused(one_sided.text(), head + "mirror:\n  flip: [j2]\n", {"mirror", "'j2' <-> 'j2'", "sign flip", "[0, 2]"});
+  std::string floating = ArmUrdf{}.text();  // the base with a mass, on a planar floating base
+  const std::string massless_base = R"(<link name="base"/>)";
+  floating.replace(floating.find(massless_base), massless_base.size(),
+                   R"(<link name="base">)" + inertial("1", R"(ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1")") +
+                       "</link>");
+  refused(floating, head + "floating_base: planar\nmirror:\n  swap: [[base_x, base_z]]\n",
+          {"mirror", "'base_x' <-> 'base_z'", "different kinds", "prismatic along (1, 0, 0)", "(0, 0, 1)"});
+  ArmUrdf slider;  // j2 prismatic
+  slider.elbow_type = "prismatic";
+  slider.elbow_limit = R"(<limit lower="-3" upper="3" effort="10" velocity="5"/>)";
+  refused(slider.text(), head + "mirror:\n  swap: [[j1, j2]]\n", {"mirror", "different kinds", "revolute", "prismatic"});
 }
 
 TEST_F(BadInput, UnknownFloatingBase) {
