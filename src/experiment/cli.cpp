@@ -22,7 +22,7 @@ namespace {
 // ------------------------------------------------- the commands' syntax ----
 
 struct Option {
-  std::string name, arg, doc;
+  std::string name, arg, doc;  ///< arg "": a flag, given without a value
   bool repeatable = false;
 };
 
@@ -41,7 +41,9 @@ const std::vector<Command>& commands() {
         {"seed", "N", "RNG seed, overrides the config's (default: the config's, else 1)"},
         {"robots", "DIR", "look robot names up in DIR first (repeatable; then $DIRCON_ROBOTS, then " +
                               defaultRobotsDir() + ")",
-         true}}},
+         true},
+        {"replace", "", "replace a results directory that cannot be read or holds another tier's results "
+                        "(refused without it)"}}},
       {"check", "<results-dir>", "compare a run's metrics.json with a baseline; exit 1 on any failure", true,
        {{"baseline", "FILE", "the baseline JSON (required)"}}},
       {"baseline", "<results-dir>", "(re)create a baseline from a run, keeping existing per-metric tolerances", true,
@@ -66,10 +68,11 @@ const Command* findCommand(const std::string& name) {
 
 std::string commandHelp(const Command& c) {
   std::string s = "usage: dircon " + c.name + " " + c.positional;
-  for (const auto& o : c.options) s += " [--" + o.name + " " + o.arg + "]" + (o.repeatable ? "..." : "");
+  const auto spelled = [](const Option& o) { return "--" + o.name + (o.arg.empty() ? "" : " " + o.arg); };
+  for (const auto& o : c.options) s += " [" + spelled(o) + "]" + (o.repeatable ? "..." : "");
   s += "\n  " + c.summary + "\n";
   if (!c.options.empty()) s += "options:\n";
-  for (const auto& o : c.options) s += "  --" + o.name + " " + o.arg + "\n      " + o.doc + "\n";
+  for (const auto& o : c.options) s += "  " + spelled(o) + "\n      " + o.doc + "\n";
   s += "  -h, --help\n      show this help\n";
   return s;
 }
@@ -120,7 +123,9 @@ Parsed parse(const Command& c, const std::vector<std::string>& args) {
       }
       const Option* o = option(key);
       if (!o) throw UsageError("dircon " + c.name + ": unknown option '" + a + "'");
-      if (eq == std::string::npos) {
+      const bool flag = o->arg.empty();
+      if (flag && eq != std::string::npos) throw UsageError("dircon " + c.name + ": option --" + key + " takes no value");
+      if (!flag && eq == std::string::npos) {
         if (i + 1 >= args.size()) throw UsageError("dircon " + c.name + ": option --" + key + " needs a value");
         value = args[++i];
       }
@@ -175,6 +180,7 @@ int cmdRun(const Parsed& p, const Registry& registry, const std::vector<std::str
   if (p.has("out")) opt.out_dir = p.at("out");
   if (p.has("seed")) opt.seed = parseSeed(p.at("seed"));
   if (p.has("robots")) opt.robot_dirs = p.options.at("robots");
+  opt.replace = p.has("replace");
   opt.invocation = "dircon run";
   for (const auto& a : args) opt.invocation += " " + a;
   const RunSummary s = runExperiment(opt, registry, out);
@@ -267,7 +273,7 @@ std::vector<fs::path> sortedEntries(const fs::path& dir) {
 }
 
 /// Each config's kind, tiers and description, or why it would not run
-/// (every tier is validated against its kind's schema, as `dircon run` does).
+/// (every tier validated as `dircon run` does: validateTiers).
 void listConfigs(const fs::path& dir, const Registry& registry, const RobotSearchPath& robots, std::ostream& out) {
   out << "configs in " << dir.string() << ":\n";
   size_t n = 0;
@@ -276,9 +282,7 @@ void listConfigs(const fs::path& dir, const Registry& registry, const RobotSearc
     ++n;
     try {
       const ExperimentFile f = ExperimentFile::load(p.string(), robots);
-      const Experiment* kind = registry.find(f.kind());
-      if (!kind) throw InputError(p.string() + ": experiment: unknown experiment kind '" + f.kind() + "'");
-      for (const auto& t : f.tierNames()) f.tier(t).validate(kind->schema, "experiment '" + f.kind() + "'");
+      validateTiers(f, findExperiment(f, registry));
       std::string tiers;
       for (const auto& t : f.tierNames()) tiers += (tiers.empty() ? "" : ", ") + t;
       out << "  " << p.filename().string() << ": experiment " << f.kind() << ", tiers " << tiers

@@ -53,8 +53,9 @@ HybridReference integrateHybrid(const HybridSystem& s, const reference::IdaOptio
   return r;
 }
 
-HybridSystem makeSystem(const Config& c, int input_segments, const reference::IdaOptions& ida, std::mt19937_64& rng,
-                        std::ostream& log) {
+/// One entry of `hybrid_systems`, read and checked (robot, contact, the
+/// height coordinate); x0 and the inputs are drawn by drawStart.
+HybridSystem readSystem(const Config& c) {
   HybridSystem s;
   const std::string robot = c.getRobot("robot");
   s.name = c.has("name") ? c.getString("name") : c.robotName(robot);
@@ -89,15 +90,22 @@ HybridSystem makeSystem(const Config& c, int input_segments, const reference::Id
       c.invalid("height_coordinate", "", "'" + height + "' does not translate contact '" + contact.name +
                                              "' vertically: it must be a vertical base coordinate (e.g. base_z)");
   }
-  // x0 = (q_home, v0), v0 random; input random, input_segments per mode.
-  const double amp = c.getDouble("input_amplitude", Sign::kNonNegative);
-  const double vscale = c.getDouble("velocity_scale", Sign::kNonNegative);
+  s.input_amplitude = c.getDouble("input_amplitude", Sign::kNonNegative);
+  s.velocity_scale = c.getDouble("velocity_scale", Sign::kNonNegative);
+  return s;
+}
+
+/// x0 = (q_home, v0), v0 random; input random, input_segments per mode;
+/// the start height from one IDA run of the flight.
+void drawStart(HybridSystem& s, int input_segments, const reference::IdaOptions& ida, std::mt19937_64& rng,
+               std::ostream& log) {
+  const mb::Model& m = s.model;
   s.x0 = Eigen::VectorXd::Zero(m.nx());
   s.x0.head(m.nq()) = m.q_home;
-  for (int i = 0; i < m.nv(); ++i) s.x0(m.nq() + i) = vscale * standardNormal(rng);
+  for (int i = 0; i < m.nv(); ++i) s.x0(m.nq() + i) = s.velocity_scale * standardNormal(rng);
   Eigen::MatrixXd U(m.nu(), 2 * input_segments + 1);
   for (int k = 0; k < U.cols(); ++k)
-    for (int i = 0; i < m.nu(); ++i) U(i, k) = amp * standardNormal(rng);
+    for (int i = 0; i < m.nu(); ++i) U(i, k) = s.input_amplitude * standardNormal(rng);
   s.flight_input = std::make_unique<reference::FirstOrderHold>(
       Eigen::VectorXd::LinSpaced(input_segments + 1, 0.0, s.T0), U.leftCols(input_segments + 1));
   s.stance_input = std::make_unique<reference::FirstOrderHold>(
@@ -107,11 +115,11 @@ HybridSystem makeSystem(const Config& c, int input_segments, const reference::Id
   const reference::IdaResult probe = reference::integrateIda(m, s.flight_set, *s.flight_input, s.x0,
                                                              Eigen::VectorXd::LinSpaced(2, 0.0, s.T0), ida);
   probe.orThrow();
+  mb::Data<double> d(m);
   const double z_touch = contactHeight(m, d, s.landing, probe.x.col(1).head(m.nq()));
   s.x0(s.height_index) -= z_touch;
   log << s.name << ": hybrid, nq=" << m.nq() << ", flight " << s.T0 << " s, impact on '" << s.landing << "', stance "
       << s.T1 << " s, start height " << s.x0(s.height_index) << " (|v0| = " << s.x0.tail(m.nv()).norm() << ")\n";
-  return s;
 }
 
 /// Per-method accumulators of the sweep.
@@ -291,21 +299,24 @@ TableSpec hybridTable() {
 
 int largestN(const HybridSweep& sweep) { return *std::max_element(sweep.Ns.begin(), sweep.Ns.end()); }
 
-std::vector<HybridSystem> makeHybridSystems(const Config& cfg, RunContext& ctx, const HybridSweep& sweep) {
+std::vector<HybridSystem> readHybridSystems(const Config& cfg, const HybridSweep& sweep) {
   std::vector<HybridSystem> systems;
   if (!cfg.has("hybrid_systems")) return systems;
   const int Nmax = largestN(sweep);
   for (int N : sweep.Ns)
     if (Nmax % N != 0)
       cfg.invalid("N", "", "with hybrid_systems every N must divide the largest (" + std::to_string(Nmax) + ")");
-  for (const Config& c : cfg.children("hybrid_systems")) {
-    const std::string label = c.has("name") ? c.getString("name") : c.robotName(c.getRobot("robot"));
-    const std::uint64_t seed = systemSeed(ctx.seed(), label);
+  for (const Config& c : cfg.children("hybrid_systems")) systems.push_back(readSystem(c));
+  return systems;
+}
+
+void startHybridSystems(std::vector<HybridSystem>& systems, RunContext& ctx, const HybridSweep& sweep) {
+  for (HybridSystem& s : systems) {
+    const std::uint64_t seed = systemSeed(ctx.seed(), s.name);
     std::mt19937_64 rng(seed);
     ctx.log() << "system seed " << seed << "\n";
-    systems.push_back(makeSystem(c, sweep.input_segments, sweep.ida, rng, ctx.log()));
+    drawStart(s, sweep.input_segments, sweep.ida, rng, ctx.log());
   }
-  return systems;
 }
 
 void runHybridSystems(const std::vector<HybridSystem>& systems, RunContext& ctx, const HybridSweep& sweep) {

@@ -53,7 +53,8 @@ struct HybridSystem {
   multibody::ConstraintSet flight_set, stance_set;
   double T0 = 0.0, T1 = 0.0;
   int height_index = -1;  ///< the free start-height coordinate of x0
-  Eigen::VectorXd x0;     ///< with the reference's start height
+  double input_amplitude = 0.0, velocity_scale = 0.0;
+  Eigen::VectorXd x0;     ///< with the reference's start height (drawn by startHybridSystems)
   std::unique_ptr<reference::FirstOrderHold> flight_input, stance_input;
 };
 
@@ -62,9 +63,12 @@ ParamSpec hybridSystemsParam();
 /// The table `convergence_hybrid`: one row per hybrid system, method and N.
 TableSpec hybridTable();
 
-/// Builds every entry of `hybrid_systems` (none if the key is absent):
-/// InputError naming the key for a bad entry (before anything is solved).
-std::vector<HybridSystem> makeHybridSystems(const Config& cfg, RunContext& ctx, const HybridSweep& sweep);
+/// Reads and checks every entry of `hybrid_systems` (none if the key is
+/// absent), computing nothing: InputError naming the key for a bad entry.
+std::vector<HybridSystem> readHybridSystems(const Config& cfg, const HybridSweep& sweep);
+/// Draws each system's x0 and inputs from its own stream (seeded from the
+/// run's seed and its name) and finds its start height (one IDA run).
+void startHybridSystems(std::vector<HybridSystem>& systems, RunContext& ctx, const HybridSweep& sweep);
 
 /// Runs them: rows of convergence_hybrid, metrics "<system>.<method>.order_before_impact",
 /// "...order_after_impact", "...impulse_order", ..., and DIRCON's plan at the

@@ -3,6 +3,7 @@
 // compared with a SUNDIALS IDA reference over a fixed horizon T, for a sweep
 // of N. Writes convergence.csv (one row per system, method, N) and metrics
 // "<system>.<method>.order" etc.
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -109,8 +110,9 @@ struct System {
   std::vector<std::string> contacts;
   mb::ConstraintSet set;
   double T = 1.0;
-  Eigen::VectorXd x0;
-  std::unique_ptr<reference::FirstOrderHold> input;
+  double input_amplitude = 0.0, velocity_scale = 0.0;
+  Eigen::VectorXd x0;  ///< drawn by drawStart
+  std::unique_ptr<reference::FirstOrderHold> input;  ///< drawn by drawStart
 };
 
 double maxAbs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
@@ -129,6 +131,9 @@ Eigen::VectorXd holdingTorques(const System& s) {
   A << m.B, J.transpose();
   return mb::leastNormSolution(A, C).head(m.nu());
 }
+
+/// Reference outputs per finest segment: knots, midpoints, stencils.
+constexpr int kOutputsPerSegment = 4;
 
 /// The sizes of the sweep, checked by checkSweepSize before anything is allocated.
 struct SweepSize {
@@ -162,8 +167,9 @@ void checkSweepSize(const Config& cfg, const Config& sys, const mb::Model& m, in
            "largest N = " + std::to_string(z.N_max) + ", input_segments = " + std::to_string(z.input_segments) + ": the run " + excess);
 }
 
-System makeSystem(const Config& c, const Config& cfg, const SweepSize& sweep, std::mt19937_64& rng, std::ostream& log) {
-  const int input_segments = static_cast<int>(sweep.input_segments);
+/// One entry of `systems`, read and checked (robot, contacts, the sweep's
+/// size with its model); its x0 and input are drawn by drawStart.
+System readSystem(const Config& c, const Config& cfg, const SweepSize& sweep) {
   System s;
   const std::string robot = c.getRobot("robot");
   s.name = c.has("name") ? c.getString("name") : c.robotName(robot);
@@ -172,35 +178,38 @@ System makeSystem(const Config& c, const Config& cfg, const SweepSize& sweep, st
   try {
     s.set = mb::makeConstraintSet(s.model, s.contacts);
   } catch (const ArgumentError& e) {
-    throw InputError(c.file() + ": systems '" + s.name + "'.contacts: " + e.what());
+    c.invalid("contacts", "", e.what());
   }
   checkSweepSize(cfg, c, s.model, mb::constraintRows(s.model, s.set), sweep);
   s.T = c.getDouble("horizon", Sign::kPositive);
-  const double amp = c.getDouble("input_amplitude", Sign::kNonNegative);
-  const double vscale = c.getDouble("velocity_scale", Sign::kNonNegative);
+  s.input_amplitude = c.getDouble("input_amplitude", Sign::kNonNegative);
+  s.velocity_scale = c.getDouble("velocity_scale", Sign::kNonNegative);
+  return s;
+}
+
+/// x0 = (q_home, v0) with v0 a random vector projected onto null(J(q_home)),
+/// and the input: holding torques plus a seeded random first-order hold.
+void drawStart(System& s, int input_segments, std::mt19937_64& rng, std::ostream& log) {
   const mb::Model& m = s.model;
   auto normal = [](std::mt19937_64& g) { return standardNormal(g); };  // portable (common/random.h)
-  // x0 = (q_home, v0) with v0 a random vector projected onto null(J(q_home)).
   s.x0 = Eigen::VectorXd::Zero(m.nx());
   s.x0.head(m.nq()) = m.q_home;
   Eigen::VectorXd v(m.nv());
-  for (int i = 0; i < m.nv(); ++i) v(i) = vscale * normal(rng);
+  for (int i = 0; i < m.nv(); ++i) v(i) = s.velocity_scale * normal(rng);
   mb::Data<double> d(m);
   mb::forwardKinematics(m, d, m.q_home);
   Eigen::MatrixXd J;
   mb::constraintKinematics<double>(m, d, s.set, nullptr, &J, nullptr);
   if (J.rows() > 0) v -= mb::leastNormSolution(J, J * v);
   s.x0.tail(m.nv()) = v;
-  // Input: holding torques plus a seeded random first-order-hold signal.
   const Eigen::VectorXd u_hold = holdingTorques(s);
   Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(input_segments + 1, 0.0, s.T);
   Eigen::MatrixXd U(m.nu(), input_segments + 1);
   for (int k = 0; k <= input_segments; ++k)
-    for (int i = 0; i < m.nu(); ++i) U(i, k) = u_hold(i) + amp * normal(rng);
+    for (int i = 0; i < m.nu(); ++i) U(i, k) = u_hold(i) + s.input_amplitude * normal(rng);
   s.input = std::make_unique<reference::FirstOrderHold>(times, U);
   log << s.name << ": nq=" << m.nq() << " d=" << mb::constraintRows(m, s.set) << " T=" << s.T
       << " |v0|=" << v.norm() << "\n";
-  return s;
 }
 
 struct Row {
@@ -269,61 +278,75 @@ double maxJq4(const System& s, const reference::IdaResult& ref, int Nmax, int st
   return worst;
 }
 
-void run(const Config& cfg, RunContext& ctx) {
-  std::vector<tr::Method> methods;
-  for (const auto& name : cfg.getStrings("methods")) methods.push_back(tr::parseMethod(name));
-  const std::vector<int> Ns = cfg.getInts("N", Sign::kPositive);
-  const int segs = cfg.getInt("input_segments", Sign::kPositive);
-  int Nmax = 0;
-  for (size_t i = 0; i < Ns.size(); ++i) {
-    if (Ns[i] % segs != 0)
-      cfg.invalid("N", "[" + std::to_string(i) + "]",
-                  std::to_string(Ns[i]) + " is not a multiple of input_segments = " + std::to_string(segs));
-    Nmax = std::max(Nmax, Ns[i]);
-  }
-  const double floor_factor = cfg.getDouble("error_floor_factor", Sign::kPositive);
-  const Config rc = cfg.child("reference");
-  reference::IdaOptions ida;
-  ida.rtol = rc.getDouble("rtol", Sign::kPositive);
-  ida.stop_at_outputs = rc.getBool("stop_at_outputs");
-  reference::IdaOptions ida_check = ida;
-  ida_check.rtol = rc.getDouble("check_rtol", Sign::kPositive);
-  const Config sc = cfg.child("solver");
-  tr::ForwardPredictionOptions fpo;
-  fpo.baumgarte_rate = cfg.getDouble("baumgarte_rate", Sign::kPositive);
-  fpo.ipopt.tol = sc.getDouble("tol", Sign::kPositive);
-  fpo.ipopt.constr_viol_tol = sc.getDouble("constr_viol_tol", Sign::kPositive);
-  fpo.ipopt.max_iter = sc.getInt("max_iter", Sign::kPositive);
-  fpo.ipopt.max_cpu_time = sc.getDouble("max_cpu_time", Sign::kPositive);
-  if (sc.has("hessian"))
-    fpo.ipopt.hessian_approximation = sc.getString("hessian") == "exact" ? "exact" : "limited-memory";
-  const bool accept_acceptable = sc.getBool("accept_acceptable");
-
-  Table& table = ctx.table("convergence");
-  const int out_per_seg = 4;  // reference outputs per finest segment: knots, midpoints, stencils
-  const SweepSize sweep{Nmax, segs, out_per_seg};
-  // Build every system first, so a bad robot or contact name stops the run
-  // before anything is computed. Each system draws from its own stream,
-  // seeded from the run's seed and its name, so adding or editing one
-  // system does not change the others.
+/// One tier, read and checked before anything is computed: the sweep
+/// (shared with the hybrid systems) and the systems of both kinds.
+struct Setup {
+  HybridSweep sweep;
   std::vector<System> systems;
-  for (const Config& sys_cfg : cfg.children("systems")) {
-    const std::string label = sys_cfg.has("name") ? sys_cfg.getString("name") : sys_cfg.robotName(sys_cfg.getRobot("robot"));
-    const std::uint64_t sys_seed = systemSeed(ctx.seed(), label);
+  std::vector<HybridSystem> hybrid_systems;
+};
+
+Setup readSetup(const Config& cfg) {
+  Setup setup;
+  HybridSweep& sw = setup.sweep;
+  for (const auto& name : cfg.getStrings("methods")) sw.methods.push_back(tr::parseMethod(name));
+  sw.Ns = cfg.getInts("N", Sign::kPositive);
+  sw.input_segments = cfg.getInt("input_segments", Sign::kPositive);
+  int Nmax = 0;
+  for (size_t i = 0; i < sw.Ns.size(); ++i) {
+    if (sw.Ns[i] % sw.input_segments != 0)
+      cfg.invalid("N", "[" + std::to_string(i) + "]",
+                  std::to_string(sw.Ns[i]) + " is not a multiple of input_segments = " + std::to_string(sw.input_segments));
+    Nmax = std::max(Nmax, sw.Ns[i]);
+  }
+  sw.floor_factor = cfg.getDouble("error_floor_factor", Sign::kPositive);
+  const Config rc = cfg.child("reference");
+  sw.ida.rtol = rc.getDouble("rtol", Sign::kPositive);
+  sw.ida.stop_at_outputs = rc.getBool("stop_at_outputs");
+  sw.ida_check = sw.ida;
+  sw.ida_check.rtol = rc.getDouble("check_rtol", Sign::kPositive);
+  const Config sc = cfg.child("solver");
+  sw.fpo.baumgarte_rate = cfg.getDouble("baumgarte_rate", Sign::kPositive);
+  sw.fpo.ipopt.tol = sc.getDouble("tol", Sign::kPositive);
+  sw.fpo.ipopt.constr_viol_tol = sc.getDouble("constr_viol_tol", Sign::kPositive);
+  sw.fpo.ipopt.max_iter = sc.getInt("max_iter", Sign::kPositive);
+  sw.fpo.ipopt.max_cpu_time = sc.getDouble("max_cpu_time", Sign::kPositive);
+  if (sc.has("hessian"))
+    sw.fpo.ipopt.hessian_approximation = sc.getString("hessian") == "exact" ? "exact" : "limited-memory";
+  sw.accept_acceptable = sc.getBool("accept_acceptable");
+  const SweepSize size{Nmax, sw.input_segments, kOutputsPerSegment};
+  for (const Config& sys_cfg : cfg.children("systems")) setup.systems.push_back(readSystem(sys_cfg, cfg, size));
+  setup.hybrid_systems = readHybridSystems(cfg, sw);
+  return setup;
+}
+
+/// Every tier of a config, before any runs (validateTiers): the run's own reading.
+void check(const Config& cfg) { readSetup(cfg); }
+
+void run(const Config& cfg, RunContext& ctx) {
+  // Every system is read first, so a bad robot or contact name stops the
+  // run before anything is computed. Each system draws from its own
+  // stream, seeded from the run's seed and its name, so adding or editing
+  // one system does not change the others.
+  Setup setup = readSetup(cfg);
+  const HybridSweep& sweep = setup.sweep;
+  const std::vector<tr::Method>& methods = sweep.methods;
+  const std::vector<int>& Ns = sweep.Ns;
+  const int Nmax = *std::max_element(Ns.begin(), Ns.end());
+  const int out_per_seg = kOutputsPerSegment;
+  for (System& s : setup.systems) {
+    const std::uint64_t sys_seed = systemSeed(ctx.seed(), s.name);
     std::mt19937_64 rng(sys_seed);
     ctx.log() << "system seed " << sys_seed << "\n";
-    systems.push_back(makeSystem(sys_cfg, cfg, sweep, rng, ctx.log()));
+    drawStart(s, sweep.input_segments, rng, ctx.log());
   }
-  HybridSweep hybrid;
-  hybrid.methods = methods;
-  hybrid.Ns = Ns;
-  hybrid.input_segments = segs;
-  hybrid.ida = ida;
-  hybrid.ida_check = ida_check;
-  hybrid.floor_factor = floor_factor;
-  hybrid.fpo = fpo;
-  hybrid.accept_acceptable = accept_acceptable;
-  const std::vector<HybridSystem> hybrid_systems = makeHybridSystems(cfg, ctx, hybrid);
+  startHybridSystems(setup.hybrid_systems, ctx, sweep);
+  const std::vector<System>& systems = setup.systems;
+  const reference::IdaOptions &ida = sweep.ida, &ida_check = sweep.ida_check;
+  const double floor_factor = sweep.floor_factor;
+  const bool accept_acceptable = sweep.accept_acceptable;
+  tr::ForwardPredictionOptions fpo = sweep.fpo;  // .method per method
+  Table& table = ctx.table("convergence");
   for (const System& s : systems) {
     const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
     const reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida);
@@ -427,11 +450,11 @@ void run(const Config& cfg, RunContext& ctx) {
       }
     }
   }
-  runHybridSystems(hybrid_systems, ctx, hybrid);  // across an impact (convergence_hybrid.h)
+  runHybridSystems(setup.hybrid_systems, ctx, sweep);  // across an impact (convergence_hybrid.h)
 }
 
 }  // namespace
 
-DIRCON_REGISTER_EXPERIMENT(convergence_order, kSchema, run, kTables);
+DIRCON_REGISTER_EXPERIMENT(convergence_order, kSchema, run, kTables, check);
 
 }  // namespace dircon::experiment

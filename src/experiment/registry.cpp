@@ -38,9 +38,29 @@ std::vector<std::string> Registry::kinds() const {
   return k;
 }
 
-bool registerExperiment(const std::string& kind, Schema schema, ExperimentFn fn, std::vector<TableSpec> tables) {
-  Registry::global().add(Experiment{kind, std::move(schema), std::move(fn), std::move(tables)});
+bool registerExperiment(const std::string& kind, Schema schema, ExperimentFn fn, std::vector<TableSpec> tables,
+                        CheckFn check) {
+  Registry::global().add(Experiment{kind, std::move(schema), std::move(fn), std::move(tables), std::move(check)});
   return true;
+}
+
+const Experiment& findExperiment(const ExperimentFile& file, const Registry& registry) {
+  const Experiment* e = registry.find(file.kind());
+  if (e) return *e;
+  std::string known;
+  for (const auto& k : registry.kinds()) known += (known.empty() ? "" : ", ") + k;
+  throw InputError(file.path() + ": experiment: unknown experiment kind '" + file.kind() +
+                   "' (registered: " + (known.empty() ? "none" : known) + ")");
+}
+
+void validateTiers(const ExperimentFile& file, const Experiment& experiment) {
+  for (const auto& t : file.tierNames()) file.tier(t).validate(experiment.schema, "experiment '" + file.kind() + "'");
+  if (!experiment.check) return;
+  for (const auto& t : file.tierNames()) {
+    const Config tier = file.tier(t);  // its own record of the keys read
+    experiment.check(tier);
+    tier.checkAllUsed();
+  }
 }
 
 }  // namespace dircon::experiment

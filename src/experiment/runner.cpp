@@ -20,19 +20,29 @@ namespace fs = std::filesystem;
 
 std::string sourceDir() { return DIRCON_SOURCE_DIR; }
 
-void refuseTierReplacement(const fs::path& destination, const std::string& tier) {
-  const fs::path prov = destination / "provenance.json";
-  if (!fs::is_regular_file(prov)) return;
-  std::string stored;
+void refuseReplacement(const fs::path& destination, const std::string& kind, const std::string& tier, bool replace) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(destination, ec);
+  if (!fs::exists(st)) return;
+  const std::string remedy = "Give --out DIR for this run, or remove " + destination.string();
+  if (!fs::is_directory(st))
+    throw InputError(destination.string() + ": is not a results directory but a " +
+                     (fs::is_regular_file(st) ? "regular file" : fs::is_symlink(st) ? "symbolic link" : "special file") +
+                     "; this run would replace it. " + remedy);
+  if (fs::is_empty(destination, ec) && !ec) return;
+  const std::string forced = "; this '" + tier + "' run would replace it. " + remedy + " (or give --replace)";
+  RunResults stored;
   try {
-    stored = readResults(destination).tier;
-  } catch (const std::exception&) {
-    return;  // unreadable: not a results directory we would protect
+    stored = readResults(destination);
+  } catch (const std::exception& e) {
+    if (replace) return;
+    throw InputError(destination.string() + ": cannot be read as a results directory (" + e.what() + ")" + forced);
   }
-  if (!stored.empty() && stored != tier)
-    throw InputError(destination.string() + " holds results of the '" + stored + "' tier; this '" + tier +
-                     "' run would replace them. Give --out DIR for it (or remove " + destination.string() + ")");
+  if (replace || (stored.experiment == kind && stored.tier == tier)) return;
+  throw InputError(destination.string() + " holds results of the '" + stored.tier + "' tier of experiment '" +
+                   stored.experiment + "'" + forced);
 }
+
 std::string defaultResultsDir() { return (fs::path(DIRCON_SOURCE_DIR) / "results").string(); }
 
 std::string defaultResultsDir(const std::string& config_path) {
@@ -80,15 +90,6 @@ RobotSearchPath robotSearchPath(const std::vector<std::string>& extra) {
 }
 
 namespace {
-const Experiment& findExperiment(const ExperimentFile& file, const Registry& registry) {
-  const Experiment* e = registry.find(file.kind());
-  if (e) return *e;
-  std::string known;
-  for (const auto& k : registry.kinds()) known += (known.empty() ? "" : ", ") + k;
-  throw InputError(file.path() + ": experiment: unknown experiment kind '" + file.kind() +
-                   "' (registered: " + (known.empty() ? "none" : known) + ")");
-}
-
 void writeResults(const fs::path& dir, const RunContext& ctx, const RunInfo& info) {
   nlohmann::json metrics = nlohmann::json::object();
   for (const auto& [name, value] : ctx.metrics()) metrics[name] = value;
@@ -111,8 +112,8 @@ RunSummary runExperiment(const RunOptions& opt, const Registry& registry, std::o
   const ExperimentFile file = ExperimentFile::load(opt.config_path, robotSearchPath(opt.robot_dirs));
   const Experiment& experiment = findExperiment(file, registry);
   const Config cfg = file.tier(opt.tier);  // unknown tier -> InputError
-  // Validate every tier, so a quick run also catches mistakes in the full one.
-  for (const auto& t : file.tierNames()) file.tier(t).validate(experiment.schema, "experiment '" + file.kind() + "'");
+  // Every tier, so that a quick run also refuses a mistake in the full one.
+  validateTiers(file, experiment);
 
   RunInfo info;
   info.kind = file.kind();
@@ -127,7 +128,7 @@ RunSummary runExperiment(const RunOptions& opt, const Registry& registry, std::o
       << std::endl;
 
   const fs::path parent = opt.out_dir ? *opt.out_dir : defaultResultsDir(opt.config_path);
-  refuseTierReplacement(parent / file.name(), opt.tier);
+  refuseReplacement(parent / file.name(), file.kind(), opt.tier, opt.replace);
   StagingDir stage(parent, file.name());
   for (const auto& stale : stage.swept())
     out << "dircon: removed " << stale.string() << " (staging directory of a process that is gone)" << std::endl;

@@ -50,6 +50,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;  ///< overrides the config's seed
   std::optional<std::string> out_dir;  ///< default: defaultResultsDir(config_path)
   std::vector<std::string> robot_dirs;  ///< --robots DIR..., searched before $DIRCON_ROBOTS and the suite's
+  bool replace = false;  ///< --replace: replace unreadable results or another tier's (refuseReplacement)
   std::string invocation;             ///< recorded in provenance.json
 };
 
@@ -59,12 +60,16 @@ struct RunSummary {
   std::size_t failures = 0;
 };
 
-/// InputError if `destination` holds results of another tier than `tier`
-/// (e.g. a quick run would replace the stored full-tier results).
-void refuseTierReplacement(const std::filesystem::path& destination, const std::string& tier);
+/// InputError (naming `destination`, before anything runs) unless a run of
+/// tier `tier` of experiment `kind` may replace what is at `destination`:
+/// nothing, an empty directory, or results of the same experiment and tier.
+/// With `replace` a results directory that cannot be read (e.g. a damaged
+/// metrics.json) or holds another tier's or experiment's results is
+/// replaced too; anything but a directory (a regular file, a link) never is.
+void refuseReplacement(const std::filesystem::path& destination, const std::string& kind, const std::string& tier,
+                       bool replace);
 
-/// Loads, validates (every tier against the experiment's schema), runs and
-/// writes. InputError for a bad config; anything the experiment throws is
+/// Loads, validates (every tier: validateTiers), runs and writes. InputError for a bad config; anything the experiment throws is
 /// propagated after the staging directory is removed.
 RunSummary runExperiment(const RunOptions& options, const Registry& registry, std::ostream& out);
 

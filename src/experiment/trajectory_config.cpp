@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "common/error.h"
 #include "dircon/periodic.h"
@@ -18,6 +19,13 @@ namespace mb = multibody;
 namespace tr = transcription;
 /// How far [m] below the terrain a contact may be at a mode's nominal pose.
 constexpr double kPenetrationTolerance = 1e-6;
+/// The largest |value| of a coordinate or velocity a config may give [m,
+/// rad, m/s, rad/s]: far beyond any robot's range, small enough that the
+/// dynamics stay finite (base_x = 1e300 made the accelerations NaN).
+constexpr double kMaxStateMagnitude = 1e6;
+/// How far [m|rad] a state from another plan may lie outside the joint
+/// limits (that plan met them to its solver's bound relaxation).
+constexpr double kPlanLimitTolerance = 1e-6;
 
 /// An ArgumentError of buildTranscription tagged with the config key it concerns.
 struct KeyedError : ArgumentError {
@@ -171,6 +179,38 @@ std::string entryPath(const Config& entry, const std::string& key) {
   throw InputError(c.file() + ": " + path + ": " + what);
 }
 
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+/// A coordinate value or velocity `m.key`, at most kMaxStateMagnitude in magnitude.
+double stateValue(const Config& m, const std::string& key) {
+  const double v = m.getDouble(key);
+  if (!(std::abs(v) <= kMaxStateMagnitude))
+    m.invalid(key, "", num(v) + " is beyond +-" + num(kMaxStateMagnitude) +
+                           " (m, rad, m/s, rad/s): no robot state is this large, and the dynamics overflow");
+  return v;
+}
+
+/// "" if q_i = value is within the model's joint limits (widened by
+/// `tolerance`), else why not.
+std::string outsideLimits(const mb::Model& model, int i, double value, double tolerance = 0.0) {
+  if (value >= model.q_lower(i) - tolerance && value <= model.q_upper(i) + tolerance) return "";
+  return num(value) + " is outside the joint limits [" + num(model.q_lower(i)) + ", " + num(model.q_upper(i)) +
+         "] of '" + model.coordinateNames()[i] + "' of robot '" + model.name +
+         "' (limits: {joints: false} lifts them)";
+}
+
+/// Coordinate i's value `m.key`: a stateValue within the joint limits while they are imposed.
+double coordinateValue(const Config& m, const std::string& key, const mb::Model& model, int i, bool joint_limits) {
+  const double v = stateValue(m, key);
+  const std::string outside = joint_limits ? outsideLimits(model, i, v) : "";
+  if (!outside.empty()) m.invalid(key, "", outside);
+  return v;
+}
+
 /// A mapping name -> number (e.g. q_nominal), every value read.
 std::map<std::string, double> numberMap(const Config& c, const std::string& key) {
   std::map<std::string, double> out;
@@ -219,6 +259,9 @@ std::map<int, std::pair<double, double>> coordinateBounds(const mb::Model& model
     const auto b = m.getDoubles(k);
     if (b.size() != 2) m.invalid(k, "", "expected [min, max], got " + std::to_string(b.size()) + " numbers");
     if (b[0] > b[1]) m.invalid(k, "", "min " + std::to_string(b[0]) + " > max " + std::to_string(b[1]));
+    if (b[0] > kMaxStateMagnitude || b[1] < -kMaxStateMagnitude)
+      m.invalid(k, "", "[" + num(b[0]) + ", " + num(b[1]) + "] lies beyond +-" + num(kMaxStateMagnitude) +
+                           " (m, rad): no robot state is this large, and the dynamics overflow");
     out[i] = {b[0], b[1]};
   }
   return out;
@@ -242,7 +285,7 @@ struct ModeView {
   }
 };
 
-tr::ModeSpec parseMode(const mb::Model& model, const ModeView& v, const mb::Terrain& terrain) {
+tr::ModeSpec parseMode(const mb::Model& model, const ModeView& v, const mb::Terrain& terrain, bool joint_limits) {
   tr::ModeSpec s;
   s.name = v.entry.getString("name");
   const auto readScalar = [&](const std::string& key, auto get) {
@@ -273,12 +316,13 @@ tr::ModeSpec parseMode(const mb::Model& model, const ModeView& v, const mb::Terr
   const auto active = [&](const std::string& c) { return std::count(s.contacts.begin(), s.contacts.end(), c) > 0; };
   s.q_nominal = model.q_home;
   v.forEachInMap("q_nominal", [&](const Config& m, const std::string& k) {
-    s.q_nominal(coordinateIndex(model, m, k, k)) = m.getDouble(k);
+    const int i = coordinateIndex(model, m, k, k);
+    s.q_nominal(i) = coordinateValue(m, k, model, i, joint_limits);
   });
   v.forEachInMap("clearance", [&](const Config& m, const std::string& k) {
     checkContact(model, m, k, k, "");
     if (active(k)) m.invalid(k, "", "contact '" + k + "' is active in mode '" + s.name + "': clearance is for swing contacts");
-    s.clearance[k] = m.getDouble(k);
+    s.clearance[k] = m.getDouble(k, Sign::kNonNegative);
   });
   v.forEachInMap("surface_height", [&](const Config& m, const std::string& k) {
     checkContact(model, m, k, k, "");
@@ -336,6 +380,23 @@ mb::Terrain parseTerrain(const Config& cfg) {
   return mb::Terrain::step(t.getDouble("step_x"), t.getDouble("step_height"), z0);
 }
 
+/// The state of from_trajectory: within the joint limits (to the plan's
+/// tolerance) and kMaxStateMagnitude, where the q and v entries do not replace it.
+void checkPlanState(const TrajectoryProblem& p, const StateConstraint& s, const Config& f) {
+  const int n = p.model.nq();
+  for (int i = 0; i < 2 * n; ++i) {
+    if ((i < n ? s.q : s.v).count(i % n)) continue;
+    const std::string what = i < n ? "q" : "v";
+    const std::string name = what + "(" + p.model.coordinateNames()[i % n] + ")";
+    const double value = (*s.x)(i);
+    if (!(std::abs(value) <= kMaxStateMagnitude))
+      f.invalid("file", "", "the plan's " + name + " = " + num(value) + " is beyond +-" + num(kMaxStateMagnitude));
+    const std::string outside =
+        i < n && p.options.joint_limits ? outsideLimits(p.model, i, value, kPlanLimitTolerance) : "";
+    if (!outside.empty()) f.invalid("file", "", "the plan's " + what + ": " + outside);
+  }
+}
+
 StateConstraint parseState(const Config& cfg, const std::string& key, const TrajectoryProblem& p) {
   StateConstraint s;
   if (!cfg.has(key)) return s;
@@ -346,7 +407,11 @@ StateConstraint parseState(const Config& cfg, const std::string& key, const Traj
   for (const char* part : {"q", "v"}) {
     if (!c.has(part)) continue;
     const Config m = c.child(part);
-    for (const auto& k : m.keys()) (part[0] == 'q' ? s.q : s.v)[coordinateIndex(p.model, m, k, k)] = m.getDouble(k);
+    for (const auto& k : m.keys()) {
+      const int i = coordinateIndex(p.model, m, k, k);
+      if (part[0] == 'q') s.q[i] = coordinateValue(m, k, p.model, i, p.options.joint_limits);
+      else s.v[i] = stateValue(m, k);
+    }
   }
   if ((s.at_rest || s.is_static) && !s.v.empty()) c.invalid("v", "", "at_rest / static already fix every velocity at 0");
   s.q_bounds = coordinateBounds(p.model, c, "q_bounds");
@@ -370,6 +435,7 @@ StateConstraint parseState(const Config& cfg, const std::string& key, const Traj
     } catch (const ArgumentError& e) {
       failAt(f, f.keyPath("file"), e.what());
     }
+    checkPlanState(p, s, f);
   }
   return s;
 }
@@ -562,7 +628,7 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
     ModeView v{e, std::nullopt};
     const auto it = overrides.find(e.getString("name"));
     if (it != overrides.end()) v.over = it->second;
-    p.modes.push_back(parseMode(p.model, v, p.options.terrain));
+    p.modes.push_back(parseMode(p.model, v, p.options.terrain, p.options.joint_limits));
   }
   parseCosts(cfg, p);
   if (cfg.has("forward_coordinate")) {

@@ -210,8 +210,11 @@ void run(const Config& cfg, RunContext& ctx) {
   }
 }
 
+/// Every tier of a config, before any runs (validateTiers): the run's own parse.
+void check(const Config& cfg) { parseTrajectoryProblem(cfg); }
+
 }  // namespace
 
-DIRCON_REGISTER_EXPERIMENT(trajectory_optimization, trajectoryOptimizationSchema(), run, kTables);
+DIRCON_REGISTER_EXPERIMENT(trajectory_optimization, trajectoryOptimizationSchema(), run, kTables, check);
 
 }  // namespace dircon::experiment

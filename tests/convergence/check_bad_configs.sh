@@ -4,22 +4,8 @@
 # usage: check_bad_configs.sh <dircon executable> <source dir> <scratch dir>
 set -uo pipefail
 dircon=$1 src=$2 tmp=$3
-rm -rf "$tmp" && mkdir -p "$tmp"
 base="$src/experiments/convergence_order.yaml"
-failures=0
-# expect <name> <sed expression applied to the config> <text the error must contain> [tier]
-expect() {
-  local name=$1 edit=$2 want=$3 tier=${4:-quick}
-  sed -e "$edit" "$base" > "$tmp/$name.yaml"
-  out=$("$dircon" run "$tmp/$name.yaml" --tier "$tier" --out "$tmp/out" 2>&1)
-  code=$?
-  if [ $code -ne 1 ] || ! grep -qF -- "$want" <<<"$out" || [ -e "$tmp/out/$name" ]; then
-    echo "FAIL $name: exit $code, wanted message containing '$want', got:"; echo "$out" | tail -3
-    failures=$((failures + 1))
-  else
-    echo "ok   $name: $(grep -F -- "$want" <<<"$out" | head -1)"
-  fi
-}
+source "$(dirname "$0")/../bad_config_expect.sh"
 expect unknown_key 's/^  error_floor_factor:/  error_flor_factor:/' "error_flor_factor"
 expect nan_horizon '0,/horizon: 1.0/s//horizon: .nan/' "horizon"
 expect unknown_robot 's/robot: pendulum_maximal/robot: pendulum_minimal/' "pendulum_minimal"
@@ -43,5 +29,12 @@ expect N_exceeds_memory 's/    N: \[8, 16, 32, 64\]/    N: [8, 67108864]/' "more
 # The hybrid system (convergence_hybrid.h): checked before any solve.
 expect unknown_landing_contact 's/landing_contact: foot/landing_contact: hand/' "landing_contact: "
 expect bad_height_coordinate 's/height_coordinate: base_z /height_coordinate: base_pitch /' "does not translate contact"
-echo "$failures bad-config case(s) failed"
-exit $((failures > 0))
+# Issue 23: a quick run validates tiers.full as a full run would, the
+# model-dependent checks (robots, contacts, coordinates) included.
+expect full_tier_unknown_contact 's/^  full: {}$/  full: {systems: [{robot: planar_biped, contacts: [left_hand], horizon: 0.1, input_amplitude: 0.0, velocity_scale: 0.0}]}/' "tiers.full.systems[0]"
+expect full_tier_unknown_landing_contact 's/^  full: {}$/  full: {hybrid_systems: [{robot: box_with_leg, landing_contact: hand, flight_time: 0.3, stance_time: 0.3, height_coordinate: base_z, input_amplitude: 0.0, velocity_scale: 0.0}]}/' "tiers.full.hybrid_systems[0].landing_contact"
+expect full_tier_bad_height_coordinate 's/^  full: {}$/  full: {hybrid_systems: [{robot: box_with_leg, landing_contact: foot, flight_time: 0.3, stance_time: 0.3, height_coordinate: base_x, input_amplitude: 0.0, velocity_scale: 0.0}]}/' "does not translate contact"
+expect full_tier_N_overflows_int 's/^  full: {}$/  full: {N: [8, 536870912]}/' "largest N = 536870912 is too large"
+# `dircon list` refuses every config above, as `dircon run` does.
+expect_listed_invalid
+exit "$(bad_config_verdict)"

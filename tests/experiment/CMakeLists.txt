@@ -24,6 +24,11 @@ function(dircon_quick_tier_test example timeout)
 endfunction()
 
 if(TARGET dircon)
+  # Bad trajectory-optimisation configs, each refused by key before any
+  # solve, errors in tiers.full by a quick run too (issue 23).
+  add_test(NAME trajectory_optimization_bad_configs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_trajectory_configs.sh $<TARGET_FILE:dircon>
+                   ${DIRCON_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bad-trajectory-configs)
   # The quick tier of experiments/box_drop.yaml against its baseline, with
   # the known answers: every DIRCON seed solves, its plan replays open loop
   # to 1e-6, backward Euler's deviates 1000x more.

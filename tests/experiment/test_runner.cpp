@@ -113,6 +113,96 @@ TEST(Runner, AnotherTierNeverReplacesStoredResults) {
   EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{"toy_run"});
 }
 
+namespace {
+/// The toy with a check beyond its schema, as the real experiments have
+/// (robots, names, bounds across keys): amplitude below 100, every key read.
+Registry checkedToyRegistry() {
+  Registry r;
+  const auto check = [](const Config& cfg) {
+    if (cfg.getDouble("amplitude", Sign::kPositive) >= 100) cfg.invalid("amplitude", "", "must be below 100");
+    cfg.getInts("N", Sign::kPositive);
+    for (const auto& robot : cfg.getRobots("systems")) cfg.robotName(robot);
+    cfg.getString("method");
+    if (cfg.has("solver")) {
+      cfg.child("solver").getDouble("tol");
+      cfg.child("solver").getBool("verbose");
+    }
+    if (cfg.has("throw_midway")) cfg.getBool("throw_midway");
+    if (cfg.has("tags")) cfg.getStrings("tags");
+  };
+  r.add(Experiment{"toy", toySchema(), toyRun, toyTables(), check});
+  return r;
+}
+}  // namespace
+
+// Issue 23: a quick run refuses mistakes in tiers.full that only the
+// experiment's own check finds (not the schema), and `dircon list` says so.
+TEST(Runner, EveryTierIsCheckedBeforeAnyTierRuns) {
+  ScratchDir dir;
+  const Registry reg = checkedToyRegistry();
+  std::ostringstream out;
+  ASSERT_NO_THROW(runExperiment(options(dir, dir.write("good.yaml", toyConfig())), reg, out));
+  const fs::path big = dir.write("big.yaml", toyConfig() + "    amplitude: 100.0\n");  // in tiers.full
+  expectThrowWith([&] { runExperiment(options(dir, big), reg, out); }, {"big.yaml: tiers.full.amplitude: must be below 100"});
+  const fs::path robot = dir.write("robot.yaml", toyConfig() + "    systems: [no_such_robot]\n");
+  expectThrowWith([&] { runExperiment(options(dir, robot), reg, out); }, {"tiers.full.systems", "no_such_robot"});
+  const fs::path unread = dir.write("unread.yaml", toyConfig() + "    unused_option: x\n");
+  expectThrowWith([&] { runExperiment(options(dir, unread), reg, out); }, {"tiers.full.unused_option: key was never read"});
+  EXPECT_EQ(listDir(dir.path() / "results"), std::vector<std::string>{"good"});
+  // Without the check only the schema is validated: the quick tier runs.
+  EXPECT_NO_THROW(runExperiment(options(dir, big), toyRegistry(), out));
+  // `dircon list` calls them invalid, with the run's reason.
+  std::ostringstream list, err;
+  ASSERT_EQ(runCli({"list", dir.path().string(), "--results", (dir.path() / "results").string()}, reg, list, err), 0)
+      << err.str();
+  for (const std::string& want : std::vector<std::string>{"good.yaml: experiment toy", "big.yaml: INVALID: " + big.string() + ": tiers.full.amplitude",
+                                 "robot.yaml: INVALID: ", "unread.yaml: INVALID: "})
+    EXPECT_NE(list.str().find(want), std::string::npos) << "missing '" << want << "' in:\n" << list.str();
+}
+
+// Issue 23: what a run replaces. Another tier's results, results it cannot
+// read (a damaged metrics.json) or a directory not of results only with
+// --replace; a regular file never.
+TEST(Runner, RefusesToReplaceWhatItCannotReadUnlessTold) {
+  ScratchDir dir;
+  const Registry reg = toyRegistry();
+  std::ostringstream out;
+  const fs::path cfg = dir.write("toy_run.yaml", toyConfig());
+  const fs::path results = dir.path() / "results" / "toy_run";
+  runExperiment(options(dir, cfg, "full"), reg, out);
+  std::ofstream(results / "metrics.json") << "{\"pendulum.dircon";  // damaged
+  for (const char* tier : {"quick", "full"})
+    expectThrowWith([&] { runExperiment(options(dir, cfg, tier), reg, out); },
+                    {results.string() + ": cannot be read as a results directory", "metrics.json", "--replace"});
+  EXPECT_EQ(readTextFile(results / "metrics.json", "m"), "{\"pendulum.dircon");
+  RunOptions forced = options(dir, cfg, "quick");
+  forced.replace = true;
+  EXPECT_EQ(readJson(runExperiment(forced, reg, out).results_dir / "provenance.json")["tier"], "quick");
+  forced.tier = "full";  // another tier's readable results, with --replace
+  EXPECT_EQ(readJson(runExperiment(forced, reg, out).results_dir / "provenance.json")["tier"], "full");
+  // A directory of something else.
+  fs::remove_all(results);
+  fs::create_directories(results);
+  dir.write("results/toy_run/notes.txt", "mine");
+  expectThrowWith([&] { runExperiment(options(dir, cfg), reg, out); }, {"cannot be read as a results directory"});
+  // A regular file where the results directory would go, even with --replace.
+  fs::remove_all(results);
+  dir.write("results/toy_run", "a file");
+  forced.tier = "quick";
+  for (const RunOptions& o : {options(dir, cfg), forced})
+    expectThrowWith([&] { runExperiment(o, reg, out); }, {results.string() + ": is not a results directory but a regular file"});
+  EXPECT_EQ(readTextFile(results, "f"), "a file");
+  // The flag on the command line takes no value.
+  fs::remove(results);
+  std::ostringstream o, err;
+  const std::string out_dir = (dir.path() / "results").string();
+  EXPECT_EQ(runCli({"run", cfg.string(), "--out", out_dir, "--tier", "full"}, reg, o, err), 0) << err.str();
+  EXPECT_EQ(runCli({"run", cfg.string(), "--out", out_dir}, reg, o, err), 1);
+  EXPECT_EQ(runCli({"run", cfg.string(), "--out", out_dir, "--replace"}, reg, o, err), 0) << err.str();
+  EXPECT_EQ(runCli({"run", cfg.string(), "--out", out_dir, "--replace=yes"}, reg, o, err), 2);
+  EXPECT_NE(err.str().find("option --replace takes no value"), std::string::npos) << err.str();
+}
+
 TEST(Runner, ConfigErrorsAndUnreadKeysWriteNothing) {
   ScratchDir dir;
   const Registry reg = toyRegistry();

@@ -11,6 +11,7 @@
 #include "dircon/initial_guess.h"
 #include "dircon/plan_trajectory.h"
 #include "trajectory/trajectory_file.h"
+#include "experiment/registry.h"
 #include "experiment/trajectory_config.h"
 #include "experiment/trajectory_subrun.h"
 #include "experiment/worker_pool.h"
@@ -125,6 +126,76 @@ TEST(TrajectoryConfig, BadInputNamesTheKey) {
                 {"params.solver.variable_scaling.inputs", "missing required key"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [2.0, 1.0]\n"),
                 {"params.total_duration_bounds", "> max"});
+}
+
+// Issue 23: values the parse used to accept without a word.
+TEST(TrajectoryConfig, StateValuesBeyondTheLimitsAreRefusedByKey) {
+  const std::string hip0 = "base_pitch: 0.0, hip: 0.0}}";
+  // The fixed first state outside the hip's joint limits [-2, 2] (backward Euler "solved" from there).
+  expectRefused(replaced(kBase, hip0, "base_pitch: 0.0, hip: 3.0}}"),
+                {"params.initial_state.q.hip", "3 is outside the joint limits [-2, 2]", "box_with_leg"});
+  expectRefused(replaced(kBase, "final_state: {at_rest: true}", "final_state: {at_rest: true, q: {hip: -2.5}}"),
+                {"params.final_state.q.hip", "outside the joint limits"});
+  // Without joint limits the same value is the user's choice.
+  EXPECT_EQ(parse(replaced(replaced(kBase, hip0, "base_pitch: 0.0, hip: 3.0}}"), "  seeds: 2\n",
+                           "  seeds: 2\n  limits: {joints: false}\n"))
+                .initial.q.at(3),
+            3.0);
+  expectRefused(replaced(kBase, "q_nominal: {base_z: 0.5}", "q_nominal: {base_z: 0.5, hip: 2.5}"),
+                {"params.modes[0].q_nominal.hip", "outside the joint limits [-2, 2]"});
+  // A finite but absurd value overflowed the dynamics to NaN.
+  expectRefused(replaced(kBase, "q: {base_x: 0.0,", "q: {base_x: 1.0e300,"),
+                {"params.initial_state.q.base_x", "1e+300 is beyond +-1e+06"});
+  expectRefused(replaced(kBase, "final_state: {at_rest: true}", "final_state: {v: {base_x: 1.0e300}}"),
+                {"params.final_state.v.base_x", "beyond"});
+  expectRefused(replaced(kBase, "q_nominal: {base_z: 0.5}", "q_nominal: {base_z: 0.5, base_x: -1.0e300}"),
+                {"params.modes[0].q_nominal.base_x", "beyond"});
+  expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  coordinate_bounds: {base_x: [1.0e300, 2.0e300]}\n"),
+                {"params.coordinate_bounds.base_x", "beyond"});
+}
+
+TEST(TrajectoryConfig, NegativeClearanceAndUnreachableTotalDurationAreRefused) {
+  expectRefused(replaced(kBase, "q_nominal: {base_z: 0.5}}", "q_nominal: {base_z: 0.5}, clearance: {foot: -0.01}}"),
+                {"params.modes[0].clearance.foot", "non-negative"});
+  // flight: 3 steps in [0.01, 0.2] s, stand: 2 fixed steps of 0.05 s: the plan lasts 0.13 .. 0.7 s.
+  expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [0.05, 0.12]\n"),
+                {"params.total_duration_bounds", "cannot be met", "[0.130000, 0.700000]"});
+  expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [0.8, 1.0]\n"),
+                {"params.total_duration_bounds", "cannot be met"});
+  EXPECT_TRUE(parse(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [0.05, 0.13]\n")).total_duration);
+}
+
+/// validateTiers with the trajectory experiment's check (its registration's).
+void validateEveryTier(const std::string& text) {
+  const ExperimentFile f = ExperimentFile::parse(text, "/tmp/tiny.yaml", RobotSearchPath(DIRCON_ROBOTS_DIR));
+  const Experiment e{"trajectory_optimization", trajectoryOptimizationSchema(),
+                     [](const Config&, RunContext&) { FAIL() << "validation ran the experiment"; },
+                     {},
+                     [](const Config& cfg) { parseTrajectoryProblem(cfg); }};
+  validateTiers(f, e);
+}
+
+// Issue 23: a quick run (and `dircon list`) validates tiers.full as a full
+// run would, the model-dependent checks included.
+TEST(TrajectoryConfig, EveryTierIsCheckedAsItsRunWouldCheckIt) {
+  validateEveryTier(kBase);
+  const auto refusedInFull = [](const std::string& full, std::initializer_list<const char*> parts) {
+    const std::string text = replaced(kBase, "tiers: {quick: {}, full: {}}", "tiers: {quick: {}, full: " + full + "}");
+    EXPECT_NO_THROW(parse(text)) << "the quick tier alone is fine";
+    try {
+      validateEveryTier(text);
+      ADD_FAILURE() << "accepted tiers.full = " << full;
+    } catch (const InputError& e) {
+      for (const char* part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  refusedInFull("{mode_overrides: {stand: {contacts: [hand]}}}",
+                {"tiers.full.mode_overrides.stand.contacts[0]", "no contact 'hand'"});
+  refusedInFull("{mode_overrides: {fly: {knots: 5}}}", {"tiers.full.mode_overrides.fly", "no mode named 'fly'"});
+  refusedInFull("{mode_overrides: {flight: {h_bounds: [0.04, 0.02]}}}",
+                {"tiers.full.mode_overrides.flight.h_bounds", "> max"});
+  refusedInFull("{coordinate_bounds: {knee: [0.0, 1.0]}}", {"tiers.full.coordinate_bounds.knee", "no coordinate 'knee'"});
+  refusedInFull("{costs: {effort: {weight: 0.0}, force_regularization: 0.0}}", {"costs", "nothing to optimise"});
 }
 
 TEST(TrajectoryConfig, CoordinateBoundsAtEveryKnotAndStateBoundsAtTheEnds) {
