@@ -8,6 +8,7 @@ pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 add_library(dircon_multibody
   multibody/model_loader.cpp
   multibody/model_file.cpp
+  multibody/urdf_parse.cpp
   multibody/constraints.cpp
   multibody/derivatives.cpp
   multibody/rnea_derivatives.cpp

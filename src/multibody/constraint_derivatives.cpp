@@ -16,7 +16,8 @@ Vector3d pv(const Vec6d& M, const Vector3d& p) { return M.tail<3>() + M.head<3>(
 
 /// Calls point(row, A, B) for every point-type constraint of `set` (B null
 /// unless a point-to-point loop) and distance(row, loop) for every distance
-/// loop, in the row order of constraintKinematics.
+/// loop, in the row order of constraintKinematics; joint couplings (linear
+/// in q) contribute nothing and are skipped.
 template <class OnPoint, class OnDistance>
 void forEachConstraint(const Model& model, const ConstraintSet& set, const OnPoint& point,
                        const OnDistance& distance) {
@@ -36,6 +37,9 @@ void forEachConstraint(const Model& model, const ConstraintSet& set, const OnPoi
         case LoopConstraint::Kind::kDistance:
           distance(row, L);
           row += 1;
+          break;
+        case LoopConstraint::Kind::kJointCoupling:
+          row += 1;  // φ is linear in q: every derivative of J and J̇v is zero
           break;
       }
     }

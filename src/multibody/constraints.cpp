@@ -19,7 +19,10 @@ ConstraintSet makeConstraintSet(const Model& model, const std::vector<std::strin
 int constraintRows(const Model& model, const ConstraintSet& set) {
   int d = 0;
   if (set.loops)
-    for (const auto& L : model.loops) d += L.kind == LoopConstraint::Kind::kDistance ? 1 : model.pointDim();
+    for (const auto& L : model.loops)
+      d += L.kind == LoopConstraint::Kind::kDistance || L.kind == LoopConstraint::Kind::kJointCoupling
+               ? 1
+               : model.pointDim();
   for (int c : set.contacts) {
     if (c < 0 || c >= static_cast<int>(model.contacts.size()))
       throw ArgumentError(model.name + ": constraint set names contact index " + std::to_string(c) +

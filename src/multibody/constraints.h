@@ -21,7 +21,7 @@ ConstraintSet makeConstraintSet(const Model& model, const std::vector<std::strin
                                 bool loops = true);
 
 /// Number of rows d of φ for the set: pointDim() per point constraint and
-/// contact, 1 per distance constraint.
+/// contact, 1 per distance or joint-coupling constraint.
 int constraintRows(const Model& model, const ConstraintSet& set);
 
 /// Row offset of contact `k` (position in set.contacts) inside φ.
@@ -53,6 +53,17 @@ void constraintKinematics(const Model& model, const Data<S>& data, const Constra
   };
   if (set.loops) {
     for (const auto& L : model.loops) {
+      if (L.kind == LoopConstraint::Kind::kJointCoupling) {
+        if (phi) (*phi)(row) = data.q(L.coordinate) - L.multiplier * data.q(L.leader) - L.offset;
+        if (J) {
+          J->row(row).setZero();
+          (*J)(row, L.coordinate) = S(1.0);
+          (*J)(row, L.leader) = S(-L.multiplier);
+        }
+        if (Jdotv) (*Jdotv)(row) = S(0.0);  // φ is linear in q: J is constant
+        row += 1;
+        continue;
+      }
       const Vec3<S> pa = pointPosition(data, L.a);
       if (J) pointJacobian(model, data, L.a, Ja);
       const Vec3<S> aa = Jdotv ? pointBiasAcceleration(data, L.a) : Vec3<S>::Zero();
@@ -82,6 +93,8 @@ void constraintKinematics(const Model& model, const Data<S>& data, const Constra
           row += 1;
           break;
         }
+        case LoopConstraint::Kind::kJointCoupling:
+          break;  // handled above
       }
     }
   }

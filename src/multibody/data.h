@@ -10,7 +10,8 @@ namespace dircon::multibody {
 template <class S>
 struct Data {
   explicit Data(const Model& model)
-      : R_WB(model.bodies.size(), Mat3<S>::Identity()),
+      : q(VecX<S>::Zero(model.nq())),
+        R_WB(model.bodies.size(), Mat3<S>::Identity()),
         p_WB(model.bodies.size(), Vec3<S>::Zero()),
         S_W(model.bodies.size(), Vec6<S>::Zero()),
         I_W(model.bodies.size()),
@@ -24,6 +25,7 @@ struct Data {
         tau(model.nv()) {}
 
   // Filled by forwardKinematics(q):
+  VecX<S> q;  ///< the configuration itself (joint-coupling constraints read it)
   std::vector<Mat3<S>> R_WB;  ///< orientation of body B in W
   std::vector<Vec3<S>> p_WB;  ///< origin of body B in W
   std::vector<Vec6<S>> S_W;   ///< joint motion subspace of body B's joint, in W

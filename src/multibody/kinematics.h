@@ -18,6 +18,7 @@ namespace dircon::multibody {
 template <class S, class DerivedQ>
 void forwardKinematics(const Model& model, Data<S>& data, const Eigen::MatrixBase<DerivedQ>& q) {
   checkSize("forwardKinematics", "q", q.size(), model.nq());
+  data.q = q.template cast<S>();
   const int nb = static_cast<int>(model.bodies.size());
   for (int b = 1; b < nb; ++b) {
     const Body& body = model.bodies[b];

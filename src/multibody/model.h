@@ -55,6 +55,9 @@ struct LoopConstraint {
     kPointToWorld,  ///< p_WA(q) - anchor_W = 0 (its world components per the model's axes)
     kPointToPoint,  ///< p_WA(q) - p_WB(q) = 0
     kDistance,      ///< (|p_WA(q) - anchor_W|^2 - length^2) / 2 = 0, one row
+    /// q_coordinate - multiplier * q_leader - offset = 0, one row: a URDF
+    /// <mimic> joint (src/multibody/README.md says why a row, not elimination).
+    kJointCoupling,
   };
   std::string name;
   Kind kind = Kind::kPointToWorld;
@@ -62,6 +65,15 @@ struct LoopConstraint {
   PointOnBody b;  ///< only for kPointToPoint
   Eigen::Vector3d anchor_W = Eigen::Vector3d::Zero();
   double length = 0.0;
+  int coordinate = -1, leader = -1;  ///< only for kJointCoupling: indices into q
+  double multiplier = 1.0, offset = 0.0;
+};
+
+/// A link whose principal moments the model file's `inertia_repair: balance`
+/// changed so that they satisfy the triangle inequality (link frame axes).
+struct InertiaRepair {
+  std::string link;
+  Eigen::Vector3d before = Eigen::Vector3d::Zero(), after = Eigen::Vector3d::Zero();  ///< principal moments
 };
 
 struct Model {
@@ -83,6 +95,8 @@ struct Model {
   Eigen::MatrixXd B;                   ///< actuation matrix, nv x nu
   Eigen::VectorXd torque_limit;        ///< nu, symmetric |u_i| <= limit_i
   Eigen::VectorXd q_lower, q_upper;    ///< nq joint position limits (+-inf if none)
+  Eigen::VectorXd velocity_limit;      ///< nv URDF <limit velocity> (+inf if none; not enforced)
+  Eigen::VectorXd effort_limit;        ///< nv URDF <limit effort> (0 if none)
   Eigen::VectorXd stiffness, damping, q_rest;  ///< nv passive joint springs/dampers
   /// nq nominal configuration from the model file's `home:` map (a standing
   /// pose, a closed loop configuration, ...); unlisted coordinates are 0.
@@ -93,7 +107,15 @@ struct Model {
   std::optional<MirrorMap> mirror;
 
   std::vector<PointOnBody> contacts;   ///< named contact points
-  std::vector<LoopConstraint> loops;   ///< always-active constraints
+  std::vector<LoopConstraint> loops;   ///< always-active constraints (mimic joints included)
+
+  /// What the loader accepted but changed or ignored (a visual element
+  /// urdfdom cannot parse, an inertia repaired by opt-in, urdfdom's own
+  /// warnings), each naming the file and link. Printed to stderr on load.
+  std::vector<std::string> warnings;
+  /// The model file's `inertia_repair:` ("none" or "balance") and what it changed.
+  std::string inertia_repair = "none";
+  std::vector<InertiaRepair> inertia_repairs;
 
   int nq() const { return static_cast<int>(bodies.size()) - 1; }
   int nv() const { return nq(); }
@@ -126,6 +148,10 @@ struct ModelOptions {
   /// Load URDF joints with <dynamics friction> != 0 without the friction
   /// (Coulomb friction is not modelled); otherwise they are refused.
   bool ignore_joint_friction = false;
+  /// Inertias violating the triangle inequality: refused (kNone) or, with
+  /// kBalance (`inertia_repair: balance`), their principal moments moved by
+  /// the least change (Euclidean) that makes the inequality hold.
+  enum class InertiaRepairMode { kNone, kBalance } inertia_repair = InertiaRepairMode::kNone;
   std::vector<std::string> actuated;
   std::map<std::string, double> torque_limits;
   struct Spring { double stiffness = 0, damping = 0, rest = 0; };

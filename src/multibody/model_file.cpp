@@ -159,6 +159,11 @@ ModelOptions readOptions(const YAML::Node& root, const std::string& file) {
       fail(file, "planar: false contradicts floating_base: planar (a planar base is planar; drop the key)");
   }
   if (root["ignore_joint_friction"]) opt.ignore_joint_friction = get<bool>(root, "ignore_joint_friction", file, "");
+  if (root["inertia_repair"]) {
+    const std::string mode = getString(root, "inertia_repair", file, "");
+    if (mode == "balance") opt.inertia_repair = ModelOptions::InertiaRepairMode::kBalance;
+    else if (mode != "none") fail(file, "inertia_repair: '" + mode + "' is not one of none, balance");
+  }
   if (root["gravity"]) opt.gravity_W = getVec3(root, "gravity", file, "");
   if (root["actuated"]) {
     const YAML::Node list = listAt(root, "actuated", file, "");
@@ -250,7 +255,8 @@ Model loadModel(const std::string& model_file) {
     checkTree(root, model_file, "");
     checkKeys(root,
               {"name", "urdf", "floating_base", "planar", "gravity", "actuated", "torque_limits", "springs",
-               "contacts", "loops", "home", "mirror", "description", "ignore_joint_friction"},
+               "contacts", "loops", "home", "mirror", "description", "ignore_joint_friction",
+               "inertia_repair"},
               model_file, "");
     require(root, "urdf", model_file, "the model file");
     if (root["name"]) getString(root, "name", model_file, "");

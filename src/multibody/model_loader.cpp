@@ -4,25 +4,25 @@
 // explicit stack, so a chain of any length loads without deep recursion.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
-#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
-#include <console_bridge/console.h>
-#include <tinyxml.h>
 #include <urdf_model/model.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include "common/error.h"
 #include "multibody/model.h"
+#include "multibody/urdf_parse.h"
 
 namespace dircon::multibody {
 namespace {
 
+using detail::LimitAttributes;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void fail(const std::string& source, const std::string& what) {
@@ -35,66 +35,6 @@ Eigen::Matrix3d toEigen(const urdf::Rotation& r) {
   double x, y, z, w;
   r.getQuaternion(x, y, z, w);
   return Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-}
-
-// ------------------------------------------------------------ parsing ----
-
-/// urdfdom reports why it rejects or skips an element through console_bridge
-/// (to stderr by default). This handler collects those messages while one
-/// URDF is parsed, so that the reason reaches the exception text (and a run's
-/// log), not only the terminal. console_bridge's handler is process-global:
-/// parses are serialised by a mutex.
-class UrdfdomLog : public console_bridge::OutputHandler {
- public:
-  UrdfdomLog() { console_bridge::useOutputHandler(this); }
-  ~UrdfdomLog() override { console_bridge::restorePreviousOutputHandler(); }
-  UrdfdomLog(const UrdfdomLog&) = delete;
-  UrdfdomLog& operator=(const UrdfdomLog&) = delete;
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    auto& to = level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR ? errors : warnings;
-    to += (to.empty() ? "" : "; ") + text;
-  }
-  std::string errors, warnings;
-};
-
-/// Which of lower/upper a joint's <limit> spells out. urdfdom reads an absent
-/// attribute as 0, so an explicit [0, 0] range cannot be told from none
-/// without the XML itself.
-struct LimitAttributes {
-  bool lower = false, upper = false;
-};
-
-std::map<std::string, LimitAttributes> limitAttributes(const std::string& urdf_xml) {
-  std::map<std::string, LimitAttributes> out;
-  TiXmlDocument doc;
-  doc.Parse(urdf_xml.c_str());
-  const TiXmlElement* robot = doc.FirstChildElement("robot");
-  if (!robot) return out;
-  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-    const char* name = j->Attribute("name");
-    const TiXmlElement* limit = j->FirstChildElement("limit");
-    if (name && limit) out[name] = {limit->Attribute("lower") != nullptr, limit->Attribute("upper") != nullptr};
-  }
-  return out;
-}
-
-urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& urdf_xml, const std::string& source) {
-  static std::mutex console_bridge_mutex;
-  const std::lock_guard<std::mutex> lock(console_bridge_mutex);
-  UrdfdomLog log;
-  urdf::ModelInterfaceSharedPtr urdf;
-  try {
-    urdf = urdf::parseURDF(urdf_xml);
-  } catch (const std::exception& e) {
-    fail(source, std::string("URDF could not be parsed: ") + e.what());
-  }
-  // urdfdom logs some errors (a NaN mass or inertia entry) and still returns
-  // a model with zeros in their place: any error it logs is fatal here.
-  if (!urdf || !log.errors.empty())
-    fail(source, "URDF could not be parsed: urdfdom reports: " +
-                     (log.errors.empty() ? std::string("no reason given") : log.errors));
-  if (!log.warnings.empty()) std::cerr << source << ": urdfdom warns: " << log.warnings << "\n";
-  return urdf;
 }
 
 // ------------------------------------------------------ mass properties ----
@@ -137,17 +77,44 @@ void checkInertia(const Eigen::Matrix3d& I, bool definite, const std::string& so
   }
   for (int i = 0; i < 3; ++i) {
     if (e(i) > e((i + 1) % 3) + e((i + 2) % 3) + tol) {
-      os << where << ": inertia violates the triangle inequality (principal moments " << e.transpose() << ")";
+      os << where << ": inertia violates the triangle inequality (principal moments " << e.transpose()
+         << "); to load it with the least change of the moments that satisfies it, set `inertia_repair: balance` "
+            "in the model file";
       fail(source, os.str());
     }
   }
+}
+
+/// `inertia_repair: balance`: if the principal moments e of I (positive
+/// semi-definite) violate the triangle inequality, e_max > e_a + e_b by δ,
+/// moves them to the nearest (Euclidean) moments that satisfy it: e_a and
+/// e_b up by δ/3, e_max down by δ/3 (the projection onto the plane
+/// e_a + e_b = e_max), keeping the principal axes. Returns the change, or
+/// nothing if I already satisfies the inequality or is indefinite (that
+/// stays an error).
+std::optional<InertiaRepair> balanceInertia(Eigen::Matrix3d& I, const std::string& link) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+  const Eigen::Vector3d e = eig.eigenvalues();  // ascending
+  const double tol = 1e-12 * std::max(1.0, e.cwiseAbs().maxCoeff());
+  const double deficit = e(2) - e(0) - e(1);
+  if (e(0) < -tol || !(deficit > tol)) return std::nullopt;
+  InertiaRepair r;
+  r.link = link;
+  r.before = e;
+  r.after = e + deficit / 3.0 * Eigen::Vector3d(1.0, 1.0, -1.0);
+  I = eig.eigenvectors() * r.after.asDiagonal() * eig.eigenvectors().transpose();
+  I = (0.5 * (I + I.transpose())).eval();
+  return r;
 }
 
 /// Checks and converts a link's <inertial>, expressed in the link frame L.
 /// A single link may be massless or a point mass (sensor and tool frames):
 /// it needs a mass >= 0 and a positive semi-definite inertia. Whether the
 /// body it is merged into can move is checked on the whole body (finish()).
-MassProps linkMassProps(const std::string& source, const urdf::Link& link) {
+/// With `balance`, an inertia violating the triangle inequality is repaired
+/// (balanceInertia) and the change appended to `repairs`.
+MassProps linkMassProps(const std::string& source, const urdf::Link& link, bool balance,
+                        std::vector<InertiaRepair>& repairs) {
   const auto& in = link.inertial;
   const std::string where = "link '" + link.name + "' <inertial>";
   if (!std::isfinite(in->mass) || in->mass < 0.0) {
@@ -158,6 +125,9 @@ MassProps linkMassProps(const std::string& source, const urdf::Link& link) {
   Eigen::Matrix3d I;
   I << in->ixx, in->ixy, in->ixz, in->ixy, in->iyy, in->iyz, in->ixz, in->iyz, in->izz;
   if (!I.allFinite()) fail(source, where + ": inertia has a non-finite entry");
+  if (balance) {
+    if (auto r = balanceInertia(I, link.name)) repairs.push_back(*r);
+  }
   checkInertia(I, /*definite=*/false, source, where);
   const Eigen::Vector3d c = toEigen(in->origin.position);
   if (!c.allFinite()) fail(source, where + " <origin>: non-finite coordinate");
@@ -231,6 +201,7 @@ class Builder {
     body_link_.push_back("");  // virtual: massless by design
     limits_.push_back({-kInf, kInf});
     efforts_.push_back(0.0);
+    velocities_.push_back(kInf);
     damping_urdf_.push_back(0.0);
     return static_cast<int>(model_.bodies.size()) - 1;
   }
@@ -284,7 +255,8 @@ class Builder {
     if (model_.frames.count(link.name)) fail(source_, "link '" + link.name + "' appears twice");
     model_.frames[link.name] = Frame{body, R_BL, p_BL};
     if (!link.inertial) return;  // massless: fine if its body gets mass elsewhere (checked in finish)
-    MassProps mp = linkMassProps(source_, link);
+    MassProps mp = linkMassProps(source_, link, opt_.inertia_repair == ModelOptions::InertiaRepairMode::kBalance,
+                                 model_.inertia_repairs);
     mp.c = p_BL + R_BL * mp.c;
     mp.Ic = R_BL * mp.Ic * R_BL.transpose();
     props_[body] = combine(props_[body], mp);
@@ -299,11 +271,14 @@ class Builder {
       fail(source_, where +
                         " has a type this project does not support (only revolute, continuous, "
                         "prismatic and fixed; floating bases are chosen in the model file)");
-    if (joint.mimic)
-      fail(source_, where + " <mimic joint='" + joint.mimic->joint_name +
-                        "'>: mimic joints are not supported (the coupling q = multiplier * q_" +
-                        joint.mimic->joint_name +
-                        " + offset would be lost); remove <mimic> to make it an independent joint");
+    if (joint.mimic) {
+      const auto& mm = *joint.mimic;
+      if (!std::isfinite(mm.multiplier) || !std::isfinite(mm.offset))
+        fail(source_, where + " <mimic>: multiplier and offset must be finite numbers");
+      // Its coordinate: the body pushed below is body bodies.size(), coordinate size() - 1.
+      mimics_.push_back({static_cast<int>(model_.bodies.size()) - 1, joint.name, mm.joint_name, mm.multiplier,
+                         mm.offset});
+    }
     Body b;
     b.name = child.name;
     b.joint_name = joint.name;
@@ -314,7 +289,7 @@ class Builder {
     const Eigen::Vector3d axis = toEigen(joint.axis);
     if (!axis.allFinite() || axis.norm() < 1e-12) fail(source_, where + " <axis>: must be a non-zero vector");
     b.axis_J = axis.normalized();
-    double lo = -kInf, hi = kInf, effort = 0.0;
+    double lo = -kInf, hi = kInf, effort = 0.0, velocity = kInf;
     if (joint.limits) {
       std::ostringstream os;
       const auto& L = *joint.limits;
@@ -327,6 +302,11 @@ class Builder {
         fail(source_, os.str());
       }
       effort = L.effort;
+      if (std::isnan(L.velocity) || L.velocity < 0.0) {
+        os << where << " <limit>: velocity " << L.velocity << " must be a number >= 0 (0 or absent: none)";
+        fail(source_, os.str());
+      }
+      if (limit_attrs_[joint.name].velocity && L.velocity > 0.0) velocity = L.velocity;
       if (joint.type != urdf::Joint::CONTINUOUS) {
         lo = L.lower;
         hi = L.upper;
@@ -364,6 +344,7 @@ class Builder {
     body_link_.push_back(child.name);
     limits_.push_back({lo, hi});
     efforts_.push_back(effort);
+    velocities_.push_back(velocity);
     damping_urdf_.push_back(damping);
     return static_cast<int>(model_.bodies.size()) - 1;
   }
@@ -480,6 +461,8 @@ class Builder {
       model_.q_lower(i) = limits_[i].first;
       model_.q_upper(i) = limits_[i].second;
     }
+    model_.velocity_limit = Eigen::Map<const Eigen::VectorXd>(velocities_.data(), n);
+    model_.effort_limit = Eigen::Map<const Eigen::VectorXd>(efforts_.data(), n);
     // Actuation.
     const int nu = static_cast<int>(opt_.actuated.size());
     model_.actuated = opt_.actuated;
@@ -525,6 +508,7 @@ class Builder {
       }
       model_.q_home(i) = value;
     }
+    resolveMimics();
     // Mirror map (periodic gaits): checked to be an involution on the coordinates.
     if (opt_.mirror) {
       try {
@@ -561,7 +545,62 @@ class Builder {
         fail(source_, what + " needs a positive length");
       model_.loops.push_back(lc);
     }
+    for (const Mimic& mm : mimics_) {
+      if (!names.insert("mimic:" + mm.joint).second)
+        fail(source_, "loops: name 'mimic:" + mm.joint + "' is taken by the joint's <mimic>");
+      LoopConstraint lc;
+      lc.name = "mimic:" + mm.joint;
+      lc.kind = LoopConstraint::Kind::kJointCoupling;
+      lc.coordinate = mm.coordinate;
+      lc.leader = model_.jointIndex(mm.leader);
+      lc.multiplier = mm.multiplier;
+      lc.offset = mm.offset;
+      model_.loops.push_back(lc);
+    }
+    for (const auto& r : model_.inertia_repairs) {
+      std::ostringstream os;
+      os << source_ << ": link '" << r.link << "' <inertial>: principal moments (" << r.before.transpose()
+         << ") violate the triangle inequality; inertia_repair: balance changed them by ("
+         << (r.after - r.before).transpose() << ") to (" << r.after.transpose() << ")";
+      model_.warnings.push_back(os.str());
+    }
+    model_.inertia_repair =
+        opt_.inertia_repair == ModelOptions::InertiaRepairMode::kBalance ? "balance" : "none";
     checkMagnitudes();
+  }
+
+  /// Checks every <mimic> (its leader a moving joint, no cycle) and sets the
+  /// home value of each mimic joint the model file's `home:` does not list
+  /// (q = multiplier * q_leader + offset, leaders first); a listed value
+  /// must satisfy the coupling, and every value its limits.
+  void resolveMimics() {
+    std::map<std::string, const Mimic*> by_joint;
+    for (const Mimic& mm : mimics_) by_joint[mm.joint] = &mm;
+    for (const Mimic& mm : mimics_) {
+      const std::string where = "joint '" + mm.joint + "' <mimic joint='" + mm.leader + "'>";
+      jointIndexOrFail(mm.leader, where + ": the leader");
+      int steps = 0;
+      for (auto it = by_joint.find(mm.leader); it != by_joint.end(); it = by_joint.find(it->second->leader))
+        if (it->second == &mm || ++steps > static_cast<int>(mimics_.size()))
+          fail(source_, where + ": the mimic joints form a cycle (each would mimic itself)");
+    }
+    std::set<const Mimic*> done;
+    std::function<void(const Mimic&)> resolve = [&](const Mimic& mm) {
+      if (!done.insert(&mm).second) return;
+      if (auto it = by_joint.find(mm.leader); it != by_joint.end()) resolve(*it->second);
+      const double value = mm.multiplier * model_.q_home(model_.jointIndex(mm.leader)) + mm.offset;
+      const int i = mm.coordinate;
+      std::ostringstream os;
+      if (opt_.home.count(mm.joint) && std::abs(opt_.home.at(mm.joint) - value) > 1e-12 * (1.0 + std::abs(value)))
+        os << "home: joint '" << mm.joint << "' value " << opt_.home.at(mm.joint) << " breaks its <mimic> of '"
+           << mm.leader << "' (which gives " << value << "); omit it (it follows its leader)";
+      else if (value < model_.q_lower(i) || value > model_.q_upper(i))
+        os << "home: joint '" << mm.joint << "' follows its <mimic> of '" << mm.leader << "' to " << value
+           << ", outside its limits [" << model_.q_lower(i) << ", " << model_.q_upper(i) << "]";
+      if (!os.str().empty()) fail(source_, os.str());
+      model_.q_home(i) = value;
+    };
+    for (const Mimic& mm : mimics_) resolve(mm);
   }
 
   int jointIndexOrFail(const std::string& joint, const std::string& key) const {
@@ -578,14 +617,25 @@ class Builder {
   std::vector<std::string> body_link_;  ///< per body, the link that starts it ("" for world and virtual)
   std::vector<std::pair<double, double>> limits_;
   std::vector<double> efforts_;
+  std::vector<double> velocities_;
   std::vector<double> damping_urdf_;
+  /// A URDF <mimic>: q_coordinate = multiplier * q_leader + offset.
+  struct Mimic {
+    int coordinate;
+    std::string joint, leader;
+    double multiplier, offset;
+  };
+  std::vector<Mimic> mimics_;
 };
 
 }  // namespace
 
 Model buildModel(const std::string& urdf_xml, const ModelOptions& options, const std::string& source_name) {
-  const urdf::ModelInterfaceSharedPtr urdf = parseUrdf(urdf_xml, source_name);
-  return Builder(source_name, options, limitAttributes(urdf_xml)).build(*urdf);
+  detail::ParsedUrdf parsed = detail::parseUrdf(urdf_xml, source_name);
+  Model m = Builder(source_name, options, detail::limitAttributes(urdf_xml)).build(*parsed.model);
+  m.warnings.insert(m.warnings.begin(), parsed.warnings.begin(), parsed.warnings.end());
+  for (const auto& w : m.warnings) std::cerr << "warning: " << w << "\n";
+  return m;
 }
 
 // ------------------------------------------------------------ lookups ----

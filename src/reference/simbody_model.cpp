@@ -250,6 +250,9 @@ struct SimbodyModel::Impl {
         return {disabled(SimTK::Constraint::Ball(b, toSim(L.b.p_BC), a, toSim(L.a.p_BC)),
                          Piece::Kind::kBallInAncestor)};
       }
+      case LoopConstraint::Kind::kJointCoupling:
+        throw ArgumentError(model.name + ": loop '" + L.name +
+                            "' couples two joints (a URDF <mimic>); the Simbody reference does not model it");
     }
     return {};
   }

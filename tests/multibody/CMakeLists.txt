@@ -5,3 +5,4 @@ dircon_add_test(test_multibody_urdf_patterns test_urdf_patterns.cpp LIBS dircon_
 dircon_add_test(test_multibody_analytic_derivatives test_analytic_derivatives.cpp LIBS dircon_multibody)
 dircon_add_test(test_multibody_terrain test_terrain.cpp LIBS dircon_multibody)
 dircon_add_test(test_multibody_kkt test_kkt.cpp LIBS dircon_multibody)
+dircon_add_test(test_multibody_public_urdfs test_public_urdfs.cpp LIBS dircon_multibody)

@@ -106,9 +106,100 @@ TEST(UrdfPatterns, LinksWeldedToTheWorldCountInMassAndPotentialEnergy) {
   }
 }
 
-TEST(UrdfPatterns, MimicJointIsRefusedByName) {
-  expectContains(loadError(pattern("mimic.yaml")),
-                 {"mimic.urdf", "joint 'finger_b_joint'", "<mimic joint='finger_a_joint'>", "not supported"});
+// A <mimic> joint keeps its coordinate and adds one always-active coupling
+// row q_b - q_a = 0 (the dynamics: test_public_urdfs.cpp).
+TEST(UrdfPatterns, MimicJointBecomesACouplingRow) {
+  const Model m = loadModel(pattern("mimic.yaml"));
+  ASSERT_EQ(m.nq(), 2);
+  ASSERT_EQ(m.loops.size(), 1u);
+  EXPECT_EQ(m.loops[0].kind, LoopConstraint::Kind::kJointCoupling);
+  EXPECT_EQ(m.loops[0].name, "mimic:finger_b_joint");
+  EXPECT_EQ(m.loops[0].coordinate, m.jointIndex("finger_b_joint"));
+  EXPECT_EQ(m.loops[0].leader, m.jointIndex("finger_a_joint"));
+}
+
+/// Two prismatic fingers on a palm; `mimic_a` and `mimic_b` are the <mimic>
+/// elements of their joints ("" for none).
+std::string fingers(const std::string& mimic_a, const std::string& mimic_b, const std::string& extra = "") {
+  const std::string in = R"(<inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>)";
+  return R"(<robot name="g"><link name="palm"/><link name="a">)" + in + R"(</link><link name="b">)" + in + "</link>" + extra +
+         R"(<joint name="ja" type="prismatic"><parent link="palm"/><child link="a"/><axis xyz="1 0 0"/>
+              <limit lower="-0.1" upper="0.1" effort="1" velocity="1"/>)" + mimic_a + R"(</joint>
+            <joint name="jb" type="prismatic"><parent link="palm"/><child link="b"/><axis xyz="-1 0 0"/>
+              <limit lower="-0.1" upper="0.1" effort="1" velocity="1"/>)" + mimic_b + "</joint></robot>";
+}
+
+std::string buildError(const std::string& urdf, const ModelOptions& opt = {}) {
+  try {
+    buildModel(urdf, opt, "inline.urdf");
+  } catch (const InputError& e) {
+    std::cout << "  [message] " << e.what() << "\n";
+    return e.what();
+  }
+  return "";
+}
+
+TEST(UrdfPatterns, MimicOfAMissingOrFixedJointIsRefused) {
+  expectContains(buildError(fingers("", R"(<mimic joint="nope"/>)")),
+                 {"inline.urdf", "joint 'jb' <mimic joint='nope'>", "does not exist (or is fixed)"});
+  const std::string welded = R"(<link name="c"/><joint name="weld" type="fixed"><parent link="palm"/><child link="c"/></joint>)";
+  expectContains(buildError(fingers("", R"(<mimic joint="weld"/>)", welded)), {"<mimic joint='weld'>", "is fixed"});
+}
+
+TEST(UrdfPatterns, MimicCycleIsRefused) {
+  expectContains(buildError(fingers(R"(<mimic joint="jb"/>)", R"(<mimic joint="ja"/>)")),
+                 {"inline.urdf", "<mimic joint=", "cycle"});
+  expectContains(buildError(fingers("", R"(<mimic joint="jb"/>)")), {"joint 'jb' <mimic joint='jb'>", "cycle"});
+}
+
+TEST(UrdfPatterns, HomeMustFollowAMimic) {
+  ModelOptions opt;
+  opt.home = {{"ja", 0.05}, {"jb", 0.0}};
+  const std::string urdf = fingers("", R"(<mimic joint="ja" multiplier="2" offset="-0.01"/>)");
+  expectContains(buildError(urdf, opt), {"home: joint 'jb'", "breaks its <mimic> of 'ja'", "0.09"});
+  opt.home = {{"ja", 0.06}};  // jb would follow to 0.11 > 0.1
+  expectContains(buildError(urdf, opt), {"home: joint 'jb' follows", "0.11", "outside its limits"});
+  opt.home = {{"ja", 0.05}};
+  EXPECT_DOUBLE_EQ(buildModel(urdf, opt, "inline.urdf").q_home(1), 0.09);
+}
+
+/// A two-link arm whose lower link carries `geometry` (visual/collision
+/// elements) and whose elbow has `elbow_limit`, with `lower_mass`.
+std::string armWith(const std::string& geometry, const std::string& elbow_limit = R"(<limit effort="1" velocity="1"/>)",
+                    const std::string& lower_mass = "1") {
+  return R"(<robot name="arm"><link name="upper"><inertial><mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+    <link name="lower"><inertial><mass value=")" + lower_mass + R"("/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)" + geometry + R"(</link>
+    <joint name="elbow" type="revolute"><parent link="upper"/><child link="lower"/><axis xyz="0 1 0"/>)" +
+         elbow_limit + "</joint></robot>";
+}
+
+// urdfdom refuses the whole file for a bad <visual> or <collision>; the model
+// uses neither, so the load goes on with a warning naming the link.
+TEST(UrdfPatterns, BadVisualOrCollisionIsAWarningNamingTheLink) {
+  for (const std::string bad : {R"(<visual><material name="m"><color rgba="0 0 0 1"/></material></visual>)",
+                                R"(<collision><geometry><mesh/></geometry></collision>)",
+                                R"(<visual><geometry><box size="a b c"/></geometry></visual>)"}) {
+    const Model m = buildModel(armWith(bad), {}, "inline.urdf");
+    ASSERT_EQ(m.warnings.size(), 1u) << bad;
+    expectContains(m.warnings[0], {"inline.urdf", "link 'lower'", "<visual>/<collision> elements are ignored",
+                                   "urdfdom reports"});
+    EXPECT_EQ(m.nq(), 1);
+    EXPECT_DOUBLE_EQ(m.bodies[1].mass, 1.0);
+  }
+  const Model good = buildModel(armWith(R"(<visual><geometry><box size="1 1 1"/></geometry></visual>)"), {}, "i.urdf");
+  EXPECT_TRUE(good.warnings.empty());
+}
+
+// ... but a bad visual does not hide an error elsewhere: inertials, joints
+// and limits stay fatal, with urdfdom's reason.
+TEST(UrdfPatterns, BadVisualDoesNotHideAJointOrInertialError) {
+  const std::string bad = R"(<visual><material name="m"/></visual>)";
+  expectContains(buildError(armWith(bad, R"(<limit lower="-1" upper="1" velocity="1"/>)")),
+                 {"inline.urdf", "URDF could not be parsed", "no effort"});
+  expectContains(buildError(armWith(bad, R"(<limit effort="1" velocity="1"/>)", "nan")),
+                 {"inline.urdf", "URDF could not be parsed", "mass [nan]"});
 }
 
 TEST(UrdfPatterns, ZeroRangeLimitIsRefused) {

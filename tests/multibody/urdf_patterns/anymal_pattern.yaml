@@ -1,0 +1,3 @@
+name: anymal_pattern
+urdf: anymal_pattern.urdf
+floating_base: spatial
