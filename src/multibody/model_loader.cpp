@@ -39,6 +39,13 @@ Eigen::Matrix3d toEigen(const urdf::Rotation& r) {
 
 // ------------------------------------------------------ mass properties ----
 
+/// "(a, b, c)" of principal moments, for messages.
+std::string moments(const Eigen::Vector3d& e) {
+  std::ostringstream os;
+  os << "(" << e(0) << ", " << e(1) << ", " << e(2) << ")";
+  return os.str();
+}
+
 /// Mass properties of one link or a lump of links, in some body frame B.
 struct MassProps {
   double m = 0.0;
@@ -71,13 +78,13 @@ void checkInertia(const Eigen::Matrix3d& I, bool definite, const std::string& so
   std::ostringstream os;
   if (definite ? !(e.minCoeff() > 0.0) : e.minCoeff() < -tol) {
     os << where << ": inertia is not positive " << (definite ? "definite" : "semi-definite")
-       << " (principal moments " << e.transpose() << ")";
+       << " (principal moments " << moments(e) << ")";
     if (definite) os << "; a moving body needs a non-singular <inertial>";
     fail(source, os.str());
   }
   for (int i = 0; i < 3; ++i) {
     if (e(i) > e((i + 1) % 3) + e((i + 2) % 3) + tol) {
-      os << where << ": inertia violates the triangle inequality (principal moments " << e.transpose()
+      os << where << ": inertia violates the triangle inequality (principal moments " << moments(e)
          << "); to load it with the least change of the moments that satisfies it, set `inertia_repair: balance` "
             "in the model file";
       fail(source, os.str());
@@ -559,9 +566,9 @@ class Builder {
     }
     for (const auto& r : model_.inertia_repairs) {
       std::ostringstream os;
-      os << source_ << ": link '" << r.link << "' <inertial>: principal moments (" << r.before.transpose()
-         << ") violate the triangle inequality; inertia_repair: balance changed them by ("
-         << (r.after - r.before).transpose() << ") to (" << r.after.transpose() << ")";
+      os << source_ << ": link '" << r.link << "' <inertial>: principal moments " << moments(r.before)
+         << " violate the triangle inequality; inertia_repair: balance changed them by "
+         << moments(r.after - r.before) << " to " << moments(r.after);
       model_.warnings.push_back(os.str());
     }
     model_.inertia_repair =

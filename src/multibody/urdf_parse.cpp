@@ -1,6 +1,7 @@
 #include "multibody/urdf_parse.h"
 
 #include <mutex>
+#include <set>
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
@@ -69,13 +70,19 @@ std::string print(const TiXmlNode& node) {
   return printer.CStr();
 }
 
-/// The link `link` alone in a robot (with the file's global materials, which
-/// its visuals may name): urdfdom parses its visuals and collisions as in the
-/// whole file.
+/// The link `link` alone in a robot, with the file's global materials that
+/// its visuals name: urdfdom parses its visuals and collisions as in the
+/// whole file (and the probe stays the size of the link).
 std::string probeRobot(const TiXmlElement* robot, const TiXmlElement* link) {
+  std::set<std::string> named;
+  for (const TiXmlElement* v = link->FirstChildElement("visual"); v; v = v->NextSiblingElement("visual"))
+    for (const TiXmlElement* m = v->FirstChildElement("material"); m; m = m->NextSiblingElement("material"))
+      if (const char* name = m->Attribute("name")) named.insert(name);
   std::string xml = "<robot name=\"probe\">";
-  for (const TiXmlElement* m = robot->FirstChildElement("material"); m; m = m->NextSiblingElement("material"))
-    xml += print(*m);
+  for (const TiXmlElement* m = robot->FirstChildElement("material"); m; m = m->NextSiblingElement("material")) {
+    const char* name = m->Attribute("name");
+    if (name && named.erase(name)) xml += print(*m);
+  }
   return xml + print(*link) + "</robot>";
 }
 

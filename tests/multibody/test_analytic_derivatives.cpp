@@ -271,6 +271,46 @@ TEST(AnalyticDerivatives, WrongTermsAreDetected) {
   }
 }
 
+namespace {
+
+/// The constraint-term and constrained-dynamics derivatives of `model` with
+/// `set` active, analytic against autodiff, at kStatesPerSet sampled states.
+void checkConstraintDerivatives(const Model& model, const ConstraintSet& set, const std::string& robot,
+                                const std::string& what) {
+  const unsigned seed = caseSeed(robot + "/" + what);
+  std::cout << "[ case ] " << robot << " " << what << ", seed " << seed << "\n";
+  std::mt19937 rng(seed);
+  for (int k = 0; k < kStatesPerSet; ++k) {
+    SCOPED_TRACE(robot + " seed " + std::to_string(seed) + " state " + std::to_string(k));
+    const SampleState s = sampleState(model, set, rng);
+    const int n = model.nv(), dr = static_cast<int>(s.lambda.size());
+    const VectorXd a = randomVector(n, 3.0, rng), w = randomVector(n, 1.0, rng);
+    Data<double> d(model);
+    forwardKinematics(model, d, s.q, s.v);
+    inverseDynamics(model, d, a);
+    MatrixXd dJTl, dJw, dalpha_dq, dalpha_dv;
+    constraintForceDerivative(model, d, set, s.lambda, dJTl);
+    constraintVelocityDerivative(model, d, set, w, dJw);
+    constraintAccelerationDerivatives(model, d, set, dalpha_dq, dalpha_dv);
+    Data<AD> dad(model);
+    MatrixXd G;
+    autodiffJacobian(ConstraintTermsOfState{model, dad, set, s.lambda, a, w}, stack(s.q, s.v), nullptr, G);
+    EXPECT_TRUE(matricesAgreeRelative("d(J^T lambda)/dq", dJTl, G.block(0, 0, n, n), kAdTolerance));
+    EXPECT_TRUE(matricesAgreeRelative("d(J a + Jdot v)/dq", dalpha_dq, G.block(n, 0, dr, n), kAdTolerance));
+    EXPECT_TRUE(matricesAgreeRelative("d(J a + Jdot v)/dv", dalpha_dv, G.block(n, n, dr, n), kAdTolerance));
+    EXPECT_TRUE(matricesAgreeRelative("d(J w)/dq", dJw, G.block(n + dr, 0, dr, n), kAdTolerance));
+    DerivativeWorkspace ws(model);
+    ConstrainedDynamicsDerivatives an, ad;
+    constrainedForwardDynamicsDerivativesAnalytic(model, ws, set, s.q, s.v, s.u, an);
+    constrainedForwardDynamicsDerivatives(model, ws, set, s.q, s.v, s.u, ad);
+    EXPECT_TRUE(matricesAgreeRelative("dvdot/dq", an.dvdot_dq, ad.dvdot_dq, kAdTolerance));
+    EXPECT_TRUE(matricesAgreeRelative("dlambda/dq", an.dlambda_dq, ad.dlambda_dq, kAdTolerance));
+    EXPECT_TRUE(matricesAgreeRelative("dlambda/dv", an.dlambda_dv, ad.dlambda_dv, kAdTolerance));
+  }
+}
+
+}  // namespace
+
 // Loop kinds the robots/ files do not use (a point-to-point loop between the
 // feet, and a distance loop, on the 3D and the planar biped), with the
 // contacts of one foot: analytic against autodiff.
@@ -300,36 +340,16 @@ TEST(AnalyticDerivatives, AllLoopKindsMatchAutodiff) {
                         {"heel", "left_foot", Eigen::Vector3d(-0.08, -0.05, -0.07)}};
     options.home = {{"base_z", 0.9}};
     const Model model = buildModel(urdf, options, robot + "_with_loops");
-    const ConstraintSet set = makeConstraintSet(model, {"toe", "heel"});
-    const unsigned seed = caseSeed(robot + "/all_loop_kinds");
-    std::cout << "[ case ] " << robot << " with point-to-point and distance loops, seed " << seed << "\n";
-    std::mt19937 rng(seed);
-    for (int k = 0; k < kStatesPerSet; ++k) {
-      SCOPED_TRACE(robot + " seed " + std::to_string(seed) + " state " + std::to_string(k));
-      const SampleState s = sampleState(model, set, rng);
-      const int n = model.nv(), dr = static_cast<int>(s.lambda.size());
-      const VectorXd a = randomVector(n, 3.0, rng), w = randomVector(n, 1.0, rng);
-      Data<double> d(model);
-      forwardKinematics(model, d, s.q, s.v);
-      inverseDynamics(model, d, a);
-      MatrixXd dJTl, dJw, dalpha_dq, dalpha_dv;
-      constraintForceDerivative(model, d, set, s.lambda, dJTl);
-      constraintVelocityDerivative(model, d, set, w, dJw);
-      constraintAccelerationDerivatives(model, d, set, dalpha_dq, dalpha_dv);
-      Data<AD> dad(model);
-      MatrixXd G;
-      autodiffJacobian(ConstraintTermsOfState{model, dad, set, s.lambda, a, w}, stack(s.q, s.v), nullptr, G);
-      EXPECT_TRUE(matricesAgreeRelative("d(J^T lambda)/dq", dJTl, G.block(0, 0, n, n), kAdTolerance));
-      EXPECT_TRUE(matricesAgreeRelative("d(J a + Jdot v)/dq", dalpha_dq, G.block(n, 0, dr, n), kAdTolerance));
-      EXPECT_TRUE(matricesAgreeRelative("d(J a + Jdot v)/dv", dalpha_dv, G.block(n, n, dr, n), kAdTolerance));
-      EXPECT_TRUE(matricesAgreeRelative("d(J w)/dq", dJw, G.block(n + dr, 0, dr, n), kAdTolerance));
-      DerivativeWorkspace ws(model);
-      ConstrainedDynamicsDerivatives an, ad;
-      constrainedForwardDynamicsDerivativesAnalytic(model, ws, set, s.q, s.v, s.u, an);
-      constrainedForwardDynamicsDerivatives(model, ws, set, s.q, s.v, s.u, ad);
-      EXPECT_TRUE(matricesAgreeRelative("dvdot/dq", an.dvdot_dq, ad.dvdot_dq, kAdTolerance));
-      EXPECT_TRUE(matricesAgreeRelative("dlambda/dq", an.dlambda_dq, ad.dlambda_dq, kAdTolerance));
-      EXPECT_TRUE(matricesAgreeRelative("dlambda/dv", an.dlambda_dv, ad.dlambda_dv, kAdTolerance));
-    }
+    checkConstraintDerivatives(model, makeConstraintSet(model, {"toe", "heel"}), robot, "all_loop_kinds");
   }
+}
+
+// A URDF <mimic> (a joint-coupling row, linear in q: every derivative of its
+// J is zero) with the other loop kinds: TALOS's grippers (four rows, one with
+// multiplier -1.0731) on a floating base, analytic against autodiff.
+TEST(AnalyticDerivatives, MimicJointCouplingsMatchAutodiff) {
+  const Model model =
+      loadModel(std::string(DIRCON_SOURCE_DIR) + "/tests/multibody/urdf_patterns/talos_full_pattern.yaml");
+  ASSERT_EQ(model.loops.size(), 4u);
+  checkConstraintDerivatives(model, makeConstraintSet(model, {}), "talos_full_pattern", "mimic");
 }

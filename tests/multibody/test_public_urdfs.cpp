@@ -13,30 +13,13 @@
 #include "common/error.h"
 #include "multibody/constraints.h"
 #include "multibody/dynamics.h"
+#include "urdf_pattern_util.h"
 
 using namespace dircon;
 using namespace dircon::multibody;
+using namespace dircon::multibody::pattern_test;
 
 namespace {
-
-std::string pattern(const std::string& name) {
-  return std::string(DIRCON_SOURCE_DIR) + "/tests/multibody/urdf_patterns/" + name;
-}
-
-std::string loadError(const std::string& model_file) {
-  try {
-    loadModel(model_file);
-  } catch (const InputError& e) {
-    std::cout << "  [message] " << e.what() << "\n";
-    return e.what();
-  }
-  return "";
-}
-
-void expectContains(const std::string& msg, const std::vector<std::string>& needles) {
-  EXPECT_FALSE(msg.empty()) << "did not throw";
-  for (const auto& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "\"" << msg << "\" lacks \"" << n << "\"";
-}
 
 /// The warnings of `m` that contain every needle.
 int countWarnings(const Model& m, const std::vector<std::string>& needles) {

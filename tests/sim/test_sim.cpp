@@ -388,3 +388,44 @@ TEST(Simulator, PlanarBipedLandsAndStandsOnRedundantContacts) {
   EXPECT_NEAR(r.x(1, last), m.q_home(1), 0.02) << "base height";
   EXPECT_LT(r.x.col(last).tail(m.nv()).cwiseAbs().maxCoeff(), 0.5) << "settling";
 }
+
+// A URDF <mimic> is a loop row (kJointCoupling): two pendulums coupled by
+// q_b = -0.5 q_a + 0.2 (tests/multibody/urdf_patterns/coupled_pendulums),
+// simulated passively, follow the hand-reduced one-DOF equation
+//   (Ia + α² Ib) θ̈ = -(m_a g l_a sin θ + α m_b g l_b sin(αθ + β)),
+// integrated here by RK4, and keep the coupling.
+TEST(Simulator, MimicCoupledPendulumsFollowTheReducedEquation) {
+  const Model m = multibody::loadModel(std::string(DIRCON_SOURCE_DIR) +
+                                       "/tests/multibody/urdf_patterns/coupled_pendulums.yaml");
+  const double alpha = -0.5, beta = 0.2;
+  const double Ia = 0.03 + 1.5 * 0.16, Ib = 0.015 + 0.8 * 0.0625, M_r = Ia + alpha * alpha * Ib;
+  const auto theta_ddot = [&](double th) {
+    return -(1.5 * kG * 0.4 * std::sin(th) + alpha * 0.8 * kG * 0.25 * std::sin(alpha * th + beta)) / M_r;
+  };
+  const double theta0 = 1.0, t_end = 2.0;
+  Eigen::VectorXd x0(4);
+  x0 << theta0, alpha * theta0 + beta, 0.0, 0.0;
+  const SimResult r = Simulator(m, groundFarBelow()).run(x0, 0.0, t_end, zeroController(m));
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  double th = theta0, om = 0.0, t = 0.0, worst = 0.0, coupling = 0.0;
+  const double h = 1e-4;
+  for (Eigen::Index k = 0; k < r.t.size(); ++k) {
+    while (t + h <= r.t(k) + 1e-12) {  // RK4 on (θ, ω) up to the sample time
+      const double k1t = om, k1w = theta_ddot(th);
+      const double k2t = om + 0.5 * h * k1w, k2w = theta_ddot(th + 0.5 * h * k1t);
+      const double k3t = om + 0.5 * h * k2w, k3w = theta_ddot(th + 0.5 * h * k2t);
+      const double k4t = om + h * k3w, k4w = theta_ddot(th + h * k3t);
+      th += h / 6 * (k1t + 2 * k2t + 2 * k3t + k4t);
+      om += h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
+      t += h;
+    }
+    if (std::abs(t - r.t(k)) > 1e-9) continue;  // compare on the RK4 grid only
+    worst = std::max(worst, std::abs(r.x(0, k) - th));
+    coupling = std::max(coupling, std::abs(r.x(1, k) - alpha * r.x(0, k) - beta));
+  }
+  report("mimic_pendulums_theta_error", worst);
+  report("mimic_pendulums_coupling_error", coupling);
+  EXPECT_GT(r.t.size(), 10);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(coupling, 1e-9);
+}
