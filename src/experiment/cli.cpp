@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "experiment/baseline.h"
 #include "experiment/files.h"
+#include "experiment/inspect.h"
 #include "experiment/provenance.h"
 #include "experiment/runner.h"
 
@@ -54,6 +55,9 @@ const std::vector<Command>& commands() {
        false,
        {{"results", "DIR", "where the results are (default: where `dircon run` writes for configs of <configs-dir>)"},
         {"baselines", "DIR", "where the baselines are (default <results>/baselines)"}}},
+      {"inspect", "<model.yaml | robot.urdf | robot-dir>",
+       "show what a model loads to (DOF, coordinates, limits, bodies, mass, contacts, loops) and every warning", true,
+       {}},
   };
   return list;
 }
@@ -372,6 +376,10 @@ int runCli(const std::vector<std::string>& args, const Registry& registry, std::
     if (name == "run") return cmdRun(p, registry, rest, out);
     if (name == "check") return cmdCheck(p, out);
     if (name == "baseline") return cmdBaseline(p, out);
+    if (name == "inspect") {
+      inspectModel(*p.positional, out);
+      return 0;
+    }
     return cmdList(p, registry, out);
   } catch (const UsageError& e) {
     err << "error: " << e.what() << "\n" << (command ? commandHelp(*command) : usage());

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "experiment/files.h"
+#include "multibody/model.h"
 #include "trajectory/model_hash.h"
 #if __has_include(<coin/IpoptConfig.h>)
 #include <coin/IpoptConfig.h>
@@ -103,7 +104,22 @@ nlohmann::json robotProvenance(const ResolvedRobot& robot) {
   const trajectory::ModelFileHash hash = trajectory::hashModelFiles(robot.model_file);
   nlohmann::json files = nlohmann::json::object();
   for (const auto& [name, sha] : hash.files) files[name] = sha;
-  return {{"path", robot.dir}, {"model_sha256", hash.sha256}, {"files", files}};
+  nlohmann::json out = {{"path", robot.dir}, {"model_sha256", hash.sha256}, {"files", files}};
+  // What the loader changed or ignored: the opt-in inertia repair (each link
+  // with its principal moments before and after) and every load warning.
+  try {
+    const multibody::Model model = multibody::loadModel(robot.model_file);
+    nlohmann::json repairs = nlohmann::json::array();
+    for (const auto& r : model.inertia_repairs)
+      repairs.push_back({{"link", r.link},
+                         {"moments_before", {r.before(0), r.before(1), r.before(2)}},
+                         {"moments_after", {r.after(0), r.after(1), r.after(2)}}});
+    out["inertia_repair"] = {{"mode", model.inertia_repair}, {"links", repairs}};
+    out["load_warnings"] = model.warnings;
+  } catch (const std::exception& e) {  // the run reports why; the record says it too
+    out["load_error"] = e.what();
+  }
+  return out;
 }
 
 std::vector<std::string> modifiedTreeReasons(const nlohmann::json& p) {

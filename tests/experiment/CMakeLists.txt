@@ -65,3 +65,7 @@ add_test(NAME python_plot_convergence_hybrid
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_convergence_hybrid.py ${DIRCON_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/plot_convergence_hybrid_test)
 set_tests_properties(python_plot_convergence_hybrid PROPERTIES SKIP_RETURN_CODE 77)
+
+# `dircon inspect` on robots and URDF patterns, and on bad files (issue 23).
+add_test(NAME dircon_inspect
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_inspect.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})

@@ -351,3 +351,26 @@ TEST(MemoryBudget, SizesBeyondTheBoundSayHowMuchTheyWouldNeed) {
   EXPECT_TRUE(contains(why, "would need about 207 GiB (reference 192 GiB, nlp 14.9 GiB), more than the bound of 4 GiB"))
       << why;
 }
+
+namespace {
+
+// `inertia_repair: balance` changes the model: provenance records the mode,
+// every repaired link with its principal moments, and the load warnings.
+TEST(Provenance, RecordsTheInertiaRepairAndTheLoadWarningsOfARobot) {
+  const std::string dir = std::string(DIRCON_SOURCE_DIR) + "/tests/multibody/urdf_patterns";
+  const json r = robotProvenance({"talos", dir, dir + "/talos_reduced_pattern.yaml"});
+  EXPECT_EQ(r.at("inertia_repair").at("mode"), "balance");
+  const json links = r.at("inertia_repair").at("links");
+  ASSERT_EQ(links.size(), 2u) << r.dump();
+  EXPECT_EQ(links[0].at("link"), "gripper_left_inner_double_link");
+  EXPECT_NEAR(links[0].at("moments_before")[2].get<double>(), 2.32e-4, 1e-18);
+  EXPECT_NEAR(links[0].at("moments_after")[2].get<double>(), 2.32e-4 - 6.4e-6 / 3, 1e-15);
+  ASSERT_EQ(r.at("load_warnings").size(), 2u);
+  EXPECT_TRUE(contains(r["load_warnings"][0].get<std::string>(), "inertia_repair: balance")) << r.dump();
+  const json plain = robotProvenance({"pendulum", kSuiteRobots + "/pendulum", kSuiteRobots + "/pendulum/model.yaml"});
+  EXPECT_EQ(plain.at("inertia_repair").at("mode"), "none");
+  EXPECT_TRUE(plain.at("inertia_repair").at("links").empty());
+  EXPECT_TRUE(plain.at("load_warnings").empty());
+}
+
+}  // namespace
