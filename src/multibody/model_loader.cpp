@@ -4,7 +4,6 @@
 // explicit stack, so a chain of any length loads without deep recursion.
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -576,38 +575,53 @@ class Builder {
     checkMagnitudes();
   }
 
+  /// A URDF <mimic>: q_coordinate = multiplier * q_leader + offset.
+  struct Mimic {
+    int coordinate;
+    std::string joint, leader;
+    double multiplier, offset;
+  };
+
   /// Checks every <mimic> (its leader a moving joint, no cycle) and sets the
   /// home value of each mimic joint the model file's `home:` does not list
   /// (q = multiplier * q_leader + offset, leaders first); a listed value
-  /// must satisfy the coupling, and every value its limits.
+  /// must satisfy the coupling, and every value its limits. Chains of mimics
+  /// are followed without recursion, each mimic visited once.
   void resolveMimics() {
     std::map<std::string, const Mimic*> by_joint;
     for (const Mimic& mm : mimics_) by_joint[mm.joint] = &mm;
-    for (const Mimic& mm : mimics_) {
-      const std::string where = "joint '" + mm.joint + "' <mimic joint='" + mm.leader + "'>";
-      jointIndexOrFail(mm.leader, where + ": the leader");
-      int steps = 0;
-      for (auto it = by_joint.find(mm.leader); it != by_joint.end(); it = by_joint.find(it->second->leader))
-        if (it->second == &mm || ++steps > static_cast<int>(mimics_.size()))
-          fail(source_, where + ": the mimic joints form a cycle (each would mimic itself)");
+    std::map<const Mimic*, bool> done;  // false: on the chain being resolved
+    for (const Mimic& first : mimics_) {
+      std::vector<const Mimic*> chain;  // first, its leader's mimic, ... up to a resolved or plain joint
+      for (const Mimic* mm = &first; mm && !done.count(mm);) {
+        jointIndexOrFail(mm->leader, "joint '" + mm->joint + "' <mimic joint='" + mm->leader + "'>: the leader");
+        done[mm] = false;
+        chain.push_back(mm);
+        const auto it = by_joint.find(mm->leader);
+        mm = it == by_joint.end() ? nullptr : it->second;
+        if (mm && done.count(mm) && !done[mm])
+          fail(source_, "joint '" + mm->joint + "' <mimic joint='" + mm->leader +
+                            "'>: the mimic joints form a cycle (each would mimic itself)");
+      }
+      for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+        setMimicHome(**it);
+        done[*it] = true;
+      }
     }
-    std::set<const Mimic*> done;
-    std::function<void(const Mimic&)> resolve = [&](const Mimic& mm) {
-      if (!done.insert(&mm).second) return;
-      if (auto it = by_joint.find(mm.leader); it != by_joint.end()) resolve(*it->second);
-      const double value = mm.multiplier * model_.q_home(model_.jointIndex(mm.leader)) + mm.offset;
-      const int i = mm.coordinate;
-      std::ostringstream os;
-      if (opt_.home.count(mm.joint) && std::abs(opt_.home.at(mm.joint) - value) > 1e-12 * (1.0 + std::abs(value)))
-        os << "home: joint '" << mm.joint << "' value " << opt_.home.at(mm.joint) << " breaks its <mimic> of '"
-           << mm.leader << "' (which gives " << value << "); omit it (it follows its leader)";
-      else if (value < model_.q_lower(i) || value > model_.q_upper(i))
-        os << "home: joint '" << mm.joint << "' follows its <mimic> of '" << mm.leader << "' to " << value
-           << ", outside its limits [" << model_.q_lower(i) << ", " << model_.q_upper(i) << "]";
-      if (!os.str().empty()) fail(source_, os.str());
-      model_.q_home(i) = value;
-    };
-    for (const Mimic& mm : mimics_) resolve(mm);
+  }
+
+  void setMimicHome(const Mimic& mm) {
+    const double value = mm.multiplier * model_.q_home(model_.jointIndex(mm.leader)) + mm.offset;
+    const int i = mm.coordinate;
+    std::ostringstream os;
+    if (opt_.home.count(mm.joint) && std::abs(opt_.home.at(mm.joint) - value) > 1e-12 * (1.0 + std::abs(value)))
+      os << "home: joint '" << mm.joint << "' value " << opt_.home.at(mm.joint) << " breaks its <mimic> of '"
+         << mm.leader << "' (which gives " << value << "); omit it (it follows its leader)";
+    else if (value < model_.q_lower(i) || value > model_.q_upper(i))
+      os << "home: joint '" << mm.joint << "' follows its <mimic> of '" << mm.leader << "' to " << value
+         << ", outside its limits [" << model_.q_lower(i) << ", " << model_.q_upper(i) << "]";
+    if (!os.str().empty()) fail(source_, os.str());
+    model_.q_home(i) = value;
   }
 
   int jointIndexOrFail(const std::string& joint, const std::string& key) const {
@@ -626,12 +640,6 @@ class Builder {
   std::vector<double> efforts_;
   std::vector<double> velocities_;
   std::vector<double> damping_urdf_;
-  /// A URDF <mimic>: q_coordinate = multiplier * q_leader + offset.
-  struct Mimic {
-    int coordinate;
-    std::string joint, leader;
-    double multiplier, offset;
-  };
   std::vector<Mimic> mimics_;
 };
 

@@ -134,6 +134,23 @@ TEST(UrdfPatterns, MimicCycleIsRefused) {
   expectContains(buildError(fingers("", R"(<mimic joint="jb"/>)")), {"joint 'jb' <mimic joint='jb'>", "cycle"});
 }
 
+// A chain of mimics (ja follows jb, which follows jc), listed leader last:
+// the rows and the home values follow the chain.
+TEST(UrdfPatterns, MimicChainFollowsItsLeaders) {
+  const std::string c = R"(<link name="c"><inertial><mass value="0.1"/>
+      <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial></link>
+    <joint name="jc" type="prismatic"><parent link="palm"/><child link="c"/><axis xyz="0 0 1"/>
+      <limit lower="-0.1" upper="0.1" effort="1" velocity="1"/></joint>)";
+  ModelOptions opt;
+  opt.home = {{"jc", 0.02}};
+  const Model m = buildModel(fingers(R"(<mimic joint="jb" multiplier="2"/>)",
+                                     R"(<mimic joint="jc" multiplier="1" offset="0.01"/>)", c),
+                             opt, "inline.urdf");
+  ASSERT_EQ(m.loops.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.q_home(m.jointIndex("jb")), 0.03);
+  EXPECT_DOUBLE_EQ(m.q_home(m.jointIndex("ja")), 0.06);
+}
+
 TEST(UrdfPatterns, HomeMustFollowAMimic) {
   ModelOptions opt;
   opt.home = {{"ja", 0.05}, {"jb", 0.0}};
