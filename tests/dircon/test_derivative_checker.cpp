@@ -130,9 +130,13 @@ TEST(DerivativeChecker, ThreeDimensionalFrictionCones) {
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
+// (and a URDF <mimic> coupling row: two pendulums, q_b = -0.5 q_a + 0.2)
 TEST(DerivativeChecker, LoopConstraintsOnFourBarAndMaximalPendulum) {
-  for (const char* robot : {"four_bar", "pendulum_maximal"}) {
-    const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/model.yaml");
+  const std::string robots = DIRCON_ROBOTS_DIR, patterns = std::string(DIRCON_SOURCE_DIR) + "/tests/multibody/urdf_patterns";
+  for (const std::string& file : {robots + "/four_bar/model.yaml", robots + "/pendulum_maximal/model.yaml",
+                                  patterns + "/coupled_pendulums.yaml"}) {
+    const mb::Model model = mb::loadModel(file);
+    const std::string& robot = model.name;
     ModeSpec mode;
     mode.num_knots = 3;
     mode.h = 0.1;

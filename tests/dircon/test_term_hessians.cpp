@@ -119,6 +119,13 @@ std::vector<RobotCase> robots() {
   add("box_with_leg", dircon::testing::boxWithLeg(), {"foot", "corner_front"});
   for (const char* robot : {"four_bar", "pendulum_maximal"})
     add(robot, mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/model.yaml"), {});
+  // A URDF <mimic> coupling row (linear in q) on a double pendulum. (Not the
+  // side-by-side coupled pendulums: their H is constant, so the λ row of the
+  // Hessian is exactly 0 and the row-relative comparison would measure only
+  // differencing noise; nor the Panda pattern, whose 15 g fingers make the
+  // differenced reference itself accurate to ~3e-6 only.)
+  add("mimic_double_pendulum",
+      mb::loadModel(std::string(DIRCON_SOURCE_DIR) + "/tests/multibody/urdf_patterns/mimic_double_pendulum.yaml"), {});
   return out;
 }
 
