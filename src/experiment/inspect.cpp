@@ -1,14 +1,13 @@
 #include "experiment/inspect.h"
 
 #include <cmath>
-#include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
 
 #include "common/error.h"
+#include "common/text_file.h"
 #include "multibody/model.h"
 
 namespace dircon::experiment {
@@ -16,21 +15,8 @@ namespace {
 namespace fs = std::filesystem;
 using multibody::Model;
 
-/// A URDF larger than this is refused before it is read.
-constexpr std::uintmax_t kMaxUrdfBytes = 64u << 20;
-
 Model loadUrdf(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw InputError(file.string() + ": not a regular file (or cannot be read)");
-  const std::uintmax_t size = fs::file_size(file, ec);
-  if (ec || size > kMaxUrdfBytes)
-    throw InputError(file.string() + ": the URDF is larger than the " + std::to_string(kMaxUrdfBytes >> 20) +
-                     " MiB budget (or its size cannot be read)");
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open the URDF");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return multibody::buildModel(ss.str(), {}, file.string());
+  return multibody::buildModel(readTextFile(file, "the URDF"), {}, file.string());
 }
 
 Model load(const std::string& path) {

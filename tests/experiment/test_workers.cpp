@@ -111,6 +111,8 @@ TEST(Workers, DieWithTheirParent) {
       EXPECT_TRUE(exited(w)) << "signal " << sig << ": worker " << w << " still runs after its parent died";
       if (!exited(w)) ::kill(w, SIGKILL);  // do not leave it behind
     }
-    if (sig == SIGTERM) EXPECT_EQ(listDir(dir.path()), std::vector<std::string>{});  // the handler still cleans up
+    if (sig == SIGTERM) {  // the handler still cleans up
+      EXPECT_EQ(listDir(dir.path()), std::vector<std::string>{});
+    }
   }
 }
