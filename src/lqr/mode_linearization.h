@@ -39,9 +39,15 @@ class ModeLinearization {
 
   /// A, B, F, Ḟ at t ∈ [t_start, t_end] of the mode. Throws ArgumentError
   /// outside it, and (linearizeConstrainedDynamics) if the rank changed.
-  void evaluate(double t, PlanPoint& out);
-  /// F(x₀(t)) and, if Fdot is non-null, Ḟ(t) (the stencil above).
-  void manifold(double t, Eigen::MatrixXd& F, Eigen::MatrixXd* Fdot = nullptr);
+  /// `piece` (default −1: state.intervalAt(t)) is the spline interval whose
+  /// cubic gives x₀: at a breakpoint, the earlier interval's gives the
+  /// one-sided values from the left (ẍ₀, so Ḟ and Ṗ, jump there).
+  void evaluate(double t, PlanPoint& out, Eigen::Index piece = -1);
+  /// F(x₀(t)) and, if Fdot is non-null, Ḟ(t) (the stencil above); `piece` as in evaluate().
+  void manifold(double t, Eigen::MatrixXd& F, Eigen::MatrixXd* Fdot = nullptr, Eigen::Index piece = -1);
+  /// Ḃ(t) along x₀ on spline interval `piece`, by the stencil above (u₀ at
+  /// the stencil's times clamped to the mode; B does not depend on u).
+  void inputMatrixRate(double t, Eigen::Index piece, Eigen::MatrixXd& Bdot);
 
   const trajectory::Mode& mode() const { return mode_; }
   const multibody::ConstraintSet& set() const { return set_; }
@@ -53,6 +59,10 @@ class ModeLinearization {
 
  private:
   void manifoldOnPiece(Eigen::Index piece, double t, Eigen::MatrixXd& F);
+  const Eigen::MatrixXd& inputMatrixOnPiece(Eigen::Index piece, double t);
+  /// The five-point stencil of the file comment applied to f(t ± δ), f(t ± 2δ).
+  template <class F>
+  Eigen::MatrixXd stencil(double t, F&& f) const;
 
   const multibody::Model& model_;
   const trajectory::Mode& mode_;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <Eigen/Cholesky>
@@ -17,6 +19,7 @@
 #include "common/check.h"
 #include "common/error.h"
 #include "common/sundials.h"
+#include "lqr/matrix_hermite.h"
 
 namespace dircon::lqr {
 namespace {
@@ -38,6 +41,7 @@ struct Problem {
   VectorXd r_inv;
   int N2 = 0, p = 0;
   PlanPoint point;
+  Eigen::Index piece = -1;  ///< the spline interval being integrated (its cubic at both ends)
   std::string callback_error, cvode_message;
 
   Problem(const multibody::Model& model, const trajectory::Trajectory& plan, int mode, const TvlqrOptions& o)
@@ -49,7 +53,7 @@ struct Problem {
 
   /// Ṗ = −P Ḟᵀ (FFᵀ)⁻¹ F (eq. 21, minimal solution); leaves A, B, F, Ḟ in `point`.
   MatrixXd pdot(double t, const MatrixXd& P) {
-    lin.evaluate(t, point);
+    lin.evaluate(t, point, piece);
     if (point.F.rows() == 0) return MatrixXd::Zero(p, N2);
     const MatrixXd G = (point.F * point.F.transpose()).llt().solve(point.F);  // (FFᵀ)⁻¹F
     return -(P * point.Fdot.transpose()) * G;
@@ -122,6 +126,11 @@ void checkOptions(const TvlqrOptions& o) {
   if (!(o.orthonormality_tolerance > 0.0)) bad("orthonormality_tolerance must be positive");
   if (o.samples_per_interval < 1) bad("samples_per_interval must be >= 1");
   if (!(o.fdot_step > 0.0) || !std::isfinite(o.fdot_step)) bad("fdot_step must be positive and finite");
+  if (!(o.sample_tolerance > 0.0)) bad("sample_tolerance must be positive (+inf: no refinement)");
+  if (o.max_samples < 2) bad("max_samples must be >= 2");
+  if (o.output_times.size() > 1000000) bad("output_times has more than 1e6 entries");
+  for (double t : o.output_times)
+    if (!std::isfinite(t)) bad("output_times has a non-finite entry");
 }
 
 TvlqrSolution solveMode(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
@@ -129,43 +138,38 @@ TvlqrSolution solveMode(const multibody::Model& model, const trajectory::Traject
 
 }  // namespace
 
-void TvlqrSolution::finalize() {
-  if (!ok() || times.size() < 2) return;
-  nx_ = static_cast<int>(S.front().rows());
-  nu_ = static_cast<int>(K.front().rows());
-  const Eigen::Index M = times.size();
-  MatrixXd vs(nx_ * nx_, M), vsd(nx_ * nx_, M), vk(nu_ * nx_, M);
-  for (Eigen::Index i = 0; i < M; ++i) {
-    vs.col(i) = Eigen::Map<const VectorXd>(S[i].data(), S[i].size());
-    vsd.col(i) = Eigen::Map<const VectorXd>(Sdot[i].data(), Sdot[i].size());
-    vk.col(i) = Eigen::Map<const VectorXd>(K[i].data(), K[i].size());
-  }
-  S_spline_.emplace(times, vs, vsd);
-  K_hold_.emplace(times, vk);
-}
-
 void TvlqrSolution::requireOk(const char* where) const {
-  if (!ok() || !S_spline_) {
+  if (!ok() || times.size() == 0) {
     throw LqrFailure(std::string(where) + ": the TVLQR integration failed (" + toString(status) + "): " + message +
                      "; it has no gain");
   }
 }
 
+void TvlqrSolution::checkTime(const char* where, double t) const {
+  const double t0 = times(0), t1 = times(times.size() - 1);
+  if (!std::isfinite(t) || t < t0 || t > t1) {
+    std::ostringstream os;
+    os.precision(17);
+    os << where << ": argument 't' = " << t << " is outside the samples [" << t0 << ", " << t1 << "]";
+    throw ArgumentError(os.str());
+  }
+}
+
 MatrixXd TvlqrSolution::costToGoMatrix(double t) const {
   requireOk("TvlqrSolution::costToGoMatrix");
-  const VectorXd s = S_spline_->value(t);
-  return Eigen::Map<const MatrixXd>(s.data(), nx_, nx_);
+  checkTime("TvlqrSolution::costToGoMatrix", t);
+  return MatrixHermiteSamples{times, S, Sdot, breakpoint_samples, Sdot_before}.value(t);
 }
 
 MatrixXd TvlqrSolution::gain(double t) const {
   requireOk("TvlqrSolution::gain");
-  const VectorXd k = K_hold_->value(t);
-  return Eigen::Map<const MatrixXd>(k.data(), nu_, nx_);
+  checkTime("TvlqrSolution::gain", t);
+  return MatrixHermiteSamples{times, K, Kdot, breakpoint_samples, Kdot_before}.value(t);
 }
 
 double TvlqrSolution::costToGo(double t, const VectorXd& x_err) const {
   requireOk("TvlqrSolution::costToGo");
-  checkSize("TvlqrSolution::costToGo", "x_err", x_err.size(), nx_);
+  checkSize("TvlqrSolution::costToGo", "x_err", x_err.size(), S.front().rows());
   checkFinite("TvlqrSolution::costToGo", "x_err", x_err);
   return x_err.dot(costToGoMatrix(t) * x_err);
 }
@@ -192,6 +196,273 @@ TvlqrSolution solveConstrainedTvlqr(const multibody::Model& model, const traject
 
 namespace {
 
+MatrixXd symmetric(const MatrixXd& X) { return 0.5 * (X + X.transpose()); }
+
+double relativeError(const MatrixXd& approx, const MatrixXd& exact) {
+  const double e = (approx - exact).norm(), n = exact.norm();
+  return n > 0.0 ? e / n : e;
+}
+
+/// S, K and their slopes at one time (tvlqr.h, "Samples").
+struct Sample {
+  double t = 0.0;
+  MatrixXd P, S, Sd, Sd_before, K, Kd, Kd_before;
+  double ortho = 0.0, null = 0.0, drift = 0.0;  ///< ‖PPᵀ − I‖_F, ‖PFᵀ‖_F, e of the file comment
+  bool breakpoint = false;                      ///< Sd_before, Kd_before from the earlier spline interval
+};
+
+/// The samples of one mode, collected backward in time, with the midpoint
+/// refinement of the file comment inside each CVODE step.
+class Sampler {
+ public:
+  static constexpr int kOverBudget = 1;  ///< cover(): more than max_samples samples
+
+  Sampler(Problem& pr, const TvlqrOptions& o) : pr_(pr), tol_(o.sample_tolerance), budget_(o.max_samples) {}
+
+  /// The sample at (t, y) on spline interval `piece`.
+  Sample make(double t, const VectorXd& y, Eigen::Index piece) {
+    Sample s;
+    s.t = t;
+    s.P = pr_.P(y);
+    const MatrixXd Sy = symmetric(pr_.Sy(y));
+    MatrixXd Pd, Syd;
+    const Eigen::Index integrating = pr_.piece;
+    pr_.piece = piece;
+    pr_.rates(t, s.P, Sy, Pd, Syd);
+    pr_.piece = integrating;
+    s.S = symmetric(s.P.transpose() * Sy * s.P);
+    s.Sd = symmetric(Pd.transpose() * Sy * s.P + s.P.transpose() * Syd * s.P + s.P.transpose() * Sy * Pd);
+    const MatrixXd B = pr_.point.B;
+    MatrixXd Bdot;
+    pr_.lin.inputMatrixRate(t, piece, Bdot);
+    s.K = pr_.r_inv.asDiagonal() * (B.transpose() * s.S);
+    s.Kd = pr_.r_inv.asDiagonal() * (Bdot.transpose() * s.S + B.transpose() * s.Sd);
+    s.Sd_before = s.Sd;
+    s.Kd_before = s.Kd;
+    double F_norm;
+    pr_.drift(t, s.P, s.ortho, s.null, F_norm);
+    s.drift = std::max(s.ortho, F_norm > 0.0 ? s.null / F_norm : 0.0);
+    return s;
+  }
+
+  /// The last sample is the spline breakpoint where interval `before`
+  /// ends: its slopes before it come from that interval's cubic.
+  void slopesBefore(Eigen::Index before, const VectorXd& y) {
+    Sample& last = samples.back();
+    const Sample s = make(last.t, y, before);
+    last.Sd_before = s.Sd;
+    last.Kd_before = s.Kd;
+    last.breakpoint = true;
+  }
+
+  /// Records `a`, earlier than the last sample and inside CVODE's last step,
+  /// after the samples between them that the midpoint test needs. Returns 0,
+  /// a CVodeGetDky flag, or kOverBudget.
+  int cover(Sample a, int depth, void* cvode, N_Vector scratch) {
+    const Sample& b = samples.back();
+    const double tm = 0.5 * (a.t + b.t);
+    int flag = CVodeGetDky(cvode, tm, 0, scratch);
+    if (flag != CV_SUCCESS) return flag;
+    Sample m = make(tm, view(scratch), pr_.piece);
+    const double e = std::max(relativeError(cubicHermite(a.t, a.S, a.Sd, b.t, b.S, b.Sd_before, tm), m.S),
+                              relativeError(cubicHermite(a.t, a.K, a.Kd, b.t, b.K, b.Kd_before, tm), m.K));
+    const bool limit = depth >= 30 || b.t - a.t <= 1e-13 * std::max(1.0, std::abs(b.t));
+    if (e <= tol_ || limit) {
+      max_error = std::max(max_error, e);
+      if (static_cast<long>(samples.size()) >= budget_) return kOverBudget;
+      samples.push_back(std::move(a));
+      return 0;
+    }
+    if ((flag = cover(std::move(m), depth + 1, cvode, scratch)) != 0) return flag;
+    return cover(std::move(a), depth + 1, cvode, scratch);
+  }
+
+  std::vector<Sample> samples;  ///< descending in time
+  double max_error = 0.0;
+
+ private:
+  Problem& pr_;
+  double tol_;
+  long budget_;
+};
+
+/// The stop times of spline interval [t_lo, t_hi], descending, ending at
+/// t_lo: samples_per_interval equally spaced ones and the output_times inside.
+std::vector<double> stopTimes(double t_lo, double t_hi, const TvlqrOptions& o) {
+  std::vector<double> stops;
+  const int K = o.samples_per_interval;
+  for (int j = 1; j < K; ++j) stops.push_back(t_hi - (t_hi - t_lo) * j / K);
+  for (double t : o.output_times)
+    if (t > t_lo && t < t_hi) stops.push_back(t);
+  std::sort(stops.begin(), stops.end(), std::greater<double>());
+  stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
+  stops.push_back(t_lo);
+  return stops;
+}
+
+/// The backward integration of one mode (file comment of tvlqr.h).
+class ModeIntegrator {
+ public:
+  ModeIntegrator(Problem& pr, const TvlqrOptions& o) : pr_(pr), o_(o), sampler_(pr, o) {}
+
+  /// CVODE from y(T); the first sample. An empty optional on success.
+  std::optional<TvlqrSolution> start(double T, const VectorXd& y0);
+  /// Spline interval i, from its end to its start (and the restart there).
+  std::optional<TvlqrSolution> interval(Eigen::Index i, double t_lo, double t_hi);
+  /// The samples ascending in time.
+  TvlqrSolution result() const;
+
+ private:
+  TvlqrSolution failure(int flag, const char* call, double t) const;
+
+  Problem& pr_;
+  const TvlqrOptions& o_;
+  Sampler sampler_;
+  ContextPtr ctx_;
+  VectorPtr y_, scratch_;
+  CvodePtr mem_;
+  SolverPtr nls_;
+  int reorthonormalizations_ = 0;
+  long steps_ = 0, rhs_ = 0;
+};
+
+TvlqrSolution ModeIntegrator::failure(int flag, const char* call, double t) const {
+  TvlqrSolution sol;
+  sol.status = flag == Sampler::kOverBudget ? LqrStatus::kTooMuchWork : statusFromCvodeFlag(flag);
+  std::ostringstream os;
+  os.precision(17);
+  if (flag == Sampler::kOverBudget) {
+    os << "more than max_samples = " << o_.max_samples << " samples at t = " << t
+       << " (sample_tolerance = " << o_.sample_tolerance << ")";
+  } else if (flag == CV_TOO_MUCH_WORK && std::string(call) == "CVode") {
+    os << "CV_TOO_MUCH_WORK: CVode took more than max_steps = " << o_.max_steps << " steps in one spline interval at t = " << t;
+  } else {
+    char* name = CVodeGetReturnFlagName(flag);
+    os << call << " returned " << (name ? name : "an unknown flag") << " at t = " << t;
+    std::free(name);
+  }
+  if (!pr_.callback_error.empty()) os << "; " << pr_.callback_error;
+  if (!pr_.cvode_message.empty()) os << "; " << pr_.cvode_message;
+  sol.message = os.str();
+  if (sol.status == LqrStatus::kSuccess) sol.status = LqrStatus::kOther;
+  return sol;
+}
+
+std::optional<TvlqrSolution> ModeIntegrator::start(double T, const VectorXd& y0) {
+  SUNContext raw_ctx = nullptr;
+  if (SUNContext_Create(nullptr, &raw_ctx) != 0) {
+    TvlqrSolution sol;
+    sol.status = LqrStatus::kOther;
+    sol.message = "SUNContext_Create failed";
+    return sol;
+  }
+  ctx_.reset(raw_ctx);
+  y_.reset(N_VNew_Serial(pr_.size(), ctx_.get()));
+  scratch_.reset(N_VNew_Serial(pr_.size(), ctx_.get()));
+  mem_.reset(CVodeCreate(CV_ADAMS, ctx_.get()));
+  if (!y_ || !scratch_ || !mem_) return failure(CV_MEM_FAIL, "CVODE setup", T);
+  nls_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get()));
+  if (!nls_) return failure(CV_MEM_FAIL, "CVODE setup", T);
+  view(y_.get()) = y0;
+  void* mem = mem_.get();
+  int flag;
+  if ((flag = CVodeInit(mem, rhsCallback, T, y_.get())) != CV_SUCCESS) return failure(flag, "CVodeInit", T);
+  if ((flag = CVodeSetUserData(mem, &pr_)) != CV_SUCCESS) return failure(flag, "CVodeSetUserData", T);
+  if ((flag = CVodeSetErrHandlerFn(mem, errorHandler, &pr_)) != CV_SUCCESS)
+    return failure(flag, "CVodeSetErrHandlerFn", T);
+  if ((flag = CVodeSStolerances(mem, o_.rtol, o_.atol)) != CV_SUCCESS) return failure(flag, "CVodeSStolerances", T);
+  if ((flag = CVodeSetMaxNumSteps(mem, o_.max_steps)) != CV_SUCCESS) return failure(flag, "CVodeSetMaxNumSteps", T);
+  if ((flag = CVodeSetNonlinearSolver(mem, nls_.get())) != CV_SUCCESS)
+    return failure(flag, "CVodeSetNonlinearSolver", T);
+  pr_.piece = pr_.lin.mode().state.numBreakpoints() - 2;
+  sampler_.samples.push_back(sampler_.make(T, y0, pr_.piece));
+  return std::nullopt;
+}
+
+std::optional<TvlqrSolution> ModeIntegrator::interval(Eigen::Index i, double t_lo, double t_hi) {
+  void* mem = mem_.get();
+  pr_.piece = i;
+  int flag;
+  long taken = 0;  // CV_ONE_STEP: CVODE's own mxstep never trips, so max_steps is counted here
+  for (double stop : stopTimes(t_lo, t_hi, o_)) {
+    if ((flag = CVodeSetStopTime(mem, stop)) != CV_SUCCESS) return failure(flag, "CVodeSetStopTime", t_hi);
+    for (bool reached = false; !reached;) {
+      double tret = t_hi;
+      if (++taken > o_.max_steps) return failure(CV_TOO_MUCH_WORK, "CVode", sampler_.samples.back().t);
+      flag = CVode(mem, stop, y_.get(), &tret, CV_ONE_STEP);
+      if (flag < 0) return failure(flag, "CVode", tret);
+      reached = flag == CV_TSTOP_RETURN;
+      if (reached) tret = stop;  // exactly
+      if ((flag = sampler_.cover(sampler_.make(tret, view(y_.get()), i), 0, mem, scratch_.get())) != 0)
+        return failure(flag, "CVodeGetDky", tret);
+    }
+  }
+  long steps = 0, rhs = 0;
+  CVodeGetNumSteps(mem, &steps);
+  CVodeGetNumRhsEvals(mem, &rhs);
+  steps_ += steps;
+  rhs_ += rhs;
+  if (i == 0) return std::nullopt;
+  // Restart past the breakpoint; re-orthonormalise P on drift.
+  Eigen::Map<VectorXd> yv = view(y_.get());
+  sampler_.slopesBefore(i - 1, yv);
+  if (sampler_.samples.back().drift > o_.orthonormality_tolerance) {
+    pr_.reorthonormalize(t_lo, yv);
+    ++reorthonormalizations_;
+  }
+  if ((flag = CVodeReInit(mem, t_lo, y_.get())) != CV_SUCCESS) return failure(flag, "CVodeReInit", t_lo);
+  return std::nullopt;
+}
+
+TvlqrSolution ModeIntegrator::result() const {
+  TvlqrSolution sol;
+  const std::vector<Sample>& all = sampler_.samples;
+  const Eigen::Index M = static_cast<Eigen::Index>(all.size());
+  sol.times.resize(M);
+  sol.orthonormality_error.resize(M);
+  sol.nullspace_error.resize(M);
+  for (Eigen::Index k = 0; k < M; ++k) {
+    const Sample& s = all[M - 1 - k];
+    sol.times(k) = s.t;
+    sol.orthonormality_error(k) = s.ortho;
+    sol.nullspace_error(k) = s.null;
+    sol.S.push_back(s.S);
+    sol.Sdot.push_back(s.Sd);
+    sol.K.push_back(s.K);
+    sol.Kdot.push_back(s.Kd);
+    sol.P.push_back(s.P);
+    if (!s.breakpoint) continue;
+    sol.breakpoint_samples.push_back(k);
+    sol.Sdot_before.push_back(s.Sd_before);
+    sol.Kdot_before.push_back(s.Kd_before);
+  }
+  sol.reorthonormalizations = reorthonormalizations_;
+  sol.steps = steps_;
+  sol.rhs_evaluations = rhs_;
+  sol.max_sample_error = sampler_.max_error;
+  sol.status = LqrStatus::kSuccess;
+  return sol;
+}
+
+/// y(T): P(T) from the QR factor of F(T)ᵀ, S_y(T) = P S_T Pᵀ.
+VectorXd terminalState(Problem& pr, double T, const MatrixXd& S_T) {
+  MatrixXd F;
+  pr.lin.manifold(T, F);
+  MatrixXd PT;
+  if (F.rows() == 0) {
+    PT = MatrixXd::Identity(pr.N2, pr.N2);
+  } else {
+    const Eigen::HouseholderQR<MatrixXd> qr(F.transpose());
+    const MatrixXd Qfull = qr.householderQ();
+    PT = Qfull.rightCols(pr.p).transpose();
+  }
+  const MatrixXd SyT = symmetric(PT * symmetric(S_T) * PT.transpose());
+  VectorXd y0(pr.size());
+  y0.head(pr.p * pr.N2) = Eigen::Map<const VectorXd>(PT.data(), PT.size());
+  y0.tail(pr.p * pr.p) = Eigen::Map<const VectorXd>(SyT.data(), SyT.size());
+  return y0;
+}
+
 TvlqrSolution solveMode(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
                         const TvlqrOptions& options, const MatrixXd* S_end) {
   checkOptions(options);
@@ -203,144 +474,22 @@ TvlqrSolution solveMode(const multibody::Model& model, const trajectory::Traject
   pr.Q = w.q_diag.asDiagonal();
   pr.Qf = w.qf_diag.asDiagonal();
   pr.r_inv = w.r_diag.cwiseInverse();
-  const int p = pr.p, N2 = pr.N2;
-  const trajectory::Mode& M = pr.lin.mode();
-  const VectorXd& breaks = M.state.times();
+  const VectorXd& breaks = pr.lin.mode().state.times();
   const Eigen::Index N = breaks.size() - 1;
   const double T = breaks(N);
-
-  TvlqrSolution sol;
-  std::vector<double> ts;
-  std::vector<double> ortho, null;
-  double drift_now = 0.0;  // e of the header comment at the last sample
-  // Samples are collected backward in time and reversed at the end.
-  auto record = [&](double t, const VectorXd& y) {
-    const MatrixXd P = pr.P(y), Sy = 0.5 * (pr.Sy(y) + pr.Sy(y).transpose());
-    MatrixXd Pd, Syd;
-    pr.rates(t, P, Sy, Pd, Syd);
-    double e_o, e_n, F_norm;
-    pr.drift(t, P, e_o, e_n, F_norm);
-    drift_now = std::max(e_o, F_norm > 0.0 ? e_n / F_norm : 0.0);
-    MatrixXd S = P.transpose() * Sy * P;
-    MatrixXd Sd = Pd.transpose() * Sy * P + P.transpose() * Syd * P + P.transpose() * Sy * Pd;
-    S = 0.5 * (S + S.transpose());
-    Sd = 0.5 * (Sd + Sd.transpose());
-    sol.K.push_back(pr.r_inv.asDiagonal() * (pr.point.B.transpose() * S));
-    sol.S.push_back(std::move(S));
-    sol.Sdot.push_back(std::move(Sd));
-    sol.P.push_back(P);
-    ts.push_back(t);
-    ortho.push_back(e_o);
-    null.push_back(e_n);
-  };
-
-  // y(T): P(T) from the QR factor of F(T)ᵀ, S_y(T) = P Q_f Pᵀ.
-  VectorXd y0(pr.size());
-  {
-    MatrixXd F;
-    pr.lin.manifold(T, F);
-    MatrixXd PT;
-    if (F.rows() == 0) {
-      PT = MatrixXd::Identity(N2, N2);
-    } else {
-      const Eigen::HouseholderQR<MatrixXd> qr(F.transpose());
-      const MatrixXd Qfull = qr.householderQ();
-      PT = Qfull.rightCols(p).transpose();
-    }
-    MatrixXd SyT = PT * (S_end ? 0.5 * (*S_end + S_end->transpose()) : pr.Qf) * PT.transpose();
-    SyT = 0.5 * (SyT + SyT.transpose());
-    y0.head(p * N2) = Eigen::Map<const VectorXd>(PT.data(), PT.size());
-    y0.tail(p * p) = Eigen::Map<const VectorXd>(SyT.data(), SyT.size());
-  }
-
-  SUNContext raw_ctx = nullptr;
-  if (SUNContext_Create(nullptr, &raw_ctx) != 0) {
-    sol.status = LqrStatus::kOther;
-    sol.message = "SUNContext_Create failed";
-    return sol;
-  }
-  ContextPtr ctx(raw_ctx);
-  VectorPtr y(N_VNew_Serial(pr.size(), ctx.get()));
-  view(y.get()) = y0;
-  CvodePtr mem(CVodeCreate(CV_ADAMS, ctx.get()));
-  SolverPtr nls(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()));
-  auto fail = [&](int flag, const char* call, double t) {
-    sol = TvlqrSolution();
-    sol.status = statusFromCvodeFlag(flag);
-    std::ostringstream os;
-    os.precision(17);
-    char* name = CVodeGetReturnFlagName(flag);
-    os << call << " returned " << (name ? name : "an unknown flag") << " at t = " << t;
-    std::free(name);
-    if (!pr.callback_error.empty()) os << "; " << pr.callback_error;
-    if (!pr.cvode_message.empty()) os << "; " << pr.cvode_message;
-    sol.message = os.str();
-    if (sol.status == LqrStatus::kSuccess) sol.status = LqrStatus::kOther;
-    return sol;
-  };
-  if (!y || !mem || !nls) return fail(CV_MEM_FAIL, "CVODE setup", T);
-  int flag;
-  if ((flag = CVodeInit(mem.get(), rhsCallback, T, y.get())) != CV_SUCCESS) return fail(flag, "CVodeInit", T);
-  if ((flag = CVodeSetUserData(mem.get(), &pr)) != CV_SUCCESS) return fail(flag, "CVodeSetUserData", T);
-  if ((flag = CVodeSetErrHandlerFn(mem.get(), errorHandler, &pr)) != CV_SUCCESS)
-    return fail(flag, "CVodeSetErrHandlerFn", T);
-  if ((flag = CVodeSStolerances(mem.get(), options.rtol, options.atol)) != CV_SUCCESS)
-    return fail(flag, "CVodeSStolerances", T);
-  if ((flag = CVodeSetMaxNumSteps(mem.get(), options.max_steps)) != CV_SUCCESS)
-    return fail(flag, "CVodeSetMaxNumSteps", T);
-  if ((flag = CVodeSetNonlinearSolver(mem.get(), nls.get())) != CV_SUCCESS)
-    return fail(flag, "CVodeSetNonlinearSolver", T);
-
+  ModeIntegrator run(pr, options);
   try {
-    record(T, y0);
-    for (Eigen::Index i = N - 1; i >= 0; --i) {
-      const double t_lo = breaks(i), t_hi = breaks(i + 1);
-      if ((flag = CVodeSetStopTime(mem.get(), t_lo)) != CV_SUCCESS) return fail(flag, "CVodeSetStopTime", t_hi);
-      const int K = options.samples_per_interval;
-      for (int j = 1; j <= K; ++j) {
-        const double tout = j == K ? t_lo : t_hi - (t_hi - t_lo) * j / K;
-        double tret = t_hi;
-        flag = CVode(mem.get(), tout, y.get(), &tret, CV_NORMAL);
-        if (flag < 0) return fail(flag, "CVode", tret);
-        if (j == K) tret = t_lo;  // at the stop time exactly
-        record(tret, view(y.get()));
-      }
-      long steps = 0, rhs = 0;
-      CVodeGetNumSteps(mem.get(), &steps);
-      CVodeGetNumRhsEvals(mem.get(), &rhs);
-      sol.steps += steps;
-      sol.rhs_evaluations += rhs;
-      if (i == 0) break;
-      // Restart past the breakpoint; re-orthonormalise P on drift.
-      Eigen::Map<VectorXd> yv = view(y.get());
-      if (drift_now > options.orthonormality_tolerance) {
-        pr.reorthonormalize(t_lo, yv);
-        ++sol.reorthonormalizations;
-      }
-      if ((flag = CVodeReInit(mem.get(), t_lo, y.get())) != CV_SUCCESS) return fail(flag, "CVodeReInit", t_lo);
-    }
+    const VectorXd y0 = terminalState(pr, T, S_end ? *S_end : pr.Qf);
+    if (auto failed = run.start(T, y0)) return *failed;
+    for (Eigen::Index i = N - 1; i >= 0; --i)
+      if (auto failed = run.interval(i, breaks(i), breaks(i + 1))) return *failed;
   } catch (const std::exception& e) {  // from the linearisation outside CVODE's calls (e.g. a rank change)
-    sol = TvlqrSolution();
+    TvlqrSolution sol;
     sol.status = LqrStatus::kRhsFailure;
     sol.message = std::string("right-hand side: ") + e.what();
     return sol;
   }
-  const Eigen::Index S = static_cast<Eigen::Index>(ts.size());
-  sol.times.resize(S);
-  sol.orthonormality_error.resize(S);
-  sol.nullspace_error.resize(S);
-  for (Eigen::Index k = 0; k < S; ++k) {
-    sol.times(k) = ts[S - 1 - k];
-    sol.orthonormality_error(k) = ortho[S - 1 - k];
-    sol.nullspace_error(k) = null[S - 1 - k];
-  }
-  std::reverse(sol.S.begin(), sol.S.end());
-  std::reverse(sol.Sdot.begin(), sol.Sdot.end());
-  std::reverse(sol.K.begin(), sol.K.end());
-  std::reverse(sol.P.begin(), sol.P.end());
-  sol.status = LqrStatus::kSuccess;
-  sol.finalize();
-  return sol;
+  return run.result();
 }
 
 }  // namespace

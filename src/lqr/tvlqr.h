@@ -22,24 +22,37 @@
 // the Riccati equation of these systems is not stiff at the paper's
 // weights), rtol/atol of TvlqrOptions. The plan's ẍ₀ and u̇₀ jump at the
 // spline breakpoints, so CVODE stops at every breakpoint (CVodeSetStopTime)
-// and restarts there (CVodeReInit). At each restart the drift of P,
+// and restarts there (CVodeReInit); the right-hand side of interval i is
+// always evaluated on interval i's cubic, also at its ends. At each restart
+// the drift of P,
 // e = max(‖PPᵀ − I‖_F, ‖PFᵀ‖_F / ‖F‖_F), is measured; above
 // TvlqrOptions::orthonormality_tolerance, P is projected onto null F and
 // orthonormalised (P ← (P̂P̂ᵀ)^(−1/2) P̂, P̂ = P(I − F⁺F), the nearest
 // orthonormal rows) and S_y re-expressed in the new basis
 // (S_y ← P_new P_oldᵀ S_y P_old P_newᵀ, so S is unchanged).
 //
+// Samples and S(t), K(t) between them (src/lqr/README.md has the measured
+// errors): CVODE runs one step at a time (CV_ONE_STEP) and every step end is
+// a sample; so are samples_per_interval equally spaced points per spline
+// interval and the output_times, at which CVODE's steps end exactly (stop
+// times). Each sample holds S, K and their slopes from the Riccati equation
+// itself (Ṡ = ṖᵀS_yP + PᵀṠ_yP + PᵀS_yṖ, K̇ = R⁻¹(ḂᵀS + BᵀṠ), Ḃ by the
+// five-point stencil of mode_linearization.h), one-sided at the spline
+// breakpoints. S(t) and K(t) are the cubic Hermite interpolants of the
+// samples (matrix_hermite.h); inside each CVODE step the sample interval is
+// halved until the interpolant at its midpoint agrees with CVODE's dense
+// output there (CVodeGetDky, then S and K = R⁻¹BᵀS at that time) to
+// sample_tolerance relative, in S and in K. This places samples where S
+// changes fast (with Q_f = Q the four-bar's S leaves Q_f in ~1e-7 s).
+//
 // Every CVODE flag maps to LqrStatus; a failed integration returns a
 // solution with ok() false and no samples, whose gain() and costToGo() throw.
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "lqr/mode_linearization.h"
 #include "lqr/status.h"
 #include "lqr/weights.h"
-#include "trajectory/cubic_hermite.h"
-#include "trajectory/first_order_hold.h"
 
 namespace dircon::lqr {
 
@@ -49,7 +62,14 @@ struct TvlqrOptions {
   double rtol = 1e-10, atol = 1e-10;  ///< CVODE tolerances on P and S_y
   long max_steps = 100000;            ///< CVODE steps per stretch between breakpoints
   double orthonormality_tolerance = 1e-9;
-  int samples_per_interval = 2;       ///< stored samples per spline interval (>= 1)
+  int samples_per_interval = 2;       ///< at least this many samples per spline interval (>= 1)
+  /// Relative error of S(t) and K(t) at every sample interval's midpoint
+  /// (file comment); > 0, +inf for no refinement.
+  double sample_tolerance = 1e-8;
+  long max_samples = 1000000;         ///< samples per mode; more is a kTooMuchWork failure
+  /// Times at which a sample is stored with CVODE's step ending exactly
+  /// there (those outside the mode are ignored); finite, at most 1e6.
+  std::vector<double> output_times;
   Eigen::VectorXd q_nominal;          ///< where the rows are pinned; empty: the mode's first state
   double fdot_step = 2e-4;            ///< δ of the Ḟ stencil (mode_linearization.h)
 };
@@ -63,8 +83,13 @@ class TvlqrSolution {
   // Samples, ascending in time (empty unless ok()).
   Eigen::VectorXd times;
   std::vector<Eigen::MatrixXd> S;     ///< 2n x 2n
-  std::vector<Eigen::MatrixXd> Sdot;  ///< 2n x 2n
+  std::vector<Eigen::MatrixXd> Sdot;  ///< 2n x 2n, the slope after the sample (at the last one, before it)
   std::vector<Eigen::MatrixXd> K;     ///< m x 2n
+  std::vector<Eigen::MatrixXd> Kdot;  ///< m x 2n, as Sdot
+  /// The samples at interior spline breakpoints (ascending indices), where
+  /// Ṡ and K̇ jump, and the slopes before each of them.
+  std::vector<Eigen::Index> breakpoint_samples;
+  std::vector<Eigen::MatrixXd> Sdot_before, Kdot_before;
   std::vector<Eigen::MatrixXd> P;     ///< p x 2n
   Eigen::VectorXd orthonormality_error;  ///< ‖PPᵀ − I‖_F at each sample (before any re-orthonormalisation)
   Eigen::VectorXd nullspace_error;       ///< ‖PFᵀ‖_F at each sample
@@ -74,19 +99,19 @@ class TvlqrSolution {
   /// S(t): cubic Hermite through the samples with their Ṡ. Throws LqrFailure
   /// if !ok(), ArgumentError for t outside the samples.
   Eigen::MatrixXd costToGoMatrix(double t) const;
-  /// K(t): linear between the samples. Throws as costToGoMatrix.
+  /// K(t): cubic Hermite through the samples with their K̇. Throws as costToGoMatrix.
   Eigen::MatrixXd gain(double t) const;
   /// x̃ᵀ S(t) x̃. Throws ArgumentError for a wrong size or a non-finite x̃.
   double costToGo(double t, const Eigen::VectorXd& x_err) const;
 
-  /// Builds the interpolants from the samples (called by the solver).
-  void finalize();
+  /// The largest relative midpoint error (file comment) of the accepted
+  /// sample intervals: below sample_tolerance unless an interval reached the
+  /// refinement limit (a span of 1e-13 relative or 30 halvings).
+  double max_sample_error = 0.0;
 
  private:
   void requireOk(const char* where) const;
-  std::optional<trajectory::CubicHermiteSpline> S_spline_;
-  std::optional<trajectory::FirstOrderHold> K_hold_;
-  int nx_ = 0, nu_ = 0;
+  void checkTime(const char* where, double t) const;
 };
 
 /// Solves the constrained TVLQR along mode `mode` of `plan`. Throws

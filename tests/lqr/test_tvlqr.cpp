@@ -7,6 +7,7 @@
 // integrations are errors, never gains.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -16,6 +17,8 @@
 #include "../dircon/test_systems.h"
 #include "common/error.h"
 #include "lqr/tvlqr.h"
+#include "trajectory/cubic_hermite.h"
+#include "trajectory/first_order_hold.h"
 #include "lqr_test_plans.h"
 #include "multibody/derivatives.h"
 #include "multibody/linearization.h"
@@ -311,4 +314,109 @@ TEST(ConstrainedTvlqr, BadInputAndFailedIntegrationsAreErrors) {
   EXPECT_THROW(good.costToGo(0.5, bad), ArgumentError);
   EXPECT_EQ(statusFromCvodeFlag(-4), LqrStatus::kConvergenceFailure);
   EXPECT_EQ(statusFromCvodeFlag(-8), LqrStatus::kRhsFailure);
+}
+
+namespace {
+
+/// Worst relative gaps of S(t) and K(t) of `sol` against the samples of `ref`
+/// at `probes` (each a sample time of ref), and the smallest eigenvalue of
+/// S(t) on null F(t) relative to its largest (an orthonormal basis W from
+/// the SVD of F(t), independent of the integrated P).
+struct BetweenSamples {
+  double S_gap = 0.0, K_gap = 0.0, min_eig = 1.0;
+  double S_gap_at = 0.0, K_gap_at = 0.0;
+};
+
+BetweenSamples compareBetweenSamples(const TvlqrSolution& sol, const TvlqrSolution& ref, ModeLinearization& lin,
+                                     const std::vector<double>& probes) {
+  BetweenSamples out;
+  for (double t : probes) {
+    const double* begin = ref.times.data();
+    const double* at = std::lower_bound(begin, begin + ref.times.size(), t);
+    EXPECT_TRUE(at != begin + ref.times.size() && *at == t) << "the reference has no sample at t = " << t;
+    if (at == begin + ref.times.size() || *at != t) continue;
+    const Eigen::Index k = at - begin;
+    const MatrixXd S = sol.costToGoMatrix(t), K = sol.gain(t);
+    const double gS = relativeGap(S, ref.S[k]), gK = relativeGap(K, ref.K[k]);
+    if (gS > out.S_gap) out.S_gap = gS, out.S_gap_at = t;
+    if (gK > out.K_gap) out.K_gap = gK, out.K_gap_at = t;
+    MatrixXd F;
+    lin.manifold(t, F);
+    const Eigen::JacobiSVD<MatrixXd> svd(F, Eigen::ComputeFullV);
+    const MatrixXd W = svd.matrixV().rightCols(F.cols() - F.rows());
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(W.transpose() * S * W);
+    out.min_eig = std::min(out.min_eig, eig.eigenvalues()(0) / eig.eigenvalues().maxCoeff());
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(ConstrainedTvlqr, FourBarWithQfEqualToQIsAccurateAndPositiveBetweenSamples) {
+  // Q_f = Q: the four-bar's S leaves Q_f in ~1e-7 s (the light crank,
+  // B_min ≈ 20), so the last spline interval holds a fast transient. A
+  // coarse plan (20 intervals over 1 s). The reference is a second CVODE run
+  // whose steps end exactly at the probe times (output_times).
+  const multibody::Model model = multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/four_bar/model.yaml");
+  const lqr_testing::Elimination el{model, 0};
+  const double T = 1.0;
+  const trajectory::Trajectory plan = lqr_testing::idaPlan(model, el.map(model.q_home(0), 0.0, model.q_home), T, 20,
+                                                           [](double t) { return VectorXd::Constant(1, 0.2 * std::sin(3 * t)); });
+  TvlqrOptions opt;
+  opt.weights = LqrWeights::paperPlanar(model.nq(), model.nu());
+  opt.weights.qf_diag = opt.weights.q_diag;
+  const TvlqrSolution sol = solveConstrainedTvlqr(model, plan, 0, opt);
+  ASSERT_TRUE(sol.ok()) << sol.message;
+  // Probes: the midpoint of every sample interval (where the cubic's error
+  // peaks), the quarter points of every spline interval, and 1e-3 .. 1e-9 s
+  // before the end (inside the transient).
+  std::vector<double> probes;
+  for (Eigen::Index k = 0; k + 1 < sol.times.size(); ++k) probes.push_back(0.5 * (sol.times(k) + sol.times(k + 1)));
+  for (int i = 0; i < 20; ++i)
+    for (double f : {0.25, 0.75}) probes.push_back((i + f) * T / 20);
+  for (int e = 3; e <= 9; ++e) probes.push_back(T - std::pow(10.0, -e));
+  std::sort(probes.begin(), probes.end());
+  probes.erase(std::unique(probes.begin(), probes.end()), probes.end());
+  TvlqrOptions ref_opt = opt;
+  ref_opt.output_times = probes;
+  const TvlqrSolution ref = solveConstrainedTvlqr(model, plan, 0, ref_opt);
+  ASSERT_TRUE(ref.ok()) << ref.message;
+  ModeLinearization lin(model, plan, 0);
+  const BetweenSamples b = compareBetweenSamples(sol, ref, lin, probes);
+  std::cout << sol.times.size() << " samples (" << sol.steps << " CVODE steps), max midpoint error "
+            << sol.max_sample_error << "; at " << probes.size() << " probes: S gap " << b.S_gap << " (t = "
+            << b.S_gap_at << "), K gap " << b.K_gap << " (t = " << b.K_gap_at
+            << "), min eig of S on null F / max " << b.min_eig << "\n";
+  EXPECT_LT(b.S_gap, 1e-6);
+  EXPECT_LT(b.K_gap, 1e-6);
+  EXPECT_GT(b.min_eig, 0.0);
+  EXPECT_LE(sol.max_sample_error, opt.sample_tolerance);
+
+  // The test discriminates: the interpolation before (cubic Hermite of S
+  // through 2 samples per spline interval with their Ṡ, K linear) fails it.
+  std::vector<double> coarse_t;
+  for (int i = 0; i <= 40; ++i) coarse_t.push_back(i * T / 40);
+  const int nx = model.nx(), nu = model.nu();
+  MatrixXd vs(nx * nx, 41), vsd(nx * nx, 41), vk(nu * nx, 41);
+  for (int i = 0; i <= 40; ++i) {
+    const double* begin = sol.times.data();
+    const Eigen::Index k = std::lower_bound(begin, begin + sol.times.size(), coarse_t[i] - 1e-15) - begin;
+    ASSERT_NEAR(sol.times(k), coarse_t[i], 1e-14);
+    vs.col(i) = Eigen::Map<const VectorXd>(sol.S[k].data(), nx * nx);
+    vsd.col(i) = Eigen::Map<const VectorXd>(sol.Sdot[k].data(), nx * nx);
+    vk.col(i) = Eigen::Map<const VectorXd>(sol.K[k].data(), nu * nx);
+  }
+  const VectorXd ct = Eigen::Map<const VectorXd>(coarse_t.data(), 41);
+  const trajectory::CubicHermiteSpline old_S(ct, vs, vsd);
+  const trajectory::FirstOrderHold old_K(ct, vk);
+  double old_S_gap = 0.0, old_K_gap = 0.0;
+  for (double t : probes) {
+    const Eigen::Index k = std::lower_bound(ref.times.data(), ref.times.data() + ref.times.size(), t) - ref.times.data();
+    const VectorXd s = old_S.value(t), kk = old_K.value(t);
+    old_S_gap = std::max(old_S_gap, relativeGap(Eigen::Map<const MatrixXd>(s.data(), nx, nx), ref.S[k]));
+    old_K_gap = std::max(old_K_gap, relativeGap(Eigen::Map<const MatrixXd>(kk.data(), nu, nx), ref.K[k]));
+  }
+  std::cout << "the interpolation before: S gap " << old_S_gap << ", K gap " << old_K_gap << "\n";
+  EXPECT_GT(old_S_gap, 1e-2);
+  EXPECT_GT(old_K_gap, 1e-2);
 }
