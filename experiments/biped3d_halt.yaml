@@ -52,5 +52,7 @@ tiers:
   # iterations: seed 0 solves in 510, seed 1 stops at the limit (in the full
   # tier it runs to 3000 and is a recorded failure), so the tier checks both
   # a solved halt and a recorded failure in ~35 s CPU.
-  quick: {seeds: 2, solver: {max_iter: 1000}}
+  # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
+  # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
+  quick: {seeds: 2, solver: {max_iter: 1000, max_cpu_time: 3600.0}}
   full: {}

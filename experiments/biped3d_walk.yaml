@@ -63,5 +63,9 @@ params:
            bound_relax_factor: 0.0, variable_scaling: {forces: 1.0e-3, inputs: 1.0e-2}}
   open_loop: {rtol: 1.0e-8}
 tiers:
-  quick: {seeds: 2, solver: {max_cpu_time: 300.0}}
+  # Quick tier (CI): seeds 0 and 1, which solve in 1555 and 3053 iterations;
+  # max_iter 6000 (not a CPU limit) bounds a seed that would not converge.
+  # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
+  # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
+  quick: {seeds: 2, solver: {max_iter: 6000, max_cpu_time: 3600.0}}
   full: {}

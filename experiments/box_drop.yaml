@@ -38,7 +38,10 @@ params:
   solver: {tol: 1.0e-8, constr_viol_tol: 1.0e-9, max_iter: 500, max_cpu_time: 30.0, limited_memory_max_history: 20}
   open_loop: {rtol: 1.0e-10}
 tiers:
+  # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
+  # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
   quick:
     seeds: 3
     mode_overrides: {flight: {knots: 6}, stand: {knots: 6}}
+    solver: {max_cpu_time: 3600.0}
   full: {}

@@ -75,6 +75,9 @@ params:
   success_violation: 1.0e-6
   open_loop: {rtol: 1.0e-10}
 tiers:
+  # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
+  # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
   quick:
     seeds: 2
+    solver: {max_cpu_time: 3600.0}
   full: {workers: 1}   # one solve at a time on the shared 2-core machine (metrics do not depend on it)

@@ -128,6 +128,9 @@ params:
 tiers:
   # The full tier's mesh with its first 2 seeds (the same sub-run seeds):
   # measured, K = 5 at acceleration 3e-2 reached max_iter from one of them.
+  # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
+  # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
   quick:
     seeds: 2
+    solver: {max_cpu_time: 3600.0}
   full: {}

@@ -372,7 +372,9 @@ TEST(Hybrid, PlanarWalkingCycleConvergesFromTheNominalSeedAndIsPeriodic) {
   auto tr = planarWalkTranscription(model, spec);
   seedNominalGuess(*tr, 2, 1.0, &std::cout);
   IpoptOptions ipopt = walkingIpoptOptions();
-  ipopt.max_cpu_time = 120.0;
+  // max_iter (3000) bounds the solve; the CPU limit is only a safety net far
+  // above it, so the asserted outcome does not depend on the machine's load.
+  ipopt.max_cpu_time = 3600.0;
   ManifoldCheck check;
   const SolveResult r = solveAndCheck(*tr, ipopt, {}, &check);
   std::cout << toString(r.status) << ", " << r.iterations << " iterations, violation " << r.max_violation << ", "

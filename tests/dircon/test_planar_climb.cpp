@@ -94,7 +94,9 @@ TEST(PlanarClimb, FiveModeClimbSolvesAndEndsStaticallyOnTheStep) {
   IpoptOptions ipopt = climbIpopt();
   // Forces ×1e-3, torques ×1e-2: without it L-BFGS mixes newtons and radians.
   ipopt.variable_scaling = tr->variableScaling(1e-3, 1e-2);
-  ipopt.max_cpu_time = 120.0;  // measured: 564 iterations, ~9 s CPU (load 3-4)
+  // Measured: 564 iterations, ~9 s CPU (load 3-4). max_iter (3000) bounds the
+  // solve; the CPU limit is only a safety net far above it (not load-dependent).
+  ipopt.max_cpu_time = 3600.0;
   ManifoldCheck check;
   const SolveResult r = solveClimb(*tr, ipopt, seed, &check);
   ASSERT_EQ(r.status, SolverStatus::kSolved) << r.message;  // includes the manifold check

@@ -14,7 +14,11 @@ endif()
 # dircon_quick_tier_test(<example> <timeout s> [claims...]): the quick tier of
 # experiments/<example>.yaml run into build/results-<example>-quick (dashes
 # for underscores) and checked against results/baselines/<example>.quick.json
-# plus the claims (check_experiment_tier.sh).
+# plus the claims (check_experiment_tier.sh). The quick tiers' outcomes are
+# decided by max_iter, not by CPU time (experiments/*.yaml); the TIMEOUTs
+# (wall time) are hang guards only, >= 4x the wall time measured at load
+# 9-14 on the shared 2-core machine (box_drop 25 s, planar_climb 63 s,
+# biped3d_halt 139 s, planar_biped_walk 339 s, biped3d_walk 407 s).
 function(dircon_quick_tier_test example timeout)
   string(REPLACE "_" "-" scratch "${example}")
   add_test(NAME ${example}_quick_tier
@@ -34,13 +38,13 @@ if(TARGET dircon)
   # The paper's planar walking step (§IV-A), quick tier (2 seeds per method):
   # the best DIRCON plan meets the violation and speed bounds; the success
   # counts are held to the baseline exactly (README, "Planar walking").
-  dircon_quick_tier_test(planar_biped_walk 600
+  dircon_quick_tier_test(planar_biped_walk 1500
                          "dircon.successes>=1"
                          "dircon.best.max_violation<1e-6"
                          "dircon.best.average_speed>=0.2999999")
   # The paper's 3D walking half cycle (§IV-C), quick tier (2 seeds, DIRCON):
   # both solve at the 1 m/s bound (README, "biped3d walking and halting").
-  dircon_quick_tier_test(biped3d_walk 900
+  dircon_quick_tier_test(biped3d_walk 1800
                          "dircon.success_rate>=1"
                          "dircon.best.max_violation<1e-6"
                          "dircon.best.average_speed>=0.9999999")

@@ -32,7 +32,7 @@ params:
   final_state: {at_rest: true}
   initial_guess: {input_amplitude: 5.0}
   seeds: 2
-  solver: {tol: 1.0e-8, constr_viol_tol: 1.0e-9, max_iter: 300, max_cpu_time: 20.0, limited_memory_max_history: 20}
+  solver: {tol: 1.0e-8, constr_viol_tol: 1.0e-9, max_iter: 300, max_cpu_time: 3600.0, limited_memory_max_history: 20}
 tiers: {quick: {}, full: {}}
 )";
 
@@ -82,7 +82,7 @@ TEST(TrajectoryConfig, TheBaseConfigParses) {
   expectRefused(replaced(kBase, "final_state: {at_rest: true}", "final_state: {at_rest: true, static: true}"),
                 {"params.final_state.static", "drop at_rest"});
   EXPECT_FALSE(p.variable_scaling);
-  const TrajectoryProblem q = parse(replaced(kBase, "max_cpu_time: 20.0,", "max_cpu_time: 20.0, variable_scaling: {forces: 0.017, inputs: 0.02},"));
+  const TrajectoryProblem q = parse(replaced(kBase, "max_cpu_time: 3600.0,", "max_cpu_time: 3600.0, variable_scaling: {forces: 0.017, inputs: 0.02},"));
   ASSERT_TRUE(q.variable_scaling);
   EXPECT_EQ(q.variable_scaling->first, 0.017);
 }
@@ -121,7 +121,7 @@ TEST(TrajectoryConfig, BadInputNamesTheKey) {
                 {"params.min_average_speed", "needs forward_coordinate"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  periodic: {mirror: model, forward_coordinates: [base_x]}\n"),
                 {"params.periodic.mirror", "no mirror map"});
-  expectRefused(replaced(kBase, "max_cpu_time: 20.0,", "max_cpu_time: 20.0, variable_scaling: {forces: 0.01},"),
+  expectRefused(replaced(kBase, "max_cpu_time: 3600.0,", "max_cpu_time: 3600.0, variable_scaling: {forces: 0.01},"),
                 {"params.solver.variable_scaling.inputs", "missing required key"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [2.0, 1.0]\n"),
                 {"params.total_duration_bounds", "> max"});
