@@ -365,6 +365,9 @@ TEST(ConstrainedTvlqr, FourBarWithQfEqualToQIsAccurateAndPositiveBetweenSamples)
   TvlqrOptions opt;
   opt.weights = LqrWeights::paperPlanar(model.nq(), model.nu());
   opt.weights.qf_diag = opt.weights.q_diag;
+  // CVODE at 1e-12 (not the default 1e-10): the two runs then differ by less
+  // than the interpolation tolerance, so the gaps measure the interpolant.
+  opt.rtol = opt.atol = 1e-12;
   const TvlqrSolution sol = solveConstrainedTvlqr(model, plan, 0, opt);
   ASSERT_TRUE(sol.ok()) << sol.message;
   // Probes: the midpoint of every sample interval (where the cubic's error
@@ -387,8 +390,9 @@ TEST(ConstrainedTvlqr, FourBarWithQfEqualToQIsAccurateAndPositiveBetweenSamples)
             << sol.max_sample_error << "; at " << probes.size() << " probes: S gap " << b.S_gap << " (t = "
             << b.S_gap_at << "), K gap " << b.K_gap << " (t = " << b.K_gap_at
             << "), min eig of S on null F / max " << b.min_eig << "\n";
-  EXPECT_LT(b.S_gap, 1e-6);
-  EXPECT_LT(b.K_gap, 1e-6);
+  // Measured 4.9e-9 and 1.1e-8 (sample_tolerance 1e-8; src/lqr/README.md).
+  EXPECT_LT(b.S_gap, 1e-7);
+  EXPECT_LT(b.K_gap, 1e-7);
   EXPECT_GT(b.min_eig, 0.0);
   EXPECT_LE(sol.max_sample_error, opt.sample_tolerance);
 
