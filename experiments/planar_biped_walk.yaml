@@ -77,7 +77,12 @@ params:
 tiers:
   # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
   # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
+  # max_iter 1000 in the quick tier: DIRCON's two seeds solve in 389 and 409
+  # iterations; backward Euler's fail either way (with 3000: seed 0 Solved at
+  # 1699 but off the manifold between knots, seed 1 max_iterations at 3000,
+  # 66 s CPU of the tier's 78), so the cap halves the CI time and changes no
+  # baseline number. The full tier keeps 3000.
   quick:
     seeds: 2
-    solver: {max_cpu_time: 3600.0}
+    solver: {max_iter: 1000, max_cpu_time: 3600.0}
   full: {workers: 1}   # one solve at a time on the shared 2-core machine (metrics do not depend on it)

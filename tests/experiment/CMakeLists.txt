@@ -18,7 +18,8 @@ endif()
 # decided by max_iter, not by CPU time (experiments/*.yaml); the TIMEOUTs
 # (wall time) are hang guards only, >= 4x the wall time measured at load
 # 9-14 on the shared 2-core machine (box_drop 25 s, planar_climb 63 s,
-# biped3d_halt 139 s, planar_biped_walk 339 s, biped3d_walk 407 s).
+# biped3d_halt 139 s, planar_biped_walk 80 s (339 s before its quick tier
+# capped max_iter at 1000), biped3d_walk 407 s).
 function(dircon_quick_tier_test example timeout)
   string(REPLACE "_" "-" scratch "${example}")
   add_test(NAME ${example}_quick_tier
@@ -38,7 +39,7 @@ if(TARGET dircon)
   # The paper's planar walking step (§IV-A), quick tier (2 seeds per method):
   # the best DIRCON plan meets the violation and speed bounds; the success
   # counts are held to the baseline exactly (README, "Planar walking").
-  dircon_quick_tier_test(planar_biped_walk 1500
+  dircon_quick_tier_test(planar_biped_walk 600
                          "dircon.successes>=1"
                          "dircon.best.max_violation<1e-6"
                          "dircon.best.average_speed>=0.2999999")
