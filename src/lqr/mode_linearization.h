@@ -45,6 +45,8 @@ class ModeLinearization {
   void evaluate(double t, PlanPoint& out, Eigen::Index piece = -1);
   /// F(x₀(t)) and, if Fdot is non-null, Ḟ(t) (the stencil above); `piece` as in evaluate().
   void manifold(double t, Eigen::MatrixXd& F, Eigen::MatrixXd* Fdot = nullptr, Eigen::Index piece = -1);
+  /// B(t) along x₀ on spline interval `piece` (valid until the next call).
+  const Eigen::MatrixXd& inputMatrix(double t, Eigen::Index piece) { return inputMatrixOnPiece(piece, t); }
   /// Ḃ(t) along x₀ on spline interval `piece`, by the stencil above (u₀ at
   /// the stencil's times clamped to the mode; B does not depend on u).
   void inputMatrixRate(double t, Eigen::Index piece, Eigen::MatrixXd& Bdot);

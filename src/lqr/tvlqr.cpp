@@ -263,9 +263,13 @@ class Sampler {
     const double tm = 0.5 * (a.t + b.t);
     int flag = CVodeGetDky(cvode, tm, 0, scratch);
     if (flag != CV_SUCCESS) return flag;
-    Sample m = make(tm, view(scratch), pr_.piece);
-    const double e = std::max(relativeError(cubicHermite(a.t, a.S, a.Sd, b.t, b.S, b.Sd_before, tm), m.S),
-                              relativeError(cubicHermite(a.t, a.K, a.Kd, b.t, b.K, b.Kd_before, tm), m.K));
+    // S and K at the midpoint (their slopes only if it becomes a sample).
+    const VectorXd y_mid = view(scratch);
+    const MatrixXd P = pr_.P(y_mid), Sy = symmetric(pr_.Sy(y_mid));
+    const MatrixXd S_mid = symmetric(P.transpose() * Sy * P);
+    const MatrixXd K_mid = pr_.r_inv.asDiagonal() * (pr_.lin.inputMatrix(tm, pr_.piece).transpose() * S_mid);
+    const double e = std::max(relativeError(cubicHermite(a.t, a.S, a.Sd, b.t, b.S, b.Sd_before, tm), S_mid),
+                              relativeError(cubicHermite(a.t, a.K, a.Kd, b.t, b.K, b.Kd_before, tm), K_mid));
     const bool limit = depth >= 30 || b.t - a.t <= 1e-13 * std::max(1.0, std::abs(b.t));
     if (e <= tol_ || limit) {
       max_error = std::max(max_error, e);
@@ -273,7 +277,7 @@ class Sampler {
       samples.push_back(std::move(a));
       return 0;
     }
-    if ((flag = cover(std::move(m), depth + 1, cvode, scratch)) != 0) return flag;
+    if ((flag = cover(make(tm, y_mid, pr_.piece), depth + 1, cvode, scratch)) != 0) return flag;
     return cover(std::move(a), depth + 1, cvode, scratch);
   }
 
