@@ -306,6 +306,19 @@ TEST(ConstrainedTvlqr, BadInputAndFailedIntegrationsAreErrors) {
   EXPECT_TRUE(sol.S.empty());
   EXPECT_THROW(sol.gain(0.5), LqrFailure);
   EXPECT_THROW(sol.costToGo(0.5, VectorXd::Zero(6)), LqrFailure);
+  // Bad sampling options, and a sample budget too small: a status, no gain.
+  TvlqrOptions sampling;
+  sampling.sample_tolerance = 0.0;
+  EXPECT_THROW(solveConstrainedTvlqr(model, plan, 0, sampling), ArgumentError);
+  sampling = TvlqrOptions();
+  sampling.output_times = {0.5, std::nan("")};
+  EXPECT_THROW(solveConstrainedTvlqr(model, plan, 0, sampling), ArgumentError);
+  sampling = TvlqrOptions();
+  sampling.max_samples = 3;
+  const TvlqrSolution over = solveConstrainedTvlqr(model, plan, 0, sampling);
+  EXPECT_EQ(over.status, LqrStatus::kTooMuchWork) << toString(over.status) << ": " << over.message;
+  EXPECT_NE(over.message.find("max_samples"), std::string::npos) << over.message;
+  EXPECT_THROW(over.gain(0.5), LqrFailure);
   // NaN state error.
   const TvlqrSolution good = solveConstrainedTvlqr(model, plan, 0);
   ASSERT_TRUE(good.ok()) << good.message;
