@@ -5,13 +5,17 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Householder>
+#include <Eigen/QR>
 #include <Eigen/Jacobi>
 
 namespace dircon::qp::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// refineOnFace() calls allowed per solve before a residual is a numerical error.
+constexpr int kMaxRefinements = 5;
 
 std::string describe(const Constraint& c) {
   std::ostringstream os;
@@ -130,16 +134,19 @@ void StandardForm::jacobianTimesNormal(const Constraint& c, const Eigen::MatrixX
   }
 }
 
+void StandardForm::normal(const Constraint& c, Eigen::VectorXd& out) const {
+  switch (c.kind) {
+    case Constraint::Kind::kEqRow: out = c.sign * Ne.col(c.index); return;
+    case Constraint::Kind::kRow: out = c.sign * Nr.col(c.index); return;
+    case Constraint::Kind::kBound: out.setZero(n); out(c.index) = c.sign; return;
+  }
+}
+
 void StandardForm::augmentWithEqualities(double rho, Eigen::MatrixXd& H, Eigen::VectorXd& g) const {
   Eigen::VectorXd nrm(n);
   for (int k = 0; k < num_equalities; ++k) {
     const Constraint& c = cons[k];
-    nrm.setZero();
-    switch (c.kind) {
-      case Constraint::Kind::kEqRow: nrm = Ne.col(c.index); break;
-      case Constraint::Kind::kRow: nrm = Nr.col(c.index); break;
-      case Constraint::Kind::kBound: nrm(c.index) = 1.0; break;
-    }
+    normal(c, nrm);
     H.noalias() += rho * nrm * nrm.transpose();
     g -= rho * c.rhs * nrm;
   }
@@ -242,6 +249,62 @@ void GoldfarbIdnani::faceMinimiser(const Eigen::VectorXd& g) {
   u_.head(q_) = R.solve(J_.leftCols(q_).transpose() * grad);
 }
 
+void GoldfarbIdnani::refineOnFace(const Eigen::VectorXd& g) {
+  ++refinements_;
+  const int q = q_, m = n_ - q_;
+  face_normals_.resize(n_, q);
+  Eigen::VectorXd b(q), col(n_);
+  for (int j = 0; j < q; ++j) {
+    const Constraint& c = form_->cons[active_[j]];
+    form_->normal(c, col);
+    face_normals_.col(j) = col;
+    b(j) = c.rhs;
+  }
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(face_normals_);
+  const Eigen::MatrixXd Q = qr.householderQ();
+  const auto R0 = qr.matrixQR().topLeftCorner(q, q).triangularView<Eigen::Upper>();
+  // The point of the face nearest 0, with one refinement step of N_Aᵀx = b_A.
+  Eigen::VectorXd x = Q.leftCols(q) * R0.transpose().solve(b);
+  x.noalias() += Q.leftCols(q) * R0.transpose().solve(b - face_normals_.transpose() * x);
+  if (m > 0) {
+    const Eigen::MatrixXd Q2 = Q.rightCols(m);
+    const Eigen::MatrixXd H2 = Q2.transpose() * (*H_) * Q2;
+    const Eigen::VectorXd rhs = -(Q2.transpose() * (g + (*H_) * x));
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(H2);  // definite: Q₂ᵀHQ₂ with H ≻ 0
+    x.noalias() += Q2 * ldlt.solve(rhs);
+  }
+  x_ = x;
+  Eigen::VectorXd grad = g;
+  grad.noalias() += *H_ * x_;
+  u_.head(q) = R0.solve(Q.leftCols(q).transpose() * grad);
+}
+
+double GoldfarbIdnani::activeResidual() const {
+  double worst = 0.0;
+  for (int id = 0; id < static_cast<int>(form_->cons.size()); ++id) {
+    if (id >= form_->num_equalities && !is_active_[id]) continue;
+    const Constraint& c = form_->cons[id];
+    worst = std::max(worst, std::abs(form_->dot(c, x_) - c.rhs) / (1.0 + std::abs(c.rhs)));
+  }
+  return worst;
+}
+
+int GoldfarbIdnani::releaseNegativeMultipliers(const Eigen::VectorXd& g, double tol, bool refined) {
+  const auto& cons = form_->cons;
+  int drops = 0;
+  for (;;) {
+    int worst = -1;
+    double most_negative = -tol;
+    for (int j = 0; j < q_; ++j)
+      if (!cons[active_[j]].equality && u_(j) < most_negative) most_negative = u_(worst = j);
+    if (worst < 0) return drops;
+    drop(worst);
+    if (refined) refineOnFace(g);
+    else faceMinimiser(g);
+    ++drops;
+  }
+}
+
 std::vector<int> GoldfarbIdnani::activeInequalities() const {
   std::vector<int> ids;
   for (int id : active_)
@@ -260,7 +323,7 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
   active_.clear();
   is_active_.assign(cons.size(), 0);
   q_ = 0;
-  iterations_ = warm_changes_ = 0;
+  iterations_ = warm_changes_ = refinements_ = 0;
   message_.clear();
 
   // 1. Equalities, then the warm-start constraints as if they were equalities.
@@ -291,16 +354,7 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
     if (addAsEquality(id)) ++warm_changes_;
   }
   // Release warm-start constraints with negative multipliers, most negative first.
-  for (;;) {
-    int worst = -1;
-    double most_negative = 0.0;
-    for (int j = 0; j < q_; ++j)
-      if (!cons[active_[j]].equality && u_(j) < most_negative) most_negative = u_(worst = j);
-    if (worst < 0) break;
-    drop(worst);
-    faceMinimiser(g);
-    ++warm_changes_;
-  }
+  warm_changes_ += releaseNegativeMultipliers(g, 0.0, false);
 
   // 2. Main loop: add the most violated inequality until none is violated.
   const int m_in = static_cast<int>(form_->Nr.cols());
@@ -319,7 +373,23 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
         p = id;
       }
     }
-    if (p < 0) return Status::kOptimal;
+    if (p < 0) {
+      // Every inactive side holds; the active ones must hold too (issue 23).
+      const double residual = activeResidual();
+      if (!(residual > ftol)) return Status::kOptimal;
+      if (refinements_ >= kMaxRefinements) {
+        std::ostringstream os;
+        os << "numerical error: after " << refinements_ << " refinements of the minimiser on the active face the "
+           << "active constraints still have a residual of " << residual
+           << " (normalised rows, relative to 1 + |b|; feasibility_tol " << ftol
+           << "): H is too ill-conditioned for this problem";
+        message_ = os.str();
+        return Status::kNumericalError;
+      }
+      refineOnFace(g);
+      iterations_ += releaseNegativeMultipliers(g, dtol, true);
+      continue;
+    }
 
     const Constraint& cp = cons[p];
     double u_p = 0.0;

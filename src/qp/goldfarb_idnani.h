@@ -44,6 +44,8 @@ struct StandardForm {
   void assign(const Problem& p, double feasibility_tol);
 
   double dot(const Constraint& c, const Eigen::VectorXd& v) const;
+  /// out = n_c (with its sign), n entries.
+  void normal(const Constraint& c, Eigen::VectorXd& out) const;
   /// d = Jᵀ n_c.
   void jacobianTimesNormal(const Constraint& c, const Eigen::MatrixXd& J, Eigen::VectorXd& d) const;
   /// H + ρ Σ_eq n nᵀ and g − ρ Σ_eq rhs·n over all equalities.
@@ -79,6 +81,7 @@ class GoldfarbIdnani {
   std::vector<int> activeInequalities() const;
   int iterations() const { return iterations_; }
   int warmStartChanges() const { return warm_changes_; }
+  int refinements() const { return refinements_; }
   const std::string& message() const { return message_; }
 
  private:
@@ -88,6 +91,17 @@ class GoldfarbIdnani {
   void drop(int position);
   /// x and u of the minimiser on the current active face (after a release).
   void faceMinimiser(const Eigen::VectorXd& g);
+  /// The same, computed afresh from a Householder QR of the active normals
+  /// N_A = Q [R₀; 0] (null-space method: x = Q₁R₀⁻ᵀb_A + Q₂w with
+  /// (Q₂ᵀHQ₂)w = −Q₂ᵀ(g + HQ₁R₀⁻ᵀb_A), u = R₀⁻¹Q₁ᵀ(Hx + g)), so that the
+  /// active constraints hold to round-off whatever accuracy the updated
+  /// J = L⁻ᵀQ has lost (it loses ~cond(H)·ε; issue 23). J and R are kept.
+  void refineOnFace(const Eigen::VectorXd& g);
+  /// Worst |n_iᵀx − b_i| / (1 + |b_i|) over every equality and every active inequality.
+  double activeResidual() const;
+  /// Drops the active inequality with the most negative multiplier (below
+  /// −tol) and recomputes the face minimiser, until none is left; returns the drops.
+  int releaseNegativeMultipliers(const Eigen::VectorXd& g, double tol, bool refined);
 
   const StandardForm* form_ = nullptr;
   const Settings* settings_ = nullptr;
@@ -98,11 +112,13 @@ class GoldfarbIdnani {
   Eigen::MatrixXd J_, R_;
   Eigen::VectorXd x_, u_, d_, z_, r_, Nr_x_;
   Eigen::VectorXd householder_essential_, householder_workspace_;
+  Eigen::MatrixXd face_normals_;  ///< scratch of refineOnFace()
   std::vector<int> active_;
   std::vector<char> is_active_;
   int q_ = 0;
   double d_norm_ = 0.0;
   int iterations_ = 0, warm_changes_ = 0;
+  int refinements_ = 0;  ///< refineOnFace() calls of this solve
   std::string message_;
 };
 

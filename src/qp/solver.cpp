@@ -154,6 +154,8 @@ Result solve(const Problem& p, const Settings& settings, const ActiveSet* warm, 
       fillSolution(p, form, gi, out);
     } else {
       out.message = gi.message();
+      // A numerical error still says how far its last iterate is from feasible.
+      if (s == Status::kNumericalError && gi.x().size() == p.numVariables()) out.max_violation = p.maxViolation(gi.x());
     }
     return out;
   };

@@ -12,7 +12,9 @@ enum class Status {
   kMaxIterations,   ///< the active-set (or proximal) iteration limit was reached
   kNonConvex,       ///< H has a negative eigenvalue (beyond the tolerance)
   kInvalidInput,    ///< wrong dimensions, NaN, lower > upper, non-symmetric H; nothing was solved
-  kNumericalError,  ///< a factorisation failed on a problem that passed the checks (e.g. overflow)
+  kNumericalError,  ///< a factorisation failed on a problem that passed the checks (e.g. overflow), or the
+                    ///< active constraints still had a residual above feasibility_tol after the refinements
+                    ///< (ill-conditioned H; the message and Result::max_violation give the residual)
   kNotRun,
 };
 

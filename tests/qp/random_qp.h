@@ -7,11 +7,13 @@
 // the equalities and the strongly active constraints). Used by the tests and
 // by bench/bench_qp.cpp.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
 
 #include <Eigen/Core>
+#include <Eigen/QR>
 
 #include "qp/problem.h"
 
@@ -24,6 +26,9 @@ struct RandomQpOptions {
   int m_in = 20;         ///< general two-sided rows
   bool bounds = true;    ///< bounds on every variable (some active, some infinite)
   int h_rank = -1;       ///< rank of H (−1: full rank, H ≻ 0)
+  /// If > 1 (with h_rank −1): H = U diag(λ) Uᵀ, U a random orthogonal
+  /// matrix, λ log-spaced from 1 down to 1/h_condition (condition number h_condition).
+  double h_condition = 0.0;
   /// Degenerate: extra rows that are nonnegative combinations of active rows,
   /// active at x* with multiplier 0 (linearly dependent active set, weakly active).
   int m_degenerate = 0;
@@ -61,6 +66,13 @@ inline RandomQp randomQp(const RandomQpOptions& o, std::uint64_t seed) {
   const Eigen::MatrixXd M = randn(rank, n) / std::sqrt(double(n));
   p.H = M.transpose() * M;
   if (o.h_rank < 0) p.H.diagonal().array() += 0.1;
+  if (o.h_rank < 0 && o.h_condition > 1.0) {
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(randn(n, n));
+    const Eigen::MatrixXd U = qr.householderQ();
+    Eigen::VectorXd lambda(n);
+    for (int i = 0; i < n; ++i) lambda(i) = std::pow(o.h_condition, -double(i) / std::max(1, n - 1));
+    p.H = U * lambda.asDiagonal() * U.transpose();
+  }
   p.H = 0.5 * (p.H + p.H.transpose());
   const Eigen::VectorXd x = randn(n, 1);
   out.x_star = x;

@@ -285,6 +285,44 @@ TEST(QpRandom, SemidefiniteHessian) {
   }
 }
 
+TEST(QpRandom, IllConditionedHessianNeverOptimalWithAViolatedConstraint) {
+  // Issue 23: with cond(H) = 1e6, 1e9, 1e12 the solver reported kOptimal
+  // while its own max_violation was 3.4e-9, 4.6e-6 and 2e-3 (the product
+  // J = L⁻ᵀQ loses accuracy as ‖L⁻¹‖ grows). Every optimal result must now
+  // meet every constraint to the feasibility tolerance, at the known optimum.
+  std::printf("QpRandom seed %llu\n", static_cast<unsigned long long>(kSeed + 900));
+  for (double cond : {1e6, 1e9, 1e12, 1e14}) {
+    int optimal = 0;
+    double worst_violation = 0.0, worst_df = 0.0;
+    for (int k = 0; k < 10; ++k) {
+      testing::RandomQpOptions o;
+      o.n = 10 + 7 * k;  // 10 … 73
+      o.m_eq = o.n / 5;
+      o.m_in = o.n;
+      o.p_weak = 0.0;
+      o.h_condition = cond;
+      const auto qp = testing::randomQp(o, kSeed + 900 + k);
+      const Result r = solve(qp.problem);
+      SCOPED_TRACE("cond " + std::to_string(cond) + " n " + std::to_string(o.n));
+      if (r.status != Status::kOptimal) {
+        std::printf("  cond %.0e n %d: %s: %s\n", cond, o.n, toString(r.status).c_str(), r.message.c_str());
+        EXPECT_EQ(r.status, Status::kNumericalError) << r.message;
+        EXPECT_NE(r.message.find("residual"), std::string::npos) << r.message;
+        continue;
+      }
+      ++optimal;
+      const double scale = 1 + qp.x_star.cwiseAbs().maxCoeff();
+      const double df = std::abs(r.objective - qp.f_star) / (1 + std::abs(qp.f_star));
+      worst_violation = std::max(worst_violation, r.max_violation / scale);
+      worst_df = std::max(worst_df, df);
+      EXPECT_LE(r.max_violation, 1e-9 * scale);
+      EXPECT_LE(df, 1e-9);
+    }
+    std::printf("cond %.0e: %d of 10 optimal; worst violation %.2e, worst relative |f - f*| %.2e\n", cond, optimal,
+                worst_violation, worst_df);
+  }
+}
+
 TEST(QpWarmStart, SameAnswerFewerIterations) {
   std::printf("QpWarmStart seed %llu\n", static_cast<unsigned long long>(kSeed));
   testing::RandomQpOptions o;
