@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -45,48 +46,54 @@ class ProblemTNLP : public Ipopt::TNLP {
   bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index n,
                               Ipopt::Number* x_scaling, bool& use_g_scaling, Ipopt::Index m,
                               Ipopt::Number* g_scaling) override {
-    constexpr double kMaxGradient = 100.0;  // Ipopt's nlp_scaling_max_gradient
-    const Eigen::VectorXd& z = p_.initialGuess();
-    use_x_scaling = true;
-    Eigen::Map<Eigen::VectorXd>(x_scaling, n) = x_scaling_;
-    // Gradients with respect to z̃ = s z are ∂/∂z divided by s.
-    p_.costGradient(z, buf_);
-    const double g_obj = buf_.cwiseQuotient(x_scaling_).cwiseAbs().maxCoeff();
-    obj_scaling = g_obj > kMaxGradient ? kMaxGradient / g_obj : 1.0;
-    std::vector<int> rows, cols;
-    p_.jacobianStructure(rows, cols);
-    p_.jacobianValues(z, buf_);
-    Eigen::VectorXd row_max = Eigen::VectorXd::Zero(m);
-    for (size_t e = 0; e < rows.size(); ++e)
-      row_max(rows[e]) = std::max(row_max(rows[e]), std::abs(buf_(e) / x_scaling_(cols[e])));
-    use_g_scaling = true;
-    for (int i = 0; i < m; ++i) g_scaling[i] = row_max(i) > kMaxGradient ? kMaxGradient / row_max(i) : 1.0;
-    return true;
+    return guarded("get_scaling_parameters", [&] {
+      constexpr double kMaxGradient = 100.0;  // Ipopt's nlp_scaling_max_gradient
+      const Eigen::VectorXd& z = p_.initialGuess();
+      use_x_scaling = true;
+      Eigen::Map<Eigen::VectorXd>(x_scaling, n) = x_scaling_;
+      // Gradients with respect to z̃ = s z are ∂/∂z divided by s.
+      p_.costGradient(z, buf_);
+      const double g_obj = buf_.cwiseQuotient(x_scaling_).cwiseAbs().maxCoeff();
+      obj_scaling = g_obj > kMaxGradient ? kMaxGradient / g_obj : 1.0;
+      std::vector<int> rows, cols;
+      p_.jacobianStructure(rows, cols);
+      p_.jacobianValues(z, buf_);
+      Eigen::VectorXd row_max = Eigen::VectorXd::Zero(m);
+      for (size_t e = 0; e < rows.size(); ++e)
+        row_max(rows[e]) = std::max(row_max(rows[e]), std::abs(buf_(e) / x_scaling_(cols[e])));
+      use_g_scaling = true;
+      for (int i = 0; i < m; ++i) g_scaling[i] = row_max(i) > kMaxGradient ? kMaxGradient / row_max(i) : 1.0;
+      return std::isfinite(obj_scaling) && row_max.allFinite();
+    });
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
-    n = p_.numVariables();
-    m = p_.numConstraints();
-    nnz_jac_g = p_.jacobianNonzeros();
-    nnz_h_lag = hess_ ? hess_->nonzeros() : 0;
-    index_style = C_STYLE;
-    return true;
+    return guarded("get_nlp_info", [&] {
+      n = p_.numVariables();
+      m = p_.numConstraints();
+      nnz_jac_g = p_.jacobianNonzeros();
+      nnz_h_lag = hess_ ? hess_->nonzeros() : 0;
+      index_style = C_STYLE;
+      return true;
+    });
   }
   bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
                        Ipopt::Number* g_u) override {
-    const double big = 1e19;  // Ipopt's infinity
-    auto clip = [&](double v) { return std::max(-big, std::min(big, v)); };
-    for (int i = 0; i < n; ++i) {
-      x_l[i] = clip(p_.variableLower()(i));
-      x_u[i] = clip(p_.variableUpper()(i));
-    }
-    const Eigen::VectorXd gl = p_.constraintLower(), gu = p_.constraintUpper();
-    for (int i = 0; i < m; ++i) {
-      g_l[i] = clip(gl(i));
-      g_u[i] = clip(gu(i));
-    }
-    return true;
+    return guarded("get_bounds_info", [&] {
+      const double big = 1e19;  // Ipopt's infinity
+      auto clip = [&](double v) { return std::max(-big, std::min(big, v)); };
+      for (int i = 0; i < n; ++i) {
+        x_l[i] = clip(p_.variableLower()(i));
+        x_u[i] = clip(p_.variableUpper()(i));
+      }
+      const Eigen::VectorXd gl = p_.constraintLower(), gu = p_.constraintUpper();
+      for (int i = 0; i < m; ++i) {
+        g_l[i] = clip(gl(i));
+        g_u[i] = clip(gu(i));
+      }
+      return true;
+    });
   }
   bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number*,
                           Ipopt::Number*, Ipopt::Index, bool init_lambda, Ipopt::Number*) override {
@@ -95,80 +102,109 @@ class ProblemTNLP : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& obj) override {
-    const CallbackTimer timer = time();
-    obj = p_.cost(Eigen::Map<const Eigen::VectorXd>(x, n));
-    return std::isfinite(obj);
+    return guarded("eval_f", [&] {
+      obj = p_.cost(Eigen::Map<const Eigen::VectorXd>(x, n));
+      return std::isfinite(obj);
+    });
   }
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
-    const CallbackTimer timer = time();
-    p_.costGradient(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
-    Eigen::Map<Eigen::VectorXd>(grad, n) = buf_;
-    return buf_.allFinite();
+    return guarded("eval_grad_f", [&] {
+      p_.costGradient(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
+      Eigen::Map<Eigen::VectorXd>(grad, n) = buf_;
+      return buf_.allFinite();
+    });
   }
   bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
-    const CallbackTimer timer = time();
-    p_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
-    Eigen::Map<Eigen::VectorXd>(g, m) = buf_;
-    return buf_.allFinite();
+    return guarded("eval_g", [&] {
+      p_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
+      Eigen::Map<Eigen::VectorXd>(g, m) = buf_;
+      return buf_.allFinite();
+    });
   }
   bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele,
                   Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
-    const CallbackTimer timer = time();
-    if (!values) {
-      std::vector<int> r, c;
-      p_.jacobianStructure(r, c);
-      std::copy(r.begin(), r.end(), iRow);
-      std::copy(c.begin(), c.end(), jCol);
-      return true;
-    }
-    p_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
-    Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
-    return buf_.allFinite();
+    return guarded("eval_jac_g", [&] {
+      if (!values) {
+        std::vector<int> r, c;
+        p_.jacobianStructure(r, c);
+        std::copy(r.begin(), r.end(), iRow);
+        std::copy(c.begin(), c.end(), jCol);
+        return true;
+      }
+      p_.jacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), buf_);
+      Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
+      return buf_.allFinite();
+    });
   }
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index m,
               const Ipopt::Number* lambda, bool, Ipopt::Index nele, Ipopt::Index* iRow, Ipopt::Index* jCol,
               Ipopt::Number* values) override {
     if (!hess_) return false;
-    const CallbackTimer timer = time();
-    if (!values) {
-      std::copy(hess_->rows().begin(), hess_->rows().end(), iRow);
-      std::copy(hess_->cols().begin(), hess_->cols().end(), jCol);
-      return true;
-    }
-    try {
+    return guarded("eval_h", [&] {
+      if (!values) {
+        std::copy(hess_->rows().begin(), hess_->rows().end(), iRow);
+        std::copy(hess_->cols().begin(), hess_->cols().end(), jCol);
+        return true;
+      }
       hess_->values(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor,
                     Eigen::Map<const Eigen::VectorXd>(lambda, m), buf_);
-    } catch (const std::exception& e) {  // Ipopt would only say "non-Ipopt exception"
-      hessian_error_ = e.what();
-      return false;
-    }
-    Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
-    return buf_.allFinite();
+      Eigen::Map<Eigen::VectorXd>(values, nele) = buf_;
+      return buf_.allFinite();
+    });
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
-                         Ipopt::Number obj, const Ipopt::IpoptData* ip_data, Ipopt::IpoptCalculatedQuantities*) override {
-    z_ = Eigen::Map<const Eigen::VectorXd>(x, n);
-    obj_ = obj;
+                         Ipopt::Number, const Ipopt::IpoptData* ip_data, Ipopt::IpoptCalculatedQuantities*) override {
+    try {
+      z_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    } catch (...) {  // out of memory: no point is reported
+      z_.resize(0);
+    }
     if (ip_data) iterations_ = ip_data->iter_count();
   }
 
   double callbackSeconds() const { return callback_seconds_; }
-  const std::string& hessianError() const { return hessian_error_; }
+  /// Evaluations that failed (an exception or a non-finite value), each
+  /// reported to Ipopt as "evaluation failed"; the first one's description.
+  int evaluationFailures() const { return evaluation_failures_; }
+  const std::string& firstFailure() const { return first_failure_; }
   double callbackCpuSeconds() const { return callback_cpu_seconds_; }
   const Eigen::VectorXd& z() const { return z_; }
-  double objective() const { return obj_; }
   int iterations() const { return iterations_; }
 
  private:
   CallbackTimer time() { return CallbackTimer(callback_seconds_, callback_cpu_seconds_); }
+  /// Runs one callback body (true: evaluated, all values finite). An
+  /// exception or a non-finite value becomes Ipopt's "evaluation failed"
+  /// (false): Ipopt cuts the step back (or stops with a failure status at
+  /// the starting point); nothing is thrown past Ipopt.
+  template <class F>
+  bool guarded(const char* callback, F&& body) {
+    const CallbackTimer timer = time();
+    try {
+      if (body()) return true;
+      noteFailure(callback, "a non-finite value");
+    } catch (const std::exception& e) {
+      noteFailure(callback, e.what());
+    } catch (...) {
+      noteFailure(callback, "an exception of unknown type");
+    }
+    return false;
+  }
+  void noteFailure(const char* callback, const char* what) noexcept {
+    if (evaluation_failures_++ > 0) return;
+    try {
+      first_failure_ = std::string(callback) + ": " + what;
+    } catch (...) {  // out of memory: the count still says it
+    }
+  }
   const Problem& p_;
   std::unique_ptr<LagrangianHessian> hess_;  ///< only with hessian_approximation "exact"
   Eigen::VectorXd x_scaling_;                ///< IpoptOptions::variable_scaling
-  std::string hessian_error_;                ///< what a throwing Hessian block said
+  int evaluation_failures_ = 0;
+  std::string first_failure_;
   Eigen::VectorXd buf_;
   Eigen::VectorXd z_;
-  double obj_ = 0.0;
   int iterations_ = 0;
   double callback_seconds_ = 0.0;
   double callback_cpu_seconds_ = 0.0;
@@ -238,6 +274,32 @@ void parseDerivativeTest(const std::string& file, SolveResult& r) {
       report << line << "\n";
   }
   r.derivative_report = report.str();
+}
+
+/// The point Ipopt returned (its starting point if it returned none) with
+/// its cost and violation evaluated here, so that the numbers describe the
+/// point itself whatever the status. A point where the problem cannot be
+/// evaluated gets cost and violation NaN and is never a success.
+void reportReturnedPoint(const Problem& problem, const Eigen::VectorXd& returned, SolveResult& r,
+                         std::ostringstream& msg) {
+  r.z = returned.size() == problem.numVariables() ? returned : problem.initialGuess();
+  if (returned.size() != problem.numVariables()) msg << " without a point (the starting point is reported)";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto evaluated = [&](const char* what, auto&& f) {
+    try {
+      return f();
+    } catch (const std::exception& e) {
+      msg << "; the " << what << " cannot be evaluated at the returned point: " << e.what();
+      return nan;
+    }
+  };
+  r.cost = evaluated("cost", [&] { return problem.cost(r.z); });
+  r.max_violation = evaluated("constraints", [&] { return problem.maxViolation(r.z, &r.worst_constraint); });
+  if (!std::isfinite(r.cost) || !std::isfinite(r.max_violation)) {
+    if (isSuccess(r.status, true)) r.status = SolverStatus::kInternalError;
+    msg << "; cost " << r.cost << " at the returned point";
+  }
+  msg << "; max violation " << r.max_violation << (r.worst_constraint.empty() ? "" : " at " + r.worst_constraint);
 }
 
 }  // namespace
@@ -338,29 +400,25 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   Ipopt::SmartPtr<ProblemTNLP> nlp = new ProblemTNLP(problem, o.hessian_approximation == "exact", o.variable_scaling);
   const auto t0 = Clock::now();
   const double cpu0 = threadCpuSeconds();
+  std::string escaped;  // every callback is guarded; this only catches Ipopt's own allocations
   try {
     st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   } catch (const std::exception& e) {
-    r.status = SolverStatus::kInternalError;
-    r.message = std::string("exception inside the NLP callbacks: ") + e.what();
-    return r;
+    escaped = e.what();
   }
   r.seconds_total = std::chrono::duration<double>(Clock::now() - t0).count();
   r.seconds_callbacks = nlp->callbackSeconds();
   r.cpu_total = threadCpuSeconds() - cpu0;
   r.cpu_callbacks = nlp->callbackCpuSeconds();
-  r.status = mapStatus(st);
-  r.z = nlp->z().size() == problem.numVariables() ? nlp->z() : problem.initialGuess();
-  r.cost = nlp->objective();
+  r.status = escaped.empty() ? mapStatus(st) : SolverStatus::kInternalError;
   r.iterations = nlp->iterations();
-  r.max_violation = problem.maxViolation(r.z, &r.worst_constraint);
   std::ostringstream msg;
-  msg << "Ipopt returned " << ipoptName(st) << " after " << r.iterations << " iterations; max violation "
-      << r.max_violation << (r.worst_constraint.empty() ? "" : " at " + r.worst_constraint);
-  if (!nlp->hessianError().empty()) {  // a failing callback: never a result
-    r.status = SolverStatus::kInternalError;
-    msg << "; the exact Hessian failed: " << nlp->hessianError();
-  }
+  msg << "Ipopt returned " << (escaped.empty() ? ipoptName(st) : "an exception (" + escaped + ")") << " after "
+      << r.iterations << " iterations";
+  reportReturnedPoint(problem, nlp->z(), r, msg);
+  if (nlp->evaluationFailures() > 0)
+    msg << "; " << nlp->evaluationFailures() << " evaluation(s) failed and were reported to Ipopt (first: "
+        << nlp->firstFailure() << ")";
   r.message = msg.str();
   if (o.derivative_test) {
     parseDerivativeTest(out_file, r);

@@ -44,9 +44,11 @@ struct IpoptOptions {
   /// positive and finite (else kInvalidProblem).
   Eigen::VectorXd variable_scaling;
   /// Ipopt relaxes every bound by this factor while it iterates and projects
-  /// back at the end, which can leave equality constraints next to fixed
-  /// variables violated by ~1e-8 |∂g/∂z|. 0 keeps the bounds exact.
-  double bound_relax_factor = 1e-8;
+  /// back at the end, which leaves constraints next to an active bound
+  /// violated by ~factor·|∂g/∂z|. 0 (the project default; Ipopt's is 1e-8)
+  /// keeps the bounds exact, so that a returned point meets constr_viol_tol:
+  /// src/dircon/README.md, "Bound relaxation".
+  double bound_relax_factor = 0.0;
   /// Run Ipopt's first-order derivative checker; its findings are parsed
   /// into SolveResult::derivative_errors (Ipopt itself only prints them).
   bool derivative_test = false;
@@ -63,6 +65,9 @@ struct SolveResult {
   SolverStatus status = SolverStatus::kNotRun;
   std::string message;   ///< Ipopt's status text and our reading of it
   Eigen::VectorXd z;     ///< final iterate; a solution only if isSuccess(status)
+  /// Problem::cost(z) and Problem::maxViolation(z), evaluated at the point
+  /// returned in z whatever the status (NaN, never a success, if that point
+  /// cannot be evaluated).
   double cost = 0.0;
   double max_violation = 0.0;
   std::string worst_constraint;
@@ -79,6 +84,9 @@ struct SolveResult {
 };
 
 /// Solves the problem. Never throws on a solver failure: the status says it.
+/// An evaluation that throws or gives a non-finite value inside a callback
+/// is Ipopt's "evaluation failed" (Ipopt cuts the step back); the message
+/// counts such failures and names the first.
 SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& options = {});
 
 }  // namespace dircon::transcription
