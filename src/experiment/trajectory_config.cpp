@@ -142,7 +142,7 @@ Schema makeSchema() {
                                "count Solved_To_Acceptable_Level as a success (default false)")
                          .optional(),
                      ParamSpec("bound_relax_factor", ParamType::kDouble,
-                               "Ipopt's bound relaxation (default 1e-8; 0 keeps active bounds exact)")
+                               "Ipopt's bound relaxation (default 0: active bounds stay exact; Ipopt's own default is 1e-8)")
                          .nonNegative()
                          .optional(),
                      ParamSpec("variable_scaling", ParamType::kMap,

@@ -197,3 +197,33 @@ TEST(ManifoldCheck, SwingUpsFromALineAndFromAJumpPassTheCheck) {
     }
   }
 }
+
+TEST(TwoCoordinates, TorqueLimitedMaximalSwingUpsMeetTheirConstraintsWithTheDefaultOptions) {
+  // Issue 23: with Ipopt's bound_relax_factor 1e-8 Ipopt solves the six
+  // torque-limited maximal-coordinate swing-ups below (limits 0.8 and 0.9 of
+  // the free plan's peak |u|, N = 10, 20, 40), but its final projection of u
+  // onto |u| ≤ τ_max moves the active inputs by ~1e-8, and the θ̇ defect
+  // row (∂/∂u ~ h/I) is left violated by 4.2e-7 … 8.5e-7 although
+  // constr_viol_tol is 1e-10; with 0 (the project default since, see
+  // src/dircon/README.md) the violation is 2e-14 … 1e-13 at the same costs.
+  mb::Model model = dircon::testing::pendulumMaximal();
+  const SwingUp free = swingUp(model, true, 20, Method::kDircon);
+  ASSERT_TRUE(isSuccess(free.solve.status)) << free.solve.message;
+  const double peak = free.traj.u.cwiseAbs().maxCoeff();
+  std::cout << "free swing-up: cost " << free.solve.cost << ", peak |u| " << peak << "\n";
+  for (double fraction : {0.8, 0.9}) {
+    for (int N : {10, 20, 40}) {
+      model.torque_limit(0) = fraction * peak;
+      const SwingUp s = swingUp(model, true, N, Method::kDircon);
+      std::cout << "limit " << fraction << " x peak, N = " << N << ": " << toString(s.solve.status) << ", cost "
+                << s.solve.cost << " (" << s.solve.iterations << " it), max violation " << s.solve.max_violation
+                << " at " << s.solve.worst_constraint << "; " << s.check.summary() << "\n";
+      SCOPED_TRACE("limit " + std::to_string(fraction) + " x peak, N = " + std::to_string(N));
+      ASSERT_TRUE(isSuccess(s.solve.status)) << s.solve.message;
+      EXPECT_GE(s.traj.u.cwiseAbs().maxCoeff(), model.torque_limit(0) * (1 - 1e-9));  // the limit is active
+      EXPECT_LE(s.traj.u.cwiseAbs().maxCoeff(), model.torque_limit(0));               // and held exactly
+      EXPECT_LE(s.solve.max_violation, 1e-9);  // Ipopt was asked for 1e-10
+      EXPECT_LE(s.check.knot_residual, 1e-9);
+    }
+  }
+}
