@@ -231,8 +231,26 @@ void QpController::buildProblem(const VectorXd& q, const VectorXd& v, const Vect
   p.x_lo.segment(ib, nd_ * nc).setZero();
 }
 
-void QpController::formSolverProblem() {
+void QpController::scaleProblem() {
+  // z = D z̃ with D_ii = 1/√H_ii where H_ii > 0 (u, β, η), 1 elsewhere (v̇, λ_L).
   const qp::Problem& f = full_;
+  qp::Problem& p = scaled_;
+  const VectorXd h = f.H.diagonal();
+  scale_ = (h.array() > 0.0).select(h.cwiseSqrt().cwiseInverse(), 1.0);
+  p.H = scale_.asDiagonal() * f.H * scale_.asDiagonal();
+  p.g = scale_.cwiseProduct(f.g);
+  p.A_eq = f.A_eq * scale_.asDiagonal();
+  p.b_eq = f.b_eq;
+  p.C = f.C * scale_.asDiagonal();
+  p.c_lo = f.c_lo;
+  p.c_hi = f.c_hi;
+  p.x_lo = f.x_lo.cwiseQuotient(scale_);
+  p.x_hi = f.x_hi.cwiseQuotient(scale_);
+}
+
+void QpController::formSolverProblem() {
+  scaleProblem();
+  const qp::Problem& f = scaled_;
   qp::Problem& p = problem_;
   const int ne = model_.nv() + loop_rows_.rank();  // (v̇, λ_L) and the dynamics and loop rows
   if (options_.eliminate_dynamics) {
@@ -329,13 +347,19 @@ ControlStep QpController::step(double t, const VectorXd& x) {
   warm_planned_ = out.planned;
 
   const int m = model_.nu(), rL = loop_rows_.rank(), nb = nd_ * static_cast<int>(out.contacts.size());
-  VectorXd z(full_.numVariables());
+  VectorXd z(full_.numVariables());  // first z̃ (the scaled variables), then z = D z̃
   if (options_.eliminate_dynamics) {
     z.tail(r.x.size()) = r.x;
     z.head(n + rL) = elim_a_ + elim_G_ * r.x;
   } else {
     z = r.x;
   }
+  z = scale_.cwiseProduct(z);
+  // η is the slip acceleration J v̇ + J̇v of the returned v̇ (each no-slip row
+  // has its own η entry with coefficient −1): take it from v̇ exactly, a
+  // correction of the QP's round-off (README: measured 3e-9 … 8e-5 m/s²).
+  const int n_eta = full_.numEqualities() - (n + rL);
+  if (n_eta > 0) z.tail(n_eta) += full_.A_eq.bottomRows(n_eta) * z - full_.b_eq.tail(n_eta);
   out.vdot = z.head(n);
   out.lambda_loop = z.segment(n, rL);
   out.u = z.segment(n + rL, m);

@@ -39,6 +39,12 @@
 // H is only semidefinite (no weight on v̇, λ_L), but definite on the null
 // space of the equalities below (they fix v̇ and λ_L given u and β).
 //
+// Scaling. Both forms below are posed in z̃ = D⁻¹z, D = diag(H)^(−½) on
+// (u, β, η) and 1 on (v̇, λ_L): that block of the Hessian is then the
+// identity whatever R, ε_β and w_η are, so the weight ratio w_η/ε_β does not
+// enter the Hessian's conditioning (src/control/README.md). After the solve
+// η is taken from the returned v̇ (η = J v̇ + J̇v on the no-slip rows).
+//
 // Two forms are handed to the solver, with the same minimiser
 // (QpControllerOptions::eliminate_dynamics; tests/control checks they agree):
 //   reduced (default)  the dynamics and loop rows, [H_q −J_Lᵀ; J_L 0] (v̇, λ_L)
@@ -147,7 +153,9 @@ struct QpControllerOptions {
   double contact_gap_tolerance = 1e-6;  ///< m: a point with gap ≤ this touches
   double separation_velocity = 1e-3;    ///< m/s: a touching point with v_n above this is leaving
   double slack_weight = 1e4;            ///< w_η of the no-slip slack
-  double force_regularization = 1e-8;   ///< ε_β on ‖β‖² (> 0 when contacts enter the QP)
+  /// ε_β on ‖β‖² (> 0 when contacts enter the QP). It shifts u off u₀ even
+  /// at x̃ = 0, in proportion to ε_β (README: 1.9e-3 N·m on planar_biped).
+  double force_regularization = 1e-8;
   bool warm_start = true;               ///< start each QP from the previous step's active set
   /// Solve in (u, β, η) with v̇, λ_L eliminated (the reduced form of the file
   /// comment); false: in all of z, in the augmented form. Same minimiser.
@@ -232,6 +240,8 @@ class QpController {
     ImpactTiming timing = ImpactTiming::kOnTime;
   };
   Choice chooseMode(double t, const std::vector<bool>& touching) const;
+  /// scaled_ = full_ in z̃ = D⁻¹z (scale_ = diag D, scaleProblem() says which D).
+  void scaleProblem();
   void formSolverProblem();
   void buildProblem(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& Sx_v,
                     const Eigen::VectorXd& u0, const std::vector<int>& contacts, const std::vector<bool>& planned);
@@ -251,7 +261,9 @@ class QpController {
   // Per-run workspace.
   multibody::Data<double> data_;
   qp::Problem full_;     ///< eq. (24) in z = (v̇, u, λ_L, β, η)
-  qp::Problem problem_;  ///< what the solver gets (reduced or augmented)
+  qp::Problem scaled_;   ///< full_ in the scaled variables z̃ = D⁻¹z
+  Eigen::VectorXd scale_;  ///< diag D
+  qp::Problem problem_;  ///< what the solver gets (reduced or augmented, in z̃)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  ///< of E_e = [H_q −J_Lᵀ; J_L 0]
   Eigen::VectorXd elim_a_;
   Eigen::MatrixXd elim_G_;    ///< (v̇, λ_L) = a + G (u, β, η)

@@ -247,10 +247,23 @@ TEST(QpController, WarmStartReusesTheActiveSetOfTheSameContactSet) {
   EXPECT_FALSE(ctl.step(0.202, c.plan.state(0.202)).warm_started);
 }
 
+/// max |J v̇ + J̇v − η| over the no-slip rows of eq. (24) (the equality rows
+/// after the n dynamics and r_L loop rows) at the step's solution.
+double noSlipResidual(const QpController& ctl, const ControlStep& s) {
+  const qp::Problem& f = ctl.lastProblem();
+  VectorXd z(f.numVariables());
+  z << s.vdot, s.lambda_loop, s.u, s.beta, s.eta;
+  const int first = static_cast<int>(s.vdot.size() + s.lambda_loop.size());
+  const int rows = f.numEqualities() - first;
+  if (rows == 0) return 0.0;
+  return (f.A_eq.bottomRows(rows) * z - f.b_eq.tail(rows)).cwiseAbs().maxCoeff();
+}
+
 /// The same step in the reduced and the full (augmented) form.
 void expectFormsAgree(const multibody::Model& model, const trajectory::Trajectory& plan,
                       const std::vector<lqr::TvlqrSolution>& lqr, const lqr::LqrWeights& weights,
-                      QpControllerOptions o, double t, const VectorXd& x, const std::string& what) {
+                      QpControllerOptions o, double t, const VectorXd& x, const std::string& what,
+                      double tol = 1e-7) {
   SCOPED_TRACE(what);
   o.eliminate_dynamics = true;
   QpController reduced(model, plan, lqr, weights, o);
@@ -270,8 +283,8 @@ void expectFormsAgree(const multibody::Model& model, const trajectory::Trajector
   std::cout << what << ": " << reduced.lastSolverProblem().numVariables() << " vs "
             << full.lastSolverProblem().numVariables() << " QP variables, " << a.contacts.size()
             << " contacts; relative |du| " << du << ", |dvdot| " << da << "\n";
-  EXPECT_LT(du, 1e-7);
-  EXPECT_LT(da, 1e-7);
+  EXPECT_LT(du, tol);
+  EXPECT_LT(da, tol);
   if (a.contact_force.size() > 0) {
     // The split of the force among redundant contacts (toe and heel: J rank 6
     // of 8) is fixed only by ε_β‖β‖²; the augmented Hessian (condition ~1e12)
@@ -279,12 +292,43 @@ void expectFormsAgree(const multibody::Model& model, const trajectory::Trajector
     const double scale_f = 1.0 + a.contact_force.cwiseAbs().maxCoeff();
     EXPECT_LT((a.contact_force - b.contact_force).cwiseAbs().maxCoeff() / scale_f, 1e-4);
   }
-  // The recovered (v̇, λ_L) satisfy the dynamics and loop rows of eq. (24).
+  // The recovered (v̇, λ_L) satisfy the dynamics and loop rows of eq. (24),
+  // and both forms the no-slip rows J v̇ + J̇v = η to round-off.
   const qp::Problem& f = reduced.lastProblem();
   VectorXd z(f.numVariables());
   z << a.vdot, a.lambda_loop, a.u, a.beta, a.eta;
   EXPECT_LT((f.A_eq * z - f.b_eq).cwiseAbs().maxCoeff(), 1e-8 * (1.0 + f.b_eq.cwiseAbs().maxCoeff()));
+  const double slip_a = noSlipResidual(reduced, a), slip_b = noSlipResidual(full, b);
+  std::cout << "  no-slip rows: residual " << slip_a << " (reduced), " << slip_b << " (augmented); max |eta| "
+            << (a.eta.size() ? a.eta.cwiseAbs().maxCoeff() : 0.0) << "\n";
+  EXPECT_LE(slip_a, 1e-10);
+  EXPECT_LE(slip_b, 1e-10);
 }
+
+/// planar_biped standing in its home pose on the `planned` sole points with
+/// its TVLQR, every sole point kept in the QP, and a pushed state (base
+/// moving forward at 0.05 m/s and pitching at −0.1 rad/s).
+struct StandingBiped {
+  multibody::Model model = robot("planar_biped");
+  lqr::LqrWeights weights = lqr::LqrWeights::paperPlanar(model.nq(), model.nu());
+  trajectory::Trajectory plan;
+  std::vector<lqr::TvlqrSolution> lqr;
+  VectorXd pushed;
+  QpControllerOptions options;
+  explicit StandingBiped(const std::vector<std::string>& planned)
+      : plan(control_testing::standingPlan(model, planned, 0.2)) {
+    const int n = model.nq();
+    lqr::TvlqrOptions lo;
+    lo.weights = weights;
+    lqr.push_back(lqr::solveConstrainedTvlqr(model, plan, 0, lo));
+    pushed = VectorXd::Zero(2 * n);
+    pushed.head(n) = model.q_home;
+    pushed(n + 0) = 0.05;
+    pushed(n + 2) = -0.1;
+    options.contact_gap_tolerance = 1e-2;
+    options.separation_velocity = 1.0;  // keep every sole point in the QP
+  }
+};
 
 TEST(QpController, ReducedAndFullFormsGiveTheSameStep) {
   {
@@ -294,32 +338,61 @@ TEST(QpController, ReducedAndFullFormsGiveTheSameStep) {
                      "four_bar (loops)");
   }
   // The planar biped standing on toes and heels, pushed: contacts, rank-deficient J.
-  const multibody::Model biped = robot("planar_biped");
-  const int n = biped.nq();
-  const lqr::LqrWeights w = lqr::LqrWeights::paperPlanar(n, biped.nu());
-  lqr::TvlqrOptions lo;
-  lo.weights = w;
-  VectorXd x = VectorXd::Zero(2 * n);
-  x.head(n) = biped.q_home;
-  x(n + 0) = 0.05;   // base forward velocity
-  x(n + 2) = -0.1;   // base pitch rate
-  QpControllerOptions o;
-  o.contact_gap_tolerance = 1e-2;
-  o.separation_velocity = 1.0;  // keep every sole point in the QP
   {
-    const trajectory::Trajectory plan = control_testing::standingPlan(biped, control_testing::allContacts(biped), 0.2);
-    const std::vector<lqr::TvlqrSolution> lqr{lqr::solveConstrainedTvlqr(biped, plan, 0, lo)};
-    ASSERT_TRUE(lqr[0].ok()) << lqr[0].message;
-    expectFormsAgree(biped, plan, lqr, w, o, 0.1, x, "planar_biped, 4 planned contacts");
+    const StandingBiped b(control_testing::allContacts(robot("planar_biped")));
+    ASSERT_TRUE(b.lqr[0].ok()) << b.lqr[0].message;
+    expectFormsAgree(b.model, b.plan, b.lqr, b.weights, b.options, 0.1, b.pushed, "planar_biped, 4 planned contacts");
   }
   {
     // Planned on the left foot only: the right toe and heel touch unplanned
     // (normal rows as inequalities).
-    const trajectory::Trajectory plan = control_testing::standingPlan(biped, {"left_toe", "left_heel"}, 0.2);
-    const std::vector<lqr::TvlqrSolution> lqr{lqr::solveConstrainedTvlqr(biped, plan, 0, lo)};
-    ASSERT_TRUE(lqr[0].ok()) << lqr[0].message;
-    expectFormsAgree(biped, plan, lqr, w, o, 0.1, x, "planar_biped, 2 planned + 2 unplanned contacts");
+    const StandingBiped b({"left_toe", "left_heel"});
+    ASSERT_TRUE(b.lqr[0].ok()) << b.lqr[0].message;
+    expectFormsAgree(b.model, b.plan, b.lqr, b.weights, b.options, 0.1, b.pushed,
+                     "planar_biped, 2 planned + 2 unplanned contacts");
   }
+}
+
+TEST(QpController, SlackAndRegularisationWeightsOfAnyRatioGiveATorque) {
+  // Issue 23: the reduced QP's Hessian is blkdiag(2R, 2ε_β I, 2w_η I); with
+  // w_η ≥ 1e6 or ε_β ≤ 1e-10 (ratio ≥ 1e14) its Cholesky factor looked
+  // singular, the solver fell back to its proximal iteration and the step
+  // returned max_iterations without a torque. The controller now solves in
+  // z̃ = D⁻¹z with D = diag(H)^(-1/2) on (u, β, η), where that block of the
+  // Hessian is the identity whatever the weights.
+  const StandingBiped b(control_testing::allContacts(robot("planar_biped")));
+  ASSERT_TRUE(b.lqr[0].ok()) << b.lqr[0].message;
+  const double weights[][2] = {{1e4, 1e-8}, {1e6, 1e-8}, {1e8, 1e-8}, {1e4, 1e-10}, {1e4, 1e-12}};
+  for (const auto& w : weights) {
+    QpControllerOptions o = b.options;
+    o.slack_weight = w[0];
+    o.force_regularization = w[1];
+    std::ostringstream what;
+    what << "slack_weight " << w[0] << ", force_regularization " << w[1];
+    // The two forms agree to 1e-7 up to a ratio w_η/ε_β of 1e14, to 7e-6 at 1e16 (README).
+    expectFormsAgree(b.model, b.plan, b.lqr, b.weights, o, 0.1, b.pushed, what.str(),
+                     w[0] / w[1] > 1e15 ? 1e-5 : 1e-7);
+  }
+}
+
+TEST(QpController, ForceRegularisationShiftsTheInputInProportionToIt) {
+  // On the plan (x̃ = 0) the QP still trades ũᵀRũ against ε_β‖β‖²: u moves
+  // off u₀ by an amount proportional to ε_β (src/control/README.md).
+  const StandingBiped b(control_testing::allContacts(robot("planar_biped")));
+  ASSERT_TRUE(b.lqr[0].ok()) << b.lqr[0].message;
+  std::vector<double> shifts;
+  for (double eps : {1e-8, 1e-9, 1e-10}) {
+    QpControllerOptions o = b.options;
+    o.force_regularization = eps;
+    QpController ctl(b.model, b.plan, b.lqr, b.weights, o);
+    const ControlStep s = ctl.step(0.1, b.plan.state(0.1));
+    ASSERT_TRUE(s.ok()) << s.message;
+    shifts.push_back((s.u - b.plan.input(0.1)).cwiseAbs().maxCoeff());
+    std::cout << "force_regularization " << eps << ": |u - u0| = " << shifts.back() << " N m\n";
+  }
+  EXPECT_GT(shifts[0], 0.0);
+  EXPECT_NEAR(shifts[1] / shifts[0], 0.1, 0.01);
+  EXPECT_NEAR(shifts[2] / shifts[0], 0.01, 0.001);
 }
 
 TEST(QpController, EarlyImpactTakesTheNextModeLateImpactKeepsTheCurrentOne) {
