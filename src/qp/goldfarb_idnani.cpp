@@ -382,7 +382,7 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
         os << "numerical error: after " << refinements_ << " refinements of the minimiser on the active face the "
            << "active constraints still have a residual of " << residual
            << " (normalised rows, relative to 1 + |b|; feasibility_tol " << ftol
-           << "): H is too ill-conditioned for this problem";
+           << "): H is too ill-conditioned for this tolerance";
         message_ = os.str();
         return Status::kNumericalError;
       }

@@ -323,6 +323,27 @@ TEST(QpRandom, IllConditionedHessianNeverOptimalWithAViolatedConstraint) {
   }
 }
 
+TEST(QpRandom, AResidualTheRefinementCannotRemoveIsANumericalError) {
+  // With a feasibility tolerance below round-off no corrective step can meet
+  // it: the result is kNumericalError carrying the residual, never kOptimal.
+  testing::RandomQpOptions o;
+  o.n = 40;
+  o.m_eq = 8;
+  o.m_in = 40;
+  o.p_weak = 0.0;
+  o.h_condition = 1e12;
+  const auto qp = testing::randomQp(o, kSeed + 950);
+  Settings s;
+  s.feasibility_tol = 1e-300;
+  const Result r = solve(qp.problem, s);
+  std::printf("feasibility_tol 1e-300: %s: %s\n", toString(r.status).c_str(), r.message.c_str());
+  ASSERT_EQ(r.status, Status::kNumericalError) << r.message;
+  EXPECT_NE(r.message.find("residual"), std::string::npos) << r.message;
+  EXPECT_GT(r.max_violation, 0.0);
+  EXPECT_LT(r.max_violation, 1e-9);  // the corrected point, reported as not optimal
+  EXPECT_EQ(r.x.size(), 0);
+}
+
 TEST(QpWarmStart, SameAnswerFewerIterations) {
   std::printf("QpWarmStart seed %llu\n", static_cast<unsigned long long>(kSeed));
   testing::RandomQpOptions o;
