@@ -83,6 +83,9 @@ struct Model {
   Eigen::MatrixXd B;                   ///< actuation matrix, nv x nu
   Eigen::VectorXd torque_limit;        ///< nu, symmetric |u_i| <= limit_i
   Eigen::VectorXd q_lower, q_upper;    ///< nq joint position limits (+-inf if none)
+  /// nv joint speed limits |v_i| <= v_limit_i from URDF <limit velocity> (+inf
+  /// if none, 0 in the URDF, or a base coordinate).
+  Eigen::VectorXd v_limit;
   Eigen::VectorXd stiffness, damping, q_rest;  ///< nv passive joint springs/dampers
   /// nq nominal configuration from the model file's `home:` map (a standing
   /// pose, a closed loop configuration, ...); unlisted coordinates are 0.

@@ -230,6 +230,7 @@ class Builder {
     props_.push_back({});
     body_link_.push_back("");  // virtual: massless by design
     limits_.push_back({-kInf, kInf});
+    velocities_.push_back(kInf);
     efforts_.push_back(0.0);
     damping_urdf_.push_back(0.0);
     return static_cast<int>(model_.bodies.size()) - 1;
@@ -314,7 +315,7 @@ class Builder {
     const Eigen::Vector3d axis = toEigen(joint.axis);
     if (!axis.allFinite() || axis.norm() < 1e-12) fail(source_, where + " <axis>: must be a non-zero vector");
     b.axis_J = axis.normalized();
-    double lo = -kInf, hi = kInf, effort = 0.0;
+    double lo = -kInf, hi = kInf, effort = 0.0, velocity = kInf;
     if (joint.limits) {
       std::ostringstream os;
       const auto& L = *joint.limits;
@@ -327,6 +328,11 @@ class Builder {
         fail(source_, os.str());
       }
       effort = L.effort;
+      if (std::isnan(L.velocity) || L.velocity < 0.0) {
+        os << where << " <limit>: velocity " << L.velocity << " must be >= 0 (0 means no velocity limit)";
+        fail(source_, os.str());
+      }
+      if (L.velocity > 0.0) velocity = L.velocity;
       if (joint.type != urdf::Joint::CONTINUOUS) {
         lo = L.lower;
         hi = L.upper;
@@ -363,6 +369,7 @@ class Builder {
     props_.push_back({});
     body_link_.push_back(child.name);
     limits_.push_back({lo, hi});
+    velocities_.push_back(velocity);
     efforts_.push_back(effort);
     damping_urdf_.push_back(damping);
     return static_cast<int>(model_.bodies.size()) - 1;
@@ -476,7 +483,9 @@ class Builder {
 
     model_.q_lower.resize(n);
     model_.q_upper.resize(n);
+    model_.v_limit.resize(n);
     for (int i = 0; i < n; ++i) {
+      model_.v_limit(i) = velocities_[i];
       model_.q_lower(i) = limits_[i].first;
       model_.q_upper(i) = limits_[i].second;
     }
@@ -577,6 +586,7 @@ class Builder {
   std::vector<MassProps> props_;        ///< per body, in the body frame
   std::vector<std::string> body_link_;  ///< per body, the link that starts it ("" for world and virtual)
   std::vector<std::pair<double, double>> limits_;
+  std::vector<double> velocities_;  ///< URDF <limit velocity>, +inf if none
   std::vector<double> efforts_;
   std::vector<double> damping_urdf_;
 };

@@ -13,6 +13,8 @@
 //
 // Templated on the scalar so the same gap function gives values in double and
 // derivatives with autodiff.
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <Eigen/Core>
@@ -47,6 +49,28 @@ struct Terrain {
   template <class S>
   S gap(const Eigen::Matrix<S, 3, 1>& p_W) const {
     return p_W(2) - height(p_W(0), p_W(1));
+  }
+
+  /// Signed Euclidean distance of p_W to the terrain as a solid [m] (> 0
+  /// outside, < 0 inside: minus the penetration depth). The solid is
+  /// {z ≤ h(x, y)}: for a step, the ground plus the step as a box with a
+  /// vertical riser, so a point inside the step near its riser is as deep
+  /// as its distance to the riser, and a point outside it near its top
+  /// corner is as far as its distance to that edge. Unlike gap(), which is
+  /// the vertical distance (the NLP's guard, equivalent in sign), this is a
+  /// metric depth; for the audit of plans (trajectory/audit.h).
+  double signedDistance(const Eigen::Vector3d& p_W) const {
+    const double z = p_W(2);
+    if (kind == Kind::kFlat || step_height == 0.0) return z - z0;
+    const double lo = std::min(z0, z0 + step_height), hi = std::max(z0, z0 + step_height);
+    const double side = step_height > 0.0 ? p_W(0) - step_x : step_x - p_W(0);  // >= 0 on the high side
+    if (side >= 0.0) {   // above the high level: its top; below: out through the top or the riser
+      if (z >= hi) return z - hi;
+      const double riser = z > lo ? side : std::hypot(side, lo - z);
+      return -std::min(hi - z, riser);
+    }
+    if (z <= lo) return z - lo;  // inside the low level's ground: out through its surface
+    return std::min(z - lo, std::hypot(side, std::max(0.0, z - hi)));
   }
 
   std::string describe() const {

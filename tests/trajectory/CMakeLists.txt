@@ -12,3 +12,4 @@ add_test(NAME python_plot_trajectory
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_trajectory.py ${DIRCON_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/plot_trajectory_test)
 set_tests_properties(python_plot_trajectory PROPERTIES SKIP_RETURN_CODE 77)
+dircon_add_test(test_trajectory_audit test_audit.cpp LIBS dircon_trajectory)
