@@ -30,6 +30,7 @@ ForwardPrediction forwardPredict(const multibody::Model& model, const std::vecto
   topt.baumgarte_rate = o.baumgarte_rate;
   topt.joint_limits = false;
   topt.torque_limits = false;
+  topt.velocity_limits = false;  // an integrator: no limits of any kind
   topt.inactive_contacts_above_terrain = false;  // an integrator: the given contacts only
   Transcription tr(model, {mode}, topt);
   if (o.force_regularization > 0) tr.addForceRegularization(o.force_regularization);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "dircon/collocation_defect.h"
+#include "dircon/collocation_guards.h"
 #include "dircon/costs.h"
 #include "dircon/friction.h"
 #include "dircon/hessian.h"
@@ -41,6 +42,9 @@ template class AutoDiffTerm<FrictionCone>;
 template class AutoDiffTerm<ImpactMap>;
 template class AutoDiffTerm<TerrainGap>;
 template class AutoDiffTerm<RiserSide>;
+template class AutoDiffTerm<MidpointCoordinates>;
+template class AutoDiffTerm<MidpointTerrainGap>;
+template class AutoDiffTerm<MidpointVelocity>;
 
 void SquaredNormCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
   // c = w_ Σ z_i²: ∇²c = 2 w_ I.

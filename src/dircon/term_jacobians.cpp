@@ -4,6 +4,7 @@
 // Jacobian is assembled here from the blocks of fast_jacobians.h. Notation: n = nv, K = 2n + m + d
 // knot variables, z the term's local variables.
 #include "dircon/collocation_defect.h"
+#include "dircon/collocation_guards.h"
 #include "dircon/costs.h"
 #include "dircon/fast_jacobians.h"
 #include "dircon/manifold_constraints.h"
@@ -222,6 +223,29 @@ void VelocityConstraint::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* 
   jac->resize(rows(), vars());
   jac->leftCols(n) = kd->dpsi_dq(rows_, Eigen::all);
   jac->rightCols(n) = kd->J(rows_, Eigen::all);
+}
+
+void MidpointVelocity::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* jac) const {
+  // v_c = ½(v_k + v_{k+1}) + h/8 (a_k − a_{k+1}):
+  //   ∂v_c/∂z_k = ½ E_v + h/8 D_k,  ∂v_c/∂z_{k+1} = ½ E_v − h/8 D_{k+1},  ∂v_c/∂h = (a_k − a_{k+1})/8.
+  const int n = model_.nv(), K = knotVars();
+  const KnotDynamics& k0 = knots_->get(model_, ws_.deriv, set_, z.head(K));
+  const KnotDynamics& k1 = knots_->get(model_, ws_.deriv, set_, z.segment(K, K));
+  const double h = free_h_ ? z(2 * K) : h_;
+  const VectorXd da = k0.vdot - k1.vdot;
+  const VectorXd v_c = 0.5 * (z.segment(n, n) + z.segment(K + n, n)) + (h / 8.0) * da;
+  value.resize(rows());
+  for (int i = 0; i < rows(); ++i) value(i) = v_c(coordinates_[i]);
+  if (!jac) return;
+  jac->setZero(rows(), vars());
+  for (int i = 0; i < rows(); ++i) {
+    const int c = coordinates_[i];
+    jac->row(i).head(K) = (h / 8.0) * k0.D.row(c);
+    jac->row(i).segment(K, K) = (-h / 8.0) * k1.D.row(c);
+    (*jac)(i, n + c) += 0.5;
+    (*jac)(i, K + n + c) += 0.5;
+    if (free_h_) (*jac)(i, 2 * K) = da(c) / 8.0;
+  }
 }
 
 }  // namespace dircon::transcription

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "dircon/collocation_guards.h"
 #include "dircon/costs.h"
 
 namespace dircon::transcription {
@@ -96,6 +97,7 @@ Transcription::Transcription(const multibody::Model& model, std::vector<ModeSpec
     buildMode(j);
     if (j > 0) buildJump(j);
     addGuards(j);
+    addCollocationGuards(j);
   }
   if (options_.initial_state.size()) checkAndFixInitialState();
 }
@@ -335,8 +337,9 @@ void Transcription::buildMode(int j) {
   Eigen::VectorXd q_lo = options_.joint_limits ? model_.q_lower : Eigen::VectorXd::Constant(n, -kInf);
   Eigen::VectorXd q_hi = options_.joint_limits ? model_.q_upper : Eigen::VectorXd::Constant(n, kInf);
   Eigen::VectorXd x_lo(2 * n), x_hi(2 * n), x0(2 * n);
-  x_lo << q_lo, Eigen::VectorXd::Constant(n, -kInf);
-  x_hi << q_hi, Eigen::VectorXd::Constant(n, kInf);
+  const Eigen::VectorXd v_lim = options_.velocity_limits ? model_.v_limit : Eigen::VectorXd::Constant(n, kInf);
+  x_lo << q_lo, -v_lim;
+  x_hi << q_hi, v_lim;
   x0 << q_nom.cwiseMax(q_lo).cwiseMin(q_hi), Eigen::VectorXd::Zero(n);
   const Eigen::VectorXd u_lim =
       options_.torque_limits ? model_.torque_limit : Eigen::VectorXd::Constant(m, kInf);
@@ -596,6 +599,48 @@ void Transcription::addGuards(int j) {
   auto side = std::make_shared<RiserSide>(model_, contacts, sides, options_.terrain.step_x);
   problem_.addConstraint(side, range(L.x[0], L.n), Eigen::VectorXd::Zero(side->rows()),
                          Eigen::VectorXd::Constant(side->rows(), kInf), prefix + "riser_side[0]");
+}
+
+void Transcription::addCollocationGuards(int j) {
+  const ModeLayout& L = layouts_[j];
+  const ModeSpec& s = modes_[j];
+  if (!options_.collocation_guards || options_.method == Method::kBackwardEuler) return;  // no collocation point
+  const std::string prefix = costPrefix(j);
+  auto limited = [&](bool on, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+    std::vector<int> rows;
+    for (int i = 0; on && i < L.n; ++i)
+      if (std::isfinite(lo(i)) || std::isfinite(hi(i))) rows.push_back(i);
+    return rows;
+  };
+  auto pick = [](const Eigen::VectorXd& v, const std::vector<int>& rows) {
+    Eigen::VectorXd out(rows.size());
+    for (size_t i = 0; i < rows.size(); ++i) out(i) = v(rows[i]);
+    return out;
+  };
+  const std::vector<int> q_rows = limited(options_.joint_limits, model_.q_lower, model_.q_upper);
+  const std::vector<int> v_rows = limited(options_.velocity_limits, -model_.v_limit, model_.v_limit);
+  std::vector<int> above;
+  for (int c = 0; c < static_cast<int>(model_.contacts.size()) && modes_.size() > 1; ++c)
+    if (options_.inactive_contacts_above_terrain && !activeIn(j, c)) above.push_back(c);
+  auto coords = std::make_shared<MidpointCoordinates>(model_, q_rows, s.free_time_step, s.h);
+  auto gap = std::make_shared<MidpointTerrainGap>(model_, above, options_.terrain, s.free_time_step, s.h);
+  auto speed = std::make_shared<MidpointVelocity>(model_, L.set, v_rows, s.free_time_step, s.h, L.knot_cache);
+  for (int k = 0; k + 1 < L.K; ++k) {
+    const std::string kk = "[" + std::to_string(k) + "]";
+    std::vector<int> states = knotPair(L.x, k, 2 * L.n);
+    if (L.h >= 0) states.push_back(L.h);
+    if (!q_rows.empty())
+      problem_.addConstraint(coords, states, pick(model_.q_lower, q_rows), pick(model_.q_upper, q_rows),
+                             prefix + "midpoint_joint_limits" + kk);
+    if (!above.empty())
+      problem_.addConstraint(gap, states, Eigen::VectorXd::Zero(gap->rows()),
+                             Eigen::VectorXd::Constant(gap->rows(), kInf), prefix + "midpoint_terrain_gap" + kk);
+    if (v_rows.empty()) continue;
+    std::vector<int> segment = knotPair(L.x, k, 2 * L.n + L.m + L.d);
+    if (L.h >= 0) segment.push_back(L.h);
+    problem_.addConstraint(speed, segment, -pick(model_.v_limit, v_rows), pick(model_.v_limit, v_rows),
+                           prefix + "midpoint_velocity_limits" + kk);
+  }
 }
 
 void Transcription::fixState(int mode, int k, const Eigen::VectorXd& x) {

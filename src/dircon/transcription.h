@@ -123,6 +123,16 @@ struct TranscriptionOptions {
   /// at terrain gap ≥ 0 at its knots (a mode's nominal pose must not put one
   /// more than 1e-6 m below the terrain); a single mode has no such guards.
   bool inactive_contacts_above_terrain = true;
+  /// Bound |v_i| by the model's joint speed limits (Model::v_limit, URDF
+  /// <limit velocity>) at the knots, and, with collocation_guards, at the
+  /// collocation points (MidpointVelocity).
+  bool velocity_limits = true;
+  /// At the collocation points of the Hermite–Simpson methods
+  /// (collocation_guards.h): the joint limits (if joint_limits), the speed
+  /// limits (if velocity_limits) and, in a sequence of two or more modes, the
+  /// terrain gap ≥ 0 of every contact inactive in the mode, also in the
+  /// segments that end in its touchdown or start at its lift-off.
+  bool collocation_guards = true;
   /// If non-empty (2n), the state at the first knot of the first mode is
   /// fixed to it (e.g. another plan's state at a time: a halt from
   /// mid-swing). That knot then imposes only the position rows that define
@@ -253,6 +263,8 @@ class Transcription {
   /// Friction cones of mode j's contacts on the force vectors starting at `starts`.
   void addFrictionCones(int j, const std::vector<int>& starts, const std::string& what);
   void addGuards(int j);
+  /// TranscriptionOptions::collocation_guards of mode j.
+  void addCollocationGuards(int j);
   /// TranscriptionOptions::initial_state: checked on mode 0's manifold, then fixed.
   void checkAndFixInitialState();
   /// First mode of the stance of contact c (model index) containing mode j.

@@ -16,3 +16,4 @@ dircon_add_test(test_dircon_planar_climb test_planar_climb.cpp LIBS dircon_trans
 # planar climb exploration driver (not a test; see planar_climb.h).
 add_executable(climb_explore climb_explore.cpp)
 target_link_libraries(climb_explore PRIVATE dircon_transcription)
+dircon_add_test(test_dircon_collocation_guards test_collocation_guards.cpp LIBS dircon_transcription)
