@@ -36,7 +36,8 @@ add_executable(dircon main.cpp ${dircon_experiment_sources})
 target_link_libraries(dircon PRIVATE dircon_experiment)
 # The trajectory-optimisation experiment's config, sub-runs and worker pool
 # (trajectory_config.h), a library so that the tests can use them.
-add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_subrun.cpp worker_pool.cpp)
+add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_subrun.cpp worker_pool.cpp audit_config.cpp
+            plan_audit.cpp)
 target_link_libraries(dircon_experiment_trajectory PUBLIC dircon_experiment dircon_transcription dircon_reference)
 target_link_libraries(dircon PRIVATE dircon_experiment_trajectory)
 foreach(lib dircon_transcription dircon_reference)

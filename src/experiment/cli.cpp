@@ -48,6 +48,14 @@ const std::vector<Command>& commands() {
        {{"out", "FILE", "the baseline JSON to write (required)"},
         {"abs-tol", "A", "absolute tolerance of new metrics (default 1e-12)"},
         {"rel-tol", "R", "relative tolerance of new metrics (default 1e-6)"}}},
+      {"audit", "<trajectory.json>",
+       "audit a stored plan between its knots (penetration, limits, friction, stance drift); exit 1 on a violation",
+       true,
+       {{"config", "FILE", "the trajectory_optimization config of the plan: terrain, coordinate bounds, friction, "
+                           "audit tolerances (default: flat ground at z = 0, the model's limits, no cones)"},
+        {"tier", "NAME", "tier of the config (default quick)"},
+        {"samples", "N", "evenly spaced samples per knot segment (default: the config's, else 40)"},
+        {"robots", "DIR", "look robot names up in DIR first (repeatable)", true}}},
       {"list", "[<configs-dir>]",
        "list the experiment kinds (keys, tables), the configs in <configs-dir> (default " + defaultExperimentsDir() +
            ") and the stored results with their baseline verdict",
@@ -180,6 +188,28 @@ int cmdRun(const Parsed& p, const Registry& registry, const std::vector<std::str
   const RunSummary s = runExperiment(opt, registry, out);
   reportModifiedTree(s.results_dir, out);
   return 0;
+}
+
+AuditHandler& auditHandler() {
+  static AuditHandler handler = nullptr;
+  return handler;
+}
+
+int cmdAudit(const Parsed& p, std::ostream& out) {
+  AuditRequest r;
+  r.trajectory = *p.positional;
+  if (p.has("config")) r.config = p.at("config");
+  if (p.has("tier")) r.tier = p.at("tier");
+  if (p.has("robots")) r.robots = p.options.at("robots");
+  if (p.has("samples")) {
+    const std::string& s = p.at("samples");
+    const bool digits = !s.empty() && s.size() <= 5 && s.find_first_not_of("0123456789") == std::string::npos;
+    if (!digits || std::stoi(s) < 1 || std::stoi(s) > 10000)
+      throw UsageError("dircon audit: --samples: expected an integer in [1, 10000], got '" + s + "'");
+    r.samples = std::stoi(s);
+  }
+  if (!auditHandler()) throw ArgumentError("dircon audit: not available in this build");
+  return auditHandler()(r, out);
 }
 
 int cmdCheck(const Parsed& p, std::ostream& out) {
@@ -349,6 +379,11 @@ int cmdList(const Parsed& p, const Registry& registry, std::ostream& out) {
 
 }  // namespace
 
+bool registerAuditHandler(AuditHandler handler) {
+  auditHandler() = handler;
+  return true;
+}
+
 int runCli(const std::vector<std::string>& args, const Registry& registry, std::ostream& out, std::ostream& err) {
   if (args.empty()) {
     err << usage();
@@ -372,6 +407,7 @@ int runCli(const std::vector<std::string>& args, const Registry& registry, std::
     if (name == "run") return cmdRun(p, registry, rest, out);
     if (name == "check") return cmdCheck(p, out);
     if (name == "baseline") return cmdBaseline(p, out);
+    if (name == "audit") return cmdAudit(p, out);
     return cmdList(p, registry, out);
   } catch (const UsageError& e) {
     err << "error: " << e.what() << "\n" << (command ? commandHelp(*command) : usage());

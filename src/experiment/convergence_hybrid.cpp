@@ -176,7 +176,7 @@ void runSystem(const HybridSystem& s, RunContext& ctx, Table& table, const Hybri
       tr::TranscriptionOptions topt;
       topt.method = method;
       topt.baumgarte_rate = sw.fpo.baumgarte_rate;
-      topt.joint_limits = topt.torque_limits = false;
+      topt.joint_limits = topt.torque_limits = topt.velocity_limits = false;
       topt.inactive_contacts_above_terrain = false;  // an integrator: the given contacts only
       tr::Transcription T(m, {flight, stance}, topt);
       if (sw.fpo.force_regularization > 0) T.addForceRegularization(sw.fpo.force_regularization);

@@ -154,6 +154,8 @@ Schema makeSchema() {
     ParamSpec("success_violation", ParamType::kDouble, "largest constraint violation of a success (default 1e-6)")
         .positive()
         .optional(),
+    auditParamSpec(),
+    guardsParamSpec(),
     ParamSpec("open_loop", ParamType::kMap, "IDA replay of each method's best plan (absent: not run)")
         .optional()
         .withFields({ParamSpec("rtol", ParamType::kDouble).positive(),
@@ -615,6 +617,8 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
     ida.atol = o.has("atol") ? o.getDouble("atol", Sign::kPositive) : ida.rtol;
     p.open_loop = ida;
   }
+  parseGuards(cfg, p.options);  // audit_config.h
+  p.audit = parseAuditConfig(cfg);
   // Everything the Transcription checks (touchdowns at the nominal pose,
   // ranks, friction, guards), per method, before any solve.
   for (tr::Method method : p.methods) {

@@ -19,6 +19,7 @@
 
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
+#include "experiment/audit_config.h"
 #include "experiment/config.h"
 #include "multibody/model.h"
 #include "multibody/terrain.h"
@@ -76,6 +77,7 @@ struct TrajectoryProblem {
   double success_violation = 1e-6;  ///< largest constraint violation of a success
   // the open-loop accuracy check (absent: not run)
   std::optional<reference::IdaOptions> open_loop;
+  AuditConfig audit;  ///< `audit:` (audit_config.h; `guards:` goes into options)
 };
 
 /// The experiment's schema (validated by the runner on every tier).

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "experiment/plan_audit.h"
 #include "experiment/registry.h"
 #include "experiment/trajectory_subrun.h"
 #include "experiment/worker_pool.h"
@@ -51,6 +52,7 @@ const std::vector<TableSpec> kTables = {
       {"t", "s", "time of knot k + 1 in the plan"},
       {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at knot k"}},
      "one segment of the per-segment open-loop IDA replay of a best plan (its one-step error)"},
+    auditTableSpec(),
 };
 
 double median(std::vector<double> v) {
@@ -102,11 +104,12 @@ SubRunResult unsolved(const SubRunSpec& spec, const std::string& status) {
 /// Tables, metrics, the saved best plan and its open-loop check of one
 /// method's sub-runs (`results` in seed order); returns its best plan, if any.
 std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, RunContext& ctx, Table& table,
-                                                   Table& open_loop, Table& open_loop_segments, tr::Method method,
-                                                   const std::vector<SubRunResult>& results) {
+                                                   Table& open_loop, Table& open_loop_segments, Table& audit,
+                                                   tr::Method method, const std::vector<SubRunResult>& results) {
   const std::string key = tr::toString(method);
   std::vector<SubRunResult> ok;
   for (const SubRunResult& r : results) {
+    if (r.audit) addAuditRows(audit, key, r.spec.index, *r.audit);
     ctx.log() << r.log;
     ctx.log() << r.spec.label() << " seed " << r.spec.seed << ": " << r.status << "\n";
     const bool s = r.success;
@@ -141,6 +144,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
     ctx.metric(key + ".best.average_speed", best.average_speed);
   }
   if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
+  for (const auto& w : best.audit->checks) ctx.metric(key + ".best.audit." + trajectory::toString(w.check) + ".max", w.value);
   trajectory::Trajectory plan = subRunPlan(p, best);
   ctx.saveTrajectory(key + ".best", plan, p.model_file);
   if (p.open_loop) {
@@ -160,6 +164,7 @@ void run(const Config& cfg, RunContext& ctx) {
   Table& table = ctx.table("subruns");
   Table& open_loop = ctx.table("open_loop");
   Table& open_loop_segments = ctx.table("open_loop_segments");
+  Table& audit = ctx.table("audit");
   // Phase 0: the methods seeded at random (§V); phase 1: those seeded from
   // another method's best plan of this run (initial_guess.from_method).
   std::map<tr::Method, trajectory::Trajectory> best_plans;
@@ -205,7 +210,7 @@ void run(const Config& cfg, RunContext& ctx) {
         results.push_back(outcomes[i].ok ? subRunFromJson(nlohmann::json::parse(outcomes[i].output))
                                          : unsolved(specs[i], "worker failed: " + outcomes[i].error));
       }
-      if (auto plan = recordMethod(p, ctx, table, open_loop, open_loop_segments, method, results)) best_plans.emplace(method, std::move(*plan));
+      if (auto plan = recordMethod(p, ctx, table, open_loop, open_loop_segments, audit, method, results)) best_plans.emplace(method, std::move(*plan));
     }
   }
 }
@@ -213,5 +218,8 @@ void run(const Config& cfg, RunContext& ctx) {
 }  // namespace
 
 DIRCON_REGISTER_EXPERIMENT(trajectory_optimization, trajectoryOptimizationSchema(), run, kTables);
+
+// `dircon audit` (cli.h): registered here, in the executable, above the CLI library.
+[[maybe_unused]] const bool kAuditRegistered = registerAuditHandler(&auditCommand);
 
 }  // namespace dircon::experiment

@@ -8,6 +8,7 @@
 #include "dircon/manifold_check.h"
 #include "dircon/plan_trajectory.h"
 #include "experiment/convergence_analysis.h"
+#include "experiment/plan_audit.h"
 #include "trajectory/cost_of_transport.h"
 
 namespace dircon::experiment {
@@ -29,6 +30,7 @@ nlohmann::json toJson(const SubRunResult& r) {
                       {"log", r.log}};
   j["cot"] = r.cot ? nlohmann::json(*r.cot) : nlohmann::json(nullptr);
   j["z"] = std::vector<double>(r.z.data(), r.z.data() + r.z.size());
+  j["audit"] = r.audit ? toJson(*r.audit) : nlohmann::json(nullptr);
   return j;
 }
 
@@ -50,6 +52,7 @@ SubRunResult subRunFromJson(const nlohmann::json& j) {
   const auto z = j.at("z").get<std::vector<double>>();
   r.z = Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
   r.log = j.at("log").get<std::string>();
+  if (!j.at("audit").is_null()) r.audit = planAuditFromJson(j.at("audit"));
   return r;
 }
 
@@ -78,17 +81,27 @@ SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, con
              : solved  ? "violation " + std::to_string(sol.max_violation) + " > " + std::to_string(p.success_violation) +
                             " (" + sol.worst_constraint + ")"
                        : r.ipopt_status;
+  std::optional<trajectory::Trajectory> plan;
+  if (r.success) {
+    plan = tr::planTrajectory(*T, sol.z);
+    r.audit = trajectory::auditPlan(p.model, *plan, auditOptions(p));
+    if (p.audit.enforce && !r.audit->ok()) {
+      r.success = false;
+      r.status = auditStatus(*r.audit);
+      r.message = r.audit->of(trajectory::kAuditChecks[r.audit->firstFailure()]).where();
+    }
+  }
   log << spec.label() << ": " << r.ipopt_status << ", " << r.iterations << " iterations, " << r.cpu_seconds
       << " s CPU, cost " << r.cost << ", max violation " << r.max_violation << (r.success ? "" : " FAILED: " + r.status)
       << "\n";
+  if (r.audit) log << spec.label() << ": between-knot audit (" << r.audit->samples << " samples)\n" << auditText(*r.audit);
   if (r.success) {
     r.z = sol.z;
-    const trajectory::Trajectory plan = tr::planTrajectory(*T, sol.z);
-    r.duration = plan.endTime() - plan.startTime();
+    r.duration = plan->endTime() - plan->startTime();
     if (p.forward_index >= 0) {
-      r.distance = trajectory::distanceTravelled(plan, p.forward_index);
+      r.distance = trajectory::distanceTravelled(*plan, p.forward_index);
       r.average_speed = r.distance / r.duration;
-      if (std::abs(r.distance) >= 1e-3) r.cot = trajectory::costOfTransport(plan, p.model, p.forward_index);
+      if (std::abs(r.distance) >= 1e-3) r.cot = trajectory::costOfTransport(*plan, p.model, p.forward_index);
     }
   }
   r.log = log.str();

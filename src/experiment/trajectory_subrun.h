@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiment/trajectory_config.h"
+#include "trajectory/audit.h"
 #include "trajectory/trajectory.h"
 
 namespace dircon::experiment {
@@ -35,6 +36,9 @@ struct SubRunResult {
   double duration = 0.0, distance = 0.0, average_speed = 0.0;
   std::optional<double> cot;  ///< none without forward_coordinate or if |distance| < 1 mm
   Eigen::VectorXd z;          ///< the solution (successes only)
+  /// The between-knot audit of the solved plan (plan_audit.h); none if the
+  /// solve failed. With audit.enforce, a failed check fails the sub-run.
+  std::optional<trajectory::PlanAudit> audit;
   std::string log;
 };
 
