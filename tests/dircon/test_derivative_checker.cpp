@@ -22,6 +22,19 @@ constexpr unsigned kSeed = 20261213;
 
 class DerivativeChecker : public ::testing::TestWithParam<Method> {};
 
+/// The box with a leg with its hip speed limit raised from 10 to 1000 rad/s:
+/// the speed-limit rows (knot bounds, MidpointVelocity at the collocation
+/// points) stay in the problem, but Ipopt's checker, which draws its point
+/// within point_perturbation_radius (10) of the guess clipped to the bounds,
+/// checks at the same point as without them (with ±10 rad/s bounds it moves,
+/// and a one-sided difference of an exact 0 in the Baumgarte defect reads
+/// 1.1e-4 there, central differences 3e-10).
+mb::Model boxWithLegForTheChecker() {
+  mb::Model model = dircon::testing::boxWithLeg();
+  model.v_limit.setConstant(1e3);
+  return model;
+}
+
 /// Every cost and constraint kind of `method` on the box with a leg (three
 /// contacts, both friction models, a free time step, a linear term), at a
 /// seeded random guess.
@@ -51,7 +64,7 @@ std::unique_ptr<Transcription> everyTermKind(const mb::Model& model, Method meth
 // robots are checked by central differences in test_problem_jacobian.cpp.
 TEST_P(DerivativeChecker, EveryTermKind) {
   std::cout << "seed " << kSeed << "\n";
-  const mb::Model model = dircon::testing::boxWithLeg();
+  const mb::Model model = boxWithLegForTheChecker();
   const auto tr = everyTermKind(model, GetParam());
   const SolveResult r = checkDerivatives(tr->problem());
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
@@ -62,7 +75,7 @@ TEST_P(DerivativeChecker, EveryTermKind) {
 // the constraint Jacobian rows.
 TEST_P(DerivativeChecker, SecondOrderEveryTermKind) {
   std::cout << "seed " << kSeed << "\n";
-  const mb::Model model = dircon::testing::boxWithLeg();
+  const mb::Model model = boxWithLegForTheChecker();
   const auto tr = everyTermKind(model, GetParam());
   const SolveResult r = checkDerivatives(tr->problem(), 1e-7, true);
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
@@ -91,7 +104,7 @@ std::unique_ptr<Transcription> hybridTermKinds(const mb::Model& model, Method me
 
 TEST_P(DerivativeChecker, HybridTermKinds) {
   std::cout << "seed " << kSeed + 3 << "\n";
-  const mb::Model model = dircon::testing::boxWithLeg();
+  const mb::Model model = boxWithLegForTheChecker();
   const auto tr = hybridTermKinds(model, GetParam());
   const SolveResult r = checkDerivatives(tr->problem());
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
@@ -105,7 +118,7 @@ TEST_P(DerivativeChecker, HybridTermKinds) {
 // Jacobian at the same point confirm to 1e-6.
 TEST_P(DerivativeChecker, SecondOrderHybridTermKinds) {
   std::cout << "seed " << kSeed + 3 << "\n";
-  const mb::Model model = dircon::testing::boxWithLeg();
+  const mb::Model model = boxWithLegForTheChecker();
   const auto tr = hybridTermKinds(model, GetParam());
   const SolveResult r = checkDerivatives(tr->problem(), 1e-6, true);
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
