@@ -25,38 +25,23 @@ endfunction()
 
 if(TARGET dircon)
   # The quick tier of experiments/box_drop.yaml against its baseline, with
-  # the known answers: every DIRCON seed solves, its plan replays open loop
-  # to 1e-6, backward Euler's deviates 1000x more.
+  # the known answers: every DIRCON seed solves and passes the between-knot
+  # audit, its plan replays open loop to 1e-6. (Backward Euler's plans fail
+  # the audit since issue 18: its stance foot moves 2.6-7.3 cm/s between the
+  # knots, so it has no best plan to compare with.)
   dircon_quick_tier_test(box_drop 300
                          "dircon.success_rate>=1"
-                         "dircon.open_loop.max_deviation<1e-6"
-                         "backward_euler.open_loop.max_deviation>1000*dircon.open_loop.max_deviation")
-  # The paper's planar walking step (§IV-A), quick tier (2 seeds per method):
-  # the best DIRCON plan meets the violation and speed bounds; the success
-  # counts are held to the baseline exactly (README, "Planar walking").
-  dircon_quick_tier_test(planar_biped_walk 600
-                         "dircon.successes>=1"
-                         "dircon.best.max_violation<1e-6"
-                         "dircon.best.average_speed>=0.2999999")
-  # The paper's 3D walking half cycle (§IV-C), quick tier (2 seeds, DIRCON):
-  # both solve at the 1 m/s bound (README, "biped3d walking and halting").
-  dircon_quick_tier_test(biped3d_walk 900
-                         "dircon.success_rate>=1"
-                         "dircon.best.max_violation<1e-6"
-                         "dircon.best.average_speed>=0.9999999")
-  # The paper's climb (§IV-B, Fig. 6), quick tier (2 seeds, K = 6): both
-  # solve, within 3 s, ending statically on the step (README, "The planar climb").
-  dircon_quick_tier_test(planar_climb 600
-                         "dircon.success_rate>=1"
-                         "dircon.best.max_violation<1e-6"
-                         "dircon.best.duration<=3")
-  # The halt from the stored walk's mid-swing (paper Fig. 7), quick tier: seed 0
-  # ends at rest, seed 1 is a recorded max_iterations failure at 1000
-  # iterations (experiments/biped3d_halt.yaml).
-  dircon_quick_tier_test(biped3d_halt 600
-                         "dircon.successes>=1"
-                         "dircon.best.max_violation<1e-6"
-                         "dircon.best.duration<=0.476000001")
+                         "dircon.open_loop.max_deviation<1e-6")
+  # The walking, climbing and halting quick tiers (paper §IV): since issue 18
+  # no plan passes the between-knot audit (src/trajectory/README.md,
+  # "Between-knot audit"; failures audit_failed:<check>), and the climb's and
+  # one walk seed's guarded optima fail the manifold check between knots. Their
+  # baselines hold these success counts (0) exactly; the claims on the best
+  # plans (violation, speed, duration) return when refinement makes plans pass.
+  dircon_quick_tier_test(planar_biped_walk 600)
+  dircon_quick_tier_test(biped3d_walk 900)
+  dircon_quick_tier_test(planar_climb 600)
+  dircon_quick_tier_test(biped3d_halt 600)
 endif()
 
 # The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
