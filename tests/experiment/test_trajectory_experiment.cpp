@@ -260,6 +260,38 @@ TEST(TrajectorySubRuns, AFailedSolveIsRecordedWithItsStatusAndNoResult) {
   EXPECT_NE(r.log.find("FAILED"), std::string::npos) << r.log;
 }
 
+// The between-knot audit of a solved plan: recorded with every solved
+// sub-run; with `enforce` a check beyond its tolerance is a failure named
+// audit_failed:<check> (here every tolerance 0: the standing foot's round-off
+// drift of ~1e-16 m/s is already beyond it), without it only reported.
+TEST(TrajectorySubRuns, APlanFailingTheAuditIsAFailureWhenEnforced) {
+  const std::string strict = replaced(kBase, "  seeds: 2\n",
+                                      "  seeds: 2\n  audit: {tolerances: {penetration: 0, joint_limits: 0, "
+                                      "coordinate_bounds: 0, velocity_limits: 0, friction: 0, stance_drift: 0}}\n");
+  const TrajectoryProblem p = parse(strict);
+  EXPECT_TRUE(p.audit.enforce);
+  EXPECT_EQ(p.audit.samples_per_segment, 40);
+  const SubRunResult r = subRunFromJson(toJson(solveSubRun(p, {p.methods[0], 0, 7})));
+  ASSERT_TRUE(r.audit);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status.rfind("audit_failed:", 0), 0u) << r.status;
+  EXPECT_EQ(r.z.size(), 0);
+  EXPECT_NE(r.log.find("between-knot audit"), std::string::npos) << r.log;
+  const TrajectoryProblem lax = parse(replaced(strict, "audit: {", "audit: {enforce: false, "));
+  const SubRunResult ok = subRunFromJson(toJson(solveSubRun(lax, {lax.methods[0], 0, 7})));
+  EXPECT_TRUE(ok.success) << ok.status;
+  ASSERT_TRUE(ok.audit);
+  EXPECT_FALSE(ok.audit->ok());
+  EXPECT_EQ(ok.audit->samples, r.audit->samples);
+  // The defaults: enforced, and the box drop passes them.
+  const SubRunResult plain = solveSubRun(parse(kBase), {p.methods[0], 0, 7});
+  EXPECT_TRUE(plain.success) << plain.status;
+  ASSERT_TRUE(plain.audit);
+  EXPECT_TRUE(plain.audit->ok());
+  expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  audit: {samples_per_segment: 20000}\n"),
+                {"audit.samples_per_segment", "10000"});
+}
+
 TEST(TrajectorySubRuns, AFailingTaskIsAnOutcomeNotAnException) {
   const auto task = [](int i) -> std::string {
     if (i == 1) throw std::runtime_error("task 1 failed");
