@@ -60,6 +60,11 @@ struct ClimbOptions {
   /// knots of swing_left (bound 1.99 mm); 3e-2: 10 of 10 pass (the duration
   /// bound of 3 s is then active).
   double acceleration_weight = 3e-2;
+  /// TranscriptionOptions::collocation_guards (issue 18). Measured (K = 5,
+  /// seed 1): with them the five-mode climb's optimum (410 iterations) fails
+  /// the manifold check between knots (|phi| 2.3 cm in swing_left segment 0),
+  /// as the quick tier's do (src/trajectory/README.md); off by default here.
+  bool collocation_guards = false;
   double force_regularization = 1e-5;  ///< w ∫|λ|² dt + w|Λ|²: least-norm forces of the flat feet
   double gamma_regularization = 0.0;  ///< w Σ_k |γ̄_k|² (diagnosis)
   transcription::Rest start_rest = transcription::Rest::kStatic, end_rest = transcription::Rest::kStatic;
@@ -201,6 +206,7 @@ inline std::vector<transcription::ModeSpec> climbModes(const multibody::Model& m
 inline std::unique_ptr<transcription::Transcription> buildClimb(const multibody::Model& model, const ClimbOptions& o) {
   transcription::TranscriptionOptions opt;
   opt.terrain = multibody::Terrain::step(o.step_x, o.step_height);
+  opt.collocation_guards = o.collocation_guards;
   auto tr = std::make_unique<transcription::Transcription>(model, climbModes(model, o), opt);
   const transcription::ModeLayout& L = tr->layout(0);
   if (o.pin_feet) {
