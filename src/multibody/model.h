@@ -95,7 +95,9 @@ struct Model {
   Eigen::MatrixXd B;                   ///< actuation matrix, nv x nu
   Eigen::VectorXd torque_limit;        ///< nu, symmetric |u_i| <= limit_i
   Eigen::VectorXd q_lower, q_upper;    ///< nq joint position limits (+-inf if none)
-  Eigen::VectorXd velocity_limit;      ///< nv URDF <limit velocity> (+inf if none; not enforced)
+  /// nv joint speed limits |v_i| <= velocity_limit_i from URDF <limit velocity>
+  /// (+inf if none, 0 in the URDF, or a base coordinate).
+  Eigen::VectorXd velocity_limit;
   Eigen::VectorXd effort_limit;        ///< nv URDF <limit effort> (0 if none)
   Eigen::VectorXd stiffness, damping, q_rest;  ///< nv passive joint springs/dampers
   /// nq nominal configuration from the model file's `home:` map (a standing

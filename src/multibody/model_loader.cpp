@@ -206,8 +206,8 @@ class Builder {
     props_.push_back({});
     body_link_.push_back("");  // virtual: massless by design
     limits_.push_back({-kInf, kInf});
-    efforts_.push_back(0.0);
     velocities_.push_back(kInf);
+    efforts_.push_back(0.0);
     damping_urdf_.push_back(0.0);
     return static_cast<int>(model_.bodies.size()) - 1;
   }
@@ -349,8 +349,8 @@ class Builder {
     props_.push_back({});
     body_link_.push_back(child.name);
     limits_.push_back({lo, hi});
-    efforts_.push_back(effort);
     velocities_.push_back(velocity);
+    efforts_.push_back(effort);
     damping_urdf_.push_back(damping);
     return static_cast<int>(model_.bodies.size()) - 1;
   }
@@ -637,8 +637,8 @@ class Builder {
   std::vector<MassProps> props_;        ///< per body, in the body frame
   std::vector<std::string> body_link_;  ///< per body, the link that starts it ("" for world and virtual)
   std::vector<std::pair<double, double>> limits_;
+  std::vector<double> velocities_;  ///< URDF <limit velocity>, +inf if none
   std::vector<double> efforts_;
-  std::vector<double> velocities_;
   std::vector<double> damping_urdf_;
   std::vector<Mimic> mimics_;
 };

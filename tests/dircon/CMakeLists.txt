@@ -17,3 +17,4 @@ dircon_add_test(test_dircon_planar_climb test_planar_climb.cpp LIBS dircon_trans
 add_executable(climb_explore climb_explore.cpp)
 target_link_libraries(climb_explore PRIVATE dircon_transcription)
 dircon_add_test(test_dircon_ipopt_callbacks test_ipopt_callbacks.cpp LIBS dircon_transcription)
+dircon_add_test(test_dircon_collocation_guards test_collocation_guards.cpp LIBS dircon_transcription)
