@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "dircon/fast_jacobians.h"
+#include "dircon/knot_accelerations.h"
 #include "dircon/term.h"
 #include "dircon/quadrature.h"
 #include "dircon/workspace.h"
@@ -67,13 +68,8 @@ class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
   void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
-    const int n = model_.nq(), m = model_.nu(), K = knotVars();
-    auto& data = ws_.get<S>();
-    const multibody::VecX<S> a0 = multibody::forwardDynamics(model_, data, set_, z.head(n), z.segment(n, n),
-                                                             z.segment(2 * n, m), z.segment(2 * n + m, d_));
-    const multibody::VecX<S> a1 = multibody::forwardDynamics(model_, data, set_, z.segment(K, n),
-                                                             z.segment(K + n, n), z.segment(K + 2 * n, m),
-                                                             z.segment(K + 2 * n + m, d_));
+    const int n = model_.nq(), K = knotVars();
+    const auto [a0, a1] = segmentKnotAccelerations(model_, ws_.get<S>(), set_, z, d_);
     const S h = free_h_ ? z(2 * K) : S(h_);
     const multibody::VecX<S> ac = (1.5 / h) * (z.segment(K + n, n) - z.segment(n, n)) - 0.25 * (a0 + a1);
     out.resize(1);
