@@ -21,11 +21,9 @@ struct IpoptOptions {
   /// L-BFGS memory (Ipopt's default 6).
   int limited_memory_max_history = 6;
   std::string linear_solver = "mumps";
-  /// MUMPS settings (Ipopt's option names; measured in bench/README.md,
-  /// "Ipopt's linear algebra"). Ipopt's default workspace of 1000 % of
-  /// MUMPS's estimate costs page faults (system time) on every factorisation
-  /// of the small convergence-experiment problems (−11 to −16 % CPU with 100);
-  /// Ipopt enlarges the workspace and refactorises if MUMPS runs short.
+  /// MUMPS settings (Ipopt's option names; why these values, measured:
+  /// bench/README.md, "Ipopt's linear algebra"). Ipopt enlarges the
+  /// workspace and refactorises if MUMPS runs short.
   int mumps_mem_percent = 100;
   /// Ordering: 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS, 6 QAMD, 7 MUMPS's
   /// choice (Ipopt's default, kept: no ordering was measurably faster on

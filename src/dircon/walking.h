@@ -3,7 +3,7 @@
 // that tests and the benchmark build the same problem (the experiment
 // experiments/planar_biped_walk.yaml uses a finer mesh, 31 single-support
 // knots and double-support h <= 0.04 s, which the between-knots manifold
-// check needs: README, "Planar walking"):
+// check needs: results/README.md, "Planar walking"):
 //
 //   double support (both feet flat, left ahead)  -> left single support
 //   (right foot swings, released without impulse) -> double support again
@@ -24,7 +24,7 @@
 
 namespace dircon::transcription {
 
-/// Defaults: the parameters measured to converge (README, "Planar walking").
+/// Defaults: the parameters measured to converge (results/README.md, "Planar walking").
 struct PlanarWalkSpec {
   int double_support_knots = 3;
   int single_support_knots = 11;

@@ -59,31 +59,9 @@
 // functions; dircon_reference therefore links SUNDIALS statically and before
 // Simbody (src/reference/CMakeLists.txt), else IDA receives foreign vectors.
 //
-// ACCURACY (measured, tests/reference_ida; max over 21-41 output states of the
-// absolute difference in x = (q, v), SI units; atol = rtol; g++ 12, Release).
-// The 1e-10 numbers move by up to ~3x between builds (rounding changes the
-// step sequence):
-//   system (horizon, input)                       1e-10 vs 1e-12   1e-12 vs 1e-13
-//   pendulum (2 s, first-order hold, ODE)         ~4e-9            ~7e-11
-//   pendulum_maximal (2 s, distance loop)         3.3e-9           1.3e-10
-//   pinned floating pendulum (2 s, 2 loop rows)   ~7e-9            ~9e-11
-//   four_bar (2 s, crank whips at up to 8 rad/s)  7e-8 .. 3.4e-7   6e-10 .. 3e-9
-//   planar_biped, 4 contacts, rank 6 (0.12 s)     4.2e-8           1.0e-9
-// The four-bar's larger numbers are not caused by the knot restarts (with no
-// interior knot the 1e-10 vs 1e-12 difference is the same, 2.4e-7): released
-// at rest, its light crank swings over the top close to the crank-up
-// unstable configuration, which amplifies every local error.
-// Independent checks at the default rtol 1e-12: pendulum and acrobot vs a
-// fine RK4 (h = 1.25e-4) 1.4e-10 / 1.5e-10; the pinned floating pendulum vs
-// the minimal pendulum 3e-11 in θ; energy drift (zero input, 4 s) <= 1.7e-10
-// relative on pendulum, acrobot, four_bar, pendulum_maximal; drift
-// |φ - φ0| <= 1.2e-12 and |J v| <= 7.4e-12 at every internal step.
-// So at rtol 1e-12 the reference is good to ~1e-10 on smooth O(1) motions and
-// ~3e-9 on the four-bar and ~1e-9 on the falling biped. The tightest rtol that converges on all of pendulum,
-// acrobot, four_bar, pendulum_maximal and the biped is 1e-14 (1e-15: the biped
-// fails to converge at t = 6e-3 and the driven four_bar needs > 2e6 steps);
-// 1e-12 is the default because below it the cost grows 1.5-6x per decade for
-// little gain (the 1e-13/1e-14 differences sit at 1e-11 .. 1e-12).
+// Accuracy (measured against finer tolerances, RK4 and energy drift on five
+// systems): src/reference/README.md. At the default rtol 1e-12 the reference
+// is good to ~1e-10 on smooth O(1) motions, ~3e-9 on the four-bar.
 // Limitation: the rank of J is fixed at t0. When a trajectory reaches a
 // configuration where it changes (e.g. the double-stance biped straightening
 // its knees, rank 6 -> 5), J_r becomes singular and the run ends with

@@ -33,9 +33,7 @@
 // recorded, the controller called and u_k validated (size nu, finite: else
 // kControllerError); the stepper restarts there if u_k differs from u_(k-1)
 // (v̇ jumps with u). Each restart begins again at order 1, so the global
-// error grows with the number of restarts: measured on the falling rod
-// (tests/sim), touchdown-time error 5e-7 s at rtol 1e-9 and 6e-8 at 1e-10
-// with a restart every 1 ms, 1e-14 without restarts.
+// error grows with the number of restarts (measured: src/sim/README.md).
 //
 // Per-run state: a Simulator holds only its options and a reference to the
 // immutable Model; run() builds its own stepper and workspaces, so one

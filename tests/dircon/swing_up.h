@@ -29,7 +29,7 @@ inline Eigen::VectorXd swingUpState(bool maximal, double theta, double theta_dot
 /// L-BFGS with 20 pairs. With Ipopt's default memory (6) the maximal-
 /// coordinate solves stall at the acceptable level (dual infeasibility
 /// ~1e-9); the exact Hessian (hessian_approximation "exact") needs 4x fewer
-/// iterations but 3-6x the CPU time: README, "Known answer: one swing-up".
+/// iterations but 3-6x the CPU time: src/dircon/README.md, "Known answer: one swing-up".
 inline transcription::IpoptOptions swingUpIpoptOptions() {
   transcription::IpoptOptions io;
   io.tol = 1e-10;

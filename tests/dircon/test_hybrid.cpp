@@ -204,7 +204,7 @@ TEST(Hybrid, SeededNominalGuessReplaysAndSolves) {
     auto tr = make();
     seedNominalGuess(*tr, seed, 5.0, &std::cout);
     IpoptOptions ipopt;
-    ipopt.limited_memory_max_history = 20;  // see README, "Iterations in maximal coordinates"
+    ipopt.limited_memory_max_history = 20;  // see src/dircon/README.md, "Known answer"
     ManifoldCheck check;
     const SolveResult r = solveAndCheck(*tr, ipopt, {}, &check);
     std::cout << "seed " << seed << ": " << toString(r.status) << ", " << r.iterations << " iterations\n";
@@ -366,7 +366,7 @@ TEST(Hybrid, PlanarWalkingCycleConvergesFromTheNominalSeedAndIsPeriodic) {
   // Paper §IV-A: double support -> left single support -> double support,
   // periodic with the mirror map, average speed >= 0.3 m/s, seeded with the
   // home pose and white-noise inputs (§V). Seed 2 of the measured ones
-  // (README, "Planar walking"): ~400 iterations.
+  // (results/README.md, "Planar walking"): ~400 iterations.
   // Without the guards of issue 18 (collocation points, speed limits): with
   // them this seed's optimum (641 iterations) fails the manifold check between
   // the knots, |phi| 0.9 mm in left_stance segment 0 (src/trajectory/README.md).

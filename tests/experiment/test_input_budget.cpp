@@ -3,7 +3,7 @@
 // bomb is refused naming the file; a baseline written to a device
 // (/dev/full) is refused naming it; a number beyond a double (1e999) in a
 // JSON input names the file and the key; a baseline of another config is
-// refused by name (README "Baselines", src/experiment/baseline.h).
+// refused by name (experiments/README.md, "Baselines"; src/experiment/baseline.h).
 #include <sstream>
 
 #include "experiment/baseline.h"
