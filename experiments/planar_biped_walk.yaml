@@ -86,3 +86,7 @@ tiers:
     seeds: 2
     solver: {max_iter: 1000, max_cpu_time: 3600.0}
   full: {workers: 1}   # one solve at a time on the shared 2-core machine (metrics do not depend on it)
+  # Cost of transport against speed (issue 18; experiment/speed_sweep.h):
+  # the same step solved at each speed bound, 3 seeds each, DIRCON only.
+  #   dircon run experiments/planar_biped_walk.yaml --tier speed_sweep --out /tmp/res
+  speed_sweep: {speed_sweep: [0.2, 0.4, 0.6, 0.8, 1.0, 1.2], seeds: 3, methods: [dircon], workers: 1}

@@ -11,6 +11,8 @@ draws, for every directory found:
   convergence_hybrid.csv  -> convergence_hybrid.png                   (plot_convergence_hybrid.py)
   <name>.trajectory.json  -> figures/<name>.{keyframes,timeseries}.png and <name>.gif
                                                                       (plot_trajectory.py)
+  speed_sweep.csv         -> cot_vs_speed.png, with the paper's COT of the run's robot
+                                                                      (plot_speed_sweep.py)
 
 Figures go next to their inputs, or with --out DIR into DIR, keeping the
 directories' paths relative to RESULTS (`make_figures.py
@@ -37,10 +39,13 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_convergence  # noqa: E402
 import plot_convergence_hybrid  # noqa: E402
+import plot_speed_sweep  # noqa: E402
 import plot_trajectory  # noqa: E402
 
 SKIP_DIRS = {"baselines", "figures"}
 TRAJECTORY_SUFFIX = ".trajectory.json"
+# The paper's nominal COT per robot (§IV): (speed or None if not given, COT).
+PAPER_COT = {"planar_biped": (None, 0.139), "biped3d": (1.0, 0.382)}
 
 
 def merged_config(provenance_path):
@@ -139,6 +144,14 @@ def figures_for(directory, out_dir, files, gif, pdf, log):
     if "convergence_hybrid.csv" in files:
         table = os.path.join(directory, "convergence_hybrid.csv")
         attempt(table, lambda: cli(plot_convergence_hybrid, [table, os.path.join(out_dir, "convergence_hybrid.png")]))
+    if "speed_sweep.csv" in files:
+        table = os.path.join(directory, "speed_sweep.csv")
+        config = merged_config(os.path.join(directory, "provenance.json")) or {}
+        robot = config.get("params", {}).get("robot") if isinstance(config.get("params"), dict) else None
+        paper = PAPER_COT.get(robot)
+        extra = [] if paper is None else ["--paper-cot", str(paper[1])] + (
+            [] if paper[0] is None else ["--paper-speed", str(paper[0])])
+        attempt(table, lambda: cli(plot_speed_sweep, [table, os.path.join(out_dir, "cot_vs_speed.png")] + extra))
     trajectories = sorted(f for f in files if f.endswith(TRAJECTORY_SUFFIX))
     terrains = None
     for name in trajectories:
@@ -171,7 +184,7 @@ def main(argv):
             continue
         for directory, dirs, files in os.walk(root):
             dirs[:] = sorted(d for d in dirs if d not in SKIP_DIRS)
-            if not any(f in ("convergence.csv", "convergence_hybrid.csv") or f.endswith(TRAJECTORY_SUFFIX)
+            if not any(f in ("convergence.csv", "convergence_hybrid.csv", "speed_sweep.csv") or f.endswith(TRAJECTORY_SUFFIX)
                        for f in files):
                 continue
             seen += 1

@@ -38,7 +38,7 @@ target_link_libraries(dircon PRIVATE dircon_experiment)
 # (trajectory_config.h), a library so that the tests can use them. (The
 # worker pool is in dircon_experiment: the staging directories' signal
 # handler kills the workers.)
-add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_size.cpp trajectory_subrun.cpp
+add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_size.cpp trajectory_subrun.cpp speed_sweep.cpp
             audit_config.cpp plan_audit.cpp)
 target_link_libraries(dircon_experiment_trajectory PUBLIC dircon_experiment dircon_transcription dircon_reference)
 target_link_libraries(dircon PRIVATE dircon_experiment_trajectory dircon_transcription dircon_reference)

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "dircon/periodic.h"
+#include "experiment/speed_sweep.h"
 #include "multibody/kinematics.h"
 #include "trajectory/trajectory_file.h"
 
@@ -119,6 +120,9 @@ Schema makeSchema() {
                      ParamSpec("forward_coordinates", ParamType::kStrings, "coordinates left free (e.g. [base_x])")}),
     ParamSpec("min_average_speed", ParamType::kDouble, "[m/s] along forward_coordinate over the sequence")
         .nonNegative()
+        .optional(),
+    ParamSpec("speed_sweep", ParamType::kDoubles,
+              "[m/s] ascending: solve once per speed with it as min_average_speed (experiment/speed_sweep.h)")
         .optional(),
     ParamSpec("total_duration_bounds", ParamType::kDoubles, "[min, max] [s] of the whole sequence")
         .nonNegative()
@@ -665,6 +669,7 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
     if (p.forward_index < 0) cfg.invalid("min_average_speed", "", "needs forward_coordinate");
     p.min_average_speed = cfg.getDouble("min_average_speed", Sign::kNonNegative);
   }
+  p.speed_sweep = parseSpeedSweep(cfg, p.forward_index);
   if (cfg.has("total_duration_bounds")) p.total_duration = bounds(cfg, "total_duration_bounds");
   p.coordinate_bounds = coordinateBounds(p.model, cfg, "coordinate_bounds");
   p.initial = parseState(cfg, "initial_state", p);

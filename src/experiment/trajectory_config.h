@@ -55,6 +55,9 @@ struct TrajectoryProblem {
   std::string forward_coordinate;  ///< distance, speed and COT along it; "" = none
   int forward_index = -1;
   std::optional<double> min_average_speed;
+  /// speed_sweep (speed_sweep.h): one plain run per speed bound, each in
+  /// place of min_average_speed; empty: none.
+  std::vector<double> speed_sweep;
   std::optional<std::pair<double, double>> total_duration;
   /// coordinate_bounds: coordinate index -> [min, max] at every knot of every
   /// mode (intersected with the joint limits; e.g. the climb's bent knees).

@@ -11,6 +11,7 @@
 
 #include "experiment/plan_audit.h"
 #include "experiment/registry.h"
+#include "experiment/speed_sweep.h"
 #include "experiment/trajectory_subrun.h"
 #include "experiment/worker_pool.h"
 #include "reference/open_loop_check.h"
@@ -53,6 +54,7 @@ const std::vector<TableSpec> kTables = {
       {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at knot k"}},
      "one segment of the per-segment open-loop IDA replay of a best plan (its one-step error)"},
     auditTableSpec(),
+    speedSweepTableSpec(),
 };
 
 double median(std::vector<double> v) {
@@ -103,10 +105,16 @@ SubRunResult unsolved(const SubRunSpec& spec, const std::string& status) {
 
 /// Tables, metrics, the saved best plan and its open-loop check of one
 /// method's sub-runs (`results` in seed order); returns its best plan, if any.
-std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, RunContext& ctx, Table& table,
-                                                   Table& open_loop, Table& open_loop_segments, Table& audit,
-                                                   tr::Method method, const std::vector<SubRunResult>& results) {
-  const std::string key = tr::toString(method);
+/// The tables one run (or one speed of a sweep) adds rows to.
+struct RunTables {
+  Table &subruns, &open_loop, &open_loop_segments, &audit;
+};
+
+std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, RunContext& ctx, RunTables& t,
+                                                   const std::string& prefix, tr::Method method,
+                                                   const std::vector<SubRunResult>& results) {
+  const std::string key = prefix + tr::toString(method);
+  Table &table = t.subruns, &open_loop = t.open_loop, &open_loop_segments = t.open_loop_segments, &audit = t.audit;
   std::vector<SubRunResult> ok;
   for (const SubRunResult& r : results) {
     if (r.audit) addAuditRows(audit, key, r.spec.index, *r.audit);
@@ -118,7 +126,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
                   r.cpu_seconds, r.wall_seconds, r.max_violation, s ? r.cost : NAN, cot, s ? r.duration : NAN,
                   s ? r.distance : NAN, s ? r.average_speed : NAN});
     if (s) ok.push_back(r);
-    else ctx.fail(r.spec.label(), r.status + (r.message.empty() ? "" : ": " + r.message));
+    else ctx.fail(prefix + r.spec.label(), r.status + (r.message.empty() ? "" : ": " + r.message));
   }
   ctx.metric(key + ".successes", static_cast<double>(ok.size()));
   ctx.metric(key + ".success_rate", static_cast<double>(ok.size()) / p.seeds);
@@ -155,16 +163,9 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   return plan;
 }
 
-void run(const Config& cfg, RunContext& ctx) {
-  const TrajectoryProblem p = parseTrajectoryProblem(cfg);  // every check, before any solve
+/// Every method's sub-runs of `p`, recorded under `prefix` ("" for a plain run).
+void runMethods(const TrajectoryProblem& p, RunContext& ctx, RunTables& tables, const std::string& prefix) {
   const int workers = resolveWorkers(p.workers);
-  ctx.log() << p.robot << ": " << p.modes.size() << " modes, " << p.methods.size() * p.seeds << " sub-runs ("
-            << p.methods.size() << " methods x " << p.seeds << " seeds) on " << workers
-            << " worker process(es); sub-run seeds from run seed " << ctx.seed() << "\n";
-  Table& table = ctx.table("subruns");
-  Table& open_loop = ctx.table("open_loop");
-  Table& open_loop_segments = ctx.table("open_loop_segments");
-  Table& audit = ctx.table("audit");
   // Phase 0: the methods seeded at random (§V); phase 1: those seeded from
   // another method's best plan of this run (initial_guess.from_method).
   std::map<tr::Method, trajectory::Trajectory> best_plans;
@@ -210,8 +211,27 @@ void run(const Config& cfg, RunContext& ctx) {
         results.push_back(outcomes[i].ok ? subRunFromJson(nlohmann::json::parse(outcomes[i].output))
                                          : unsolved(specs[i], "worker failed: " + outcomes[i].error));
       }
-      if (auto plan = recordMethod(p, ctx, table, open_loop, open_loop_segments, audit, method, results)) best_plans.emplace(method, std::move(*plan));
+      if (auto plan = recordMethod(p, ctx, tables, prefix, method, results)) best_plans.emplace(method, std::move(*plan));
     }
+  }
+}
+
+void run(const Config& cfg, RunContext& ctx) {
+  const TrajectoryProblem p = parseTrajectoryProblem(cfg);  // every check, before any solve
+  ctx.log() << p.robot << ": " << p.modes.size() << " modes, " << p.methods.size() * p.seeds << " sub-runs ("
+            << p.methods.size() << " methods x " << p.seeds << " seeds)"
+            << (p.speed_sweep.empty() ? "" : " per speed bound, " + std::to_string(p.speed_sweep.size()) + " speeds")
+            << " on " << resolveWorkers(p.workers) << " worker process(es); sub-run seeds from run seed " << ctx.seed()
+            << "\n";
+  RunTables tables{ctx.table("subruns"), ctx.table("open_loop"), ctx.table("open_loop_segments"), ctx.table("audit")};
+  if (p.speed_sweep.empty()) return runMethods(p, ctx, tables, "");
+  Table& sweep = ctx.table("speed_sweep");
+  for (double v : p.speed_sweep) {
+    TrajectoryProblem at = p;  // the config's problem with this speed bound in place of its own
+    at.min_average_speed = v;
+    ctx.log() << "speed sweep: min_average_speed " << v << " m/s (metrics " << speedPrefix(v) << "*)\n";
+    runMethods(at, ctx, tables, speedPrefix(v));
+    addSweepRows(sweep, ctx, p, v);
   }
 }
 

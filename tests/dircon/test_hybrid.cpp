@@ -471,7 +471,9 @@ TEST(Hybrid, GuessFromAnotherMethodsPlanSeedsTheSameLanding) {
     EXPECT_NEAR(got.h, want.h, 1e-12) << "mode " << j;
     EXPECT_LT((got.x - want.x).cwiseAbs().maxCoeff(), 1e-9) << "mode " << j;
     EXPECT_LT((got.u - want.u).cwiseAbs().maxCoeff(), 1e-9) << "mode " << j;
-    if (want.lambda.size()) EXPECT_LT((got.lambda - want.lambda).cwiseAbs().maxCoeff(), 1e-9) << "mode " << j;
+    if (want.lambda.size()) {
+      EXPECT_LT((got.lambda - want.lambda).cwiseAbs().maxCoeff(), 1e-9) << "mode " << j;
+    }
   }
   EXPECT_LT((be->impulse(0, guess) - dircon->impulse(0, solved.z)).cwiseAbs().maxCoeff(), 1e-12);
   auto noisy = make(Method::kBackwardEuler, 6);

@@ -33,5 +33,12 @@ expect initial_q_beyond_limits 's/^  min_average_speed: 0.3$/  min_average_speed
   "params.initial_state.q.right_knee: -0.5 is outside the joint limits [0, 2.356]"
 expect initial_base_x_huge 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  initial_state: {q: {base_x: 1.0e300}}/' \
   "params.initial_state.q.base_x: 1e+300 is beyond +-1e+06"
+# speed_sweep (issue 18): an empty, unsorted or repeated list of speeds, a non-positive speed.
+sweep() { echo "s/^  min_average_speed: 0.3\$/  min_average_speed: 0.3\n  speed_sweep: $1/"; }
+expect sweep_empty "$(sweep '[]')" "params.speed_sweep: expected a non-empty list"
+expect sweep_unsorted "$(sweep '[0.4, 0.2]')" "params.speed_sweep[1]: the speeds must be strictly ascending"
+expect sweep_repeated "$(sweep '[0.2, 0.2]')" "params.speed_sweep[1]: the speeds must be strictly ascending"
+expect sweep_negative "$(sweep '[-0.2, 0.4]')" "params.speed_sweep"
+expect full_sweep_unsorted "$(in_full 'speed_sweep: [0.6, 0.4]')" "tiers.full.speed_sweep[1]: the speeds must be strictly ascending"
 expect_listed_invalid
 exit "$(bad_config_verdict)"

@@ -12,6 +12,7 @@
 #include "dircon/plan_trajectory.h"
 #include "trajectory/trajectory_file.h"
 #include "experiment/registry.h"
+#include "experiment/speed_sweep.h"
 #include "experiment/trajectory_config.h"
 #include "experiment/trajectory_subrun.h"
 #include "experiment/worker_pool.h"
@@ -126,6 +127,24 @@ TEST(TrajectoryConfig, BadInputNamesTheKey) {
                 {"params.solver.variable_scaling.inputs", "missing required key"});
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  total_duration_bounds: [2.0, 1.0]\n"),
                 {"params.total_duration_bounds", "> max"});
+}
+
+// speed_sweep (experiment/speed_sweep.h): strictly ascending positive speeds, a
+// forward coordinate, at most kMaxSweepSpeeds; refused by key before any solve.
+TEST(TrajectoryConfig, SpeedSweepIsAscendingPositiveAndNeedsAForwardCoordinate) {
+  const auto with = [](const std::string& list) { return replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  speed_sweep: " + list + "\n"); };
+  EXPECT_TRUE(parse(kBase).speed_sweep.empty());
+  EXPECT_EQ(parse(with("[0.1, 0.25]")).speed_sweep, (std::vector<double>{0.1, 0.25}));
+  expectRefused(with("[]"), {"params.speed_sweep", "non-empty"});
+  expectRefused(with("[0.2, 0.1]"), {"params.speed_sweep[1]", "strictly ascending"});
+  expectRefused(with("[0.1, 0.1]"), {"params.speed_sweep[1]", "strictly ascending"});
+  expectRefused(with("[0.0, 0.1]"), {"params.speed_sweep[0]"});
+  expectRefused(with("[0.1, .nan]"), {"params.speed_sweep[1]"});
+  std::string many = "[";
+  for (int i = 1; i <= kMaxSweepSpeeds + 1; ++i) many += (i > 1 ? ", " : "") + std::to_string(0.01 * i);
+  expectRefused(with(many + "]"), {"params.speed_sweep", "at most"});
+  expectRefused(replaced(with("[0.1, 0.2]"), "  forward_coordinate: base_x\n", ""),
+                {"params.speed_sweep", "needs forward_coordinate"});
 }
 
 // Sizes beyond the budgets (trajectory_size.h) are refused naming the key,

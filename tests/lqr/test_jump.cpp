@@ -518,7 +518,9 @@ TEST(HybridTvlqr, RunsOnADirconLandingPlan) {
     const double err = std::abs(V_minus - V_plus);
     std::cout << "ε = " << eps << ": |V⁻ − V⁺|/V⁻ = " << err / V_minus << "\n";
     EXPECT_LT(err / V_minus, 50 * eps);
-    if (err_prev > 0) EXPECT_LT(err / err_prev, 1.0 / 5);
+    if (err_prev > 0) {
+      EXPECT_LT(err / err_prev, 1.0 / 5);
+    }
     err_prev = err;
   }
   EXPECT_TRUE(sol.gain(0.0).allFinite());
