@@ -22,7 +22,7 @@
 #include "dircon/initial_guess.h"
 #include "dircon/ipopt_solver.h"
 #include "dircon/transcription.h"
-#include "dircon/walking.h"
+#include "experiment/trajectory_config.h"
 
 namespace {
 using dircon::threadCpuSeconds;
@@ -152,21 +152,20 @@ void solveAndCount(benchmark::State& state, const Problem& problem, const IpoptO
   state.counters["ms_per_iteration"] = 1e3 * r.cpu_total / std::max(1, r.iterations);
 }
 
-/// A full solve of a well-posed problem: one periodic planar walking step
-/// (dircon/walking.h, the defaults of PlanarWalkSpec; the problem of
-/// experiments/planar_biped_walk.yaml) from the §V seed (home pose, white-noise
-/// inputs, seed 2, printed), to Ipopt's "Solve_Succeeded" (counter
-/// status_solved; walkingIpoptOptions()).
+/// A full solve of a well-posed problem: one periodic planar walking step,
+/// the quick tier of experiments/planar_biped_walk.yaml as `dircon run`
+/// parses it (experiment::loadTrajectoryProblem), from the §V seed (home pose,
+/// white-noise inputs, seed 2, printed) with the config's solver settings
+/// (counter status_solved: Ipopt's "Solve_Succeeded").
 void BM_FullSolvePlanarWalk(benchmark::State& state) {
-  static const mb::Model model =
-      mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml");
+  static const dircon::experiment::TrajectoryProblem walk = dircon::experiment::loadTrajectoryProblem(
+      std::string(DIRCON_SOURCE_DIR) + "/experiments/planar_biped_walk.yaml", "quick");
   for (auto _ : state) {
     state.PauseTiming();
-    auto tr = planarWalkTranscription(model, PlanarWalkSpec{});
-    seedNominalGuess(*tr, 2, 1.0, &std::cout);
+    auto tr = dircon::experiment::buildTranscription(walk, Method::kDircon);
+    seedNominalGuess(*tr, 2, walk.input_amplitude, &std::cout);
     state.ResumeTiming();
-    IpoptOptions o = walkingIpoptOptions();
-    o.max_cpu_time = 120.0;
+    IpoptOptions o = walk.ipopt;
     solveAndCount(state, tr->problem(), o);
   }
 }

@@ -4,11 +4,11 @@
 # support (the right foot swings, released without impulse) -> double support
 # (the right foot strikes flat: impact, eqs. 15-16), periodic with the model's
 # mirror map, so that the right foot ahead at the end is the left foot ahead
-# at the start of the next step. The problem of
-# dircon::transcription::planarWalkTranscription (src/dircon/walking.h) on a
-# finer mesh: 31 single-support knots (not 11) and double-support steps of at
-# most 0.04 s (not 0.1 s), which the between-knots manifold check needs
-# (README, "Planar walking": 2 of 10 seeds pass with 11 knots, 10 of 10 here).
+# at the start of the next step. This file is the problem's one definition:
+# the tests and benchmarks load it (experiment::loadTrajectoryProblem). Its
+# mesh, 31 single-support knots (not 11) and double-support steps of at most
+# 0.04 s (not 0.1 s), is what the between-knots manifold check needs
+# (results/README.md, "Planar walking": 2 of 10 seeds pass with 11 knots, 10 of 10 here).
 #   dircon run experiments/planar_biped_walk.yaml --tier quick --out /tmp/res
 experiment: trajectory_optimization
 description: planar biped periodic walking step, minimum effort, DIRCON vs backward Euler from seeded guesses
@@ -70,7 +70,7 @@ params:
   # tol 1e-6: L-BFGS's dual infeasibility levels off at 1e-7..1e-6 on costs of
   # 1e2..1e3; bound_relax_factor 0: the double-support h ends at h_min, and
   # Ipopt's 1e-8 relaxation of that bound became a 3e-5..2e-4 defect violation
-  # once projected back (walkingIpoptOptions in src/dircon/walking.h).
+  # once projected back (results/README.md, "Why the planar biped step did not converge").
   solver: {tol: 1.0e-6, constr_viol_tol: 1.0e-8, max_iter: 3000, max_cpu_time: 120.0, bound_relax_factor: 0.0}
   success_violation: 1.0e-6
   open_loop: {rtol: 1.0e-10}

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "dircon/periodic.h"
+#include "experiment/runner.h"
 #include "experiment/speed_sweep.h"
 #include "multibody/kinematics.h"
 #include "trajectory/trajectory_file.h"
@@ -709,6 +710,15 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
     }
   }
   return p;
+}
+
+TrajectoryProblem loadTrajectoryProblem(const std::string& path, const std::string& tier) {
+  const ExperimentFile file = ExperimentFile::load(path, robotSearchPath({}));
+  if (file.kind() != "trajectory_optimization")
+    throw InputError(path + ": experiment '" + file.kind() + "' is not a trajectory_optimization config");
+  const Config cfg = file.tier(tier);
+  cfg.validate(trajectoryOptimizationSchema(), "experiment 'trajectory_optimization'");
+  return parseTrajectoryProblem(cfg);
 }
 
 }  // namespace dircon::experiment

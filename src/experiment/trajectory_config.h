@@ -91,6 +91,14 @@ const Schema& trajectoryOptimizationSchema();
 /// "<file>: <key path>: <what>" for anything wrong, before any solve.
 TrajectoryProblem parseTrajectoryProblem(const Config& cfg);
 
+/// The problem of tier `tier` of the trajectory_optimization config file
+/// `path`, exactly as `dircon run` parses it (the schema, then every check of
+/// parseTrajectoryProblem), robots found as the CLI finds them
+/// (runner.h, robotSearchPath). Tests, benchmarks and users' programs build
+/// the paper's problems with it from the configs in experiments/, so each
+/// problem is defined once. InputError naming the file and key.
+TrajectoryProblem loadTrajectoryProblem(const std::string& path, const std::string& tier);
+
 /// The NLP of one sub-run: the transcription of `method` with the costs,
 /// periodicity, speed, duration and state constraints of `p` (no initial
 /// guess yet: transcription::seedNominalGuess). Throws ArgumentError as

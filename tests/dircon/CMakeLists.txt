@@ -3,14 +3,11 @@ dircon_add_test(test_dircon_derivative_checker test_derivative_checker.cpp LIBS 
 dircon_add_test(test_dircon_problem test_problem.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_problem_jacobian test_problem_jacobian.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_fast_jacobians test_fast_jacobians.cpp LIBS dircon_transcription)
-dircon_add_test(test_dircon_hybrid test_hybrid.cpp LIBS dircon_transcription)
+dircon_add_test(test_dircon_hybrid test_hybrid.cpp LIBS dircon_transcription dircon_experiment_trajectory)
 dircon_add_test(test_dircon_two_coordinates test_two_coordinates.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_term_hessians test_term_hessians.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_rest_conditions test_rest_conditions.cpp LIBS dircon_transcription)
 
-# biped3d walking exploration driver (not a test; see biped3d_gaits.h).
-add_executable(biped3d_explore biped3d_explore.cpp)
-target_link_libraries(biped3d_explore PRIVATE dircon_transcription)
 dircon_add_test(test_dircon_planar_climb test_planar_climb.cpp LIBS dircon_transcription)
 
 # planar climb exploration driver (not a test; see planar_climb.h).

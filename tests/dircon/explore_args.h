@@ -1,6 +1,6 @@
 #pragma once
 // Command-line arguments key=value of the exploration drivers
-// (biped3d_explore, climb_explore): each key must be one of `args`, whose
+// (climb_explore): each key must be one of `args`, whose
 // values are the defaults and receive the given ones.
 #include <iostream>
 #include <map>

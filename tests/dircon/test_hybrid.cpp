@@ -15,8 +15,7 @@
 #include "dircon/periodic.h"
 #include "dircon/plan_trajectory.h"
 #include "dircon/transcription.h"
-#include "dircon/walking.h"
-#include "biped3d_gaits.h"
+#include "experiment/trajectory_config.h"
 #include "hybrid_systems.h"
 #include "nlp_checks.h"
 
@@ -24,6 +23,14 @@ using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 
 namespace {
+
+/// The planar walk of experiments/planar_biped_walk.yaml (quick tier), as `dircon run` parses it.
+dircon::experiment::TrajectoryProblem planarWalk() {
+  return dircon::experiment::loadTrajectoryProblem(std::string(DIRCON_SOURCE_DIR) + "/experiments/planar_biped_walk.yaml",
+                                                   "quick");
+}
+/// The initial-guess seed of the walking solve below (seedNominalGuess).
+constexpr std::uint64_t kWalkSeed = 2;
 
 mb::Model planarBiped() { return mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml"); }
 
@@ -317,18 +324,19 @@ TEST(Hybrid, WalkingCycleHasSlackOnIndependentRowsAndExactDerivatives) {
   // bound, clearance, guards, impact map) and the cost gradient (effort,
   // acceleration term, force regularisation with λ̄ on the selected rows)
   // against central differences.
-  const mb::Model model = planarBiped();
-  PlanarWalkSpec spec;
-  spec.single_support_knots = 4;
-  auto tr = planarWalkTranscription(model, spec);
+  // The problem users run (experiments/planar_biped_walk.yaml), single support on 4 knots.
+  dircon::experiment::TrajectoryProblem walk = planarWalk();
+  walk.modes[1].num_knots = 4;
+  const mb::Model& model = walk.model;
+  auto tr = dircon::experiment::buildTranscription(walk, Method::kDircon);
   tr->addForceRegularization(1e-3);
   EXPECT_EQ(tr->layout(0).numSlack(), 6);
   EXPECT_EQ(tr->layout(1).numSlack(), 3);
   EXPECT_EQ(tr->layout(0).slack_rows, tr->layout(0).selected_rows);
   {
-    TranscriptionOptions all_rows;
+    TranscriptionOptions all_rows = walk.options;
     all_rows.slack_on_independent_rows = false;
-    Transcription full(model, planarWalkModes(model, spec), all_rows);
+    Transcription full(model, walk.modes, all_rows);
     EXPECT_EQ(full.layout(0).numSlack(), 8);
   }
   seedNominalGuess(*tr, 5, 1.0, &std::cout);
@@ -365,19 +373,17 @@ TEST(Hybrid, WalkingCycleHasSlackOnIndependentRowsAndExactDerivatives) {
 TEST(Hybrid, PlanarWalkingCycleConvergesFromTheNominalSeedAndIsPeriodic) {
   // Paper §IV-A: double support -> left single support -> double support,
   // periodic with the mirror map, average speed >= 0.3 m/s, seeded with the
-  // home pose and white-noise inputs (§V). Seed 2 of the measured ones
-  // (results/README.md, "Planar walking"): ~400 iterations.
-  // Without the guards of issue 18 (collocation points, speed limits): with
-  // them this seed's optimum (641 iterations) fails the manifold check between
-  // the knots, |phi| 0.9 mm in left_stance segment 0 (src/trajectory/README.md).
-  const mb::Model model = planarBiped();
-  const PlanarWalkSpec spec;
-  TranscriptionOptions unguarded;
-  unguarded.collocation_guards = false;
-  unguarded.velocity_limits = false;
-  auto tr = planarWalkTranscription(model, spec, unguarded);
-  seedNominalGuess(*tr, 2, 1.0, &std::cout);
-  IpoptOptions ipopt = walkingIpoptOptions();
+  // home pose and white-noise inputs (§V). The problem users run
+  // (experiments/planar_biped_walk.yaml, quick tier) without the guards of
+  // issue 18 (collocation points, speed limits): with them its optima fail
+  // the manifold check between the knots (the tier's baseline).
+  dircon::experiment::TrajectoryProblem walk = planarWalk();
+  walk.options.collocation_guards = false;
+  walk.options.velocity_limits = false;
+  const mb::Model& model = walk.model;
+  auto tr = dircon::experiment::buildTranscription(walk, Method::kDircon);
+  seedNominalGuess(*tr, kWalkSeed, walk.input_amplitude, &std::cout);
+  IpoptOptions ipopt = walk.ipopt;
   // max_iter (3000) bounds the solve; the CPU limit is only a safety net far
   // above it, so the asserted outcome does not depend on the machine's load.
   ipopt.max_cpu_time = 3600.0;
@@ -397,7 +403,7 @@ TEST(Hybrid, PlanarWalkingCycleConvergesFromTheNominalSeedAndIsPeriodic) {
   EXPECT_LT((x0 - mirrored).cwiseAbs().maxCoeff(), 1e-6) << "x_0 is not the mirrored end state";
   double duration = 0.0;
   for (int j = 0; j < tr->numModes(); ++j) duration += tr->extract(j, r.z).t.tail(1)(0);
-  EXPECT_GE(stride, spec.min_average_speed * duration - 1e-6);
+  EXPECT_GE(stride, *walk.min_average_speed * duration - 1e-6);
   EXPECT_GT(stride, 0.05);
   // The swing foot lands in front of the stance foot.
   mb::Data<double> data(model);
@@ -417,10 +423,12 @@ TEST(Hybrid, ContactRowsLeftOutAsDependentBeforeAJumpDoNotSlideAfterIt) {
   // mode j >= 1 is the home pose moved 0.1 m forward, with the mode's new
   // anchors moved along: some position row of the mode must object (before
   // the fix: right_flat's rows all vanished).
-  const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/biped3d/model.yaml");
-  dircon::testing::Biped3dOptions o;
-  o.knots = 3;
-  Transcription tr(model, dircon::testing::biped3dHalfCycle(model, o, 3), {});
+  // The modes of experiments/biped3d_walk.yaml, 3 knots each.
+  dircon::experiment::TrajectoryProblem walk = dircon::experiment::loadTrajectoryProblem(
+      std::string(DIRCON_SOURCE_DIR) + "/experiments/biped3d_walk.yaml", "quick");
+  for (ModeSpec& m : walk.modes) m.num_knots = 3;
+  const mb::Model& model = walk.model;
+  Transcription tr(model, walk.modes, {});
   const Problem& p = tr.problem();
   for (int j = 1; j < tr.numModes(); ++j) {
     Eigen::VectorXd z = p.initialGuess();
