@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "dircon/error_estimate.h"
 #include "experiment/plan_audit.h"
 #include "experiment/registry.h"
 #include "experiment/trajectory_subrun.h"
@@ -50,8 +51,15 @@ const std::vector<TableSpec> kTables = {
       {"mode", "", "mode name"},
       {"segment", "1", "segment k within the mode, from knot k to knot k + 1"},
       {"t", "s", "time of knot k + 1 in the plan"},
-      {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at knot k"}},
-     "one segment of the per-segment open-loop IDA replay of a best plan (its one-step error)"},
+      {"deviation", kStateUnit,
+       "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at knot k; empty without a replay"},
+      {"position", "m|rad", "max over q of |q_ida(t) - q_plan(t)| (the deviation's position part)"},
+      {"velocity", "m/s|rad/s", "max over v of |v_ida(t) - v_plan(t)| (the deviation's velocity part)"},
+      {"estimate_position", "m|rad",
+       "a-posteriori estimate of the position part without IDA (RK4 from knot k, dircon/error_estimate.h)"},
+      {"estimate_velocity", "m/s|rad/s", "the estimate's velocity part"}},
+     "one segment of a best plan: its one-step error from the per-segment open-loop IDA replay (if configured) "
+     "and the a-posteriori estimate"},
     auditTableSpec(),
 };
 
@@ -68,19 +76,33 @@ void spread(RunContext& ctx, const std::string& key, const std::vector<double>& 
   ctx.metric(key + ".max", *std::max_element(v.begin(), v.end()));
 }
 
-void recordOpenLoop(RunContext& ctx, Table& table, Table& segments, const std::string& key,
-                    const reference::OpenLoopCheck& check) {
+/// The per-segment metrics of one mode's replay and the log line naming its worst segment.
+void recordSegmentReplay(RunContext& ctx, const std::string& key, const reference::ModeDeviation& m) {
+  if (m.segment_deviation.size() == 0) return;
+  Eigen::Index worst = 0;
+  m.segment_deviation.maxCoeff(&worst);
+  const trajectory::SegmentError most = transcription::maxSegmentError(m.segment_errors);
+  const trajectory::SegmentError& w = m.segment_errors.segments[worst];
+  const std::string prefix = key + ".open_loop." + m.mode;
+  ctx.metric(prefix + ".max_segment_deviation", m.max_segment_deviation);
+  ctx.metric(prefix + ".max_segment_position", most.position);
+  ctx.metric(prefix + ".max_segment_velocity", most.velocity);
+  ctx.metric(prefix + ".worst_segment", static_cast<double>(worst));
+  ctx.log() << key << ": open loop, mode " << m.mode << ": worst segment " << worst << " (t " << m.knot_times(worst)
+            << " .. " << m.knot_times(worst + 1) << " s): position " << w.position << ", velocity " << w.velocity
+            << "\n";
+}
+
+void recordOpenLoop(RunContext& ctx, Table& table, const std::string& key, const reference::OpenLoopCheck& check) {
   for (const auto& m : check.modes) {
     if (!m.failure.empty()) {
       ctx.fail(key + ".open_loop." + m.mode, "IDA replay: " + m.failure);
       continue;
     }
     for (int k = 0; k < m.deviation.size(); ++k) table.addRow({key, m.mode, k, m.knot_times(k), m.deviation(k)});
-    for (int k = 0; k < m.segment_deviation.size(); ++k)
-      segments.addRow({key, m.mode, k, m.knot_times(k + 1), m.segment_deviation(k)});
     ctx.metric(key + ".open_loop." + m.mode + ".max_knot_deviation", m.max_deviation);
     ctx.metric(key + ".open_loop." + m.mode + ".end_deviation", m.end_deviation);
-    ctx.metric(key + ".open_loop." + m.mode + ".max_segment_deviation", m.max_segment_deviation);
+    recordSegmentReplay(ctx, key, m);
   }
   for (const auto& j : check.jumps) {
     table.addRow({key, "jump:" + check.modes[j.into].mode, -1, check.modes[j.into].knot_times(0), j.deviation});
@@ -89,6 +111,27 @@ void recordOpenLoop(RunContext& ctx, Table& table, Table& segments, const std::s
   if (check.ok()) {
     ctx.metric(key + ".open_loop.max_deviation", check.max_deviation);
     ctx.metric(key + ".open_loop.max_segment_deviation", check.max_segment_deviation);
+  }
+}
+
+/// One row per segment of every mode of `plan`: the replay's parts (empty
+/// cells without one, or where its mode failed) beside the estimate; the
+/// estimate's per-mode maxima as metrics.
+void recordSegments(RunContext& ctx, Table& segments, const std::string& key, const trajectory::Trajectory& plan,
+                    const reference::OpenLoopCheck* check, const trajectory::PlanSegmentErrors& estimate) {
+  for (size_t j = 0; j < estimate.size(); ++j) {
+    const trajectory::ModeSegmentErrors& e = estimate[j];
+    const reference::ModeDeviation* replay = check ? &check->modes[j] : nullptr;
+    const bool replayed = replay && replay->segment_deviation.size() == static_cast<Eigen::Index>(e.segments.size());
+    for (size_t k = 0; k < e.segments.size(); ++k) {
+      const trajectory::SegmentError* r = replayed ? &replay->segment_errors.segments[k] : nullptr;
+      segments.addRow({key, e.mode, static_cast<int>(k), plan.mode(static_cast<int>(j)).knot_times(k + 1),
+                       r ? Cell(replay->segment_deviation(k)) : Cell(""), r ? Cell(r->position) : Cell(""),
+                       r ? Cell(r->velocity) : Cell(""), e.segments[k].position, e.segments[k].velocity});
+    }
+    const trajectory::SegmentError most = transcription::maxSegmentError(e);
+    ctx.metric(key + ".error_estimate." + e.mode + ".max_position", most.position);
+    ctx.metric(key + ".error_estimate." + e.mode + ".max_velocity", most.velocity);
   }
 }
 
@@ -147,11 +190,15 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   for (const auto& w : best.audit->checks) ctx.metric(key + ".best.audit." + trajectory::toString(w.check) + ".max", w.value);
   trajectory::Trajectory plan = subRunPlan(p, best);
   ctx.saveTrajectory(key + ".best", plan, p.model_file);
+  std::optional<reference::OpenLoopCheck> check;
   if (p.open_loop) {
     reference::IdaOptions ida = *p.open_loop;
     ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
-    recordOpenLoop(ctx, open_loop, open_loop_segments, key, reference::checkOpenLoop(p.model, plan, ida));
+    check = reference::checkOpenLoop(p.model, plan, ida);
+    recordOpenLoop(ctx, open_loop, key, *check);
   }
+  recordSegments(ctx, open_loop_segments, key, plan, check ? &*check : nullptr,
+                 tr::estimateSegmentErrors(p.model, plan));
   return plan;
 }
 
