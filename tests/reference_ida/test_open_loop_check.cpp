@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "dircon/error_estimate.h"
 #include "multibody/constraints.h"
 #include "reference/impact_map.h"
 #include "reference/open_loop_check.h"
@@ -90,9 +91,52 @@ TEST(OpenLoopCheck, WrongGravityDeviatesByTheVelocityError) {
   // mode's start.
   ASSERT_EQ(f.segment_deviation.size(), 4);
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(f.segment_deviation(k), 0.81 * kT0 / 4.0, 1e-7) << k;
+  // Split by unit: velocity 0.81 Δt, position 0.405 Δt².
+  ASSERT_EQ(f.segment_errors.segments.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(f.segment_errors.segments[k].velocity, 0.81 * kT0 / 4.0, 1e-7) << k;
+    EXPECT_NEAR(f.segment_errors.segments[k].position, 0.405 * (kT0 / 4.0) * (kT0 / 4.0), 1e-8) << k;
+  }
   EXPECT_NEAR(f.max_segment_deviation, 0.81 * kT0 / 4.0, 1e-7);
   EXPECT_LT(c.modes[1].max_segment_deviation, 1e-8);
   EXPECT_NEAR(c.max_segment_deviation, 0.81 * kT0 / 4.0, 1e-7);
+}
+
+TEST(OpenLoopCheck, SegmentErrorsSplitPositionFromVelocity) {
+  // The exact drop with only the flight's last knot velocity off by δ (its
+  // position exact): the last flight segment's replay deviates by δ in v and
+  // not at all in q; every other segment is exact. The estimate, which needs
+  // no IDA, agrees segment by segment.
+  const multibody::Model m = boxWithLeg();
+  const tj::Trajectory exact = dropPlan(m, 9.81, 0.0);
+  std::vector<tj::Mode> modes = exact.modes();
+  constexpr double kDelta = 0.05;
+  Eigen::MatrixXd x = modes[0].state.values();
+  x(m.nq() + m.jointIndex("base_z"), x.cols() - 1) += kDelta;
+  modes[0].state = tj::CubicHermiteSpline(modes[0].state.times(), x, modes[0].state.slopes());
+  const tj::Trajectory plan(exact.robot(), exact.nq(), exact.nu(), modes);
+  const OpenLoopCheck c = checkOpenLoop(m, plan, tight());
+  ASSERT_TRUE(c.ok());
+  const tj::PlanSegmentErrors replay = c.segmentErrors();
+  ASSERT_EQ(replay.size(), 2u);
+  EXPECT_EQ(replay[0].mode, "flight");
+  ASSERT_EQ(replay[0].segments.size(), 4u);
+  const tj::SegmentError& last = replay[0].segments[3];
+  EXPECT_LT(last.position, 1e-9);
+  EXPECT_NEAR(last.velocity, kDelta, 1e-8);
+  EXPECT_NEAR(c.modes[0].segment_deviation(3), kDelta, 1e-8);  // the mixed deviation is the larger part
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT(replay[0].segments[k].position, 1e-9) << k;
+    EXPECT_LT(replay[0].segments[k].velocity, 1e-9) << k;
+  }
+  const tj::PlanSegmentErrors estimate = transcription::estimateSegmentErrors(m, plan);
+  for (size_t j = 0; j < replay.size(); ++j) {
+    ASSERT_EQ(estimate[j].segments.size(), replay[j].segments.size()) << j;
+    for (size_t k = 0; k < replay[j].segments.size(); ++k) {
+      EXPECT_NEAR(estimate[j].segments[k].position, replay[j].segments[k].position, 1e-9) << j << " " << k;
+      EXPECT_NEAR(estimate[j].segments[k].velocity, replay[j].segments[k].velocity, 1e-8) << j << " " << k;
+    }
+  }
 }
 
 TEST(OpenLoopCheck, MissingImpactIsTheJumpDeviation) {
