@@ -103,6 +103,16 @@ trajectory::SegmentError maxSegmentError(const trajectory::ModeSegmentErrors& er
   return m;
 }
 
+int worstSegment(const trajectory::ModeSegmentErrors& errors) {
+  int worst = -1;
+  double most = -1.0;
+  for (size_t k = 0; k < errors.segments.size(); ++k) {
+    const double e = std::max(errors.segments[k].position, errors.segments[k].velocity);
+    if (e > most) most = e, worst = static_cast<int>(k);
+  }
+  return worst;
+}
+
 trajectory::SegmentError maxSegmentError(const trajectory::PlanSegmentErrors& errors) {
   trajectory::SegmentError m;
   for (const auto& mode : errors) {

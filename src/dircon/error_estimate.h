@@ -47,5 +47,8 @@ trajectory::PlanSegmentErrors estimateSegmentErrors(const multibody::Model& mode
 trajectory::SegmentError maxSegmentError(const trajectory::PlanSegmentErrors& errors);
 /// The part-wise max over one mode's segments.
 trajectory::SegmentError maxSegmentError(const trajectory::ModeSegmentErrors& errors);
+/// The segment with the largest max(position, velocity) (mixed units, as the
+/// replay's segment_deviation); the first on a tie, −1 without segments.
+int worstSegment(const trajectory::ModeSegmentErrors& errors);
 
 }  // namespace dircon::transcription

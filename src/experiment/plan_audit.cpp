@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "dircon/error_estimate.h"
 #include "experiment/files.h"
+#include "experiment/plan_accuracy.h"
 #include "experiment/runner.h"
 #include "trajectory/trajectory_file.h"
 
@@ -105,6 +107,20 @@ std::string robotOfTrajectory(const fs::path& file, const std::vector<std::strin
   throw InputError(file.string() + ": robot.name: no robot '" + name + "' on the search path (use --robots DIR)");
 }
 
+/// The plan's per-segment accuracy (information, not a verdict): the
+/// a-posteriori estimate and, with a config that has open_loop:, the IDA
+/// segment replay.
+void printSegmentErrors(const multibody::Model& model, const tj::Trajectory& plan,
+                        const std::optional<reference::IdaOptions>& ida, std::ostream& out) {
+  out << "per-segment accuracy (one-step errors, m|rad and m/s|rad/s):\n"
+      << segmentErrorText("  estimate", plan, transcription::estimateSegmentErrors(model, plan));
+  if (!ida) return;
+  const reference::OpenLoopCheck check = reference::checkOpenLoop(model, plan, *ida);
+  out << segmentErrorText("  IDA replay", plan, check.segmentErrors());
+  for (const auto& m : check.modes)
+    if (!m.failure.empty()) out << "  IDA replay: mode " << m.mode << ": failed: " << m.failure << "\n";
+}
+
 int runAudit(const AuditRequest& r, std::ostream& out) {
   std::optional<TrajectoryProblem> problem;
   tj::AuditOptions options;
@@ -127,6 +143,7 @@ int runAudit(const AuditRequest& r, std::ostream& out) {
       << ": " << audit.samples << " samples (" << options.samples_per_segment
       << " per knot segment plus the collocation points), terrain " << options.terrain.describe() << "\n"
       << auditText(audit) << (audit.ok() ? "PASS" : "FAIL: " + auditStatus(audit)) << "\n";
+  printSegmentErrors(model, plan, problem ? openLoopOptions(*problem) : std::nullopt, out);
   return audit.ok() ? 0 : 1;
 }
 

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "dircon/error_estimate.h"
+#include "experiment/plan_accuracy.h"
 #include "experiment/plan_audit.h"
 #include "experiment/registry.h"
 #include "experiment/trajectory_subrun.h"
@@ -76,21 +77,15 @@ void spread(RunContext& ctx, const std::string& key, const std::vector<double>& 
   ctx.metric(key + ".max", *std::max_element(v.begin(), v.end()));
 }
 
-/// The per-segment metrics of one mode's replay and the log line naming its worst segment.
+/// The per-segment metrics of one mode's replay.
 void recordSegmentReplay(RunContext& ctx, const std::string& key, const reference::ModeDeviation& m) {
   if (m.segment_deviation.size() == 0) return;
-  Eigen::Index worst = 0;
-  m.segment_deviation.maxCoeff(&worst);
-  const trajectory::SegmentError most = transcription::maxSegmentError(m.segment_errors);
-  const trajectory::SegmentError& w = m.segment_errors.segments[worst];
+  const trajectory::SegmentError most = tr::maxSegmentError(m.segment_errors);
   const std::string prefix = key + ".open_loop." + m.mode;
   ctx.metric(prefix + ".max_segment_deviation", m.max_segment_deviation);
   ctx.metric(prefix + ".max_segment_position", most.position);
   ctx.metric(prefix + ".max_segment_velocity", most.velocity);
-  ctx.metric(prefix + ".worst_segment", static_cast<double>(worst));
-  ctx.log() << key << ": open loop, mode " << m.mode << ": worst segment " << worst << " (t " << m.knot_times(worst)
-            << " .. " << m.knot_times(worst + 1) << " s): position " << w.position << ", velocity " << w.velocity
-            << "\n";
+  ctx.metric(prefix + ".worst_segment", tr::worstSegment(m.segment_errors));
 }
 
 void recordOpenLoop(RunContext& ctx, Table& table, const std::string& key, const reference::OpenLoopCheck& check) {
@@ -129,7 +124,7 @@ void recordSegments(RunContext& ctx, Table& segments, const std::string& key, co
                        r ? Cell(replay->segment_deviation(k)) : Cell(""), r ? Cell(r->position) : Cell(""),
                        r ? Cell(r->velocity) : Cell(""), e.segments[k].position, e.segments[k].velocity});
     }
-    const trajectory::SegmentError most = transcription::maxSegmentError(e);
+    const trajectory::SegmentError most = tr::maxSegmentError(e);
     ctx.metric(key + ".error_estimate." + e.mode + ".max_position", most.position);
     ctx.metric(key + ".error_estimate." + e.mode + ".max_velocity", most.velocity);
   }
@@ -191,14 +186,14 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   trajectory::Trajectory plan = subRunPlan(p, best);
   ctx.saveTrajectory(key + ".best", plan, p.model_file);
   std::optional<reference::OpenLoopCheck> check;
-  if (p.open_loop) {
-    reference::IdaOptions ida = *p.open_loop;
-    ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
-    check = reference::checkOpenLoop(p.model, plan, ida);
+  if (const auto ida = openLoopOptions(p)) {
+    check = reference::checkOpenLoop(p.model, plan, *ida);
     recordOpenLoop(ctx, open_loop, key, *check);
+    ctx.log() << segmentErrorText(key + ": open-loop segment replay", plan, check->segmentErrors());
   }
-  recordSegments(ctx, open_loop_segments, key, plan, check ? &*check : nullptr,
-                 tr::estimateSegmentErrors(p.model, plan));
+  const trajectory::PlanSegmentErrors estimate = tr::estimateSegmentErrors(p.model, plan);
+  ctx.log() << segmentErrorText(key + ": a-posteriori error estimate", plan, estimate);
+  recordSegments(ctx, open_loop_segments, key, plan, check ? &*check : nullptr, estimate);
   return plan;
 }
 

@@ -190,6 +190,18 @@ TEST(ErrorEstimate, RanksASegmentWithATorquePulseWorst) {
   EXPECT_NEAR(one_step.velocity, 0.125 / H, 0.05 * 0.125 / H);
 }
 
+TEST(ErrorEstimate, WorstSegmentAndMaxima) {
+  const tj::ModeSegmentErrors e{"m", {{1e-3, 2e-3}, {5e-3, 1e-4}, {1e-4, 5e-3}, {2e-3, 1e-3}}};
+  EXPECT_EQ(worstSegment(e), 1);  // max(position, velocity) 5e-3, the first of the tie with segment 2
+  const tj::SegmentError most = maxSegmentError(e);
+  EXPECT_EQ(most.position, 5e-3);
+  EXPECT_EQ(most.velocity, 5e-3);
+  EXPECT_EQ(worstSegment(tj::ModeSegmentErrors{"empty", {}}), -1);
+  const tj::SegmentError plan_most = maxSegmentError(tj::PlanSegmentErrors{e, {"n", {{7e-3, 0.0}}}});
+  EXPECT_EQ(plan_most.position, 7e-3);
+  EXPECT_EQ(plan_most.velocity, 5e-3);
+}
+
 TEST(ErrorEstimate, RefusesBadOptionsAndAnotherRobotsPlan) {
   const mb::Model m = robot("pendulum");
   const tj::Trajectory plan = pendulumPlan(m, 4);

@@ -64,3 +64,7 @@ set_tests_properties(python_plot_convergence_hybrid PROPERTIES SKIP_RETURN_CODE 
 # `dircon inspect` on robots and URDF patterns, and on bad files (issue 23).
 add_test(NAME dircon_inspect
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_inspect.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})
+
+# `dircon audit` prints the per-segment accuracy of a stored plan (issue 18).
+add_test(NAME dircon_audit_accuracy
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_audit_accuracy.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})
