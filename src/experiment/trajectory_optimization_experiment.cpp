@@ -2,8 +2,9 @@
 // motion from a config (trajectory_config.h, experiments/README.md), each
 // method solved from K seeded initial guesses in worker processes
 // (worker_pool.h), per-sub-run metrics, the spread over the seeds, each
-// method's best plan saved as a trajectory file and checked open loop
-// against the IDA reference (reference/open_loop_check.h).
+// method's best plan saved as a trajectory file, checked open loop
+// against the IDA reference (reference/open_loop_check.h) and given the
+// a-posteriori per-segment error estimate (dircon/error_estimate.h).
 #include <algorithm>
 #include <cmath>
 #include <map>
