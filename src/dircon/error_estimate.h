@@ -15,8 +15,13 @@
 // equal steps. The estimate is the difference at t_{k+1} to the plan's knot
 // state, max-abs over q (position) and over v (velocity) — the same quantity
 // as the IDA segment replay, at RK4's accuracy O((h/n)^4) instead of IDA's
-// tolerance. Why this and not the eq. (10) residual, the measured comparison
-// and the cost are in src/dircon/README.md ("A-posteriori error estimate").
+// tolerance (the acceleration-level constraint lets φ drift by the same
+// order; nothing projects it back, and over one segment that is below the
+// estimate's own error). Why this and not the spline's collocation residual
+// integrated over the segment, the measured comparison with the IDA replay
+// on the four stored plans and the cost (0.1–0.5 ms per segment against
+// 5–20 ms for the replay) are in src/dircon/README.md ("A-posteriori error
+// estimate").
 //
 // Deterministic (fixed steps, no adaptivity). A segment whose integration
 // cannot be evaluated (the dynamics throw, e.g. a non-finite state after an
