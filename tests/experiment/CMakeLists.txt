@@ -38,10 +38,16 @@ if(TARGET dircon)
   # the known answers: every DIRCON seed solves and passes the between-knot
   # audit, its plan replays open loop to 1e-6. (Backward Euler's plans fail
   # the audit since issue 18: its stance foot moves 2.6-7.3 cm/s between the
-  # knots, so it has no best plan to compare with.)
+  # knots, so it has no best plan to compare with.) The flight is the exact
+  # parabola, so its per-segment replay and estimate are round-off (measured
+  # 5e-11 IDA, 1e-15 estimate) and the stance at rest as small.
   dircon_quick_tier_test(box_drop 300
                          "dircon.success_rate>=1"
-                         "dircon.open_loop.max_deviation<1e-6")
+                         "dircon.open_loop.max_deviation<1e-6"
+                         "dircon.open_loop.flight.max_segment_position<1e-8"
+                         "dircon.open_loop.flight.max_segment_velocity<1e-8"
+                         "dircon.error_estimate.flight.max_position<1e-10"
+                         "dircon.error_estimate.stand.max_velocity<1e-10")
   # The walking, climbing and halting quick tiers (paper §IV): since issue 18
   # no plan passes the between-knot audit (src/trajectory/README.md,
   # "Between-knot audit"; failures audit_failed:<check>), and the climb's and
