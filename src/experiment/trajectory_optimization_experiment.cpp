@@ -110,9 +110,13 @@ void recordOpenLoop(RunContext& ctx, Table& table, const std::string& key, const
   }
 }
 
+/// A table cell of a number that may be missing (empty cell).
+Cell optionalCell(bool present, double value) { return present && std::isfinite(value) ? Cell(value) : Cell(""); }
+
 /// One row per segment of every mode of `plan`: the replay's parts (empty
-/// cells without one, or where its mode failed) beside the estimate; the
-/// estimate's per-mode maxima as metrics.
+/// cells without one, or where its mode failed) beside the estimate (empty
+/// where its integration did not stay finite); the estimate's per-mode
+/// maxima as metrics, or a failure naming the segment that blew up.
 void recordSegments(RunContext& ctx, Table& segments, const std::string& key, const trajectory::Trajectory& plan,
                     const reference::OpenLoopCheck* check, const trajectory::PlanSegmentErrors& estimate) {
   for (size_t j = 0; j < estimate.size(); ++j) {
@@ -120,14 +124,21 @@ void recordSegments(RunContext& ctx, Table& segments, const std::string& key, co
     const reference::ModeDeviation* replay = check ? &check->modes[j] : nullptr;
     const bool replayed = replay && replay->segment_deviation.size() == static_cast<Eigen::Index>(e.segments.size());
     for (size_t k = 0; k < e.segments.size(); ++k) {
-      const trajectory::SegmentError* r = replayed ? &replay->segment_errors.segments[k] : nullptr;
+      const trajectory::SegmentError r = replayed ? replay->segment_errors.segments[k] : trajectory::SegmentError{};
       segments.addRow({key, e.mode, static_cast<int>(k), plan.mode(static_cast<int>(j)).knot_times(k + 1),
-                       r ? Cell(replay->segment_deviation(k)) : Cell(""), r ? Cell(r->position) : Cell(""),
-                       r ? Cell(r->velocity) : Cell(""), e.segments[k].position, e.segments[k].velocity});
+                       optionalCell(replayed, replayed ? replay->segment_deviation(k) : 0.0),
+                       optionalCell(replayed, r.position), optionalCell(replayed, r.velocity),
+                       optionalCell(true, e.segments[k].position), optionalCell(true, e.segments[k].velocity)});
     }
     const trajectory::SegmentError most = tr::maxSegmentError(e);
-    ctx.metric(key + ".error_estimate." + e.mode + ".max_position", most.position);
-    ctx.metric(key + ".error_estimate." + e.mode + ".max_velocity", most.velocity);
+    const std::string name = key + ".error_estimate." + e.mode;
+    if (std::isfinite(most.position) && std::isfinite(most.velocity)) {
+      ctx.metric(name + ".max_position", most.position);
+      ctx.metric(name + ".max_velocity", most.velocity);
+    } else {
+      ctx.fail(name, "segment " + std::to_string(tr::worstSegment(e)) +
+                         ": the RK4 integration did not stay finite (an unbounded one-step error)");
+    }
   }
 }
 

@@ -190,6 +190,24 @@ TEST(ErrorEstimate, RanksASegmentWithATorquePulseWorst) {
   EXPECT_NEAR(one_step.velocity, 0.125 / H, 0.05 * 0.125 / H);
 }
 
+TEST(ErrorEstimate, ABlowUpIsAnUnboundedErrorNotAnException) {
+  // A torque of 1e308 N·m at the last knot overflows the RK4 stages of the
+  // last segment: +∞ in both parts there, the others untouched.
+  const mb::Model m = robot("pendulum");
+  const tj::Trajectory clean = pendulumPlan(m, 4);
+  const tj::Mode& M = clean.mode(0);
+  Eigen::MatrixXd U = M.input.values();
+  U(0, U.cols() - 1) = 1e308;
+  const tj::Trajectory plan = flightPlan(m, M.knot_times, M.state.values(), M.knot_times, U);
+  tj::ModeSegmentErrors est;
+  ASSERT_NO_THROW(est = estimateSegmentErrors(m, plan)[0]);
+  ASSERT_EQ(est.segments.size(), 4u);
+  EXPECT_TRUE(std::isinf(est.segments[3].position) && est.segments[3].position > 0);
+  EXPECT_TRUE(std::isinf(est.segments[3].velocity) && est.segments[3].velocity > 0);
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(est.segments[k].velocity)) << k;
+  EXPECT_EQ(worstSegment(est), 3);
+}
+
 TEST(ErrorEstimate, WorstSegmentAndMaxima) {
   const tj::ModeSegmentErrors e{"m", {{1e-3, 2e-3}, {5e-3, 1e-4}, {1e-4, 5e-3}, {2e-3, 1e-3}}};
   EXPECT_EQ(worstSegment(e), 1);  // max(position, velocity) 5e-3, the first of the tie with segment 2
