@@ -14,6 +14,7 @@
 #include "experiment/inspect.h"
 #include "experiment/provenance.h"
 #include "experiment/runner.h"
+#include "trajectory/plan_kinematics.h"
 
 namespace dircon::experiment {
 namespace fs = std::filesystem;
@@ -59,6 +60,15 @@ const std::vector<Command>& commands() {
                            "audit tolerances (default: flat ground at z = 0, the model's limits, no cones)"},
         {"tier", "NAME", "tier of the config (default quick)"},
         {"samples", "N", "evenly spaced samples per knot segment (default: the config's, else 40)"},
+        {"robots", "DIR", "look robot names up in DIR first (repeatable)", true}}},
+      {"kinematics", "<trajectory.json>",
+       "write what the figures of a stored plan draw (sampled link and contact positions, forces, terrain) as JSON",
+       true,
+       {{"out", "FILE", "the JSON file to write (required)"},
+        {"config", "FILE", "the plan's trajectory_optimization config, for the terrain of a file that stores none"},
+        {"tier", "NAME", "tier of the config (default quick)"},
+        {"samples", "N", "evenly spaced samples per mode, plus the knots and collocation points (default 61, at most " +
+                             std::to_string(trajectory::kMaxKinematicsSamplesPerMode) + ")"},
         {"robots", "DIR", "look robot names up in DIR first (repeatable)", true}}},
       {"list", "[<configs-dir>]",
        "list the experiment kinds (keys, tables), the configs in <configs-dir> (default " + defaultExperimentsDir() +
@@ -207,21 +217,41 @@ AuditHandler& auditHandler() {
   return handler;
 }
 
-int cmdAudit(const Parsed& p, std::ostream& out) {
+KinematicsHandler& kinematicsHandler() {
+  static KinematicsHandler handler = nullptr;
+  return handler;
+}
+
+/// --samples of `command` as an integer in [lo, hi].
+int parseSamples(const std::string& command, const std::string& s, int lo, int hi) {
+  const bool digits = !s.empty() && s.size() <= 5 && s.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || std::stoi(s) < lo || std::stoi(s) > hi)
+    throw UsageError("dircon " + command + ": --samples: expected an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + s + "'");
+  return std::stoi(s);
+}
+
+AuditRequest planRequest(const Parsed& p) {
   AuditRequest r;
   r.trajectory = *p.positional;
   if (p.has("config")) r.config = p.at("config");
   if (p.has("tier")) r.tier = p.at("tier");
   if (p.has("robots")) r.robots = p.options.at("robots");
-  if (p.has("samples")) {
-    const std::string& s = p.at("samples");
-    const bool digits = !s.empty() && s.size() <= 5 && s.find_first_not_of("0123456789") == std::string::npos;
-    if (!digits || std::stoi(s) < 1 || std::stoi(s) > 10000)
-      throw UsageError("dircon audit: --samples: expected an integer in [1, 10000], got '" + s + "'");
-    r.samples = std::stoi(s);
-  }
+  return r;
+}
+
+int cmdAudit(const Parsed& p, std::ostream& out) {
+  AuditRequest r = planRequest(p);
+  if (p.has("samples")) r.samples = parseSamples("audit", p.at("samples"), 1, 10000);
   if (!auditHandler()) throw ArgumentError("dircon audit: not available in this build");
   return auditHandler()(r, out);
+}
+
+int cmdKinematics(const Parsed& p, std::ostream& out) {
+  KinematicsCliRequest r{planRequest(p), 61, required(p, "kinematics", "out")};
+  if (p.has("samples")) r.samples_per_mode = parseSamples("kinematics", p.at("samples"), 2, trajectory::kMaxKinematicsSamplesPerMode);
+  if (!kinematicsHandler()) throw ArgumentError("dircon kinematics: not available in this build");
+  return kinematicsHandler()(r, out);
 }
 
 int cmdCheck(const Parsed& p, std::ostream& out) {
@@ -400,6 +430,11 @@ bool registerAuditHandler(AuditHandler handler) {
   return true;
 }
 
+bool registerKinematicsHandler(KinematicsHandler handler) {
+  kinematicsHandler() = handler;
+  return true;
+}
+
 int runCli(const std::vector<std::string>& args, const Registry& registry, std::ostream& out, std::ostream& err) {
   if (args.empty()) {
     err << usage();
@@ -428,6 +463,7 @@ int runCli(const std::vector<std::string>& args, const Registry& registry, std::
       return 0;
     }
     if (name == "audit") return cmdAudit(p, out);
+    if (name == "kinematics") return cmdKinematics(p, out);
     return cmdList(p, registry, out);
   } catch (const UsageError& e) {
     err << "error: " << e.what() << "\n" << (command ? commandHelp(*command) : usage());

@@ -25,6 +25,17 @@ using AuditHandler = int (*)(const AuditRequest&, std::ostream& out);
 /// Sets the handler; returns true (for a static initialiser).
 bool registerAuditHandler(AuditHandler handler);
 
+/// `dircon kinematics <trajectory.json>`: what the figures draw
+/// (trajectory/plan_kinematics.h), implemented and registered as the audit is
+/// (experiment/kinematics_command.h).
+struct KinematicsCliRequest {
+  AuditRequest plan;        ///< the trajectory, --config, --tier, --robots (samples unused)
+  int samples_per_mode = 61;
+  std::string out;          ///< the JSON file to write
+};
+using KinematicsHandler = int (*)(const KinematicsCliRequest&, std::ostream& out);
+bool registerKinematicsHandler(KinematicsHandler handler);
+
 /// Runs one command; `args` excludes the program name. Returns the exit
 /// status: 0 success, 1 failed check / failed run / bad input, 2 usage error.
 int runCli(const std::vector<std::string>& args, const Registry& registry, std::ostream& out, std::ostream& err);

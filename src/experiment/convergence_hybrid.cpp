@@ -234,7 +234,9 @@ void runSystem(const HybridSystem& s, RunContext& ctx, Table& table, const Hybri
       se.impulse.push_back(impulse_err);
       se.check_knot = std::max(se.check_knot, check.knot_residual);
       if (method == tr::Method::kDircon && N == sw.Ns.front()) {  // the first (coarsest) N: a small file
-        const auto path = ctx.saveTrajectory(key + ".N" + std::to_string(N), tr::planTrajectory(T, sol.z), s.model_file);
+        // The landing contact's surface is z = 0 (stance.surface_height above).
+        const auto path = ctx.saveTrajectory(key + ".N" + std::to_string(N), tr::planTrajectory(T, sol.z), s.model_file,
+                                             multibody::Terrain::flat(0.0));
         ctx.log() << key << " N=" << N << ": plan written to " << path.filename().string() << "\n";
       }
     }

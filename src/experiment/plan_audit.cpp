@@ -5,8 +5,7 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "experiment/files.h"
-#include "experiment/runner.h"
+#include "experiment/plan_source.h"
 #include "trajectory/trajectory_file.h"
 
 namespace dircon::experiment {
@@ -91,33 +90,16 @@ std::string auditText(const tj::PlanAudit& audit) {
 
 namespace {
 
-/// The model file of the robot a trajectory file names, on the search path.
-std::string robotOfTrajectory(const fs::path& file, const std::vector<std::string>& robots) {
-  const nlohmann::json doc = readJsonFile(file, "trajectory file");
-  if (!doc.is_object() || !doc.contains("robot") || !doc["robot"].is_object() || !doc["robot"].contains("name") ||
-      !doc["robot"]["name"].is_string())
-    throw InputError(file.string() + ": robot.name: missing (not a trajectory file?)");
-  const std::string name = doc["robot"]["name"].get<std::string>();
-  for (const auto& dir : robotSearchPath(robots).dirs) {
-    const fs::path model = fs::path(dir) / name / "model.yaml";
-    if (fs::is_regular_file(model)) return model.string();
-  }
-  throw InputError(file.string() + ": robot.name: no robot '" + name + "' on the search path (use --robots DIR)");
-}
-
 int runAudit(const AuditRequest& r, std::ostream& out) {
   std::optional<TrajectoryProblem> problem;
   tj::AuditOptions options;
   std::string model_file;
   if (r.config) {
-    const ExperimentFile f = ExperimentFile::load(*r.config, robotSearchPath(r.robots));
-    if (f.kind() != "trajectory_optimization")
-      throw InputError(*r.config + ": experiment: '" + f.kind() + "' is not trajectory_optimization");
-    problem = parseTrajectoryProblem(f.tier(r.tier));
+    problem = loadTrajectoryProblem(*r.config, r.tier, r.robots);
     options = auditOptions(*problem);
     model_file = problem->model_file;
   } else {
-    model_file = robotOfTrajectory(r.trajectory, r.robots);
+    model_file = modelFileOfTrajectory(r.trajectory, r.robots);
   }
   if (r.samples) options.samples_per_segment = *r.samples;
   const multibody::Model model = problem ? problem->model : multibody::loadModel(model_file);

@@ -189,11 +189,12 @@ std::filesystem::path RunContext::filePath(const std::string& file_name) const {
 }
 
 std::filesystem::path RunContext::saveTrajectory(const std::string& name, const trajectory::Trajectory& plan,
-                                                 const std::string& model_file) {
+                                                 const std::string& model_file,
+                                                 const std::optional<multibody::Terrain>& terrain) {
   if (std::find(trajectories_.begin(), trajectories_.end(), name) != trajectories_.end())
     throw ArgumentError("saveTrajectory('" + name + "'): saved before");
   const std::filesystem::path path = filePath(name + ".trajectory.json");
-  trajectory::saveTrajectory(path, plan, model_file);
+  trajectory::saveTrajectory(path, plan, model_file, terrain);
   trajectories_.push_back(name);
   return path;
 }

@@ -7,12 +7,15 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#include "multibody/terrain.h"
 
 namespace dircon::trajectory {
 class Trajectory;
@@ -128,10 +131,12 @@ class RunContext {
   /// Writes `plan` beside the metrics as the trajectory file
   /// <results>/<name>.trajectory.json (format: src/trajectory/README.md),
   /// tagged with the robot of `model_file` (Config::robotModelFile) and its
-  /// model hash; returns its path. ArgumentError for a name that is not a
-  /// plain file stem or was saved before, or a plan of another robot.
+  /// model hash, and the terrain the plan was made on (stored so that the
+  /// figures never guess it); returns its path. ArgumentError for a name that
+  /// is not a plain file stem or was saved before, or a plan of another robot.
   std::filesystem::path saveTrajectory(const std::string& name, const trajectory::Trajectory& plan,
-                                       const std::string& model_file);
+                                       const std::string& model_file,
+                                       const std::optional<multibody::Terrain>& terrain = std::nullopt);
   /// The names saved by saveTrajectory, in order.
   const std::vector<std::string>& trajectories() const { return trajectories_; }
 

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "experiment/kinematics_command.h"
 #include "experiment/plan_audit.h"
 #include "experiment/registry.h"
 #include "experiment/trajectory_subrun.h"
@@ -146,7 +147,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
   for (const auto& w : best.audit->checks) ctx.metric(key + ".best.audit." + trajectory::toString(w.check) + ".max", w.value);
   trajectory::Trajectory plan = subRunPlan(p, best);
-  ctx.saveTrajectory(key + ".best", plan, p.model_file);
+  ctx.saveTrajectory(key + ".best", plan, p.model_file, p.options.terrain);
   if (p.open_loop) {
     reference::IdaOptions ida = *p.open_loop;
     ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
@@ -224,5 +225,7 @@ DIRCON_REGISTER_EXPERIMENT(trajectory_optimization, trajectoryOptimizationSchema
 
 // `dircon audit` (cli.h): registered here, in the executable, above the CLI library.
 [[maybe_unused]] const bool kAuditRegistered = registerAuditHandler(&auditCommand);
+// `dircon kinematics` (cli.h), likewise.
+[[maybe_unused]] const bool kKinematicsRegistered = registerKinematicsHandler(&kinematicsCommand);
 
 }  // namespace dircon::experiment

@@ -1,5 +1,6 @@
 #include "trajectory/trajectory_file.h"
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -106,7 +107,34 @@ Samples readSamples(const Reader& r, const json& v, const std::string& key, int 
 
 }  // namespace
 
-json trajectoryToJson(const Trajectory& plan, const std::string& model_sha256) {
+json terrainToJson(const multibody::Terrain& terrain) {
+  if (terrain.kind == multibody::Terrain::Kind::kFlat) return {{"kind", "flat"}, {"z0", terrain.z0}};
+  return {{"kind", "step"}, {"z0", terrain.z0}, {"step_x", terrain.step_x}, {"step_height", terrain.step_height}};
+}
+
+multibody::Terrain terrainFromJson(const json& v, const std::filesystem::path& file, const std::string& key) {
+  const Reader r(file);
+  r.keys(v, key, {"kind"}, {"z0", "step_x", "step_height"});
+  const std::string kind = r.string(v["kind"], key + ".kind");
+  if (kind != "flat" && kind != "step") r.fail(key + ".kind", "'" + kind + "' is not flat or step");
+  if (kind == "flat" && (v.contains("step_x") || v.contains("step_height")))
+    r.fail(key, "a flat terrain has no step_x or step_height");
+  const auto number = [&](const char* k) {
+    if (!v.contains(k)) return 0.0;
+    if (!v[k].is_number() || !std::isfinite(v[k].get<double>())) r.fail(key + "." + k, "expected a finite number");
+    return v[k].get<double>();
+  };
+  if (kind == "flat") return multibody::Terrain::flat(number("z0"));
+  return multibody::Terrain::step(number("step_x"), number("step_height"), number("z0"));
+}
+
+std::optional<multibody::Terrain> trajectoryTerrain(const json& doc, const std::filesystem::path& file) {
+  if (!doc.is_object() || !doc.contains("terrain")) return std::nullopt;
+  return terrainFromJson(doc["terrain"], file, "terrain");
+}
+
+json trajectoryToJson(const Trajectory& plan, const std::string& model_sha256,
+                      const std::optional<multibody::Terrain>& terrain) {
   json modes = json::array();
   for (const Mode& M : plan.modes()) {
     modes.push_back({{"name", M.name},
@@ -122,16 +150,19 @@ json trajectoryToJson(const Trajectory& plan, const std::string& model_sha256) {
                      {"force", {{"times", vectorJson(M.force.times())}, {"values", columnsJson(M.force.values())}}},
                      {"impulse", vectorJson(M.impulse)}});
   }
-  return {{"format", kTrajectoryFormat},
-          {"version", kTrajectoryFormatVersion},
-          {"robot", {{"name", plan.robot()}, {"model_sha256", model_sha256}, {"nq", plan.nq()}, {"nu", plan.nu()}}},
-          {"modes", modes}};
+  json doc = {{"format", kTrajectoryFormat},
+              {"version", kTrajectoryFormatVersion},
+              {"robot", {{"name", plan.robot()}, {"model_sha256", model_sha256}, {"nq", plan.nq()}, {"nu", plan.nu()}}},
+              {"modes", modes}};
+  if (terrain) doc["terrain"] = terrainToJson(*terrain);
+  return doc;
 }
 
-void saveTrajectory(const std::filesystem::path& file, const Trajectory& plan, const std::string& model_file) {
+void saveTrajectory(const std::filesystem::path& file, const Trajectory& plan, const std::string& model_file,
+                    const std::optional<multibody::Terrain>& terrain) {
   plan.checkModel("saveTrajectory", multibody::loadModel(model_file));
   // Compact (one line): a plan holds thousands of numbers.
-  const std::string text = trajectoryToJson(plan, hashModelFiles(model_file).sha256).dump() + "\n";
+  const std::string text = trajectoryToJson(plan, hashModelFiles(model_file).sha256, terrain).dump() + "\n";
   writeTextFileAtomic(file, text, "the trajectory file");  // nothing half-written on a full disk
 }
 
@@ -141,7 +172,8 @@ Trajectory loadTrajectory(const std::filesystem::path& file, const std::string& 
 
 Trajectory trajectoryFromJson(const json& doc, const std::filesystem::path& file, const std::string& model_file) {
   const Reader r(file);
-  r.keys(doc, "", {"format", "version", "robot", "modes"});
+  r.keys(doc, "", {"format", "version", "robot", "modes"}, {"terrain"});
+  trajectoryTerrain(doc, file);  // a malformed terrain is refused here too
   if (r.string(doc["format"], "format") != kTrajectoryFormat)
     r.fail("format", "'" + doc["format"].get<std::string>() + "' is not '" + kTrajectoryFormat + "'");
   if (const int v = r.integer(doc["version"], "version"); v != kTrajectoryFormatVersion)

@@ -2,6 +2,7 @@ dircon_add_test(test_trajectory_first_order_hold test_first_order_hold.cpp LIBS 
 dircon_add_test(test_trajectory_spline test_trajectory.cpp LIBS dircon_trajectory)
 dircon_add_test(test_trajectory_plan test_plan_trajectory.cpp LIBS dircon_transcription dircon_reference dircon_lqr)
 dircon_add_test(test_trajectory_file test_trajectory_file.cpp LIBS dircon_trajectory)
+dircon_add_test(test_trajectory_plan_kinematics test_plan_kinematics.cpp LIBS dircon_trajectory)
 dircon_add_test(test_trajectory_cost_of_transport test_cost_of_transport.cpp LIBS dircon_trajectory)
 
 # The trajectory figure script (paper_figures/plot_trajectory.py) on hand-made
