@@ -23,5 +23,6 @@ out="$BUILD_DIR/results-quick"
     --baseline results/baselines/planar_biped_walk.quick.json
 # Every figure of the results just made (convergence, across the impact, and
 # key frames / time series / GIF of every <name>.trajectory.json found).
-/usr/bin/python3 paper_figures/make_figures.py "$out"
+# The plans' figures are drawn from what `dircon kinematics` computes.
+/usr/bin/python3 paper_figures/make_figures.py "$out" --dircon "$BUILD_DIR/src/experiment/dircon"
 echo "main job done: $out/convergence_order"

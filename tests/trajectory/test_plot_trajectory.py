@@ -1,34 +1,38 @@
 """CTest python_plot_trajectory: paper_figures/plot_trajectory.py on trajectory files.
 
-1. Forward kinematics (paper_figures/robot_kinematics.py) against facts of
-   the C++ models: the coordinate order of robots/README.md, every foot
-   contact at z = 0 at the bipeds' home pose, every link pose at seeded
-   random configurations against robots/generate_robots.py's own forward
-   kinematics (to 1e-12), and the stored DIRCON box
-   landing plan (written by the C++, results/convergence_order/) keeping its
-   foot on the ground (< 1e-6 m) at every stance knot.
-2. Figures of hand-made trajectories in the documented format
-   (src/trajectory/README.md) for planar_biped (three modes, an impulse),
-   biped3d (side and front views) and planar_climber on a 0.3 m step, and of
-   the stored box landing file: the key frames, time series (PNG, PDF) and
-   GIF exist, are real images and are not trivially small; the GIF has the
-   requested frames.
-3. The results driver paper_figures/make_figures.py on a results tree: the
-   trajectory figures land in <tier>/figures/, and the terrain comes from the
-   run's config (provenance.json) by example name.
-4. Bad input: a missing file, a truncated file, a state of the wrong size, an
-   unknown contact and an edited robot (model hash) each exit 1 with a
-   message naming the file and the key.
+The figures plot what the C++ computed (`dircon kinematics`, the binary given
+as the third argument); nothing here evaluates a model.
 
-Exits 77 (CTest SKIP_RETURN_CODE) if /usr/bin/python3 lacks matplotlib,
-python3-pil or python3-yaml.
+1. The figure inputs against the C++ output and the plan: for the stored
+   DIRCON box landing plan (written by the C++, results/convergence_order/),
+   the export names the file's robot and model hash, its samples at the knots
+   hold the file's own stored states (the C++ sampled the plan's
+   interpolation, not a re-implementation), the foot is on the ground
+   (< 1e-6 m) at every stance knot, and its terrain, which the old file does
+   not store, is the documented fallback; the key-frame figure's lines are the
+   export's points.
+2. Figures of the stored plans of planar_biped (walk), planar_climber (0.3 m
+   step, the terrain from the config its provenance names, read by the C++)
+   and biped3d (side and front views), and of the box landing: key frames,
+   time series (PNG, PDF) and GIF exist, are real images and not trivially
+   small; the GIF has the requested frames.
+3. The terrain stored in a trajectory file reaches the figure (a copy of the
+   box landing file with a step added).
+4. The results driver paper_figures/make_figures.py on a results tree: the
+   trajectory figures land in <tier>/figures/ and the climb's step comes
+   from its provenance's config.
+5. Bad input: a missing file, a truncated file, an edited robot (model hash),
+   an unknown contact, --samples beyond the budget, an export of another plan
+   and a missing dircon binary each exit 1 with a message naming the file and
+   the key or argument.
+
+Exits 77 (CTest SKIP_RETURN_CODE) if /usr/bin/python3 lacks matplotlib or python3-pil.
 """
 import contextlib
 import io
 import json
-import math
 import os
-import subprocess
+import shutil
 import sys
 
 SKIP = 77
@@ -38,48 +42,6 @@ def check(ok, what):
     """Explicit check (not assert, which python -O removes)."""
     if not ok:
         raise SystemExit("FAIL: " + what)
-
-
-def motion(robot, t, amplitude):
-    """A smooth made-up motion about the home pose: q(t), v(t), v'(t)."""
-    q, v, a = [], [], []
-    for i, name in enumerate(robot.coordinates):
-        w = 2 * math.pi * (1 + 0.3 * i)
-        amp = 0.0 if name in ("base_z", "base_y") else amplitude * (0.5 if name.startswith("base") else 1.0)
-        drift = 0.4 if name == "base_x" else 0.0  # walks forward at 0.4 m/s
-        q.append(robot.home[i] + drift * t + amp * math.sin(w * t))
-        v.append(drift + amp * w * math.cos(w * t))
-        a.append(-amp * w * w * math.sin(w * t))
-    return q, v, a
-
-
-def make_trajectory(rk, robot, model_file, modes, amplitude=0.1, knots=5):
-    """A trajectory document: modes = [(name, contacts, t0, t1, with_impulse)]."""
-    out = []
-    for name, contacts, t0, t1, with_impulse in modes:
-        knot_times = [t0 + (t1 - t0) * k / (knots - 1) for k in range(knots)]
-        state_times = sorted(set(knot_times + [(a + b) / 2 for a, b in zip(knot_times, knot_times[1:])]))
-        values, slopes = [], []
-        for t in state_times:
-            q, v, a = motion(robot, t, amplitude)
-            values.append(q + v)
-            slopes.append(v + a)
-        _, d = robot.contact_rows(contacts)
-        weight = 9.81 * 100.0 / max(len(contacts), 1)
-        force = [([0.1 * weight, weight] if robot.planar else [0.1 * weight, 0.05 * weight, weight]) * len(contacts)
-                 for _ in state_times]
-        out.append({
-            "name": name, "contacts": contacts, "start_time": t0, "end_time": t1, "knot_times": knot_times,
-            "state": {"times": state_times, "values": values, "slopes": slopes},
-            "input": {"times": knot_times,
-                      "values": [[10 * math.sin(3 * t + k) for k in range(len(robot.actuated))] for t in knot_times]},
-            "force": {"times": state_times, "values": force},
-            "impulse": [0.5 * (r + 1) for r in range(d)] if with_impulse else [],
-        })
-    return {"format": "dircon_trajectory", "version": 1,
-            "robot": {"name": robot.name, "model_sha256": rk.model_sha256(model_file), "nq": robot.nq,
-                      "nu": len(robot.actuated)},
-            "modes": out}
 
 
 def run(pt, args):
@@ -106,159 +68,143 @@ def check_outputs(paths, gif_frames=None):
             check(n == gif_frames, f"{p}: {n} frames, expected {gif_frames}")
 
 
-def main(source_dir, work):
-    try:
-        import matplotlib  # noqa: F401
-        import PIL  # noqa: F401
-        import yaml  # noqa: F401
-    except ImportError as e:
-        print(f"SKIP: /usr/bin/python3 lacks {e.name} (python3-matplotlib, python3-pil, python3-yaml)")
-        return SKIP
-    sys.path.insert(0, os.path.join(source_dir, "paper_figures"))
-    import plot_trajectory as pt
-    import robot_kinematics as rk
-    import trajectory_io as ti
-    robots = os.path.join(source_dir, "robots")
-    os.makedirs(work, exist_ok=True)
+def check_box_landing(pk, pt, box_file, dircon, work):
+    """1. The export of the stored box landing plan against the plan itself."""
+    kin = pk.compute(box_file, dircon, log=lambda s: None)
+    with open(box_file) as f:
+        doc = json.load(f)
+    check(kin.robot_name == doc["robot"]["name"] == "box_with_leg", f"robot {kin.robot_name}")
+    check(kin.robot["model_sha256"] == doc["robot"]["model_sha256"], "model hash differs from the file's")
+    nq = doc["robot"]["nq"]
+    for j, mode in enumerate(doc["modes"]):
+        ids = kin.samples_of(j)
+        for t, x in zip(mode["state"]["times"], mode["state"]["values"]):
+            i = min(ids, key=lambda i: abs(kin.t[i] - t))
+            check(kin.t[i] == t, f"mode {j}: state breakpoint t = {t} is not a sample")
+            err = max(abs(a - b) for a, b in zip(kin.q[i], x[:nq]))
+            check(err < 1e-12, f"mode {j} t = {t}: sampled q differs from the file's by {err}")
+    foot = kin.contact_points[kin.contacts.index("foot")]
+    stance = [i for i in kin.samples_of(1) if kin.knot[i]]
+    check(len(stance) == len(doc["modes"][1]["knot_times"]), "stance knots not marked")
+    worst = max(abs(kin.p_W[i][foot][2]) for i in stance)
+    check(worst < 1e-6, f"box landing: the foot is {worst} m off the ground at a stance knot")
+    check(kin.terrain["kind"] == "flat" and kin.terrain["z0"] == 0.0, f"terrain {kin.terrain}")
+    check("stores no terrain" in kin.terrain["source"], f"terrain source {kin.terrain['source']}")
+    # The drawn lines are the export's points.
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    i = stance[-1]
+    stick = pt.Stick(ax, kin, 0, 2, i)
+    for a, b, line in stick.lines:
+        xs, zs = line.get_data()
+        check(list(xs) == [kin.p_W[i][a][0], kin.p_W[i][b][0]] and list(zs) == [kin.p_W[i][a][2], kin.p_W[i][b][2]],
+              f"segment {kin.points[a]}-{kin.points[b]} is not drawn through the export's points")
+    plt.close(fig)
+    return doc
 
-    # 1. Forward kinematics against the C++ models' documented facts.
-    biped = rk.Robot(os.path.join(robots, "planar_biped", "model.yaml"))
-    check(biped.coordinates == ["base_x", "base_z", "base_pitch", "back", "left_hip", "left_knee", "left_ankle",
-                                "right_hip", "right_knee", "right_ankle"], f"planar_biped order {biped.coordinates}")
-    climber = rk.Robot(os.path.join(robots, "planar_climber", "model.yaml"))
-    check(climber.coordinates[-2:] == ["shoulder", "elbow"], f"planar_climber order {climber.coordinates}")
-    b3d = rk.Robot(os.path.join(robots, "biped3d", "model.yaml"))
-    check(b3d.coordinates[6:12] == ["left_hip_yaw", "left_hip_roll", "left_hip_pitch", "left_knee",
-                                    "left_ankle_pitch", "left_ankle_roll"], f"biped3d order {b3d.coordinates}")
-    for r in (biped, climber, b3d):
-        for name, p in r.contact_positions(r.home).items():
-            if name != "hand":
-                check(abs(p[2]) < 1e-9, f"{r.name}: {name} at home is at z = {p[2]}, expected 0")
-    # Every link pose at random configurations against the robot generator's own
-    # forward kinematics (robots/generate_robots.py, built from its tables, not
-    # from the URDF: the base conventions, joint origins, axes and order).
-    import random
-    import generate_robots
-    seed = 6
-    print(f"random configurations: seed {seed}")
-    rng = random.Random(seed)
-    for name in ("planar_biped", "planar_climber", "biped3d", "box_with_leg"):
-        r = rk.Robot(os.path.join(robots, name, "model.yaml"))
-        generated = getattr(generate_robots, name)()
-        for _ in range(5):
-            q = [rng.uniform(-1.0, 1.0) for _ in range(r.nq)]
-            ours, theirs = r.link_poses(q), generate_robots.forward_kinematics(generated, dict(zip(r.coordinates, q)))
-            check(set(ours) == set(theirs), f"{name}: links {sorted(ours)} vs the generator's {sorted(theirs)}")
-            for link, (R, p) in theirs.items():
-                err = max([abs(a - b) for a, b in zip(p, ours[link][1])] +
-                          [abs(R[i][j] - ours[link][0][i][j]) for i in range(3) for j in range(3)])
-                check(err < 1e-12, f"{name}: link {link} pose differs from the generator's by {err} at q = {q}")
-    box_file = os.path.join(source_dir, "results", "convergence_order", "box_landing.dircon.N8.trajectory.json")
-    box = rk.Robot(os.path.join(robots, "box_with_leg", "model.yaml"))
-    plan = ti.load(box_file, lambda c: box.contact_rows(c)[1])
-    stance = plan.modes[1]
-    check(stance.contacts == ["foot"], f"box landing stance contacts {stance.contacts}")
-    worst = max(abs(box.contact_positions(stance.state(t)[:box.nq])["foot"][2]) for t in stance.knot_times)
-    check(worst < 1e-6, f"box landing: the foot is {worst} m off the ground at a stance knot (python FK vs C++ plan)")
 
-    # 2. Figures.
-    cases = []
-    biped_doc = make_trajectory(rk, biped, biped.model_file, [
-        ("double_support", ["left_toe", "left_heel", "right_toe", "right_heel"], 0.0, 0.1, False),
-        ("left_single", ["left_toe", "left_heel"], 0.1, 0.4, False),
-        ("double_support_2", ["left_toe", "left_heel", "right_toe", "right_heel"], 0.4, 0.5, True)])
-    cases.append(("planar_biped_walk", biped_doc, ["--fps", "10"], 6))
-    b3d_doc = make_trajectory(rk, b3d, b3d.model_file, [
-        ("double", [c[0] for c in b3d.contacts], 0.0, 0.2, False),
-        ("left", [c[0] for c in b3d.contacts[:4]], 0.2, 0.5, False)], amplitude=0.05)
-    cases.append(("biped3d_walk", b3d_doc, ["--frames", "4", "--fps", "10", "--no-pdf"], 6))
-    climb_doc = make_trajectory(rk, climber, climber.model_file, [
-        ("feet", ["left_toe", "left_heel", "right_toe", "right_heel"], 0.0, 0.3, False),
-        ("hand_and_feet", ["left_toe", "left_heel", "right_toe", "right_heel", "hand"], 0.3, 0.6, True)])
-    cases.append(("planar_climb", climb_doc, ["--terrain", "step:0.4:0.3", "--no-gif", "--no-pdf"], None))
-    for name, doc, extra, frames in cases:
-        path = os.path.join(work, name + ".trajectory.json")
-        with open(path, "w") as f:
-            json.dump(doc, f)
+def check_stored_figures(pt, source_dir, dircon, work):
+    """2. Figures of the stored C++ plans."""
+    cases = [("planar_biped_walk", ["--fps", "10"], 6), ("planar_climb", ["--no-gif", "--no-pdf"], None),
+             ("biped3d_walk", ["--frames", "4", "--fps", "10", "--no-pdf"], 4),
+             ("convergence_order", ["--no-gif", "--no-pdf"], None)]
+    for name, extra, frames in cases:
+        d = os.path.join(source_dir, "results", name)
+        path = os.path.join(d, sorted(f for f in os.listdir(d) if f.endswith(".trajectory.json"))[0])
         out = os.path.join(work, "fig_" + name)
-        rc, text = run(pt, [path, out, "--gif-frames", str(frames or 2)] + extra)
+        rc, text = run(pt, [path, out, "--dircon", dircon, "--gif-frames", str(frames or 2)] + extra)
         print(text)
         check(rc == 0, f"{name}: exit {rc}: {text}")
-        files = [os.path.join(out, name + s) for s in (".keyframes.png", ".timeseries.png")]
+        stem = pt.stem(path)
+        files = [os.path.join(out, stem + s) for s in (".keyframes.png", ".timeseries.png")]
         if "--no-pdf" not in extra:
             files += [f[:-4] + ".pdf" for f in files]
         if "--no-gif" not in extra:
-            files.append(os.path.join(out, name + ".gif"))
+            files.append(os.path.join(out, stem + ".gif"))
         check_outputs(files, frames)
-        check(("--terrain" in extra) or "terrain inferred" in text, f"{name}: the inferred terrain is not reported")
-    # The stored C++-written plan, through the command line.
-    out = os.path.join(work, "fig_box")
-    r = subprocess.run([sys.executable, os.path.join(source_dir, "paper_figures", "plot_trajectory.py"), box_file,
-                        out, "--no-gif", "--no-pdf"], capture_output=True, text=True)
-    print(r.stdout, r.stderr)
-    check(r.returncode == 0, f"box landing: exit {r.returncode}: {r.stderr}")
-    check_outputs([os.path.join(out, "box_landing.dircon.N8" + s) for s in (".keyframes.png", ".timeseries.png")])
+        if name == "planar_climb":
+            check("step (x >= 0.35" in text and "provenance.json" in text, f"climb terrain: {text}")
 
-    # 3. The results driver (paper_figures/make_figures.py) on a results tree:
-    # a tier directory with a provenance.json whose config gives the climb's
-    # step, and the climb's trajectory file.
+
+def main(source_dir, work, dircon):
+    try:
+        import matplotlib  # noqa: F401
+        import PIL  # noqa: F401
+    except ImportError as e:
+        print(f"SKIP: /usr/bin/python3 lacks {e.name} (python3-matplotlib, python3-pil)")
+        return SKIP
+    sys.path.insert(0, os.path.join(source_dir, "paper_figures"))
     import make_figures
-    tier_dir = os.path.join(work, "results", "planar_climb", "quick")
-    os.makedirs(tier_dir, exist_ok=True)
-    with open(os.path.join(tier_dir, "planar_climb.seed0.trajectory.json"), "w") as f:
-        json.dump(climb_doc, f)
-    config = ("experiment: trajectory_optimization\nparams:\n  examples:\n"
-              "    - {name: planar_climb, terrain: {kind: step, step_x: 0.45, step_height: 0.3}}\n"
-              "    - {name: planar_biped_walk, terrain: {kind: flat}}\n"
-              "tiers:\n  quick: {}\n  full: {}\n")
-    with open(os.path.join(tier_dir, "provenance.json"), "w") as f:
-        json.dump({"tier": "quick", "config_text": config}, f)
+    import plan_kinematics as pk
+    import plot_trajectory as pt
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    box_file = os.path.join(source_dir, "results", "convergence_order", "box_landing.dircon.N8.trajectory.json")
+    box = check_box_landing(pk, pt, box_file, dircon, work)
+    check_stored_figures(pt, source_dir, dircon, work)
+
+    # 3. A stored terrain reaches the figure.
+    stepped = dict(box, terrain={"kind": "step", "z0": 0.0, "step_x": 0.4, "step_height": 0.1})
+    step_file = os.path.join(work, "stepped.trajectory.json")
+    with open(step_file, "w") as f:
+        json.dump(stepped, f)
+    kin = pk.compute(step_file, dircon, log=lambda s: None)
+    check(kin.terrain["kind"] == "step" and kin.terrain["step_x"] == 0.4 and kin.terrain["step_height"] == 0.1,
+          f"stored terrain: {kin.terrain}")
+    check(kin.terrain["source"].startswith("stored in"), kin.terrain["source"])
+    check(len(kin.terrain["boxes"]) == 1 and kin.terrain["boxes"][0]["min"][0] == 0.4, "the step's box")
+
+    # 4. The results driver on a results tree (the climb's provenance gives its step).
+    tier_dir = os.path.join(work, "results", "planar_climb")
+    os.makedirs(tier_dir)
+    for f in ("dircon.best.trajectory.json", "provenance.json"):
+        shutil.copy(os.path.join(source_dir, "results", "planar_climb", f), tier_dir)
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-        rc = make_figures.main([os.path.join(work, "results"), "--no-gif", "--no-pdf"])
+        rc = make_figures.main([os.path.join(work, "results"), "--no-gif", "--no-pdf", "--dircon", dircon])
     text = buf.getvalue()
     print(text)
     check(rc == 0 and "0 failure(s)" in text, f"make_figures.py: exit {rc}")
-    check("terrain inferred" not in text, "make_figures.py must take the climb's terrain from the config")
-    check_outputs([os.path.join(tier_dir, "figures", "planar_climb.seed0" + s)
-                   for s in (".keyframes.png", ".timeseries.png")])
-    terrains = make_figures.find_terrains(make_figures.merged_config(os.path.join(tier_dir, "provenance.json")))
-    t = make_figures.terrain_for("planar_climb.seed0", terrains)
-    check(t is not None and t.kind == "step" and t.step_x == 0.45 and t.step_height == 0.3,
-          f"climb terrain from the config: {t and t.describe()}")
-    t = make_figures.terrain_for("planar_biped_walk.seed1", terrains)
-    check(t is not None and t.kind == "flat", f"walk terrain from the config: {t and t.describe()}")
+    check("step (x >= 0.35" in text, "make_figures.py: the climb's step from its provenance's config")
+    check_outputs([os.path.join(tier_dir, "figures", "dircon.best" + s) for s in (".keyframes.png", ".timeseries.png")])
 
-    # 4. Bad input: exit 1 and a message naming the file and the key.
+    # 5. Bad input: exit 1 and a message naming the file and the key or argument.
     bad = os.path.join(work, "bad.trajectory.json")
 
-    def refused(doc_text, *expected):
-        with open(bad, "w") as f:
-            f.write(doc_text)
-        rc, text = run(pt, [bad, os.path.join(work, "fig_bad"), "--no-gif"])
-        check(rc == 1 and all(e in text for e in (bad,) + expected), f"expected a refusal naming {expected}: {text}")
+    def refused(doc_text, args, *expected):
+        if doc_text is not None:
+            with open(bad, "w") as f:
+                f.write(doc_text)
+        rc, text = run(pt, [bad, os.path.join(work, "fig_bad"), "--no-gif", "--dircon", dircon] + args)
+        check(rc == 1 and all(e in text for e in expected), f"expected a refusal naming {expected}: {text}")
 
-    rc, text = run(pt, [os.path.join(work, "missing.trajectory.json"), os.path.join(work, "fig_bad")])
-    check(rc == 1 and "missing.trajectory.json" in text and "cannot read" in text, text)
-    good = json.dumps(biped_doc)
-    refused(good[: len(good) // 2], "not a valid JSON")
-    wrong = json.loads(good)
-    wrong["modes"][0]["state"]["values"][1].pop()
-    refused(json.dumps(wrong), "modes[0].state.values[1]", "expected 2 nq = 20")
-    wrong = json.loads(good)
-    wrong["modes"][1]["contacts"][0] = "left_hand"
-    refused(json.dumps(wrong), "modes[1].contacts", "left_hand")
+    rc, text = run(pt, [os.path.join(work, "missing.trajectory.json"), os.path.join(work, "fig_bad"), "--dircon",
+                        dircon])
+    check(rc == 1 and "missing.trajectory.json" in text, text)
+    good = json.dumps(box)
+    refused(good[: len(good) // 2], [], bad, "malformed JSON")
     wrong = json.loads(good)
     wrong["robot"]["model_sha256"] = "0" * 64
-    refused(json.dumps(wrong), "robot.model_sha256", "edited robot")
+    refused(json.dumps(wrong), [], bad, "robot.model_sha256")
     wrong = json.loads(good)
-    del wrong["modes"][0]["knot_times"]
-    refused(json.dumps(wrong), "modes[0]", "knot_times")
+    wrong["modes"][1]["contacts"][0] = "left_hand"
+    refused(json.dumps(wrong), [], bad, "modes[1].contacts", "left_hand")
+    refused(good, ["--samples", "1"], "--samples", "[2, 2000]")
+    rc, text = run(pt, [bad, os.path.join(work, "fig_bad"), "--dircon", os.path.join(work, "no_such_dircon")])
+    check(rc == 1 and "--dircon" in text and "no_such_dircon" in text, text)
+    # An export of another plan (another robot) is refused by the script.
+    other = os.path.join(work, "other.json")
+    pk.run_dircon(dircon, os.path.join(source_dir, "results", "planar_climb", "dircon.best.trajectory.json"), other)
+    try:
+        pk.load(other, box_file)
+        check(False, "an export of another plan was accepted")
+    except ValueError as e:
+        check("robot.name" in str(e) and other in str(e), str(e))
     print("OK")
     return 0
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        sys.exit("usage: test_plot_trajectory.py <source dir> <work dir>")
-    sys.exit(main(sys.argv[1], sys.argv[2]))
+    if len(sys.argv) != 4:
+        sys.exit("usage: test_plot_trajectory.py <source dir> <work dir> <dircon binary>")
+    sys.exit(main(sys.argv[1], sys.argv[2], sys.argv[3]))
