@@ -370,6 +370,14 @@ TEST(Runner, SaveTrajectoryWritesAFileBesideTheMetrics) {
   EXPECT_EQ(ctx.trajectories(), std::vector<std::string>{"acrobot.swing"});
   const dircon::trajectory::Trajectory back = dircon::trajectory::loadTrajectory(file, model_file);
   EXPECT_EQ(back.input(0.25)(0), 0.5);
+  // The terrain the plan was made on is stored when given (the figures read it back), and only then.
+  const fs::path stepped =
+      ctx.saveTrajectory("acrobot.step", plan, model_file, dircon::multibody::Terrain::step(0.4, 0.3));
+  const auto terrain = dircon::trajectory::trajectoryTerrain(dircon::readJsonFile(stepped, "t"), stepped);
+  ASSERT_TRUE(terrain.has_value());
+  EXPECT_EQ(terrain->step_x, 0.4);
+  EXPECT_EQ(terrain->step_height, 0.3);
+  EXPECT_FALSE(dircon::trajectory::trajectoryTerrain(dircon::readJsonFile(file, "t"), file).has_value());
   expectThrowWith<dircon::ArgumentError>([&] { ctx.saveTrajectory("acrobot.swing", plan, model_file); },
                                          {"saved before"});
   expectThrowWith<dircon::ArgumentError>([&] { ctx.saveTrajectory("../x", plan, model_file); }, {"not a plain file name"});
