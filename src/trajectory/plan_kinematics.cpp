@@ -67,7 +67,8 @@ void addContacts(const mb::Model& model, const std::vector<int>& body_point, Sti
   }
 }
 
-std::string modelPath(const std::string& file, const std::string& what) {
+/// "file: what", or `what` without a file name.
+std::string inFile(const std::string& file, const std::string& what) {
   return file.empty() ? what : file + ": " + what;
 }
 
@@ -252,12 +253,12 @@ json terrainJson(const KinematicsRequest& r, Eigen::Vector3d lo, Eigen::Vector3d
 void checkBudget(const Trajectory& plan, const KinematicsRequest& r) {
   const std::string arg = "--samples " + std::to_string(r.samples_per_mode);
   if (r.samples_per_mode < 2 || r.samples_per_mode > kMaxKinematicsSamplesPerMode)
-    throw ArgumentError(modelPath(r.trajectory_file, arg + ": expected samples per mode in [2, " +
+    throw ArgumentError(inFile(r.trajectory_file, arg + ": expected samples per mode in [2, " +
                                                          std::to_string(kMaxKinematicsSamplesPerMode) + "]"));
   long total = 0;
   for (const Mode& M : plan.modes()) total += r.samples_per_mode + M.state.times().size();
   if (total > kMaxKinematicsSamples)
-    throw ArgumentError(modelPath(r.trajectory_file, arg + ": " + std::to_string(plan.numModes()) +
+    throw ArgumentError(inFile(r.trajectory_file, arg + ": " + std::to_string(plan.numModes()) +
                                                          " modes would give up to " + std::to_string(total) +
                                                          " samples, more than the budget of " +
                                                          std::to_string(kMaxKinematicsSamples)));
