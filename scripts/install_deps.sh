@@ -4,7 +4,7 @@ set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config git
       libeigen3-dev coinor-libipopt-dev libsundials-dev libsimbody-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
       libyaml-cpp-dev nlohmann-json3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
-      libopenblas0-serial python3-matplotlib python3-pil python3-yaml ${DIRCON_EXTRA_PACKAGES:-})
+      libopenblas0-serial python3-matplotlib python3-pil ${DIRCON_EXTRA_PACKAGES:-})
 SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 missing=()
 for p in "${pkgs[@]}"; do
