@@ -62,6 +62,9 @@ add_test(NAME python_plot_convergence_hybrid
           ${CMAKE_CURRENT_BINARY_DIR}/plot_convergence_hybrid_test)
 set_tests_properties(python_plot_convergence_hybrid PROPERTIES SKIP_RETURN_CODE 77)
 
+# `dircon kinematics` on the stored box landing plan, and on bad input (issue 22).
+add_test(NAME dircon_kinematics
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_kinematics.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})
 # `dircon inspect` on robots and URDF patterns, and on bad files (issue 23).
 add_test(NAME dircon_inspect
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_inspect.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})
