@@ -14,7 +14,6 @@
 #include "experiment/inspect.h"
 #include "experiment/provenance.h"
 #include "experiment/runner.h"
-#include "trajectory/plan_kinematics.h"
 
 namespace dircon::experiment {
 namespace fs = std::filesystem;
@@ -67,7 +66,8 @@ const std::vector<Command>& commands() {
        {{"out", "FILE", "the JSON file to write (required)"},
         {"config", "FILE", "the plan's trajectory_optimization config, for the terrain of a file that stores none"},
         {"tier", "NAME", "tier of the config (default quick)"},
-        {"samples", "N", "evenly spaced samples per mode, plus the knots and collocation points (default 61, at most " +
+        {"samples", "N", "evenly spaced samples per mode, plus the knots and collocation points (default " +
+                             std::to_string(trajectory::kDefaultKinematicsSamplesPerMode) + ", at most " +
                              std::to_string(trajectory::kMaxKinematicsSamplesPerMode) + ")"},
         {"robots", "DIR", "look robot names up in DIR first (repeatable)", true}}},
       {"list", "[<configs-dir>]",
@@ -248,8 +248,11 @@ int cmdAudit(const Parsed& p, std::ostream& out) {
 }
 
 int cmdKinematics(const Parsed& p, std::ostream& out) {
-  KinematicsCliRequest r{planRequest(p), 61, required(p, "kinematics", "out")};
-  if (p.has("samples")) r.samples_per_mode = parseSamples("kinematics", p.at("samples"), 2, trajectory::kMaxKinematicsSamplesPerMode);
+  KinematicsCliRequest r;
+  r.plan = planRequest(p);
+  r.out = required(p, "kinematics", "out");
+  if (p.has("samples"))
+    r.samples_per_mode = parseSamples("kinematics", p.at("samples"), 2, trajectory::kMaxKinematicsSamplesPerMode);
   if (!kinematicsHandler()) throw ArgumentError("dircon kinematics: not available in this build");
   return kinematicsHandler()(r, out);
 }

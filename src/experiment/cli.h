@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "experiment/registry.h"
+#include "trajectory/plan_kinematics.h"
 
 namespace dircon::experiment {
 
@@ -30,7 +31,7 @@ bool registerAuditHandler(AuditHandler handler);
 /// (experiment/kinematics_command.h).
 struct KinematicsCliRequest {
   AuditRequest plan;        ///< the trajectory, --config, --tier, --robots (samples unused)
-  int samples_per_mode = 61;
+  int samples_per_mode = trajectory::kDefaultKinematicsSamplesPerMode;
   std::string out;          ///< the JSON file to write
 };
 using KinematicsHandler = int (*)(const KinematicsCliRequest&, std::ostream& out);

@@ -22,6 +22,7 @@ namespace dircon::trajectory {
 
 /// The budget of a kinematics export: evenly spaced samples per mode, and
 /// samples in all (the modes' state breakpoints included).
+inline constexpr int kDefaultKinematicsSamplesPerMode = 61;
 inline constexpr int kMaxKinematicsSamplesPerMode = 2000;
 inline constexpr int kMaxKinematicsSamples = 50000;
 
@@ -83,7 +84,7 @@ TerrainGeometry terrainGeometry(const multibody::Terrain& terrain, double x_lo, 
                                 double y_hi);
 
 struct KinematicsRequest {
-  int samples_per_mode = 61;
+  int samples_per_mode = kDefaultKinematicsSamplesPerMode;
   multibody::Terrain terrain;
   std::string terrain_source;  ///< where the terrain came from (the file, a config, a default)
   std::string model_sha256;    ///< of the robot's model files (model_hash.h)
