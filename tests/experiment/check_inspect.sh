@@ -9,19 +9,8 @@
 # usage: check_inspect.sh <dircon> <source dir>
 set -uo pipefail
 dircon=$1 src=$2
-fail=0
-expect() {  # expect <text> <needle>...
-  local text=$1; shift
-  for n in "$@"; do
-    if ! grep -qF -- "$n" <<<"$text"; then echo "FAIL: output lacks '$n'"; fail=1; fi
-  done
-}
-run() {  # run <want status> <args>...: sets $text
-  local want=$1; shift
-  text=$("$dircon" inspect "$@" 2>&1); local rc=$?
-  echo "--- dircon inspect $* (exit $rc)"; echo "$text"
-  if [ "$rc" != "$want" ]; then echo "FAIL: exit status $rc, expected $want"; fail=1; fi
-}
+verb=inspect
+source "$(dirname "$0")/cli_checks.sh"
 run 0 "$src/robots/four_bar"
 expect "$text" "model: four_bar" "DOF: nq = 3, nv = 3, nu = 1" "crank revolute" "actuated u0 (20)" \
   "total mass:" "loops (1" "ground_pivot_d: point to world" "warnings (0)"

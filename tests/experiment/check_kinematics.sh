@@ -11,21 +11,10 @@
 # usage: check_kinematics.sh <dircon> <source dir>
 set -uo pipefail
 dircon=$1 src=$2
-fail=0
 plan=$src/results/convergence_order/box_landing.dircon.N8.trajectory.json
 scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
-expect() {  # expect <text> <needle>...
-  local text=$1; shift
-  for n in "$@"; do
-    if ! grep -qF -- "$n" <<<"$text"; then echo "FAIL: output lacks '$n'"; fail=1; fi
-  done
-}
-run() {  # run <want status> <args>...: sets $text
-  local want=$1; shift
-  text=$("$dircon" kinematics "$@" 2>&1); local rc=$?
-  echo "--- dircon kinematics $* (exit $rc)"; echo "$text"
-  if [ "$rc" != "$want" ]; then echo "FAIL: exit status $rc, expected $want"; fail=1; fi
-}
+verb=kinematics
+source "$(dirname "$0")/cli_checks.sh"
 run 0 "$plan" --out "$scratch/k.json" --samples 4
 expect "$text" "samples of 2 mode(s)" "terrain flat" "stores no terrain"
 doc=$(cat "$scratch/k.json" 2>/dev/null)
