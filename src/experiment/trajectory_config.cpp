@@ -712,10 +712,11 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
   return p;
 }
 
-TrajectoryProblem loadTrajectoryProblem(const std::string& path, const std::string& tier) {
-  const ExperimentFile file = ExperimentFile::load(path, robotSearchPath({}));
+TrajectoryProblem loadTrajectoryProblem(const std::string& path, const std::string& tier,
+                                        const std::vector<std::string>& robots) {
+  const ExperimentFile file = ExperimentFile::load(path, robotSearchPath(robots));
   if (file.kind() != "trajectory_optimization")
-    throw InputError(path + ": experiment '" + file.kind() + "' is not a trajectory_optimization config");
+    throw InputError(path + ": experiment: '" + file.kind() + "' is not trajectory_optimization");
   const Config cfg = file.tier(tier);
   cfg.validate(trajectoryOptimizationSchema(), "experiment 'trajectory_optimization'");
   return parseTrajectoryProblem(cfg);

@@ -94,10 +94,12 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg);
 /// The problem of tier `tier` of the trajectory_optimization config file
 /// `path`, exactly as `dircon run` parses it (the schema, then every check of
 /// parseTrajectoryProblem), robots found as the CLI finds them
-/// (runner.h, robotSearchPath). Tests, benchmarks and users' programs build
-/// the paper's problems with it from the configs in experiments/, so each
-/// problem is defined once. InputError naming the file and key.
-TrajectoryProblem loadTrajectoryProblem(const std::string& path, const std::string& tier);
+/// (runner.h, robotSearchPath, `robots` searched first). Tests, benchmarks,
+/// `dircon audit` / `kinematics` and users' programs build the paper's
+/// problems with it from the configs in experiments/, so each problem is
+/// defined once. InputError naming the file and key.
+TrajectoryProblem loadTrajectoryProblem(const std::string& path, const std::string& tier,
+                                        const std::vector<std::string>& robots = {});
 
 /// The NLP of one sub-run: the transcription of `method` with the costs,
 /// periodicity, speed, duration and state constraints of `p` (no initial

@@ -12,6 +12,7 @@
 
 #include "dircon/error_estimate.h"
 #include "experiment/plan_accuracy.h"
+#include "experiment/kinematics_command.h"
 #include "experiment/plan_audit.h"
 #include "experiment/registry.h"
 #include "experiment/speed_sweep.h"
@@ -204,7 +205,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
   for (const auto& w : best.audit->checks) ctx.metric(key + ".best.audit." + trajectory::toString(w.check) + ".max", w.value);
   trajectory::Trajectory plan = subRunPlan(p, best);
-  ctx.saveTrajectory(key + ".best", plan, p.model_file);
+  ctx.saveTrajectory(key + ".best", plan, p.model_file, p.options.terrain);
   std::optional<reference::OpenLoopCheck> check;
   if (const auto ida = openLoopOptions(p)) {
     check = reference::checkOpenLoop(p.model, plan, *ida);
@@ -298,5 +299,7 @@ DIRCON_REGISTER_EXPERIMENT(trajectory_optimization, trajectoryOptimizationSchema
 
 // `dircon audit` (cli.h): registered here, in the executable, above the CLI library.
 [[maybe_unused]] const bool kAuditRegistered = registerAuditHandler(&auditCommand);
+// `dircon kinematics` (cli.h), likewise.
+[[maybe_unused]] const bool kKinematicsRegistered = registerKinematicsHandler(&kinematicsCommand);
 
 }  // namespace dircon::experiment
