@@ -162,6 +162,105 @@ Mode modeOf(size_t n_contacts, const std::vector<int>& cand, const std::vector<c
 
 }  // namespace
 
+namespace {
+
+/// One impact mode solved: v⁺ and the contacts' impulses.
+struct ImpactTrial {
+  Eigen::VectorXd v_plus;
+  std::vector<Eigen::Vector3d> P;
+};
+
+ImpactTrial solveImpactMode(const Model& model, Data<double>& data, const Eigen::MatrixXd& H, const Eigen::VectorXd& f,
+                            double mu, const Mode& m) {
+  const reference::StepperMode sm = stepperMode(model, m, mu);
+  Eigen::MatrixXd J;
+  multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
+  const reference::HeldRows held = reference::heldRows(model, sm, J);
+  const reference::HeldSolution sol = reference::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
+  return {sol.x, contactForces(model, m, reference::fullForces(model, sm, held, sol.force))};
+}
+
+/// Spatial sliding impacts: the slip direction e of every sliding candidate
+/// is iterated to the direction of its post-impact slip, e ← v⁺_t / ‖v⁺_t‖
+/// (the pre-impact slip is only the first guess), until no direction moves
+/// by more than 1e-12 or kMaxSlipIterations. A point whose slip vanishes
+/// keeps its direction.
+constexpr int kMaxSlipIterations = 100;
+
+ImpactTrial alignSlipDirections(const Model& model, Data<double>& data, const Eigen::MatrixXd& H,
+                                const Eigen::VectorXd& f, double mu, const std::vector<int>& cand,
+                                const std::vector<Eigen::Matrix3Xd>& Jc, double vtol, Mode& m) {
+  ImpactTrial trial = solveImpactMode(model, data, H, f, mu, m);
+  if (model.planar()) return trial;
+  for (int it = 0; it < kMaxSlipIterations; ++it) {
+    double moved = 0.0;
+    for (size_t i = 0; i < cand.size(); ++i) {
+      ContactMode& c = m[cand[i]];
+      if (c.state != ContactState::kSlide) continue;
+      const Eigen::Vector3d vt = tangential(model, Jc[i] * trial.v_plus);
+      if (vt.norm() <= vtol) continue;
+      moved = std::max(moved, (vt.normalized() - c.slip_W).norm());
+      c.slip_W = vt.normalized();
+    }
+    if (moved <= 1e-12) break;
+    trial = solveImpactMode(model, data, H, f, mu, m);
+  }
+  return trial;
+}
+
+/// The impact complementarity conditions of contact.h for one trial.
+bool impactConsistent(const Model& model, const std::vector<int>& cand, const std::vector<Eigen::Matrix3Xd>& Jc,
+                      const Mode& m, const ImpactTrial& trial, double mu, double tol, double vtol) {
+  for (size_t i = 0; i < cand.size(); ++i) {
+    const Eigen::Vector3d vc = Jc[i] * trial.v_plus;
+    const Eigen::Vector3d& Pc = trial.P[cand[i]];
+    switch (m[cand[i]].state) {
+      case ContactState::kStick:
+        if (!inCone(model, Pc, mu, tol)) return false;
+        break;
+      case ContactState::kSlide:
+        if (Pc.z() < -tol || tangential(model, vc).dot(m[cand[i]].slip_W) < -vtol) return false;
+        break;
+      case ContactState::kOff:
+        if (vc.z() < -vtol) return false;
+        break;
+    }
+  }
+  return true;
+}
+
+/// Impact options of each touching contact: stick, slide (planar ±x;
+/// spatial along the pre-impact slip, refined by alignSlipDirections), off.
+std::vector<std::vector<Option>> impactOptions(const Model& model, const std::vector<PointState>& ps,
+                                               const std::vector<int>& cand, double vtol) {
+  std::vector<std::vector<Option>> opts;
+  for (int c : cand) {
+    std::vector<Option> o{stick()};
+    if (model.planar()) {
+      o.push_back(slide(Eigen::Vector3d::UnitX(), false));
+      o.push_back(slide(-Eigen::Vector3d::UnitX(), false));
+    } else {
+      const Eigen::Vector3d vt = tangential(model, ps[c].v_W);
+      if (vt.norm() > vtol) o.push_back(slide(vt.normalized(), false));
+    }
+    o.push_back(off());
+    opts.push_back(o);
+  }
+  return opts;
+}
+
+std::string noImpactMessage(const Model& model, const std::vector<int>& cand, const std::vector<PointState>& ps) {
+  std::ostringstream os;
+  os << "solveImpact: no stick/slide/off choice of the " << cand.size() << " touching contacts of model '"
+     << model.name << "' satisfies the impact complementarity conditions; pre-impact contact velocities (m/s):";
+  for (int c : cand)
+    os << ' ' << model.contacts[c].name << " (" << ps[c].v_W.x() << ", " << ps[c].v_W.y() << ", " << ps[c].v_W.z()
+       << ')';
+  return os.str();
+}
+
+}  // namespace
+
 ImpactResult solveImpact(const Model& model, Data<double>& data, const ContactOptions& options,
                          const Eigen::VectorXd& q, const Eigen::VectorXd& v_minus, const Eigen::VectorXd& tau_ext) {
   const char* where = "solveImpact";
@@ -185,57 +284,20 @@ ImpactResult solveImpact(const Model& model, Data<double>& data, const ContactOp
   }
   refuseTooMany(where, model, cand.size());
   const double vtol = options.velocity_tolerance;
-  std::vector<std::vector<Option>> opts;
-  for (int c : cand) {
-    std::vector<Option> o{stick()};
-    if (model.planar()) {
-      o.push_back(slide(Eigen::Vector3d::UnitX(), false));
-      o.push_back(slide(-Eigen::Vector3d::UnitX(), false));
-    } else {
-      const Eigen::Vector3d vt = tangential(model, ps[c].v_W);
-      if (vt.norm() > vtol) o.push_back(slide(vt.normalized(), false));
-    }
-    o.push_back(off());
-    opts.push_back(o);
-  }
   const Eigen::VectorXd f = H * v_minus + tau_ext;
   const double tol = options.force_tolerance * std::max(weightScale(model), f.lpNorm<Eigen::Infinity>());
   const double mu = options.mu;
   ImpactResult res;
-  res.ok = enumerate(opts, [&](const std::vector<const Option*>& choice) {
-    const Mode m = modeOf(model.contacts.size(), cand, choice);
-    const reference::StepperMode sm = stepperMode(model, m, mu);
-    Eigen::MatrixXd J;
-    multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
-    const reference::HeldRows held = reference::heldRows(model, sm, J);
-    const reference::HeldSolution sol = reference::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
-    const std::vector<Eigen::Vector3d> P = contactForces(model, m, reference::fullForces(model, sm, held, sol.force));
-    for (size_t i = 0; i < cand.size(); ++i) {
-      const Eigen::Vector3d vc = Jc[i] * sol.x;
-      const Eigen::Vector3d& Pc = P[cand[i]];
-      switch (choice[i]->state) {
-        case ContactState::kStick:
-          if (!inCone(model, Pc, mu, tol)) return false;
-          break;
-        case ContactState::kSlide:
-          if (Pc.z() < -tol || tangential(model, vc).dot(choice[i]->e) < -vtol) return false;
-          break;
-        case ContactState::kOff:
-          if (vc.z() < -vtol) return false;
-          break;
-      }
-    }
-    res.v_plus = sol.x;
-    res.impulse_W = P;
+  res.ok = enumerate(impactOptions(model, ps, cand, vtol), [&](const std::vector<const Option*>& choice) {
+    Mode m = modeOf(model.contacts.size(), cand, choice);
+    const ImpactTrial trial = alignSlipDirections(model, data, H, f, mu, cand, Jc, vtol, m);
+    if (!impactConsistent(model, cand, Jc, m, trial, mu, tol, vtol)) return false;
+    res.v_plus = trial.v_plus;
+    res.impulse_W = trial.P;
     res.mode = m;
     return true;
   });
-  if (!res.ok) {
-    std::ostringstream os;
-    os << where << ": no stick/slide/off choice of the " << cand.size() << " touching contacts of model '"
-       << model.name << "' satisfies the impact complementarity conditions";
-    res.message = os.str();
-  }
+  if (!res.ok) res.message = noImpactMessage(model, cand, ps);
   return res;
 }
 

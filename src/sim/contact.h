@@ -23,8 +23,9 @@
 // the model's order) that satisfies the complementarity conditions:
 //   stick: Λ_n ≥ 0, ‖Λ_t‖ ≤ μ Λ_n;
 //   slide: Λ_n ≥ 0, Λ_t = -μ Λ_n e and v⁺_t · e ≥ 0 (e: planar ±x; spatial:
-//          the direction of the pre-impact tangential velocity, an
-//          approximation: the exact spatial sliding impact is not enumerable);
+//          the pre-impact slip direction as the first guess, then iterated
+//          to the post-impact slip, e ← v⁺_t / ‖v⁺_t‖, until it is a fixed
+//          point (≤ 100 iterations): the impulse opposes the slip it leaves);
 //   off:   v⁺_n ≥ 0 (Λ = 0).
 // Loops are always held. So an impact never pulls, every impulse is inside
 // the friction cone and no touching point ends up penetrating.
@@ -49,8 +50,9 @@
 // Limitations: sticking forces of redundant sets (rank-deficient G, e.g.
 // toe and heel of a planar foot) are the least-norm ones, so the friction
 // test sees one admissible distribution, not all (subsets of the points are
-// enumerated as well); the spatial sliding directions are single guesses (the
-// pre-impact slip, or against the sticking force), so a spatial impact or
+// enumerated as well); the spatial sliding directions of the continuous mode are
+// single guesses (against the sticking force), those of an impact a
+// fixed-point iteration that may not converge, so a spatial impact or
 // mode may find no consistent choice and is then reported (kNoConsistent*),
 // not invented; enumeration is up to 4^k (planar: stick, slide ±x, off) over the k
 // touching contacts (fine for the few points of these robots; refused above

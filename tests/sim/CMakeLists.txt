@@ -1,1 +1,2 @@
 dircon_add_test(test_sim test_sim.cpp LIBS dircon_sim)
+dircon_add_test(test_sim_spatial test_sim_spatial.cpp LIBS dircon_sim)

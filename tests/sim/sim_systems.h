@@ -7,6 +7,7 @@
 //    body frame at its centre, I_cm,yy = m L² / 12; contacts "end_a" and
 //    "end_b" at x = ∓0.5 m along the rod.
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include <Eigen/Core>
@@ -62,6 +63,44 @@ inline multibody::Model rod() {
   opt.planar = true;
   opt.contacts = {{"end_a", "rod", Eigen::Vector3d(-0.5, 0, 0)}, {"end_b", "rod", Eigen::Vector3d(0.5, 0, 0)}};
   return multibody::buildModel(urdf, opt, "tests/sim/sim_systems.h:rod");
+}
+
+}  // namespace dircon::sim::test
+
+namespace dircon::sim::test {
+
+/// A rigid box (mass m, full edge lengths L = (Lx, Ly, Lz)) on a spatial
+/// floating base (x, y, z, roll, pitch, yaw), body frame at its centre of
+/// mass, I_cm = m/12 diag(Ly²+Lz², Lx²+Lz², Lx²+Ly²); eight corner contacts
+/// named c<sx><sy><sz> (signs p/m), the four bottom ones ("..m") first.
+struct BoxSpec {
+  double mass = 2.0;
+  Eigen::Vector3d L{0.4, 0.3, 0.2};
+};
+
+inline Eigen::Matrix3d boxInertia(const BoxSpec& b) {
+  const Eigen::Vector3d L2 = b.L.cwiseProduct(b.L);
+  return (b.mass / 12.0 * Eigen::Vector3d(L2.y() + L2.z(), L2.x() + L2.z(), L2.x() + L2.y())).asDiagonal();
+}
+
+inline multibody::Model box(const BoxSpec& b = {}, const Eigen::Vector3d& gravity_W = {0, 0, -9.81}) {
+  const Eigen::Matrix3d I = boxInertia(b);
+  std::ostringstream urdf;
+  urdf.precision(17);
+  urdf << R"(<?xml version="1.0"?><robot name="box"><link name="box"><inertial>)"
+       << R"(<origin xyz="0 0 0" rpy="0 0 0"/><mass value=")" << b.mass << R"("/><inertia ixx=")" << I(0, 0)
+       << R"(" ixy="0" ixz="0" iyy=")" << I(1, 1) << R"(" iyz="0" izz=")" << I(2, 2)
+       << R"("/></inertial></link></robot>)";
+  multibody::ModelOptions opt;
+  opt.floating_base = multibody::FloatingBase::kSpatial;
+  opt.gravity_W = gravity_W;
+  for (int sz : {-1, 1})
+    for (int sx : {1, -1})
+      for (int sy : {1, -1}) {
+        const std::string name = std::string("c") + (sx > 0 ? 'p' : 'm') + (sy > 0 ? 'p' : 'm') + (sz > 0 ? 'p' : 'm');
+        opt.contacts.push_back({name, "box", 0.5 * Eigen::Vector3d(sx * b.L.x(), sy * b.L.y(), sz * b.L.z())});
+      }
+  return multibody::buildModel(urdf.str(), opt, "tests/sim/sim_systems.h:box");
 }
 
 }  // namespace dircon::sim::test
