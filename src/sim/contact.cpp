@@ -7,6 +7,7 @@
 #include "common/check.h"
 #include "common/error.h"
 #include "multibody/dynamics.h"
+#include "sim/force_distribution.h"
 
 namespace dircon::sim {
 
@@ -93,6 +94,17 @@ std::vector<Eigen::Vector3d> contactForces(const Model& model, const Mode& mode,
 }
 
 namespace {
+double weightScale(const Model& model) { return model.totalMass() * std::max(model.gravity_W.norm(), 1.0); }
+}  // namespace
+
+std::vector<Eigen::Vector3d> modeContactForces(const Model& model, Data<double>& data, const ContactOptions& options,
+                                               const Mode& mode, const Eigen::VectorXd& lambda) {
+  const reference::StepperMode sm = stepperMode(model, mode, options.mu);
+  const double tol = options.force_tolerance * weightScale(model);
+  return contactForces(model, mode, admissibleForces(model, data, sm, options.mu, lambda, tol));
+}
+
+namespace {
 
 /// One choice for one candidate contact.
 struct Option {
@@ -130,8 +142,6 @@ bool enumerate(const std::vector<std::vector<Option>>& options, Visit visit) {
 bool inCone(const Model& model, const Eigen::Vector3d& f_W, double mu, double tol) {
   return f_W.z() >= -tol && tangential(model, f_W).norm() <= mu * f_W.z() + tol;
 }
-
-double weightScale(const Model& model) { return model.totalMass() * std::max(model.gravity_W.norm(), 1.0); }
 
 void refuseTooMany(const char* where, const Model& model, size_t k) {
   if (static_cast<int>(k) <= kMaxCandidates) return;
@@ -171,13 +181,14 @@ struct ImpactTrial {
 };
 
 ImpactTrial solveImpactMode(const Model& model, Data<double>& data, const Eigen::MatrixXd& H, const Eigen::VectorXd& f,
-                            double mu, const Mode& m) {
+                            double mu, double tol, const Mode& m) {
   const reference::StepperMode sm = stepperMode(model, m, mu);
   Eigen::MatrixXd J;
   multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
   const reference::HeldRows held = reference::heldRows(model, sm, J);
   const reference::HeldSolution sol = reference::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
-  return {sol.x, contactForces(model, m, reference::fullForces(model, sm, held, sol.force))};
+  const Eigen::VectorXd lambda = reference::fullForces(model, sm, held, sol.force);
+  return {sol.x, contactForces(model, m, admissibleForces(model, data, sm, mu, lambda, tol))};
 }
 
 /// Spatial sliding impacts: the slip direction e of every sliding candidate
@@ -188,9 +199,9 @@ ImpactTrial solveImpactMode(const Model& model, Data<double>& data, const Eigen:
 constexpr int kMaxSlipIterations = 100;
 
 ImpactTrial alignSlipDirections(const Model& model, Data<double>& data, const Eigen::MatrixXd& H,
-                                const Eigen::VectorXd& f, double mu, const std::vector<int>& cand,
+                                const Eigen::VectorXd& f, double mu, double tol, const std::vector<int>& cand,
                                 const std::vector<Eigen::Matrix3Xd>& Jc, double vtol, Mode& m) {
-  ImpactTrial trial = solveImpactMode(model, data, H, f, mu, m);
+  ImpactTrial trial = solveImpactMode(model, data, H, f, mu, tol, m);
   if (model.planar()) return trial;
   for (int it = 0; it < kMaxSlipIterations; ++it) {
     double moved = 0.0;
@@ -203,7 +214,7 @@ ImpactTrial alignSlipDirections(const Model& model, Data<double>& data, const Ei
       c.slip_W = vt.normalized();
     }
     if (moved <= 1e-12) break;
-    trial = solveImpactMode(model, data, H, f, mu, m);
+    trial = solveImpactMode(model, data, H, f, mu, tol, m);
   }
   return trial;
 }
@@ -290,7 +301,7 @@ ImpactResult solveImpact(const Model& model, Data<double>& data, const ContactOp
   ImpactResult res;
   res.ok = enumerate(impactOptions(model, ps, cand, vtol), [&](const std::vector<const Option*>& choice) {
     Mode m = modeOf(model.contacts.size(), cand, choice);
-    const ImpactTrial trial = alignSlipDirections(model, data, H, f, mu, cand, Jc, vtol, m);
+    const ImpactTrial trial = alignSlipDirections(model, data, H, f, mu, tol, cand, Jc, vtol, m);
     if (!impactConsistent(model, cand, Jc, m, trial, mu, tol, vtol)) return false;
     res.v_plus = trial.v_plus;
     res.impulse_W = trial.P;
@@ -330,7 +341,7 @@ ModeChoice chooseMode(const Model& model, Data<double>& data, const ContactOptio
     Mode all(model.contacts.size());
     for (int c : cand) all[c].state = ContactState::kStick;
     const auto acc = reference::modeDynamics(model, data, stepperMode(model, all, mu), q, v, u);
-    const auto F = contactForces(model, all, acc.lambda);
+    const auto F = modeContactForces(model, data, options, all, acc.lambda);
     for (size_t i = 0; i < cand.size(); ++i) stick_ft[i] = tangential(model, F[cand[i]]);
   }
   std::vector<std::vector<Option>> opts;
@@ -360,7 +371,7 @@ ModeChoice chooseMode(const Model& model, Data<double>& data, const ContactOptio
   res.ok = enumerate(opts, [&](const std::vector<const Option*>& choice) {
     const Mode m = modeOf(model.contacts.size(), cand, choice);
     const auto acc = reference::modeDynamics(model, data, stepperMode(model, m, mu), q, v, u);
-    const std::vector<Eigen::Vector3d> F = contactForces(model, m, acc.lambda);
+    const std::vector<Eigen::Vector3d> F = modeContactForces(model, data, options, m, acc.lambda);
     for (size_t i = 0; i < cand.size(); ++i) {
       const Eigen::Vector3d a = Jc[i] * acc.vdot + Jdotv_c[i];
       const Eigen::Vector3d& Fc = F[cand[i]];

@@ -47,10 +47,12 @@
 // velocities with velocity_tolerance and accelerations with
 // acceleration_tolerance.
 //
-// Limitations: sticking forces of redundant sets (rank-deficient G, e.g.
-// toe and heel of a planar foot) are the least-norm ones, so the friction
-// test sees one admissible distribution, not all (subsets of the points are
-// enumerated as well); the spatial sliding directions of the continuous mode are
+// Redundant sets (rank-deficient G, e.g. toe and heel of a planar foot, the
+// four corners of a flat box): forces and impulses are the least-norm ones
+// if those are admissible, else the least-norm distribution with the same
+// net generalized force inside the (polygonal, inscribed) cones
+// (force_distribution.h, src/sim/README.md).
+// Limitations: the spatial sliding directions of the continuous mode are
 // single guesses (against the sticking force), those of an impact a
 // fixed-point iteration that may not converge, so a spatial impact or
 // mode may find no consistent choice and is then reported (kNoConsistent*),
@@ -117,6 +119,13 @@ Eigen::Vector3d tangential(const multibody::Model& model, const Eigen::Vector3d&
 /// of a mode.
 std::vector<Eigen::Vector3d> contactForces(const multibody::Model& model, const Mode& mode,
                                            const Eigen::VectorXd& lambda);
+
+/// Forces of every contact of a mode from reference::modeDynamics's λ at the
+/// configuration in `data`, the redundant part chosen by admissibleForces
+/// (force_distribution.h) with the tolerance force_tolerance × m g.
+std::vector<Eigen::Vector3d> modeContactForces(const multibody::Model& model, multibody::Data<double>& data,
+                                               const ContactOptions& options, const Mode& mode,
+                                               const Eigen::VectorXd& lambda);
 
 /// Result of an impact: v⁺, the contacts' impulses (world, zero if off) and
 /// the chosen impact mode (off / stick / slide per contact).

@@ -166,7 +166,7 @@ struct Run {
     if (need_forces) {
       const auto acc = reference::modeDynamics(model, data, stepperMode(model, mode, opt.contact.mu), xr.head(n),
                                                xr.tail(n), u_hold);
-      F = contactForces(model, mode, acc.lambda);
+      F = modeContactForces(model, data, opt.contact, mode, acc.lambda);
     }
     for (size_t i = 0; i < roots.size(); ++i) {
       const int c = roots[i].contact;

@@ -226,3 +226,140 @@ TEST(SpatialContact, BoxSlidingOnOneCornerImpulseOpposesThePostImpactSlip) {
   report("box_corner_slip_turn_rad", std::acos(std::min(1.0, pre.dot(vt.normalized()))));
   EXPECT_GT(std::acos(std::min(1.0, pre.dot(vt.normalized()))), 0.01) << "the test needs a turning slip";
 }
+
+namespace {
+
+Controller noInput() {
+  return [](double, const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(0); };
+}
+
+/// The box flat on a slope of angle θ descending towards +x (gravity tilted,
+/// sim_systems.h) with μ, from x0 = (q flat touching, v), simulated to t_end.
+SimResult slopeRun(double theta, double mu, const Eigen::VectorXd& v, double t_end, Model& m) {
+  m = test::box({}, test::tiltedGravity(theta));
+  Eigen::VectorXd x0(12);
+  x0 << boxTouching(m, 0.0, 0.0), v;
+  SimOptions o;
+  o.contact.mu = mu;
+  o.control_rate = 100.0;
+  return Simulator(m, o).run(x0, 0.0, t_end, noInput());
+}
+
+/// Least-squares acceleration of x(t) = x0 + v0 t + a t²/2 over samples in [t_a, t_b].
+double fittedAcceleration(const SimResult& r, int coord, double t_a, double t_b) {
+  std::vector<int> k;
+  for (int i = 0; i < r.t.size(); ++i)
+    if (r.t(i) >= t_a && r.t(i) <= t_b) k.push_back(i);
+  Eigen::MatrixXd A(k.size(), 3);
+  Eigen::VectorXd b(k.size());
+  for (size_t i = 0; i < k.size(); ++i) {
+    const double t = r.t(k[i]);
+    A.row(i) << 1.0, t, 0.5 * t * t;
+    b(i) = r.x(coord, k[i]);
+  }
+  return A.colPivHouseholderQr().solve(b)(2);
+}
+
+}  // namespace
+
+// From rest on a slope the four corners stick while tan θ < μ and slide
+// (together, downhill) when tan θ > μ, with acceleration g (sin θ - μ cos θ).
+TEST(SpatialContact, BoxOnSlopeSticksBelowAndSlidesAboveTheFrictionAngle) {
+  const double mu = 0.5;
+  Model m = test::box();
+  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(6);
+  const double below = std::atan(0.9 * mu), above = std::atan(1.1 * mu);
+  const SimResult s = slopeRun(below, mu, rest, 0.3, m);
+  ASSERT_TRUE(s.ok()) << toString(s.status) << ": " << s.message;
+  const Eigen::Index last = s.t.size() - 1;
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(s.modes[last][c].state, ContactState::kStick) << m.contacts[c].name;
+  EXPECT_LT(s.x.col(last).tail(6).norm(), 1e-9);
+  const SimResult d = slopeRun(above, mu, rest, 0.3, m);
+  ASSERT_TRUE(d.ok()) << toString(d.status) << ": " << d.message;
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_EQ(d.modes[d.t.size() - 1][c].state, ContactState::kSlide) << m.contacts[c].name;
+    EXPECT_GT(d.modes[d.t.size() - 1][c].slip_W.x(), 0.999) << "downhill";
+  }
+  const double a = fittedAcceleration(d, 0, 0.0, 0.3), a_exact = kG * (std::sin(above) - mu * std::cos(above));
+  report("box_slope_slide_acceleration_error", a - a_exact);
+  EXPECT_NEAR(a, a_exact, 1e-6);
+  EXPECT_LT(d.x.col(d.t.size() - 1).tail(6).segment<5>(1).norm(), 1e-8) << "pure downhill translation";
+}
+
+// A sliding impact on the slope: landing flat with tangential speed v_t
+// above μ times the normal speed v_n, the corners' impulses lie on the cone
+// boundary, v_t⁺ = v_t - μ v_n and v_n⁺ = 0; then (tan θ < μ) the box
+// decelerates at g (μ cos θ - sin θ), stops at t = v_t⁺ / that and sticks.
+TEST(SpatialContact, BoxSlidingImpactOnSlopeThenDeceleratesAndSticks) {
+  const double mu = 0.5, theta = 0.2, vt = 1.2, vn = 0.8;
+  Model m = test::box();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(6);
+  v(0) = vt;
+  v(2) = -vn;
+  const SimResult r = slopeRun(theta, mu, v, 0.6, m);
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  ASSERT_FALSE(r.events.empty());
+  const SimEvent& start = r.events.front();
+  ASSERT_EQ(start.kind, EventKind::kStart);
+  const Eigen::VectorXd v_plus = start.x_after.tail(6);
+  const double vt_plus = vt - mu * vn;
+  EXPECT_NEAR(v_plus(0), vt_plus, 1e-10);
+  EXPECT_LT(v_plus.tail(5).norm(), 1e-10);
+  for (int c = 0; c < 4; ++c) {
+    const Eigen::Vector3d& P = start.impulse_W[c];
+    EXPECT_NEAR(-P.x(), mu * P.z(), 1e-10) << m.contacts[c].name << " on the cone boundary";
+  }
+  const double decel = kG * (mu * std::cos(theta) - std::sin(theta)), t_stop = vt_plus / decel;
+  ASSERT_LT(t_stop, 0.5);
+  const double a = fittedAcceleration(r, 0, 0.02, t_stop - 0.02);
+  report("box_slope_deceleration_error", -a - decel);
+  EXPECT_NEAR(-a, decel, 1e-6);
+  const SimEvent* stop = nullptr;
+  for (const auto& e : r.events)
+    if (e.kind == EventKind::kSlipStop && !stop) stop = &e;
+  ASSERT_NE(stop, nullptr) << "no slip stop";
+  report("box_slope_stop_time_error", stop->t - t_stop);
+  EXPECT_NEAR(stop->t, t_stop, 1e-6);
+  const Eigen::Index last = r.t.size() - 1;
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(r.modes[last][c].state, ContactState::kStick) << m.contacts[c].name;
+  EXPECT_NEAR(r.x(0, last), vt_plus * t_stop / 2, 1e-6) << "distance slid";
+}
+
+// The choice among redundant corners when the least-norm forces leave a cone
+// (force_distribution.h): at rest on a slope with tan θ = 0.9 μ the
+// least-norm distribution gives every corner the same tangential force, so
+// the lightly loaded uphill corners need 1.16 μ; the simulator's forces are
+// the least-norm ones inside the cones: the same net wrench (the weight,
+// no moment about the COM), every corner inside, uphill corners taking less
+// tangential force, and the same numbers on every call.
+TEST(SpatialContact, RedundantCornerForcesStayInTheConesWithTheSameNetWrench) {
+  const double mu = 0.5, theta = std::atan(0.9 * mu);
+  const test::BoxSpec spec;
+  const Model m = test::box(spec, test::tiltedGravity(theta));
+  const Eigen::VectorXd q = boxTouching(m, 0.0, 0.0), v = Eigen::VectorXd::Zero(6);
+  Mode mode(m.contacts.size());
+  for (int c = 0; c < 4; ++c) mode[c].state = ContactState::kStick;
+  ContactOptions o;
+  o.mu = mu;
+  multibody::Data<double> data(m);
+  const auto acc = reference::modeDynamics(m, data, stepperMode(m, mode, mu), q, v, Eigen::VectorXd::Zero(0));
+  EXPECT_LT(acc.vdot.norm(), 1e-12);
+  const auto least_norm = contactForces(m, mode, acc.lambda);
+  const auto F = modeContactForces(m, data, o, mode, acc.lambda);
+  const auto F_again = modeContactForces(m, data, o, mode, acc.lambda);
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+  double worst_least_norm = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    force += F[c];
+    moment += m.contacts[c].p_BC.cross(F[c]);
+    EXPECT_LE(F[c].head<2>().norm(), mu * F[c].z() + 1e-12) << m.contacts[c].name;
+    EXPECT_EQ(F[c], F_again[c]) << "deterministic";
+    worst_least_norm = std::max(worst_least_norm, least_norm[c].head<2>().norm() / least_norm[c].z());
+    if (m.contacts[c].p_BC.x() < 0)  // uphill
+      EXPECT_LT(F[c].head<2>().norm(), least_norm[c].head<2>().norm()) << m.contacts[c].name;
+  }
+  report("slope_least_norm_worst_friction_ratio", worst_least_norm / mu);
+  EXPECT_GT(worst_least_norm, mu) << "the least-norm forces must leave a cone for this test to mean something";
+  EXPECT_LT((force + spec.mass * m.gravity_W).norm(), 1e-10);
+  EXPECT_LT(moment.norm(), 1e-10);
+}
