@@ -26,6 +26,26 @@ const char* toString(SimStatus status) {
   return "unknown status";
 }
 
+const char* toString(EndReason reason) {
+  switch (reason) {
+    case EndReason::kTimeReached: return "time reached";
+    case EndReason::kFell: return "fell";
+    case EndReason::kFailure: return "failure";
+  }
+  return "unknown end reason";
+}
+
+std::string SimResult::endDescription() const {
+  std::ostringstream os;
+  const double t_last = t.size() ? t(t.size() - 1) : 0.0;
+  switch (end_reason) {
+    case EndReason::kTimeReached: os << "time reached (t = " << t_last << " s)"; break;
+    case EndReason::kFell: os << "fell at t = " << t_last << " s: " << toString(fall.reason) << " (" << fall.detail << ")"; break;
+    case EndReason::kFailure: os << "failed: " << toString(status) << ": " << message; break;
+  }
+  return os.str();
+}
+
 const char* toString(EventKind kind) {
   switch (kind) {
     case EventKind::kTouchdown: return "touchdown";
@@ -62,6 +82,10 @@ Simulator::Simulator(const Model& model, const SimOptions& options) : model_(mod
   checkContactOptions(where, options.contact);
   if (options.max_events_at_one_time <= 0)
     throw ArgumentError(std::string(where) + ": argument 'options.max_events_at_one_time' must be positive");
+  if (options.fall) {
+    const FallDetector validated(model, *options.fall);  // throws on bad criteria
+    (void)validated;
+  }
   for (size_t i = 0; i < options.impulses.size(); ++i) {
     const Impulse& p = options.impulses[i];
     const std::string name = "options.impulses[" + std::to_string(i) + "]";
@@ -401,6 +425,7 @@ SimResult Simulator::run(const Eigen::VectorXd& x0, double t0, double t_end, con
       res.u.col(k) = R.us[k];
     }
     res.steps = R.stepper.counters().steps;
+    if (!res.ok()) res.end_reason = EndReason::kFailure;
     return res;
   };
 
@@ -408,6 +433,8 @@ SimResult Simulator::run(const Eigen::VectorXd& x0, double t0, double t_end, con
   R.u_hold = Eigen::VectorXd::Zero(model.nu());
   if (!R.impact(EventKind::kStart, -1, Eigen::VectorXd::Zero(model.nv()))) return finish();
   const double dt = 1.0 / options_.control_rate;
+  std::optional<FallDetector> fall;
+  if (options_.fall) fall.emplace(model, *options_.fall);
   for (long k = 0;; ++k) {
     // Impulses due now.
     while (next_impulse < order.size() && options_.impulses[order[next_impulse]].t <= R.t) {
@@ -419,6 +446,13 @@ SimResult Simulator::run(const Eigen::VectorXd& x0, double t0, double t_end, con
     // The new input may change the consistent mode (a contact let go).
     if (!R.choose(-1, true)) return finish();
     R.record();
+    if (fall) {
+      R.res.fall = fall->check(R.data, options_.contact.terrain, R.x);
+      if (R.res.fall.fell()) {
+        R.res.end_reason = EndReason::kFell;
+        break;
+      }
+    }
     if (R.t >= t_end) break;
     const double t_next = std::min(t0 + static_cast<double>(k + 1) * dt, t_end);
     // Restart for a new input unless a new phase starts anyway (an unchanged

@@ -46,6 +46,7 @@
 // integrator_status), the message names the time and the mode, and the
 // trajectory up to the failure is kept but flagged by !ok().
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,7 @@
 #include "multibody/model.h"
 #include "reference/ida_stepper.h"
 #include "sim/contact.h"
+#include "sim/fall_detector.h"
 
 namespace dircon::sim {
 
@@ -85,6 +87,8 @@ struct SimOptions {
   ContactOptions contact;
   std::vector<Impulse> impulses;
   int max_events_at_one_time = 50;
+  /// If set, checked at every sample: a fall ends the run (EndReason::kFell).
+  std::optional<FallCriteria> fall;
   /// The stepper defaults of the simulator: rtol = atol = 1e-10.
   static reference::IdaStepperOptions defaultIda() {
     reference::IdaStepperOptions o;
@@ -93,6 +97,14 @@ struct SimOptions {
     return o;
   }
 };
+
+/// Why a run ended (SimResult::end_reason).
+enum class EndReason {
+  kTimeReached,  ///< t_end reached
+  kFell,         ///< the fall detector fired (SimResult::fall); status kSuccess
+  kFailure,      ///< status is not kSuccess
+};
+const char* toString(EndReason reason);
 
 enum class EventKind { kTouchdown, kLiftOff, kSlipStart, kSlipStop, kImpulse, kStart };
 const char* toString(EventKind kind);
@@ -112,6 +124,11 @@ struct SimResult {
   SimStatus status = SimStatus::kSuccess;
   reference::IntegratorStatus integrator_status = reference::IntegratorStatus::kSuccess;
   std::string message;  ///< empty on success
+  EndReason end_reason = EndReason::kTimeReached;
+  FallCheck fall;       ///< the criterion that fired (end_reason kFell), with its detail
+  /// One line: "time reached", "fell at t = 0.31 s: pelvis low (…)" or
+  /// "failed at …: <status>: <message>".
+  std::string endDescription() const;
 
   Eigen::VectorXd t;  ///< sample times t_k and the end time (or the failure time)
   Eigen::MatrixXd x;  ///< nx x nt, the state at t
@@ -130,7 +147,8 @@ class Simulator {
  public:
   /// Keeps a reference to `model`. Throws ArgumentError on invalid options:
   /// a rate that is not positive and finite, bad tolerances, an impulse on an
-  /// unknown body or with a non-finite value.
+  /// unknown body or with a non-finite value, fall criteria that name an
+  /// unknown body.
   Simulator(const multibody::Model& model, const SimOptions& options = {});
 
   /// Simulates from x0 = (q0, v0) at t0 to t_end. x0 must close the loops
