@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/SVD>
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
 
 #include "common/check.h"
 #include "common/error.h"
@@ -26,17 +27,29 @@ StandingPd::StandingPd(const multibody::Model& model, const Eigen::VectorXd& q_s
   const Eigen::VectorXd C = multibody::biasForces(model, data, q_star, zero);
   Eigen::MatrixXd J;
   multibody::constraintKinematics<double>(model, data, set, nullptr, &J, nullptr);
-  Eigen::MatrixXd A(model.nv(), model.nu() + J.rows());
-  A << model.B, J.transpose();
-  u_hold_ = A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(C).head(model.nu());
+  // λ from the unactuated (floating-base) rows alone, least-norm, then u
+  // from the rest: B u = C - Jᵀ λ.
+  std::vector<int> free_rows;
+  for (int i = 0; i < model.nv(); ++i)
+    if (model.B.row(i).lpNorm<Eigen::Infinity>() == 0.0) free_rows.push_back(i);
+  Eigen::MatrixXd Jt_free(free_rows.size(), J.rows());
+  Eigen::VectorXd C_free(free_rows.size());
+  for (size_t r = 0; r < free_rows.size(); ++r) {
+    Jt_free.row(r) = J.col(free_rows[r]).transpose();
+    C_free(r) = C(free_rows[r]);
+  }
+  const Eigen::VectorXd lambda = Jt_free.completeOrthogonalDecomposition().solve(C_free);
+  u_hold_ = model.B.completeOrthogonalDecomposition().solve(C - J.transpose() * lambda);
   multibody::massMatrix(model, data);
+  const Eigen::MatrixXd H_inv = data.H.llt().solve(Eigen::MatrixXd::Identity(model.nv(), model.nv()));
   kp_.resize(model.nu());
   kd_.resize(model.nu());
   for (int i = 0; i < model.nu(); ++i) {
     const int j = model.jointIndex(model.actuated[i]);
     joints_.push_back(j);
-    kp_(i) = data.H(j, j) * gains.omega * gains.omega;
-    kd_(i) = 2.0 * gains.zeta * gains.omega * data.H(j, j);
+    const double inertia = 1.0 / H_inv(j, j);  // the joint's inertia with every other coordinate free
+    kp_(i) = inertia * gains.omega * gains.omega;
+    kd_(i) = 2.0 * gains.zeta * gains.omega * inertia;
   }
 }
 

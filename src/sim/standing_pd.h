@@ -3,15 +3,16 @@
 // forward, for simulator tests and benchmarks (the QP controller is in
 // src/control, above sim):
 //   u_i = u_hold,i - k_p,i (q_i - q_i*) - k_d,i v_i   (actuated joints i),
-// with gains scaled by the joint's own inertia, the diagonal H_ii(q*) of the
-// mass matrix: k_p,i = H_ii ω², k_d,i = 2 ζ ω H_ii. Uniform gains are unstable
-// under a sampled (zero-order hold) law on light links: a joint of inertia I
-// with k_d Δt / I > 2 diverges (biped3d's ankles, I ≈ 0.01 kg m², at
-// k_d = 100 N·m·s/rad and 1 kHz: k_d Δt / I ≈ 10; src/sim/README.md). u_hold is the least-squares solution of
-//   B u + Jᵀ λ = C(q*, 0)
-// over (u, λ) with J the rows of the given standing contacts (the
-// minimum-norm (u, λ) when the contacts are redundant), so the pose is an
-// equilibrium of the held dynamics.
+// with gains scaled by the joint's effective inertia with every other
+// coordinate free (the floating base too), m_i = 1 / (H⁻¹)_ii at q*:
+// k_p,i = m_i ω², k_d,i = 2 ζ ω m_i. Fixed gains are unstable under a
+// sampled (zero-order hold) law on light links: a joint of effective inertia
+// m with k_d Δt / m > 2 diverges (biped3d's ankles at k_d = 100 N·m·s/rad and
+// 1 kHz, planar_biped's torso with gains scaled by H_ii instead: the input
+// grew 5x per sample; src/sim/README.md). u_hold makes q* an equilibrium of
+// the held dynamics B u + Jᵀ λ = C(q*, 0) (J the rows of the given standing
+// contacts): λ is the least-norm solution of the unactuated (floating-base)
+// rows alone, which carry the weight, and u solves the actuated rows.
 #include <string>
 #include <vector>
 

@@ -12,6 +12,7 @@
 
 #include "multibody/dynamics.h"
 #include "sim/simulator.h"
+#include "sim/standing_pd.h"
 #include "sim_systems.h"
 
 using namespace dircon;
@@ -362,4 +363,33 @@ TEST(SpatialContact, RedundantCornerForcesStayInTheConesWithTheSameNetWrench) {
   EXPECT_GT(worst_least_norm, mu) << "the least-norm forces must leave a cone for this test to mean something";
   EXPECT_LT((force + spec.mass * m.gravity_W).norm(), 1e-10);
   EXPECT_LT(moment.norm(), 1e-10);
+}
+
+// planar_biped and biped3d standing at home on every foot contact under
+// StandingPd at 1 kHz (zero-order hold) keep every contact sticking with no
+// event for 0.3 s. biped3d is fully actuated: home is an equilibrium and the
+// pelvis stays within 0.1 mm. planar_biped's ankles are passive springs, so
+// no torque makes home an equilibrium; it sinks slowly (14 mm in 0.3 s) and
+// is allowed 2 cm. With gains scaled by H_ii instead of the effective inertia
+// 1 / (H⁻¹)_ii the planar torso input grew fivefold per sample and the robot
+// left the ground within 5 ms (integrator failure after the touchdown).
+TEST(SpatialContact, BothBipedsStandUnderTheSampledStandingPd) {
+  for (const std::string name : {"planar_biped", "biped3d"}) {
+    const Model m = multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + name + "/model.yaml");
+    std::vector<std::string> all;
+    for (const auto& c : m.contacts) all.push_back(c.name);
+    const StandingPd pd(m, m.q_home, all);
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(m.nx());
+    x0.head(m.nq()) = m.q_home;
+    const SimResult r = Simulator(m).run(x0, 0.0, 0.3, [&pd](double t, const Eigen::VectorXd& x) { return pd(t, x); });
+    ASSERT_TRUE(r.ok()) << name << ": " << r.endDescription();
+    EXPECT_EQ(r.end_reason, EndReason::kTimeReached) << name;
+    EXPECT_EQ(r.events.size(), 1u) << name << ": only the start";
+    const Eigen::Index last = r.t.size() - 1;
+    for (size_t c = 0; c < m.contacts.size(); ++c)
+      EXPECT_EQ(r.modes[last][c].state, ContactState::kStick) << name << " " << m.contacts[c].name;
+    const int z = m.jointIndex("base_z");
+    report(name + "_standing_pelvis_sink_m", m.q_home(z) - r.x(z, last));
+    EXPECT_NEAR(r.x(z, last), m.q_home(z), name == "biped3d" ? 1e-4 : 0.02) << name;
+  }
 }
