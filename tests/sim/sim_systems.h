@@ -13,8 +13,14 @@
 #include <Eigen/Core>
 
 #include "multibody/model.h"
+#include "sim/simulator.h"
 
 namespace dircon::sim::test {
+
+/// u = 0 for every input.
+inline Controller zeroController(const multibody::Model& m) {
+  return [nu = m.nu()](double, const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(nu); };
+}
 
 inline multibody::Model block(const Eigen::Vector3d& gravity_W) {
   const std::string urdf = R"(<?xml version="1.0"?>

@@ -19,9 +19,7 @@ namespace {
 
 const double kG = 9.81;
 
-Controller zeroInput(const Model& m) {
-  return [nu = m.nu()](double, const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(nu); };
-}
+using test::zeroController;
 
 /// Only the given criterion active.
 FallCriteria only(const std::string& body) {
@@ -43,7 +41,7 @@ TEST(FallDetector, PelvisHeightBelowThresholdEndsTheRun) {
   o.fall->min_pelvis_height = 0.6;
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(12);
   x0(2) = 1.0;
-  const SimResult r = Simulator(m, o).run(x0, 0.0, 2.0, zeroInput(m));
+  const SimResult r = Simulator(m, o).run(x0, 0.0, 2.0, zeroController(m));
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.end_reason, EndReason::kFell);
   EXPECT_EQ(r.fall.reason, FallReason::kPelvisLow);
@@ -63,7 +61,7 @@ TEST(FallDetector, TorsoAngleAboveThresholdEndsTheRun) {
   o.fall->max_torso_angle = 0.5;
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(12);
   x0(9) = 2.0;  // roll rate
-  const SimResult r = Simulator(m, o).run(x0, 0.0, 2.0, zeroInput(m));
+  const SimResult r = Simulator(m, o).run(x0, 0.0, 2.0, zeroController(m));
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.end_reason, EndReason::kFell);
   EXPECT_EQ(r.fall.reason, FallReason::kTorsoTilted);
@@ -84,7 +82,7 @@ TEST(FallDetector, NonFootContactEndsTheRun) {
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(m.nx());
   x0.head(m.nq()) = m.q_home;
   x0(m.nq() + 2) = 0.3;  // a push in pitch
-  const SimResult r = Simulator(m, o).run(x0, 0.0, 3.0, zeroInput(m));
+  const SimResult r = Simulator(m, o).run(x0, 0.0, 3.0, zeroController(m));
   ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
   EXPECT_EQ(r.end_reason, EndReason::kFell);
   EXPECT_EQ(r.fall.reason, FallReason::kNonFootContact);
@@ -102,7 +100,7 @@ TEST(FallDetector, RunsThatDoNotFallEndAtTheirTime) {
   o.fall->foot_bodies = {"box"};  // its corners may touch
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(12);
   x0(2) = 0.1;  // resting flat on its four corners
-  const SimResult r = Simulator(m, o).run(x0, 0.0, 0.2, zeroInput(m));
+  const SimResult r = Simulator(m, o).run(x0, 0.0, 0.2, zeroController(m));
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.end_reason, EndReason::kTimeReached);
   EXPECT_EQ(r.fall.reason, FallReason::kNone);

@@ -22,9 +22,7 @@ namespace {
 
 const double kG = 9.81;
 
-Controller zeroController(const Model& m) {
-  return [nu = m.nu()](double, const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(nu); };
-}
+using test::zeroController;
 
 void report(const std::string& key, double value) {
   std::cout << "[measured] " << key << " = " << value << std::endl;

@@ -230,10 +230,6 @@ TEST(SpatialContact, BoxSlidingOnOneCornerImpulseOpposesThePostImpactSlip) {
 
 namespace {
 
-Controller noInput() {
-  return [](double, const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(0); };
-}
-
 /// The box flat on a slope of angle θ descending towards +x (gravity tilted,
 /// sim_systems.h) with μ, from x0 = (q flat touching, v), simulated to t_end.
 SimResult slopeRun(double theta, double mu, const Eigen::VectorXd& v, double t_end, Model& m) {
@@ -243,7 +239,7 @@ SimResult slopeRun(double theta, double mu, const Eigen::VectorXd& v, double t_e
   SimOptions o;
   o.contact.mu = mu;
   o.control_rate = 100.0;
-  return Simulator(m, o).run(x0, 0.0, t_end, noInput());
+  return Simulator(m, o).run(x0, 0.0, t_end, test::zeroController(m));
 }
 
 /// Least-squares acceleration of x(t) = x0 + v0 t + a t²/2 over samples in [t_a, t_b].
