@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 
 #include <Eigen/Dense>
 
@@ -388,4 +389,69 @@ TEST(SpatialContact, BothBipedsStandUnderTheSampledStandingPd) {
     report(name + "_standing_pelvis_sink_m", m.q_home(z) - r.x(z, last));
     EXPECT_NEAR(r.x(z, last), m.q_home(z), name == "biped3d" ? 1e-4 : 0.02) << name;
   }
+}
+
+// biped3d dropped 2 cm onto both feet under StandingPd (ω = 100 rad/s) to its
+// home pose, the holding torques applied only once a sole corner touches
+// (applied in flight they rotate the light feet, 36 N·m on ~0.01 kg m², so
+// the soles arrive tilted and sliding and land corner by corner: the
+// kNoConsistentImpact of issue 19, together with the unstable sampled gains
+// and the least-norm corner forces, src/sim/README.md). It falls
+// sqrt(2 · 0.02 / g), all eight corners strike at once and stick, and it
+// stands: no fall (the detector watching pelvis height and tilt), the feet
+// do not move, the pelvis settles back to within 2 mm of home.
+TEST(SpatialContact, Biped3dDroppedOntoBothFeetLandsAndStands) {
+  const Model m = multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/biped3d/model.yaml");
+  std::vector<std::string> all;
+  for (const auto& c : m.contacts) all.push_back(c.name);
+  StandingPdGains gains;
+  gains.omega = 100.0;
+  const StandingPd pd(m, m.q_home, all, gains);
+  auto data = std::make_shared<multibody::Data<double>>(m);
+  const Controller controller = [&pd, &m, data](double t, const Eigen::VectorXd& x) {
+    multibody::forwardKinematics(m, *data, x.head(m.nq()));
+    double lowest = INFINITY;
+    for (const auto& c : m.contacts) lowest = std::min(lowest, multibody::pointPosition(*data, c).z());
+    const double feed_forward = lowest <= 1e-6 ? 1.0 : 0.0;
+    return Eigen::VectorXd(pd(t, x) - (1.0 - feed_forward) * pd.holdingTorques());
+  };
+  const double drop = 0.02, t_end = 0.8;
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(m.nx());
+  x0.head(m.nq()) = m.q_home;
+  const int z = m.jointIndex("base_z");
+  x0(z) += drop;
+  SimOptions o;
+  FallCriteria fall;
+  fall.pelvis_body = "pelvis";
+  fall.min_pelvis_height = 0.8;
+  fall.max_torso_angle = 0.3;
+  fall.foot_bodies = {"left_foot", "right_foot"};
+  o.fall = fall;
+  const SimResult r = Simulator(m, o).run(x0, 0.0, t_end, controller);
+  ASSERT_TRUE(r.ok()) << r.endDescription();
+  EXPECT_EQ(r.end_reason, EndReason::kTimeReached) << r.endDescription();
+  int touchdowns = 0;
+  const SimEvent* td = nullptr;
+  for (const auto& e : r.events)
+    if (e.kind == EventKind::kTouchdown) ++touchdowns, td = &e;
+  ASSERT_EQ(touchdowns, 1) << "the eight corners strike together";
+  EXPECT_NEAR(td->t, std::sqrt(2 * drop / kG), 1e-4);
+  const Eigen::Index last = r.t.size() - 1;
+  for (size_t c = 0; c < m.contacts.size(); ++c) {
+    EXPECT_EQ(td->mode_after[c].state, ContactState::kStick) << m.contacts[c].name;
+    EXPECT_EQ(r.modes[last][c].state, ContactState::kStick) << m.contacts[c].name;
+  }
+  multibody::Data<double> d(m);
+  const auto at_touchdown = pointStates(m, d, o.contact, td->x_after.head(m.nq()), td->x_after.tail(m.nv()));
+  const auto at_end = pointStates(m, d, o.contact, r.x.col(last).head(m.nq()), r.x.col(last).tail(m.nv()));
+  for (size_t c = 0; c < m.contacts.size(); ++c)
+    EXPECT_LT((at_end[c].p_W - at_touchdown[c].p_W).norm(), 1e-6) << m.contacts[c].name << " moved";
+  Eigen::Index k_before = last;
+  while (k_before > 0 && r.t(k_before) > t_end - 0.1) --k_before;
+  report("biped3d_drop_pelvis_height_error_m", r.x(z, last) - m.q_home(z));
+  report("biped3d_drop_pelvis_drift_last_100ms_m", r.x(z, last) - r.x(z, k_before));
+  EXPECT_NEAR(r.x(z, last), m.q_home(z), 2e-3) << "pelvis height";
+  EXPECT_LT(std::abs(r.x(z, last) - r.x(z, k_before)), 1e-3) << "settled";
+  report("biped3d_drop_max_speed_at_end", r.x.col(last).tail(m.nv()).cwiseAbs().maxCoeff());
+  EXPECT_LT(r.x.col(last).tail(m.nv()).cwiseAbs().maxCoeff(), 0.2) << "settling (measured 0.08 rad/s at 0.8 s)";
 }
