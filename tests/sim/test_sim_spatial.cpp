@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 
+#include "common/error.h"
 #include "multibody/dynamics.h"
 #include "sim/simulator.h"
 #include "sim/standing_pd.h"
@@ -454,4 +455,24 @@ TEST(SpatialContact, Biped3dDroppedOntoBothFeetLandsAndStands) {
   EXPECT_LT(std::abs(r.x(z, last) - r.x(z, k_before)), 1e-3) << "settled";
   report("biped3d_drop_max_speed_at_end", r.x.col(last).tail(m.nv()).cwiseAbs().maxCoeff());
   EXPECT_LT(r.x.col(last).tail(m.nv()).cwiseAbs().maxCoeff(), 0.2) << "settling (measured 0.08 rad/s at 0.8 s)";
+}
+
+TEST(SpatialContact, StandingPdBadInputIsAClearError) {
+  const Model m = multibody::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/biped3d/model.yaml");
+  const auto message = [&](const Eigen::VectorXd& q, const std::vector<std::string>& contacts, StandingPdGains g) {
+    try {
+      StandingPd pd(m, q, contacts, g);
+    } catch (const ArgumentError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(Eigen::VectorXd::Zero(3), {}, {}).find("q_star"), std::string::npos);
+  Eigen::VectorXd nan_q = m.q_home;
+  nan_q(0) = NAN;
+  EXPECT_NE(message(nan_q, {}, {}).find("q_star"), std::string::npos);
+  EXPECT_NE(message(m.q_home, {"left_toe_left", "nose"}, {}).find("nose"), std::string::npos);
+  StandingPdGains bad;
+  bad.omega = -1.0;
+  EXPECT_NE(message(m.q_home, {}, bad).find("gains"), std::string::npos);
 }
