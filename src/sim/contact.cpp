@@ -7,6 +7,7 @@
 #include "common/check.h"
 #include "common/error.h"
 #include "multibody/dynamics.h"
+#include "sim/force_distribution.h"
 
 namespace dircon::sim {
 
@@ -93,6 +94,17 @@ std::vector<Eigen::Vector3d> contactForces(const Model& model, const Mode& mode,
 }
 
 namespace {
+double weightScale(const Model& model) { return model.totalMass() * std::max(model.gravity_W.norm(), 1.0); }
+}  // namespace
+
+std::vector<Eigen::Vector3d> modeContactForces(const Model& model, Data<double>& data, const ContactOptions& options,
+                                               const Mode& mode, const Eigen::VectorXd& lambda) {
+  const reference::StepperMode sm = stepperMode(model, mode, options.mu);
+  const double tol = options.force_tolerance * weightScale(model);
+  return contactForces(model, mode, admissibleForces(model, data, sm, options.mu, lambda, tol));
+}
+
+namespace {
 
 /// One choice for one candidate contact.
 struct Option {
@@ -131,8 +143,6 @@ bool inCone(const Model& model, const Eigen::Vector3d& f_W, double mu, double to
   return f_W.z() >= -tol && tangential(model, f_W).norm() <= mu * f_W.z() + tol;
 }
 
-double weightScale(const Model& model) { return model.totalMass() * std::max(model.gravity_W.norm(), 1.0); }
-
 void refuseTooMany(const char* where, const Model& model, size_t k) {
   if (static_cast<int>(k) <= kMaxCandidates) return;
   std::ostringstream os;
@@ -162,6 +172,106 @@ Mode modeOf(size_t n_contacts, const std::vector<int>& cand, const std::vector<c
 
 }  // namespace
 
+namespace {
+
+/// One impact mode solved: v⁺ and the contacts' impulses.
+struct ImpactTrial {
+  Eigen::VectorXd v_plus;
+  std::vector<Eigen::Vector3d> P;
+};
+
+ImpactTrial solveImpactMode(const Model& model, Data<double>& data, const Eigen::MatrixXd& H, const Eigen::VectorXd& f,
+                            double mu, double tol, const Mode& m) {
+  const reference::StepperMode sm = stepperMode(model, m, mu);
+  Eigen::MatrixXd J;
+  multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
+  const reference::HeldRows held = reference::heldRows(model, sm, J);
+  const reference::HeldSolution sol = reference::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
+  const Eigen::VectorXd lambda = reference::fullForces(model, sm, held, sol.force);
+  return {sol.x, contactForces(model, m, admissibleForces(model, data, sm, mu, lambda, tol))};
+}
+
+/// Spatial sliding impacts: the slip direction e of every sliding candidate
+/// is iterated to the direction of its post-impact slip, e ← v⁺_t / ‖v⁺_t‖
+/// (the pre-impact slip is only the first guess), until no direction moves
+/// by more than 1e-12 or kMaxSlipIterations. A point whose slip vanishes
+/// keeps its direction.
+constexpr int kMaxSlipIterations = 100;
+
+ImpactTrial alignSlipDirections(const Model& model, Data<double>& data, const Eigen::MatrixXd& H,
+                                const Eigen::VectorXd& f, double mu, double tol, const std::vector<int>& cand,
+                                const std::vector<Eigen::Matrix3Xd>& Jc, double vtol, Mode& m) {
+  ImpactTrial trial = solveImpactMode(model, data, H, f, mu, tol, m);
+  if (model.planar()) return trial;
+  for (int it = 0; it < kMaxSlipIterations; ++it) {
+    double moved = 0.0;
+    for (size_t i = 0; i < cand.size(); ++i) {
+      ContactMode& c = m[cand[i]];
+      if (c.state != ContactState::kSlide) continue;
+      const Eigen::Vector3d vt = tangential(model, Jc[i] * trial.v_plus);
+      if (vt.norm() <= vtol) continue;
+      moved = std::max(moved, (vt.normalized() - c.slip_W).norm());
+      c.slip_W = vt.normalized();
+    }
+    if (moved <= 1e-12) break;
+    trial = solveImpactMode(model, data, H, f, mu, tol, m);
+  }
+  return trial;
+}
+
+/// The impact complementarity conditions of contact.h for one trial.
+bool impactConsistent(const Model& model, const std::vector<int>& cand, const std::vector<Eigen::Matrix3Xd>& Jc,
+                      const Mode& m, const ImpactTrial& trial, double mu, double tol, double vtol) {
+  for (size_t i = 0; i < cand.size(); ++i) {
+    const Eigen::Vector3d vc = Jc[i] * trial.v_plus;
+    const Eigen::Vector3d& Pc = trial.P[cand[i]];
+    switch (m[cand[i]].state) {
+      case ContactState::kStick:
+        if (!inCone(model, Pc, mu, tol)) return false;
+        break;
+      case ContactState::kSlide:
+        if (Pc.z() < -tol || tangential(model, vc).dot(m[cand[i]].slip_W) < -vtol) return false;
+        break;
+      case ContactState::kOff:
+        if (vc.z() < -vtol) return false;
+        break;
+    }
+  }
+  return true;
+}
+
+/// Impact options of each touching contact: stick, slide (planar ±x;
+/// spatial along the pre-impact slip, refined by alignSlipDirections), off.
+std::vector<std::vector<Option>> impactOptions(const Model& model, const std::vector<PointState>& ps,
+                                               const std::vector<int>& cand, double vtol) {
+  std::vector<std::vector<Option>> opts;
+  for (int c : cand) {
+    std::vector<Option> o{stick()};
+    if (model.planar()) {
+      o.push_back(slide(Eigen::Vector3d::UnitX(), false));
+      o.push_back(slide(-Eigen::Vector3d::UnitX(), false));
+    } else {
+      const Eigen::Vector3d vt = tangential(model, ps[c].v_W);
+      if (vt.norm() > vtol) o.push_back(slide(vt.normalized(), false));
+    }
+    o.push_back(off());
+    opts.push_back(o);
+  }
+  return opts;
+}
+
+std::string noImpactMessage(const Model& model, const std::vector<int>& cand, const std::vector<PointState>& ps) {
+  std::ostringstream os;
+  os << "solveImpact: no stick/slide/off choice of the " << cand.size() << " touching contacts of model '"
+     << model.name << "' satisfies the impact complementarity conditions; pre-impact contact velocities (m/s):";
+  for (int c : cand)
+    os << ' ' << model.contacts[c].name << " (" << ps[c].v_W.x() << ", " << ps[c].v_W.y() << ", " << ps[c].v_W.z()
+       << ')';
+  return os.str();
+}
+
+}  // namespace
+
 ImpactResult solveImpact(const Model& model, Data<double>& data, const ContactOptions& options,
                          const Eigen::VectorXd& q, const Eigen::VectorXd& v_minus, const Eigen::VectorXd& tau_ext) {
   const char* where = "solveImpact";
@@ -185,57 +295,20 @@ ImpactResult solveImpact(const Model& model, Data<double>& data, const ContactOp
   }
   refuseTooMany(where, model, cand.size());
   const double vtol = options.velocity_tolerance;
-  std::vector<std::vector<Option>> opts;
-  for (int c : cand) {
-    std::vector<Option> o{stick()};
-    if (model.planar()) {
-      o.push_back(slide(Eigen::Vector3d::UnitX(), false));
-      o.push_back(slide(-Eigen::Vector3d::UnitX(), false));
-    } else {
-      const Eigen::Vector3d vt = tangential(model, ps[c].v_W);
-      if (vt.norm() > vtol) o.push_back(slide(vt.normalized(), false));
-    }
-    o.push_back(off());
-    opts.push_back(o);
-  }
   const Eigen::VectorXd f = H * v_minus + tau_ext;
   const double tol = options.force_tolerance * std::max(weightScale(model), f.lpNorm<Eigen::Infinity>());
   const double mu = options.mu;
   ImpactResult res;
-  res.ok = enumerate(opts, [&](const std::vector<const Option*>& choice) {
-    const Mode m = modeOf(model.contacts.size(), cand, choice);
-    const reference::StepperMode sm = stepperMode(model, m, mu);
-    Eigen::MatrixXd J;
-    multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
-    const reference::HeldRows held = reference::heldRows(model, sm, J);
-    const reference::HeldSolution sol = reference::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
-    const std::vector<Eigen::Vector3d> P = contactForces(model, m, reference::fullForces(model, sm, held, sol.force));
-    for (size_t i = 0; i < cand.size(); ++i) {
-      const Eigen::Vector3d vc = Jc[i] * sol.x;
-      const Eigen::Vector3d& Pc = P[cand[i]];
-      switch (choice[i]->state) {
-        case ContactState::kStick:
-          if (!inCone(model, Pc, mu, tol)) return false;
-          break;
-        case ContactState::kSlide:
-          if (Pc.z() < -tol || tangential(model, vc).dot(choice[i]->e) < -vtol) return false;
-          break;
-        case ContactState::kOff:
-          if (vc.z() < -vtol) return false;
-          break;
-      }
-    }
-    res.v_plus = sol.x;
-    res.impulse_W = P;
+  res.ok = enumerate(impactOptions(model, ps, cand, vtol), [&](const std::vector<const Option*>& choice) {
+    Mode m = modeOf(model.contacts.size(), cand, choice);
+    const ImpactTrial trial = alignSlipDirections(model, data, H, f, mu, tol, cand, Jc, vtol, m);
+    if (!impactConsistent(model, cand, Jc, m, trial, mu, tol, vtol)) return false;
+    res.v_plus = trial.v_plus;
+    res.impulse_W = trial.P;
     res.mode = m;
     return true;
   });
-  if (!res.ok) {
-    std::ostringstream os;
-    os << where << ": no stick/slide/off choice of the " << cand.size() << " touching contacts of model '"
-       << model.name << "' satisfies the impact complementarity conditions";
-    res.message = os.str();
-  }
+  if (!res.ok) res.message = noImpactMessage(model, cand, ps);
   return res;
 }
 
@@ -268,7 +341,7 @@ ModeChoice chooseMode(const Model& model, Data<double>& data, const ContactOptio
     Mode all(model.contacts.size());
     for (int c : cand) all[c].state = ContactState::kStick;
     const auto acc = reference::modeDynamics(model, data, stepperMode(model, all, mu), q, v, u);
-    const auto F = contactForces(model, all, acc.lambda);
+    const auto F = modeContactForces(model, data, options, all, acc.lambda);
     for (size_t i = 0; i < cand.size(); ++i) stick_ft[i] = tangential(model, F[cand[i]]);
   }
   std::vector<std::vector<Option>> opts;
@@ -298,7 +371,7 @@ ModeChoice chooseMode(const Model& model, Data<double>& data, const ContactOptio
   res.ok = enumerate(opts, [&](const std::vector<const Option*>& choice) {
     const Mode m = modeOf(model.contacts.size(), cand, choice);
     const auto acc = reference::modeDynamics(model, data, stepperMode(model, m, mu), q, v, u);
-    const std::vector<Eigen::Vector3d> F = contactForces(model, m, acc.lambda);
+    const std::vector<Eigen::Vector3d> F = modeContactForces(model, data, options, m, acc.lambda);
     for (size_t i = 0; i < cand.size(); ++i) {
       const Eigen::Vector3d a = Jc[i] * acc.vdot + Jdotv_c[i];
       const Eigen::Vector3d& Fc = F[cand[i]];
