@@ -33,6 +33,15 @@ void checkOptions(const QpControllerOptions& o) {
   if (!os.str().empty()) fail(os.str());
 }
 
+/// The per-mode solutions of a hybrid TVLQR that succeeded.
+const std::vector<lqr::TvlqrSolution>& modesOf(const lqr::HybridTvlqrSolution& lqr) {
+  if (!lqr.ok() || lqr.modes.empty()) {
+    fail(std::string("argument 'lqr': the hybrid TVLQR failed (") + lqr::toString(lqr.status) + "): " +
+         lqr.message);
+  }
+  return lqr.modes;
+}
+
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 }  // namespace
@@ -76,8 +85,14 @@ const char* toString(ImpactTiming timing) {
 QpController::QpController(const multibody::Model& model, const trajectory::Trajectory& plan,
                            const std::vector<lqr::TvlqrSolution>& lqr, const lqr::LqrWeights& weights,
                            const QpControllerOptions& options)
-    : model_(model), plan_(plan), lqr_(lqr), options_(options), data_(model) {
+    : model_(model), plan_(plan), lqr_(lqr), options_(options), data_(model), plan_data_(model) {
   checkOptions(options_);
+  if (model_.floating_base != multibody::FloatingBase::kNone) {
+    base_x_ = model_.jointIndex("base_x");
+    if (model_.floating_base == multibody::FloatingBase::kSpatial) base_y_ = model_.jointIndex("base_y");
+  } else if (options_.track_foothold_offset) {
+    fail("option 'track_foothold_offset' needs a floating base; robot '" + model_.name + "' has none");
+  }
   plan_.checkModel("QpController", model_);
   weights.check("QpController", model_.nx(), model_.nu());
   r_diag_ = weights.r_diag;
@@ -140,6 +155,11 @@ QpController::QpController(const multibody::Model& model, const trajectory::Traj
   }
 }
 
+QpController::QpController(const multibody::Model& model, const trajectory::Trajectory& plan,
+                           const lqr::HybridTvlqrSolution& lqr, const lqr::LqrWeights& weights,
+                           const QpControllerOptions& options)
+    : QpController(model, plan, modesOf(lqr), weights, options) {}
+
 int QpController::numVariables(int contacts, int planned) const {
   const int pd = model_.pointDim();
   return model_.nv() + model_.nu() + loop_rows_.rank() + nd_ * contacts + pd * planned + (pd - 1) * (contacts - planned);
@@ -159,6 +179,23 @@ QpController::Choice QpController::chooseMode(double t, const std::vector<bool>&
     return {j + 1, plan_.mode(j + 1).startTime(), ImpactTiming::kEarly};
   if (j >= 1 && impact_mode_[j] && !anyNewTouching(j)) return {j - 1, plan_.mode(j - 1).endTime(), ImpactTiming::kLate};
   return {j, tc, ImpactTiming::kOnTime};
+}
+
+VectorXd QpController::shiftToFootholds(VectorXd x0, const std::vector<Eigen::Vector3d>& p_W, ControlStep& out) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (size_t k = 0; k < out.contacts.size(); ++k) {
+    if (!out.planned[k]) continue;
+    if (count == 0) multibody::forwardKinematics(model_, plan_data_, VectorXd(x0.head(model_.nq())));
+    const Eigen::Vector3d p_plan = multibody::pointPosition(plan_data_, model_.contacts[out.contacts[k]]);
+    sum += (p_W[out.contacts[k]] - p_plan).head<2>();
+    ++count;
+  }
+  if (count == 0) return x0;
+  out.foothold_offset = sum / count;
+  x0(base_x_) += out.foothold_offset(0);
+  if (base_y_ >= 0) x0(base_y_) += out.foothold_offset(1);
+  return x0;
 }
 
 void QpController::buildProblem(const VectorXd& q, const VectorXd& v, const VectorXd& Sx_v, const VectorXd& u0,
@@ -300,11 +337,12 @@ ControlStep QpController::step(double t, const VectorXd& x) {
   // Every point in touch and not separating enters the QP.
   const int num_contacts = static_cast<int>(model_.contacts.size());
   std::vector<bool> touching(num_contacts, false);
+  std::vector<Eigen::Vector3d> p_W(num_contacts);
   for (int c = 0; c < num_contacts; ++c) {
     const multibody::PointOnBody& C = model_.contacts[c];
-    const Eigen::Vector3d p_W = multibody::pointPosition(data_, C);
-    const Eigen::Vector3d v_W = multibody::pointVelocity<double>(data_.V_W[C.body], p_W);
-    touching[c] = options_.terrain.gap(p_W) <= options_.contact_gap_tolerance && v_W(2) <= options_.separation_velocity;
+    p_W[c] = multibody::pointPosition(data_, C);
+    const Eigen::Vector3d v_W = multibody::pointVelocity<double>(data_.V_W[C.body], p_W[c]);
+    touching[c] = options_.terrain.gap(p_W[c]) <= options_.contact_gap_tolerance && v_W(2) <= options_.separation_velocity;
   }
   const Choice choice = chooseMode(t, touching);
   ControlStep out;
@@ -319,10 +357,12 @@ ControlStep QpController::step(double t, const VectorXd& x) {
 
   const trajectory::Mode& mode = plan_.mode(choice.mode);
   const lqr::TvlqrSolution& lqr = lqr_[choice.mode];
-  const VectorXd x0 = mode.state.value(choice.t_eval);
+  VectorXd x0 = mode.state.value(choice.t_eval);
+  if (options_.track_foothold_offset) x0 = shiftToFootholds(std::move(x0), p_W, out);
   const VectorXd u0 = mode.input.value(choice.t_eval);
   const MatrixXd S = lqr.costToGoMatrix(choice.t_eval);
   out.x_err = x - x0;
+  out.cost_to_go = out.x_err.dot(S * out.x_err);
   out.u_lqr = u0 - lqr.gain(choice.t_eval) * out.x_err;
   buildProblem(q, v, S.bottomRows(n) * out.x_err, u0, out.contacts, out.planned);
   formSolverProblem();

@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "lqr/hybrid_tvlqr.h"
 #include "lqr/tvlqr.h"
 #include "lqr/weights.h"
 #include "multibody/data.h"
@@ -46,6 +47,13 @@ struct QpControllerOptions {
   /// at x̃ = 0, in proportion to ε_β (README: 1.9e-3 N·m on planar_biped).
   double force_regularization = 1e-8;
   bool warm_start = true;               ///< start each QP from the previous step's active set
+  /// Track the plan translated horizontally (base_x, base_y) by the mean
+  /// offset of the planned contacts in touch from where the plan has them
+  /// at t_eval: a foot that landed off its planned spot is not an error the
+  /// controller can remove, and measured in the plan's coordinates the
+  /// offset reads as a tilt the QP then holds (README, "Through an impact").
+  /// Floating-base models only (else ArgumentError).
+  bool track_foothold_offset = false;
   /// Solve in (u, β, η) with v̇, λ_L eliminated (the reduced form of the file
   /// comment); false: in all of z, in the augmented form. Same minimiser.
   bool eliminate_dynamics = true;
@@ -86,6 +94,9 @@ struct ControlStep {
   double t_eval = 0.0;    ///< the plan time they were evaluated at
   ImpactTiming timing = ImpactTiming::kOnTime;
   Eigen::VectorXd x_err;  ///< x̃ = x − x₀(t_eval)
+  double cost_to_go = 0.0; ///< x̃ᵀ S x̃ with the S the QP used (plan_mode at t_eval)
+  /// World horizontal (x, y) translation applied to x₀ (track_foothold_offset; else 0).
+  Eigen::Vector2d foothold_offset = Eigen::Vector2d::Zero();
   Eigen::VectorXd u_lqr;  ///< the TVLQR input u₀ − K x̃ at the same point (for comparison)
   int qp_iterations = 0;
   bool warm_started = false;
@@ -102,6 +113,17 @@ class QpController {
   /// the shortest mode of the plan.
   QpController(const multibody::Model& model, const trajectory::Trajectory& plan,
                const std::vector<lqr::TvlqrSolution>& lqr, const lqr::LqrWeights& weights,
+               const QpControllerOptions& options = {});
+
+  /// The controller on a hybrid plan: `lqr` is the hybrid TVLQR of `plan`
+  /// (lqr::solveHybridConstrainedTvlqr, the jump Riccati update at every
+  /// transition), so each mode's S ends in the next mode's S⁻ and the
+  /// early/late impact rule above switches between consistent cost-to-go
+  /// matrices. Keeps a reference to lqr.modes. Throws ArgumentError for a
+  /// failed hybrid solution (its status and message) and everything the
+  /// per-mode constructor refuses.
+  QpController(const multibody::Model& model, const trajectory::Trajectory& plan,
+               const lqr::HybridTvlqrSolution& lqr, const lqr::LqrWeights& weights,
                const QpControllerOptions& options = {});
 
   /// One control step at time t and state x = (q, v): builds and solves
@@ -131,6 +153,10 @@ class QpController {
   Choice chooseMode(double t, const std::vector<bool>& touching) const;
   /// scaled_ = full_ in z̃ = D⁻¹z (scale_ = diag D, scaleProblem() says which D).
   void scaleProblem();
+  /// x₀ translated by the mean horizontal offset of the planned contacts in
+  /// touch (their positions p_W at x from step()); sets out.foothold_offset.
+  Eigen::VectorXd shiftToFootholds(Eigen::VectorXd x0, const std::vector<Eigen::Vector3d>& p_W,
+                                   ControlStep& out);
   void formSolverProblem();
   void buildProblem(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& Sx_v,
                     const Eigen::VectorXd& u0, const std::vector<int>& contacts, const std::vector<bool>& planned);
@@ -149,6 +175,8 @@ class QpController {
 
   // Per-run workspace.
   multibody::Data<double> data_;
+  multibody::Data<double> plan_data_;  ///< kinematics of x₀ (track_foothold_offset)
+  int base_x_ = -1, base_y_ = -1;      ///< q indices of the world translations (-1: none)
   qp::Problem full_;     ///< eq. (24) in z = (v̇, u, λ_L, β, η)
   qp::Problem scaled_;   ///< full_ in the scaled variables z̃ = D⁻¹z
   Eigen::VectorXd scale_;  ///< diag D

@@ -1,1 +1,2 @@
 dircon_add_test(test_control_qp_controller test_qp_controller.cpp LIBS dircon_control dircon_reference)
+dircon_add_test(test_control_hybrid_tracking test_hybrid_tracking.cpp LIBS dircon_control dircon_sim dircon_transcription)
