@@ -182,6 +182,25 @@ TEST(HybridTracker, AFootholdOffsetIsNotAnErrorWithTrackFootholdOffset) {
   EXPECT_EQ(shifted.records()[1].cost_to_go, moved.cost_to_go);
 }
 
+TEST(HybridTracker, AContactThePlanDoesNotHoldIsRecordedAsUnplanned) {
+  // At t = 0.1 s (flight, 147 ms before the planned touchdown, outside the
+  // 5 ms early window) the box already stands on its foot.
+  const Landing& L = landing();
+  ASSERT_TRUE(L.lqr.ok()) << L.lqr.message;
+  HybridTracker tracker(L.model, L.plan, L.lqr, L.weights, controllerOptions());
+  const ControlStep s = tracker.step(0.1, L.plan.state(L.plan.endTime()));
+  ASSERT_TRUE(s.ok()) << s.message;
+  const TrackingRecord& r = tracker.records().at(0);
+  EXPECT_EQ(r.plan_mode, 0);
+  EXPECT_EQ(r.timing, ImpactTiming::kOnTime);
+  ASSERT_EQ(r.unplanned_contacts.size(), 1u);
+  EXPECT_EQ(L.model.contacts[r.unplanned_contacts[0]].name, "foot");
+  const TrackingSummary sum = tracker.summary();
+  EXPECT_EQ(sum.unplanned_contact, 1);
+  EXPECT_EQ(sum.failed, 0);
+  EXPECT_GT(r.cost_to_go, 0.0);
+}
+
 TEST(HybridTracker, BadInputIsRefusedByName) {
   const Landing& L = landing();
   ASSERT_TRUE(L.lqr.ok()) << L.lqr.message;
