@@ -10,9 +10,11 @@
 // from the plan, closed loop it is brought back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <stdexcept>
 
 #include "../dircon/hybrid_systems.h"
 #include "../dircon/test_systems.h"
@@ -100,6 +102,8 @@ struct Perturbation {
   double dz;  // start height offset: < 0 lands early, > 0 late
   ImpactTiming timing;
 };
+
+void PrintTo(const Perturbation& p, std::ostream* os) { *os << p.name << " (dz " << p.dz << " m)"; }
 
 class HybridTracking : public ::testing::TestWithParam<Perturbation> {};
 
