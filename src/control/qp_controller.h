@@ -93,7 +93,7 @@ struct ControlStep {
   int plan_mode = 0;      ///< the mode whose S, x₀, u₀ were used
   double t_eval = 0.0;    ///< the plan time they were evaluated at
   ImpactTiming timing = ImpactTiming::kOnTime;
-  Eigen::VectorXd x_err;  ///< x̃ = x − x₀(t_eval)
+  Eigen::VectorXd x_err;  ///< x̃ = x − x₀(t_eval) (x₀ translated by foothold_offset)
   double cost_to_go = 0.0; ///< x̃ᵀ S x̃ with the S the QP used (plan_mode at t_eval)
   /// World horizontal (x, y) translation applied to x₀ (track_foothold_offset; else 0).
   Eigen::Vector2d foothold_offset = Eigen::Vector2d::Zero();
