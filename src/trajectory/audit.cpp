@@ -65,20 +65,6 @@ std::string fmt(double v) {
   return os.str();
 }
 
-/// The sample times of knot segment k of mode M (audit.h).
-std::vector<double> sampleTimes(const Mode& M, int k, int n) {
-  const double t0 = M.knot_times(k), t1 = M.knot_times(k + 1);
-  const bool last = k + 2 == M.knot_times.size();
-  std::vector<double> ts;
-  for (int i = 0; i < n + (last ? 1 : 0); ++i) ts.push_back(i == n ? t1 : t0 + (t1 - t0) * i / n);
-  for (int i = 0; i < M.state.times().size(); ++i) {
-    const double tb = M.state.times()(i);
-    if (tb > t0 && tb < t1) ts.push_back(tb);
-  }
-  std::sort(ts.begin(), ts.end());
-  return ts;
-}
-
 class Auditor {
  public:
   Auditor(const multibody::Model& model, const AuditOptions& o)
@@ -174,6 +160,20 @@ class Auditor {
 
 }  // namespace
 
+/// The sample times of knot segment k of mode M (audit.h).
+std::vector<double> auditSampleTimes(const Mode& M, int k, int n) {
+  const double t0 = M.knot_times(k), t1 = M.knot_times(k + 1);
+  const bool last = k + 2 == M.knot_times.size();
+  std::vector<double> ts;
+  for (int i = 0; i < n + (last ? 1 : 0); ++i) ts.push_back(i == n ? t1 : t0 + (t1 - t0) * i / n);
+  for (int i = 0; i < M.state.times().size(); ++i) {
+    const double tb = M.state.times()(i);
+    if (tb > t0 && tb < t1) ts.push_back(tb);
+  }
+  std::sort(ts.begin(), ts.end());
+  return ts;
+}
+
 std::string toString(AuditCheck check) {
   switch (check) {
     case AuditCheck::kPenetration: return "penetration";
@@ -242,7 +242,7 @@ PlanAudit auditPlan(const multibody::Model& model, const Trajectory& plan, const
   for (const Mode& M : plan.modes()) {
     const multibody::ConstraintSet set = multibody::makeConstraintSet(model, M.contacts);
     for (int k = 0; k + 1 < M.knot_times.size(); ++k)
-      for (double t : sampleTimes(M, k, options.samples_per_segment)) {
+      for (double t : auditSampleTimes(M, k, options.samples_per_segment)) {
         auditor.sample(M, set, k, t);
         ++out.samples;
       }

@@ -99,6 +99,11 @@ struct PlanAudit {
   int firstFailure() const;
 };
 
+/// The sample times of knot segment k of mode M: n + 1 evenly spaced
+/// (the segment's end only in the mode's last segment, else it is the next
+/// segment's start) plus the state breakpoints inside it, increasing.
+std::vector<double> auditSampleTimes(const Mode& M, int k, int n);
+
 /// Audits `plan` (a plan of `model`: Trajectory::checkModel, else
 /// ArgumentError). ArgumentError for samples_per_segment < 1 or > 10000,
 /// a coordinate bound index outside [0, nq) or a negative tolerance.

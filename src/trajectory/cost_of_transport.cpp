@@ -1,11 +1,10 @@
 #include "trajectory/cost_of_transport.h"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
-#include <vector>
 
 #include "common/error.h"
+#include "trajectory/mode_integral.h"
 
 namespace dircon::trajectory {
 
@@ -19,18 +18,7 @@ double absoluteActuatorWork(const Trajectory& plan, const multibody::Model& mode
     return (m.input.value(t).array() * (model.B.transpose() * v).array()).abs().sum();
   };
   double work = 0.0;
-  for (const Mode& m : plan.modes()) {
-    std::vector<double> breaks(m.state.times().data(), m.state.times().data() + m.state.times().size());
-    for (int k = 0; k < m.input.times().size(); ++k) breaks.push_back(m.input.times()(k));
-    std::sort(breaks.begin(), breaks.end());
-    breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
-    for (size_t b = 0; b + 1 < breaks.size(); ++b) {
-      const double a = breaks[b], h = (breaks[b + 1] - a) / subintervals;
-      double sum = power(m, a) + power(m, breaks[b + 1]);
-      for (int i = 1; i < subintervals; ++i) sum += (i % 2 ? 4.0 : 2.0) * power(m, a + i * h);
-      work += sum * h / 3.0;
-    }
-  }
+  for (const Mode& m : plan.modes()) work += integrateOverMode(m, [&](double t) { return power(m, t); }, subintervals);
   return work;
 }
 

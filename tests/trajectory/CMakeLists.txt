@@ -13,3 +13,4 @@ add_test(NAME python_plot_trajectory
           ${CMAKE_CURRENT_BINARY_DIR}/plot_trajectory_test)
 set_tests_properties(python_plot_trajectory PROPERTIES SKIP_RETURN_CODE 77)
 dircon_add_test(test_trajectory_audit test_audit.cpp LIBS dircon_trajectory)
+dircon_add_test(test_trajectory_gait_metrics test_gait_metrics.cpp LIBS dircon_trajectory)
