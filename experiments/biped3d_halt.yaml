@@ -3,8 +3,11 @@
 # with the forward foot flat and the rear toe on the ground:
 #   swing  the rest of the left flat-foot stance; the right foot swings forward
 #   stop   the right foot lands flat (impact on its 4 corners) while the left
-#          heel lifts; the robot comes to rest (v = 0 at the last knot) on the
-#          right foot flat and the left toe corners.
+#          heel lifts; the robot comes to a stop in static equilibrium
+#          (v = 0 and vdot = fbar = 0 at the last knot, final_state static:
+#          issue 18: with v = 0 alone it ended with vdot up to 18, normal
+#          forces 1546 N against a weight of 1712 N) on the right foot flat
+#          and the left toe corners.
 # The first state is the walk's stored best plan at its mid-swing knot (the
 # middle knot of left_stance: t = 2 h of that mode; a knot, so the state lies
 # on the stance manifold, which TranscriptionOptions::initial_state checks).
@@ -41,7 +44,7 @@ params:
   total_duration_bounds: [0.0, 0.476]
   initial_state:
     from_trajectory: {file: ../results/biped3d_walk/dircon.best.trajectory.json, time: 0.07128991770129021}   # 2 h of the stored plan's left_stance (results/biped3d_walk, 3c6fe27)
-  final_state: {at_rest: true}
+  final_state: {static: true}   # v = 0 and vdot = 0: stopped, not at rest for an instant (Rest::kStatic)
   initial_guess: {input_amplitude: 10.0}
   seeds: 10
   solver: {tol: 1.0e-6, constr_viol_tol: 1.0e-8, max_iter: 3000, max_cpu_time: 300.0,

@@ -12,6 +12,7 @@
 #include "dircon/collocation_guards.h"
 #include "dircon/costs.h"
 #include "dircon/friction.h"
+#include "dircon/gait_bounds.h"
 #include "dircon/hessian.h"
 #include "dircon/hybrid_constraints.h"
 #include "dircon/manifold_constraints.h"
@@ -45,6 +46,8 @@ template class AutoDiffTerm<RiserSide>;
 template class AutoDiffTerm<MidpointCoordinates>;
 template class AutoDiffTerm<MidpointTerrainGap>;
 template class AutoDiffTerm<MidpointVelocity>;
+template class AutoDiffTerm<TouchdownVelocity>;
+template class AutoDiffTerm<StepLength>;
 
 void SquaredNormCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
   // c = w_ Σ z_i²: ∇²c = 2 w_ I.

@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "experiment/files.h"
+#include "experiment/plan_gait.h"
 #include "experiment/runner.h"
 #include "trajectory/trajectory_file.h"
 
@@ -127,6 +128,10 @@ int runAudit(const AuditRequest& r, std::ostream& out) {
       << ": " << audit.samples << " samples (" << options.samples_per_segment
       << " per knot segment plus the collocation points), terrain " << options.terrain.describe() << "\n"
       << auditText(audit) << (audit.ok() ? "PASS" : "FAIL: " + auditStatus(audit)) << "\n";
+  tj::GaitOptions gait = problem ? gaitOptions(*problem) : tj::GaitOptions{};
+  gait.terrain = options.terrain;
+  gait.samples_per_segment = options.samples_per_segment;
+  out << "gait (trajectory/gait_metrics.h, not a check):\n" << gaitText(tj::gaitMetrics(model, plan, gait));
   return audit.ok() ? 0 : 1;
 }
 

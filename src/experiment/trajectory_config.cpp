@@ -165,6 +165,8 @@ Schema makeSchema() {
         .optional(),
     auditParamSpec(),
     guardsParamSpec(),
+    gaitParamSpec(),
+    gaitBoundsParamSpec(),
     ParamSpec("open_loop", ParamType::kMap, "IDA replay of each method's best plan (absent: not run)")
         .optional()
         .withFields({ParamSpec("rtol", ParamType::kDouble).positive(),
@@ -530,6 +532,11 @@ std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p
   } catch (const ArgumentError& e) {
     throw KeyedError("total_duration_bounds", e.what());
   }
+  try {
+    if (!p.gait.bounds.empty()) tr::addGaitBounds(*T, p.gait.bounds);
+  } catch (const ArgumentError& e) {
+    throw KeyedError("gait_bounds", e.what());
+  }
   const auto pin = [&](int index, double value) {
     T->problem().setBounds(index, value, value);
     T->problem().setInitialGuess(index, value);
@@ -691,6 +698,7 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
   }
   parseGuards(cfg, p.options);  // audit_config.h
   p.audit = parseAuditConfig(cfg);
+  p.gait = parseGaitConfig(cfg, p.model);  // gait_config.h
   if (const auto big = nlpSizeExcess(p)) views[big->mode].pick("knots").invalid("knots", "", big->what);
   // Everything the Transcription checks (touchdowns at the nominal pose,
   // ranks, friction, guards), per method, before any solve.

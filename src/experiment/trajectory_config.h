@@ -21,6 +21,7 @@
 #include "dircon/transcription.h"
 #include "experiment/audit_config.h"
 #include "experiment/config.h"
+#include "experiment/gait_config.h"
 #include "multibody/model.h"
 #include "multibody/terrain.h"
 #include "reference/ida_reference.h"
@@ -78,6 +79,7 @@ struct TrajectoryProblem {
   // the open-loop accuracy check (absent: not run)
   std::optional<reference::IdaOptions> open_loop;
   AuditConfig audit;  ///< `audit:` (audit_config.h; `guards:` goes into options)
+  GaitConfig gait;    ///< `gait:`, `gait_bounds:` (gait_config.h)
 };
 
 /// The experiment's schema (validated by the runner on every tier).

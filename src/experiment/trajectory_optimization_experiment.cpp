@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "experiment/plan_audit.h"
+#include "experiment/plan_gait.h"
 #include "experiment/registry.h"
 #include "experiment/trajectory_subrun.h"
 #include "experiment/worker_pool.h"
@@ -146,6 +147,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
   for (const auto& w : best.audit->checks) ctx.metric(key + ".best.audit." + trajectory::toString(w.check) + ".max", w.value);
   trajectory::Trajectory plan = subRunPlan(p, best);
+  recordGait(ctx, key, p, plan);  // plan_gait.h
   ctx.saveTrajectory(key + ".best", plan, p.model_file);
   if (p.open_loop) {
     reference::IdaOptions ida = *p.open_loop;

@@ -92,13 +92,18 @@ TEST(RestConditions, StaticEquilibriumAndDurationDerivativesMatchCentralDifferen
   EXPECT_EQ(still.rows(), model.nv());
 }
 
-TEST(RestConditions, BoxLandsAndEndsInStaticEquilibrium) {
-  // Known answer: at the static last knot the box stands still on its foot
-  // with λ_z = M g, λ_x = 0, and no input (the leg is vertical under the COM).
-  const mb::Model model = dircon::testing::boxWithLeg();
-  Transcription tr(model, drop(Rest::kStatic), {});
+/// The box dropped from 0.8 m onto its foot, ending as `end` asks: the
+/// solved last knot of the stand mode (x, u, λ) and its f̄ (eq. 2).
+struct LandedBox {
+  ModeTrajectory stand;
+  Eigen::VectorXd last, fbar;
+};
+
+LandedBox landBox(const mb::Model& model, Rest end, double vx0 = 0.0) {
+  Transcription tr(model, drop(end), {});
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
   x0.head(4) << 0.0, 0.8, 0.0, 0.0;
+  x0(4) = vx0;
   tr.fixState(0, 0, x0);
   tr.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
   tr.addForceRegularization(1e-6);
@@ -106,19 +111,39 @@ TEST(RestConditions, BoxLandsAndEndsInStaticEquilibrium) {
   ipopt.bound_relax_factor = 0.0;  // keep v = 0 exact at the rest knot
   ManifoldCheck check;
   const SolveResult r = solveAndCheck(tr, ipopt, {}, &check);
-  ASSERT_TRUE(isSuccess(r.status)) << r.message;
+  EXPECT_TRUE(isSuccess(r.status)) << (end == Rest::kStatic ? "static: " : "at rest: ") << r.message;
   EXPECT_TRUE(check.knots_ok()) << check.summary();
-  const ModeTrajectory stand = tr.extract(1, r.z);
-  const int last = static_cast<int>(stand.t.size()) - 1;
-  EXPECT_EQ(stand.x.col(last).tail(4), Eigen::Vector4d::Zero());
-  EXPECT_NEAR(stand.lambda(1, last), model.totalMass() * 9.81, 1e-5);
-  EXPECT_NEAR(stand.lambda(0, last), 0.0, 1e-6);
-  Eigen::VectorXd f;
-  StaticEquilibrium(model, tr.layout(1).set)
-      .evaluate((Eigen::VectorXd(8 + model.nu() + 2) << stand.x.col(last), stand.u.col(last), stand.lambda.col(last))
-                    .finished(),
-                f, nullptr);
-  EXPECT_LT(f.cwiseAbs().maxCoeff(), 1e-6);
+  LandedBox out{tr.extract(1, r.z), {}, {}};
+  const int last = static_cast<int>(out.stand.t.size()) - 1;
+  out.last = (Eigen::VectorXd(8 + model.nu() + 2) << out.stand.x.col(last), out.stand.u.col(last),
+              out.stand.lambda.col(last))
+                 .finished();
+  StaticEquilibrium(model, tr.layout(1).set).evaluate(out.last, out.fbar, nullptr);
+  return out;
+}
+
+TEST(RestConditions, BoxLandsAndEndsInStaticEquilibrium) {
+  // Known answer: at the static last knot the box stands still on its foot
+  // with λ_z = M g, λ_x = 0, and no input (the leg is vertical under the COM).
+  const mb::Model model = dircon::testing::boxWithLeg();
+  const LandedBox b = landBox(model, Rest::kStatic);
+  EXPECT_EQ(b.last.segment(4, 4), Eigen::Vector4d::Zero());
+  EXPECT_NEAR(b.last(8 + model.nu() + 1), model.totalMass() * 9.81, 1e-5);
+  EXPECT_NEAR(b.last(8 + model.nu()), 0.0, 1e-6);
+  EXPECT_LT(b.fbar.cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// The halt's end (issue 18): at rest only (v = 0) is "at rest for an
+// instant": the box thrown forward at 0.3 m/s lands and, with Rest::kAtRest,
+// ends with v = 0 but still accelerating, which kStatic removes.
+TEST(RestConditions, AtRestAloneLeavesAnAccelerationThatStaticRemoves) {
+  const mb::Model model = dircon::testing::boxWithLeg();
+  const LandedBox at_rest = landBox(model, Rest::kAtRest, 0.3);
+  EXPECT_EQ(at_rest.last.segment(4, 4), Eigen::Vector4d::Zero());
+  EXPECT_GT(at_rest.fbar.cwiseAbs().maxCoeff(), 0.1) << at_rest.fbar.transpose();
+  const LandedBox still = landBox(model, Rest::kStatic, 0.3);
+  EXPECT_EQ(still.last.segment(4, 4), Eigen::Vector4d::Zero());
+  EXPECT_LT(still.fbar.cwiseAbs().maxCoeff(), 1e-6) << still.fbar.transpose();
 }
 
 TEST(RestConditions, DurationBoundIsTheSumOfTheStepsAndRefusesBadBounds) {
