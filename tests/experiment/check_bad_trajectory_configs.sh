@@ -33,5 +33,18 @@ expect initial_q_beyond_limits 's/^  min_average_speed: 0.3$/  min_average_speed
   "params.initial_state.q.right_knee: -0.5 is outside the joint limits [0, 2.356]"
 expect initial_base_x_huge 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  initial_state: {q: {base_x: 1.0e300}}/' \
   "params.initial_state.q.base_x: 1e+300 is beyond +-1e+06"
+# Gait bounds and gait options (dircon/gait_bounds.h, experiment/gait_config.h).
+expect gait_touchdown_zero 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait_bounds: {touchdown_normal_speed: 0.0}/' \
+  "params.gait_bounds.touchdown_normal_speed: expected a finite positive number"
+expect gait_step_length_reversed 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait_bounds: {step_length: [0.5, 0.3]}/' \
+  "params.gait_bounds.step_length: min 0.500000 > max 0.300000"
+expect gait_cadence_negative 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait_bounds: {cadence: [-10.0, 100.0]}/' \
+  "params.gait_bounds.cadence[0]: expected a finite positive number"
+expect gait_unknown_foot 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait: {feet: [left_foot, hand]}/' \
+  "params.gait.feet: "
+expect gait_unknown_ankle 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait: {ankle_joints: [left_ankle, ankle]}/' \
+  "params.gait.ankle_joints[1]: "
+expect gait_cadence_unreachable "$(in_full 'gait_bounds: {cadence: [1000.0, 2000.0]}')" \
+  "tiers.full.gait_bounds: Transcription::addDurationBound"
 expect_listed_invalid
 exit "$(bad_config_verdict)"
