@@ -141,25 +141,48 @@ class GaitMeter {
     }
   }
 
+  /// The foot in contact in mode j whose origin is furthest back at the mode's start.
+  int trailingFoot(int j) {
+    const Mode& M = plan_.mode(j);
+    multibody::forwardKinematics(model_, data_, Eigen::VectorXd(M.state.value(M.startTime()).head(model_.nq())));
+    int trailing = -1;
+    for (const auto& [body, contacts] : feet_)
+      if (footInContact(contacts, active_[j]) && (trailing < 0 || data_.p_WB[body].x() < data_.p_WB[trailing].x()))
+        trailing = body;
+    return trailing;
+  }
+
+  /// Coordinate i is on the chain of body b: joint i moves body i + 1, an ancestor of b or b itself.
+  bool onChain(int i, int b) const {
+    for (; b > 0; b = model_.bodies[b].parent)
+      if (b == i + 1) return true;
+    return false;
+  }
+
   /// Ankle work of mode j if it is a double support (≥ 2 feet in contact).
   void ankleWork(int j, GaitMetrics& g) {
     int in_contact = 0;
     for (const auto& [body, contacts] : feet_) in_contact += footInContact(contacts, active_[j]);
-    if (in_contact < 2 || ankles_.empty()) return;
+    if (in_contact < 2) return;
+    g.double_support_time += plan_.mode(j).endTime() - plan_.mode(j).startTime();
+    if (ankles_.empty()) return;
     const Mode& M = plan_.mode(j);
-    const int n = model_.nq();
-    const auto power = [&](double t, bool passive) {
+    const int n = model_.nq(), trailing = trailingFoot(j);
+    const auto power = [&](double t, bool passive, bool trailing_only) {
       const Eigen::VectorXd x = M.state.value(t);
       Eigen::VectorXd tau = model_.B * M.input.value(t);
       if (passive) tau += multibody::passiveForces<double>(model_, x.head(n), x.tail(n));
       double p = 0.0;
-      for (int i : ankles_) p += tau(i) * x(n + i);
+      for (int i : ankles_)
+        if (!trailing_only || onChain(i, trailing)) p += tau(i) * x(n + i);
       return p;
     };
-    g.ankle_work_double_support += integrateOverMode(M, [&](double t) { return power(t, true); }, o_.subintervals);
-    g.ankle_actuator_work_double_support +=
-        integrateOverMode(M, [&](double t) { return power(t, false); }, o_.subintervals);
-    g.double_support_time += M.endTime() - M.startTime();
+    const auto work = [&](bool passive, bool trailing_only) {
+      return integrateOverMode(M, [&](double t) { return power(t, passive, trailing_only); }, o_.subintervals);
+    };
+    g.ankle_work_double_support += work(true, false);
+    g.ankle_actuator_work_double_support += work(false, false);
+    g.push_off_work += work(true, true);
   }
 
   static void summarise(GaitMetrics& g) {
@@ -251,6 +274,7 @@ std::vector<std::pair<std::string, double>> gaitSummary(const GaitMetrics& g) {
       {"impact_energy_fraction", g.impact_energy_fraction},
       {"ankle_work_double_support", g.ankle_work_double_support},
       {"ankle_actuator_work_double_support", g.ankle_actuator_work_double_support},
+      {"push_off_work", g.push_off_work},
       {"double_support_time", g.double_support_time}};
   std::vector<std::pair<std::string, double>> out;
   for (const auto& [name, value] : all)

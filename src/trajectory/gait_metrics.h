@@ -19,6 +19,8 @@
 //   impact energy loss   T(v⁻) − T(v⁺) [J] and (T⁻ − T⁺) / T⁻ [1] of each jump with an impulse, T = ½ vᵀH v
 //   ankle work in double support  ∫ Σ_{i ankle} τ_i v_i dt over the modes with ≥ 2 feet in contact,
 //                        τ = B u + τ_passive (springs, dampers) [J]; ankle_actuator_work: τ = B u only
+//   push_off_work        the same over the ankle joints on the chain of the trailing foot of each
+//                        double support (the foot in contact whose origin is furthest back, world x, at its start) [J]
 //   ankle joints         coordinates whose joint name contains "ankle", or GaitOptions::ankle_joints
 // A summary with no event to summarise (no step, no swing, no impact) is NaN.
 #include <limits>
@@ -77,6 +79,7 @@ struct GaitMetrics {
   std::vector<GaitImpact> impacts;
   double ankle_work_double_support = 0.0;           ///< J (0 without double support)
   double ankle_actuator_work_double_support = 0.0;  ///< J
+  double push_off_work = 0.0;                       ///< J, the trailing foot's ankles only
   double double_support_time = 0.0;                 ///< s
   // Summaries (NaN without events):
   double cadence = kNaN, step_length = kNaN, step_width = kNaN, advance_per_step = kNaN;
@@ -107,7 +110,7 @@ GaitMetrics gaitMetrics(const multibody::Model& model, const Trajectory& plan, c
 /// out: cadence, step_length, step_width, advance_per_step, swing_apex_clearance,
 /// midswing_clearance, touchdown_normal_speed, touchdown_tangential_speed,
 /// impact_energy_loss, impact_energy_fraction, ankle_work_double_support,
-/// ankle_actuator_work_double_support, double_support_time.
+/// ankle_actuator_work_double_support, push_off_work, double_support_time.
 std::vector<std::pair<std::string, double>> gaitSummary(const GaitMetrics& g);
 
 }  // namespace dircon::trajectory

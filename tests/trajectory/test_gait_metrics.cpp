@@ -58,7 +58,11 @@ struct PlanarWalk {
   double w = 0.5, u_knee = 20.0, w_knee = 0.3;
   VectorXd home = VectorXd::Zero(2 * n);
 
-  PlanarWalk() { home.head(n) = model.q_home; }
+  /// The left foot behind the right (left hip +0.3 rad): the trailing foot of `double`.
+  PlanarWalk() {
+    home.head(n) = model.q_home;
+    home(model.jointIndex("left_hip")) += 0.3;
+  }
 
   VectorXd state(double dz, double vx, double vz) const {
     VectorXd x = home;
@@ -70,14 +74,16 @@ struct PlanarWalk {
 
   Trajectory plan() const {
     const VectorXd zero = VectorXd::Zero(2 * n);
-    // double: the left ankle from q_home at w rad/s (q linear, v constant:
+    // double: both ankles from q_home at w rad/s (q linear, v constant:
     // Hermite slopes w and 0), the left knee at w_knee under u_knee.
     VectorXd a0 = home, a1 = home, slope = zero;
+    const int right_ankle = model.jointIndex("right_ankle");  // turns as the left one
     a1(ankle) += w * 0.2;
+    a1(right_ankle) += w * 0.2;
     a1(knee) += w_knee * 0.2;
-    a0(n + ankle) = a1(n + ankle) = w;
+    a0(n + ankle) = a1(n + ankle) = a0(n + right_ankle) = a1(n + right_ankle) = w;
     a0(n + knee) = a1(n + knee) = w_knee;
-    slope(ankle) = w;
+    slope(ankle) = slope(right_ankle) = w;
     slope(knee) = w_knee;
     VectorXd u = VectorXd::Zero(model.nu());
     u(2) = u_knee;  // actuated: back, left_hip, left_knee, right_hip, right_knee
@@ -165,17 +171,23 @@ TEST(GaitMetrics, StepsSwingsTouchdownsAndImpactOfAHandBuiltPlanarPlan) {
   EXPECT_NEAR(g.impacts[0].kinetic_before, 0.5 * M * 0.34, 1e-9);
   EXPECT_NEAR(g.impact_energy_loss, 0.5 * M * 0.09, 1e-9);
   EXPECT_NEAR(g.impact_energy_fraction, 0.09 / 0.34, 1e-12);
-  // Ankle work in double support: ∫ (−k q − c w) w dt, q = q0 + w t, over
-  // [0, 0.2] (double_again holds still), k = 10, c = 2; no ankle actuator.
+  // Ankle work in double support: per ankle ∫ (−k q − c w) w dt, q = q0 + w t,
+  // over [0, 0.2] (double_again holds still), k = 10, c = 2; no ankle actuator.
   const double q0 = w.model.q_home(w.ankle), T = 0.2;
-  EXPECT_NEAR(g.ankle_work_double_support, -10.0 * w.w * (q0 * T + w.w * T * T / 2) - 2.0 * w.w * w.w * T, 1e-12);
+  const double one = -10.0 * w.w * (q0 * T + w.w * T * T / 2) - 2.0 * w.w * w.w * T;
+  EXPECT_NEAR(g.ankle_work_double_support, 2 * one, 1e-12);
   EXPECT_EQ(g.ankle_actuator_work_double_support, 0.0);
+  EXPECT_NEAR(g.push_off_work, one, 1e-12);  // the trailing (left) foot's ankle only
   EXPECT_NEAR(g.double_support_time, 0.4, 1e-12);
   // Configured ankles: the left knee's actuator, u w_knee T (no spring there).
   o.ankle_joints = {"left_knee"};
   const GaitMetrics knee = gaitMetrics(w.model, plan, o);
   EXPECT_NEAR(knee.ankle_actuator_work_double_support, w.u_knee * w.w_knee * T, 1e-12);
   EXPECT_NEAR(knee.ankle_work_double_support, w.u_knee * w.w_knee * T, 1e-12);
+  // The right ankle is not on the trailing (left) foot's chain: no push-off work.
+  o.ankle_joints = {"right_ankle"};
+  EXPECT_EQ(gaitMetrics(w.model, plan, o).push_off_work, 0.0);
+  EXPECT_NEAR(gaitMetrics(w.model, plan, o).ankle_work_double_support, one, 1e-12);
   // The summary lists what is defined, without the NaN width.
   bool width = false, cadence = false;
   for (const auto& [name, value] : gaitSummary(g)) width |= name == "step_width", cadence |= name == "cadence";
