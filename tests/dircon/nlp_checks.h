@@ -1,6 +1,7 @@
 #pragma once
 // Derivative checks of an assembled NLP, shared by the DIRCON tests: the
 // sparse Jacobian against central differences, and Ipopt's own checker.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -50,6 +51,24 @@ inline Mismatch compareWithCentralDifferences(const transcription::Problem& p, c
     }
   }
   return m;
+}
+
+/// One term's Jacobian at z_local against central differences (step 1e-6) of
+/// its values: max over entries of |J − J_fd| / (1 + max |J|).
+inline double termJacobianMismatch(const transcription::Term& term, const Eigen::VectorXd& z) {
+  Eigen::VectorXd value;
+  Eigen::MatrixXd J;
+  term.evaluate(z, value, &J);
+  double worst = 0.0;
+  for (int j = 0; j < z.size(); ++j) {
+    Eigen::VectorXd zp = z, zm = z, fp, fm;
+    zp(j) += 1e-6;
+    zm(j) -= 1e-6;
+    term.evaluate(zp, fp, nullptr);
+    term.evaluate(zm, fm, nullptr);
+    worst = std::max(worst, ((fp - fm) / 2e-6 - J.col(j)).cwiseAbs().maxCoeff() / (1.0 + J.cwiseAbs().maxCoeff()));
+  }
+  return worst;
 }
 
 /// The initial guess plus seeded N(0, sigma²) noise.

@@ -12,6 +12,7 @@
 #include "dircon/walking.h"
 #include "multibody/data.h"
 #include "multibody/kinematics.h"
+#include "nlp_checks.h"
 
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
@@ -20,24 +21,6 @@ namespace {
 
 mb::Model robot(const std::string& name) {
   return mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + name + "/model.yaml");
-}
-
-/// max |J − J_fd| / (1 + max |J_fd row|), central differences (step 1e-6).
-double jacobianMismatch(const Term& term, const Eigen::VectorXd& z) {
-  Eigen::VectorXd value;
-  Eigen::MatrixXd J;
-  term.evaluate(z, value, &J);
-  double worst = 0.0;
-  for (int j = 0; j < z.size(); ++j) {
-    Eigen::VectorXd zp = z, zm = z, vp, vm;
-    zp(j) += 1e-6;
-    zm(j) -= 1e-6;
-    term.evaluate(zp, vp, nullptr);
-    term.evaluate(zm, vm, nullptr);
-    const Eigen::VectorXd fd = (vp - vm) / 2e-6;
-    for (int i = 0; i < fd.size(); ++i) worst = std::max(worst, std::abs(J(i, j) - fd(i)) / (1.0 + std::abs(fd(i))));
-  }
-  return worst;
 }
 
 /// The home pose plus seeded noise, and random velocities.
@@ -68,8 +51,8 @@ TEST(GaitBounds, TermJacobiansMatchCentralDifferences) {
     const StepLength step(model, model.bodyIndex("right_foot"), {model.bodyIndex("left_foot")});
     for (unsigned seed : {1u, 2u, 3u}) {
       const Eigen::VectorXd x = randomState(model, seed);
-      EXPECT_LT(jacobianMismatch(touchdown, x), 1e-6) << name << " seed " << seed;
-      EXPECT_LT(jacobianMismatch(step, x), 1e-6) << name << " seed " << seed;
+      EXPECT_LT(dircon::testing::termJacobianMismatch(touchdown, x), 1e-6) << name << " seed " << seed;
+      EXPECT_LT(dircon::testing::termJacobianMismatch(step, x), 1e-6) << name << " seed " << seed;
       Eigen::VectorXd value, ref;
       Eigen::MatrixXd J, J_ref;
       touchdown.evaluate(x, value, &J);

@@ -76,19 +76,8 @@ TEST(RestConditions, StaticEquilibriumAndDurationDerivativesMatchCentralDifferen
   // The term alone: f̄ = H⁻¹(Bu + Jᵀλ − C) against central differences, and a
   // wrong Jacobian entry is detected by the same comparison.
   StaticEquilibrium still(model, tr.layout(1).set);
-  Eigen::VectorXd zl = Eigen::VectorXd::LinSpaced(still.vars(), -0.4, 0.7), f;
-  Eigen::MatrixXd J;
-  still.evaluate(zl, f, &J);
-  double worst = 0.0;
-  for (int j = 0; j < still.vars(); ++j) {
-    Eigen::VectorXd zp = zl, zm = zl, fp, fm;
-    zp(j) += 1e-6;
-    zm(j) -= 1e-6;
-    still.evaluate(zp, fp, nullptr);
-    still.evaluate(zm, fm, nullptr);
-    worst = std::max(worst, ((fp - fm) / 2e-6 - J.col(j)).cwiseAbs().maxCoeff() / (1.0 + J.cwiseAbs().maxCoeff()));
-  }
-  EXPECT_LT(worst, 1e-7);
+  const Eigen::VectorXd zl = Eigen::VectorXd::LinSpaced(still.vars(), -0.4, 0.7);
+  EXPECT_LT(dircon::testing::termJacobianMismatch(still, zl), 1e-7);
   EXPECT_EQ(still.rows(), model.nv());
 }
 
