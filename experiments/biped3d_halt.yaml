@@ -52,9 +52,11 @@ params:
   open_loop: {rtol: 1.0e-8}
 tiers:
   # Quick tier (CI): seeds 0 and 1 of the full tier with at most 1000
-  # iterations: seed 0 solves in 510, seed 1 stops at the limit (in the full
-  # tier it runs to 3000 and is a recorded failure), so the tier checks both
-  # a solved halt and a recorded failure in ~35 s CPU.
+  # iterations. With final_state at_rest seed 0 solved in 510 and seed 1
+  # stopped at the limit; with static (2026-12-22) both solve (835 and 653
+  # iterations, 21 + 17 s CPU, cost 55.11 against at_rest's 39.21) and both
+  # fail the between-knot audit (swing toe 1.6 mm into the ground, stance
+  # drift 34 mm/s), as both did at_rest: two recorded failures.
   # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
   # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
   quick: {seeds: 2, solver: {max_iter: 1000, max_cpu_time: 3600.0}}
