@@ -56,7 +56,7 @@ tiers:
   # stopped at the limit; with static (2026-12-22) both solve (835 and 653
   # iterations, 21 + 17 s CPU, cost 55.11 against at_rest's 39.21) and both
   # fail the between-knot audit (swing toe 1.6 mm into the ground, stance
-  # drift 34 mm/s), as both did at_rest: two recorded failures.
+  # drift 34 mm/s): two recorded failures, as at_rest (quick baseline 0/2).
   # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
   # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
   quick: {seeds: 2, solver: {max_iter: 1000, max_cpu_time: 3600.0}}
