@@ -8,6 +8,7 @@
 #include "dircon/error_estimate.h"
 #include "experiment/plan_accuracy.h"
 #include "experiment/plan_source.h"
+#include "experiment/plan_gait.h"
 #include "trajectory/trajectory_file.h"
 
 namespace dircon::experiment {
@@ -125,6 +126,10 @@ int runAudit(const AuditRequest& r, std::ostream& out) {
       << ": " << audit.samples << " samples (" << options.samples_per_segment
       << " per knot segment plus the collocation points), terrain " << options.terrain.describe() << "\n"
       << auditText(audit) << (audit.ok() ? "PASS" : "FAIL: " + auditStatus(audit)) << "\n";
+  tj::GaitOptions gait = problem ? gaitOptions(*problem) : tj::GaitOptions{};
+  gait.terrain = options.terrain;
+  gait.samples_per_segment = options.samples_per_segment;
+  out << "gait (trajectory/gait_metrics.h, not a check):\n" << gaitText(tj::gaitMetrics(model, plan, gait));
   printSegmentErrors(model, plan, problem ? openLoopOptions(*problem) : std::nullopt, out);
   return audit.ok() ? 0 : 1;
 }

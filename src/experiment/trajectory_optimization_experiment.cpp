@@ -14,6 +14,7 @@
 #include "experiment/plan_accuracy.h"
 #include "experiment/kinematics_command.h"
 #include "experiment/plan_audit.h"
+#include "experiment/plan_gait.h"
 #include "experiment/registry.h"
 #include "experiment/speed_sweep.h"
 #include "experiment/trajectory_subrun.h"
@@ -205,6 +206,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
   for (const auto& w : best.audit->checks) ctx.metric(key + ".best.audit." + trajectory::toString(w.check) + ".max", w.value);
   trajectory::Trajectory plan = subRunPlan(p, best);
+  recordGait(ctx, key, p, plan);  // plan_gait.h
   ctx.saveTrajectory(key + ".best", plan, p.model_file, p.options.terrain);
   std::optional<reference::OpenLoopCheck> check;
   if (const auto ida = openLoopOptions(p)) {

@@ -40,5 +40,18 @@ expect sweep_unsorted "$(sweep '[0.4, 0.2]')" "params.speed_sweep[1]: the speeds
 expect sweep_repeated "$(sweep '[0.2, 0.2]')" "params.speed_sweep[1]: the speeds must be strictly ascending"
 expect sweep_negative "$(sweep '[-0.2, 0.4]')" "params.speed_sweep"
 expect full_sweep_unsorted "$(in_full 'speed_sweep: [0.6, 0.4]')" "tiers.full.speed_sweep[1]: the speeds must be strictly ascending"
+# Gait bounds and gait options (dircon/gait_bounds.h, experiment/gait_config.h).
+expect gait_touchdown_zero 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait_bounds: {touchdown_normal_speed: 0.0}/' \
+  "params.gait_bounds.touchdown_normal_speed: expected a finite positive number"
+expect gait_step_length_reversed 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait_bounds: {step_length: [0.5, 0.3]}/' \
+  "params.gait_bounds.step_length: min 0.500000 > max 0.300000"
+expect gait_cadence_negative 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait_bounds: {cadence: [-10.0, 100.0]}/' \
+  "params.gait_bounds.cadence[0]: expected a finite positive number"
+expect gait_unknown_foot 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait: {feet: [left_foot, hand]}/' \
+  "params.gait.feet: "
+expect gait_unknown_ankle 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait: {ankle_joints: [left_ankle, ankle]}/' \
+  "params.gait.ankle_joints[1]: "
+expect gait_cadence_unreachable "$(in_full 'gait_bounds: {cadence: [1000.0, 2000.0]}')" \
+  "tiers.full.gait_bounds: Transcription::addDurationBound"
 expect_listed_invalid
 exit "$(bad_config_verdict)"
