@@ -69,6 +69,11 @@ std::vector<ParamSpec> stateFields() {
           ParamSpec("static", ParamType::kBool,
                     "v = 0 and vdot = fbar(x, u, lambda) = 0: statically stable (Rest::kStatic)")
               .optional(),
+          ParamSpec("pose", ParamType::kString,
+                    "nominal: q = the nominal pose (q_nominal over the home pose) of the mode at that knot "
+                    "(the first mode for initial_state, the last for final_state), every coordinate")
+              .oneOf({"nominal"})
+              .optional(),
           ParamSpec("q", ParamType::kMap, "coordinate -> fixed value [m|rad]").optional(),
           ParamSpec("v", ParamType::kMap, "coordinate -> fixed velocity [m/s|rad/s]").optional(),
           ParamSpec("q_bounds", ParamType::kMap, "coordinate -> [min, max] at that knot [m|rad]").optional(),
@@ -407,6 +412,17 @@ void checkPlanState(const TrajectoryProblem& p, const StateConstraint& s, const 
   }
 }
 
+/// pose: nominal: every coordinate of q fixed at the nominal pose of the mode
+/// at that knot; refused by key beside q entries or from_trajectory.
+void parseNominalPose(const Config& c, const transcription::ModeSpec& mode, StateConstraint& s) {
+  if (!c.has("pose") || c.getString("pose") != "nominal") return;
+  if (c.has("q") && !c.child("q").keys().empty())
+    c.child("q").invalid(c.child("q").keys().front(), "",
+                         "pose: nominal already fixes every coordinate (mode '" + mode.name + "'); drop q or pose");
+  if (c.has("from_trajectory")) c.invalid("from_trajectory", "", "pose: nominal already fixes q; give one of them");
+  for (int i = 0; i < mode.q_nominal.size(); ++i) s.q[i] = mode.q_nominal(i);
+}
+
 StateConstraint parseState(const Config& cfg, const std::string& key, const TrajectoryProblem& p) {
   StateConstraint s;
   if (!cfg.has(key)) return s;
@@ -423,11 +439,12 @@ StateConstraint parseState(const Config& cfg, const std::string& key, const Traj
       else s.v[i] = stateValue(m, k);
     }
   }
+  parseNominalPose(c, key == "initial_state" ? p.modes.front() : p.modes.back(), s);
   if ((s.at_rest || s.is_static) && !s.v.empty()) c.invalid("v", "", "at_rest / static already fix every velocity at 0");
   s.q_bounds = coordinateBounds(p.model, c, "q_bounds");
   for (const auto& [i, b] : s.q_bounds)
     if (s.q.count(i))
-      c.child("q_bounds").invalid(p.model.coordinateNames()[i], "", "the coordinate is also fixed by q; give one of them");
+      c.child("q_bounds").invalid(p.model.coordinateNames()[i], "", "the coordinate is also fixed by q or pose; give one of them");
   if (c.has("from_trajectory")) {
     if (s.at_rest || s.is_static)
       c.invalid("from_trajectory", "", "fixes the whole state (q and v may override entries of it); drop at_rest / static");

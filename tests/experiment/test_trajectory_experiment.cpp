@@ -265,6 +265,39 @@ TEST(TrajectoryConfig, CoordinateBoundsAtEveryKnotAndStateBoundsAtTheEnds) {
                 {"params.final_state.q_bounds.base_pitch", "also fixed by q"});
 }
 
+TEST(TrajectoryConfig, PoseNominalFixesEveryCoordinateAtTheModesNominalPose) {
+  const std::string kInitial = "initial_state: {at_rest: true, q: {base_x: 0.0, base_z: 0.8, base_pitch: 0.0, hip: 0.0}}";
+  const std::string text = replaced(replaced(kBase, kInitial, "initial_state: {at_rest: true, pose: nominal}"),
+                                    "final_state: {at_rest: true}", "final_state: {at_rest: true, pose: nominal}");
+  const TrajectoryProblem p = parse(text);
+  const int nq = p.model.nq();
+  ASSERT_EQ(static_cast<int>(p.initial.q.size()), nq);
+  ASSERT_EQ(static_cast<int>(p.final.q.size()), nq);
+  for (int i = 0; i < nq; ++i) {
+    EXPECT_EQ(p.initial.q.at(i), p.modes.front().q_nominal(i)) << p.model.coordinateNames()[i];
+    EXPECT_EQ(p.final.q.at(i), p.modes.back().q_nominal(i)) << p.model.coordinateNames()[i];
+  }
+  EXPECT_EQ(p.initial.q.at(p.model.jointIndex("base_z")), 0.5);  // flight's q_nominal, not the home pose
+  // The first knot's q is fixed there, every coordinate (lower = upper bound).
+  const auto T = buildTranscription(p, transcription::Method::kDircon);
+  const int x0 = T->layout(0).x[0];
+  for (int i = 0; i < nq; ++i) {
+    EXPECT_EQ(T->problem().variableLower()(x0 + i), p.modes.front().q_nominal(i));
+    EXPECT_EQ(T->problem().variableUpper()(x0 + i), p.modes.front().q_nominal(i));
+  }
+  // Refused combinations name the key.
+  expectRefused(replaced(text, "initial_state: {at_rest: true, pose: nominal}",
+                         "initial_state: {at_rest: true, pose: nominal, q: {hip: 0.1}}"),
+                {"params.initial_state.q.hip", "pose: nominal already fixes every coordinate"});
+  expectRefused(replaced(text, "final_state: {at_rest: true, pose: nominal}",
+                         "final_state: {at_rest: true, pose: nominal, q_bounds: {base_pitch: [-0.2, 0.1]}}"),
+                {"params.final_state.q_bounds.base_pitch", "also fixed by q or pose"});
+  expectRefused(replaced(text, "initial_state: {at_rest: true, pose: nominal}",
+                         "initial_state: {pose: nominal, from_trajectory: {file: /dev/null, time: 0.0}}"),
+                {"params.initial_state.from_trajectory", "pose: nominal already fixes q"});
+  expectRefused(replaced(text, "pose: nominal}", "pose: home}"), {"params.initial_state.pose", "home"});
+}
+
 TEST(TrajectoryConfig, SchemaErrorsComeFromTheRunnersValidation) {
   expectRefused(replaced(kBase, "  seeds: 2\n", "  seeds: 2\n  terrain: {kind: step, step_x: 1.0}\n"),
                 {"params.terrain.kind", "step_height"});
