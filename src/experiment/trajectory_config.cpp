@@ -413,7 +413,12 @@ void checkPlanState(const TrajectoryProblem& p, const StateConstraint& s, const 
 }
 
 /// pose: nominal: every coordinate of q fixed at the nominal pose of the mode
-/// at that knot; refused by key beside q entries or from_trajectory.
+/// at that knot; refused by key beside q entries or from_trajectory. At rest
+/// the whole state (q_nominal, 0) is known: as the whole first state
+/// (TranscriptionOptions::initial_state) the transcription checks it on the
+/// first mode's manifold and drops the contact rows it makes constant, which
+/// otherwise leave rows without a free variable (measured on the climb:
+/// Restoration_Failed at a feasible point from 2 of 2 seeds; results/README.md).
 void parseNominalPose(const Config& c, const transcription::ModeSpec& mode, StateConstraint& s) {
   if (!c.has("pose") || c.getString("pose") != "nominal") return;
   if (c.has("q") && !c.child("q").keys().empty())
@@ -421,6 +426,9 @@ void parseNominalPose(const Config& c, const transcription::ModeSpec& mode, Stat
                          "pose: nominal already fixes every coordinate (mode '" + mode.name + "'); drop q or pose");
   if (c.has("from_trajectory")) c.invalid("from_trajectory", "", "pose: nominal already fixes q; give one of them");
   for (int i = 0; i < mode.q_nominal.size(); ++i) s.q[i] = mode.q_nominal(i);
+  if (!s.at_rest && !s.is_static) return;
+  s.x = Eigen::VectorXd::Zero(2 * mode.q_nominal.size());
+  s.x->head(mode.q_nominal.size()) = mode.q_nominal;
 }
 
 StateConstraint parseState(const Config& cfg, const std::string& key, const TrajectoryProblem& p) {

@@ -278,6 +278,12 @@ TEST(TrajectoryConfig, PoseNominalFixesEveryCoordinateAtTheModesNominalPose) {
     EXPECT_EQ(p.final.q.at(i), p.modes.back().q_nominal(i)) << p.model.coordinateNames()[i];
   }
   EXPECT_EQ(p.initial.q.at(p.model.jointIndex("base_z")), 0.5);  // flight's q_nominal, not the home pose
+  // At rest the whole state (q_nominal, 0), handed to the transcription as its fixed first state.
+  ASSERT_TRUE(p.initial.x.has_value());
+  EXPECT_EQ(p.initial.x->head(nq), p.modes.front().q_nominal);
+  EXPECT_TRUE(p.initial.x->tail(nq).isZero(0.0));
+  EXPECT_FALSE(parse(replaced(text, "initial_state: {at_rest: true, pose: nominal}", "initial_state: {pose: nominal}"))
+                   .initial.x.has_value());  // v free: q only
   // The first knot's q is fixed there, every coordinate (lower = upper bound).
   const auto T = buildTranscription(p, transcription::Method::kDircon);
   const int x0 = T->layout(0).x[0];
