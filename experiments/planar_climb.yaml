@@ -11,7 +11,8 @@
 #                releases), ending statically stable: v = 0 and vdot = 0
 # The same problem as dircon::testing::buildClimb (tests/dircon/planar_climb.h,
 # test_dircon_planar_climb) with pin_feet = false, whose parameters were
-# measured there (README, "The planar climb").
+# measured there (README, "The planar climb"), except the start: here the whole
+# standing pose (initial_state pose: nominal), there base_x only.
 #   dircon run experiments/planar_climb.yaml --tier quick --out /tmp/res
 experiment: trajectory_optimization
 description: planar climber climbs a 0.3 m step with hand and feet in five contact modes (paper Sec. IV-B, Fig. 6)
@@ -63,7 +64,10 @@ params:
                   right_hip: -0.81939687564429686, right_knee: 0.51870826254996527, right_ankle: -0.54070352728498061,
                   shoulder: -0.44041062761552502, elbow: -0.23449844221480151}
       friction: {all: {mu: 1.0, model: polyhedron}}
-      clearance: {left_toe: 0.05, left_heel: 0.05}   # the swing foot 5 cm above the terrain under it at mid-swing
+      # The swing foot 5 cm above the terrain under it at mid-swing. Inactive at
+      # the optimum (measured 2026-12-22, quick tier, either start: the same plan
+      # without it, the swing toe peaking at 1.06 m): not what lifts the foot.
+      clearance: {left_toe: 0.05, left_heel: 0.05}
     - name: swing_right
       contacts: [left_toe, left_heel, hand]
       knots: 6
@@ -107,10 +111,12 @@ params:
     force_regularization: 1.0e-5 # least-norm forces of the flat feet (their x rows coincide)
   forward_coordinate: base_x
   total_duration_bounds: [0.0, 3.0]   # paper: "less than 3 seconds"
-  # Static start with the pelvis's x fixed at stand's nominal value (the
-  # problem is otherwise free to slide the start along the ground); the feet
-  # find their places from it.
-  initial_state: {static: true, q: {base_x: 0.13288506889706214}}
+  # Static start standing upright, feet flat: x_0 = (stand's nominal pose, 0),
+  # the home pose with the toes 8 cm before the riser (issue 18, "the climb as
+  # in Fig. 6"; until 2026-12-22 only base_x was fixed and the optimum started
+  # from a crouch). Measured (quick tier, 2026-12-22): see results/README.md,
+  # "The planar climb", 2026-12-22.
+  initial_state: {static: true, pose: nominal}
   # Statically stable on the top, upright: pelvis at least 0.8 m above the
   # top (home pose 0.915 m), torso pitch within 0.2 rad.
   final_state: {static: true, q_bounds: {base_z: [1.1, 1.6], base_pitch: [-0.2, 0.2]}}
@@ -125,6 +131,11 @@ params:
   success_violation: 1.0e-6
   open_loop: {rtol: 1.0e-8}
   workers: 1
+  # guards (default on: terrain gap of the swing soles, joint and speed limits at
+  # the collocation points): measured 2026-12-22 from the standing start, quick
+  # tier: without them 2 of 2 Solved (cost 194.5, 205.1) but the swing toe passes
+  # 150 mm through the step between knots (audit_failed:penetration); with them
+  # 0 of 2 (cost 838, off the manifold between knots by 20.7 mm; max_iter).
 tiers:
   # The full tier's mesh with its first 2 seeds (the same sub-run seeds):
   # measured, K = 5 at acceleration 3e-2 reached max_iter from one of them.
