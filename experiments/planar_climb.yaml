@@ -141,7 +141,10 @@ tiers:
   # measured, K = 5 at acceleration 3e-2 reached max_iter from one of them.
   # max_cpu_time in the quick tier: a safety net only, far above any solve (CTest's TIMEOUT
   # comes first); max_iter decides the outcome, so it does not depend on the machine's load.
+  # max_iter 1000 in the quick tier: from the standing start seed 1 runs to the
+  # full tier's 3000 with the guards (67 s CPU, 2026-12-22); its verdict is the
+  # same at 1000 (neither seed passes), at a third of the CI time.
   quick:
     seeds: 2
-    solver: {max_cpu_time: 3600.0}
+    solver: {max_cpu_time: 3600.0, max_iter: 1000}
   full: {}
