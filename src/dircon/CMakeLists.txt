@@ -4,3 +4,5 @@ add_library(dircon_transcription problem.cpp ipopt_solver.cpp transcription.cpp 
              initial_guess.cpp periodic.cpp walking.cpp)
 target_include_directories(dircon_transcription PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dircon_transcription PUBLIC dircon_multibody dircon_trajectory PkgConfig::IPOPT)
+# Error-driven mesh refinement with continuation (issue 18; mesh_refinement.h).
+target_sources(dircon_transcription PRIVATE mesh_refinement.cpp)
