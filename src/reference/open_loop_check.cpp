@@ -45,6 +45,12 @@ bool OpenLoopCheck::ok() const {
   return std::all_of(modes.begin(), modes.end(), [](const ModeDeviation& m) { return m.failure.empty(); });
 }
 
+trajectory::PlanSegmentErrors OpenLoopCheck::segmentErrors() const {
+  trajectory::PlanSegmentErrors out;
+  for (const ModeDeviation& m : modes) out.push_back(m.segment_errors);
+  return out;
+}
+
 OpenLoopCheck checkOpenLoop(const multibody::Model& model, const trajectory::Trajectory& plan,
                             const IdaOptions& options) {
   plan.checkModel("checkOpenLoop", model);
@@ -53,6 +59,7 @@ OpenLoopCheck checkOpenLoop(const multibody::Model& model, const trajectory::Tra
     const trajectory::Mode& M = plan.mode(j);
     ModeDeviation dev;
     dev.mode = M.name;
+    dev.segment_errors.mode = M.name;
     dev.knot_times = M.knot_times;
     IdaResult ref;
     try {
@@ -72,17 +79,22 @@ OpenLoopCheck checkOpenLoop(const multibody::Model& model, const trajectory::Tra
       check.max_deviation = std::max(check.max_deviation, dev.max_deviation);
       const multibody::ConstraintSet set = multibody::makeConstraintSet(model, M.contacts);
       const Eigen::Index segments = M.knot_times.size() - 1;
+      const int nq = plan.nq();
       Eigen::VectorXd s(segments);
+      trajectory::ModeSegmentErrors split{M.name, {}};
       for (Eigen::Index k = 0; k < segments && dev.failure.empty(); ++k) {
         const IdaResult seg = replaySegment(model, set, M, static_cast<int>(k), options);
         if (!seg.ok()) {
           dev.failure = std::string(toString(seg.status)) + ": " + seg.message;
           break;
         }
-        s(k) = (seg.x.col(0) - M.state.value(M.knot_times(k + 1))).cwiseAbs().maxCoeff();
+        const Eigen::VectorXd e = (seg.x.col(0) - M.state.value(M.knot_times(k + 1))).cwiseAbs();
+        split.segments.push_back({e.head(nq).maxCoeff(), e.tail(nq).maxCoeff()});
+        s(k) = e.maxCoeff();
       }
       if (dev.failure.empty() && segments > 0) {
         dev.segment_deviation = s;
+        dev.segment_errors = split;
         dev.max_segment_deviation = s.maxCoeff();
         check.max_segment_deviation = std::max(check.max_segment_deviation, dev.max_segment_deviation);
       }

@@ -17,7 +17,9 @@
 //
 // Per segment [t_k, t_{k+1}] of mode j: IDA from the plan's knot state
 // x(t_k) under the segment's first-order-hold input; deviation at the next knot
-//   s_k = max_i |x_ref,i(t_{k+1}) − x_plan,i(t_{k+1})|        (k = 0 … K − 2).
+//   s_k = max_i |x_ref,i(t_{k+1}) − x_plan,i(t_{k+1})|        (k = 0 … K − 2),
+// and the same split by unit (trajectory::SegmentError): the max over q
+// (m | rad) and the max over v (m/s | rad/s), s_k = max of the two.
 // Over a mode, an open-loop replay amplifies any error like the mode's
 // unstable dynamics, e^{μ t} (the planar walk's single support: μ ≈ 40/s,
 // ×e^{26} over 0.65 s, so e_k reaches O(1) whatever the plan), whereas s_k
@@ -31,6 +33,7 @@
 
 #include "multibody/model.h"
 #include "reference/ida_reference.h"
+#include "trajectory/segment_error.h"
 #include "trajectory/trajectory.h"
 
 namespace dircon::reference {
@@ -45,6 +48,9 @@ struct ModeDeviation {
   /// deviation at its last (empty if a segment's replay failed).
   Eigen::VectorXd segment_deviation;
   double max_segment_deviation = 0.0;  ///< max_k s_k
+  /// s_k split into its position and velocity parts (same segments, same
+  /// replay; empty segments if segment_deviation is).
+  trajectory::ModeSegmentErrors segment_errors;
   std::string failure;         ///< empty, or why IDA failed (status and message), mode or segment replay
 };
 
@@ -60,6 +66,9 @@ struct OpenLoopCheck {
   double max_deviation = 0.0;  ///< over every knot of every mode and every jump
   double max_segment_deviation = 0.0;  ///< max of s_k over every segment of every mode
   bool ok() const;             ///< no replay failed
+  /// The per-segment errors of every mode, in mode order (a failed mode's
+  /// entry has no segments).
+  trajectory::PlanSegmentErrors segmentErrors() const;
 };
 
 /// Throws ArgumentError if the plan is not one of `model`; an IDA failure,
