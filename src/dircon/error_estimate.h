@@ -29,8 +29,12 @@
 namespace dircon::transcription {
 
 struct ErrorEstimateOptions {
-  int min_substeps = 4;      ///< RK4 steps per piece of a segment, at least (≥ 1)
-  double max_substep = 0.01; ///< longest RK4 step [s] (> 0)
+  /// RK4 steps per piece of a segment, at least (≥ 1). The defaults (8,
+  /// 5 ms) size the four stored plans' segments within 1 % of the IDA
+  /// replay at 0.1–0.5 ms CPU per segment; (4, 10 ms) within 20 % at half
+  /// the cost (src/dircon/README.md).
+  int min_substeps = 8;
+  double max_substep = 0.005;  ///< longest RK4 step [s] (> 0)
 };
 
 /// One entry per mode of `plan`, K − 1 segments each. Throws ArgumentError if
