@@ -39,7 +39,7 @@ target_link_libraries(dircon PRIVATE dircon_experiment)
 # worker pool is in dircon_experiment: the staging directories' signal
 # handler kills the workers.)
 add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_size.cpp trajectory_subrun.cpp
-            audit_config.cpp plan_audit.cpp)
+            audit_config.cpp plan_audit.cpp refinement_config.cpp trajectory_refinement.cpp)
 target_link_libraries(dircon_experiment_trajectory PUBLIC dircon_experiment dircon_transcription dircon_reference)
 target_link_libraries(dircon PRIVATE dircon_experiment_trajectory dircon_transcription dircon_reference)
 

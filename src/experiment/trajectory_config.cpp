@@ -165,6 +165,7 @@ Schema makeSchema() {
         .optional(),
     auditParamSpec(),
     guardsParamSpec(),
+    refinementParamSpec(),
     ParamSpec("open_loop", ParamType::kMap, "IDA replay of each method's best plan (absent: not run)")
         .optional()
         .withFields({ParamSpec("rtol", ParamType::kDouble).positive(),
@@ -511,11 +512,16 @@ Eigen::VectorXd withOverrides(const StateConstraint& s) {
 }  // namespace
 
 std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p, tr::Method method) {
+  return buildTranscription(p, method, p.modes);
+}
+
+std::unique_ptr<tr::Transcription> buildTranscription(const TrajectoryProblem& p, tr::Method method,
+                                                      const std::vector<tr::ModeSpec>& modes) {
   tr::TranscriptionOptions opt = p.options;
   opt.method = method;
   // The whole first state (from_trajectory, q and v over it): fixed and checked by the transcription.
   if (p.initial.x) opt.initial_state = withOverrides(p.initial);
-  auto T = std::make_unique<tr::Transcription>(p.model, p.modes, opt);
+  auto T = std::make_unique<tr::Transcription>(p.model, modes, opt);
   if (p.effort_weight > 0) T->addEffortCost(p.effort_R, p.effort_weight);
   if (p.acceleration_weight > 0) T->addAccelerationCost(p.acceleration_weight);
   if (p.force_regularization > 0) T->addForceRegularization(p.force_regularization);
@@ -692,6 +698,7 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
   parseGuards(cfg, p.options);  // audit_config.h
   p.audit = parseAuditConfig(cfg);
   if (const auto big = nlpSizeExcess(p)) views[big->mode].pick("knots").invalid("knots", "", big->what);
+  p.refinement = parseRefinement(cfg, p);  // refinement_config.h
   // Everything the Transcription checks (touchdowns at the nominal pose,
   // ranks, friction, guards), per method, before any solve.
   for (tr::Method method : p.methods) {

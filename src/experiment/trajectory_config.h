@@ -21,6 +21,7 @@
 #include "dircon/transcription.h"
 #include "experiment/audit_config.h"
 #include "experiment/config.h"
+#include "experiment/refinement_config.h"
 #include "multibody/model.h"
 #include "multibody/terrain.h"
 #include "reference/ida_reference.h"
@@ -78,6 +79,8 @@ struct TrajectoryProblem {
   // the open-loop accuracy check (absent: not run)
   std::optional<reference::IdaOptions> open_loop;
   AuditConfig audit;  ///< `audit:` (audit_config.h; `guards:` goes into options)
+  /// `refinement:` (refinement_config.h): mesh refinement of every sub-run; none: one solve.
+  std::optional<transcription::RefinementOptions> refinement;
 };
 
 /// The experiment's schema (validated by the runner on every tier).
@@ -94,5 +97,8 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg);
 /// the Transcription does (parseTrajectoryProblem has already caught those).
 std::unique_ptr<transcription::Transcription> buildTranscription(const TrajectoryProblem& p,
                                                                  transcription::Method method);
+/// The same on another mesh of p's modes (e.g. transcription::withKnots(p.modes, knots)).
+std::unique_ptr<transcription::Transcription> buildTranscription(const TrajectoryProblem& p, transcription::Method method,
+                                                                 const std::vector<transcription::ModeSpec>& modes);
 
 }  // namespace dircon::experiment

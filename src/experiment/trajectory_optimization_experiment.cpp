@@ -53,6 +53,7 @@ const std::vector<TableSpec> kTables = {
       {"deviation", kStateUnit, "max over entries of |x_ida(t) - x_plan(t)|, IDA restarted at knot k"}},
      "one segment of the per-segment open-loop IDA replay of a best plan (its one-step error)"},
     auditTableSpec(),
+    refinementTableSpec(),
 };
 
 double median(std::vector<double> v) {
@@ -105,11 +106,13 @@ SubRunResult unsolved(const SubRunSpec& spec, const std::string& status) {
 /// method's sub-runs (`results` in seed order); returns its best plan, if any.
 std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, RunContext& ctx, Table& table,
                                                    Table& open_loop, Table& open_loop_segments, Table& audit,
-                                                   tr::Method method, const std::vector<SubRunResult>& results) {
+                                                   Table* refinement, tr::Method method,
+                                                   const std::vector<SubRunResult>& results) {
   const std::string key = tr::toString(method);
   std::vector<SubRunResult> ok;
   for (const SubRunResult& r : results) {
     if (r.audit) addAuditRows(audit, key, r.spec.index, *r.audit);
+    if (r.refinement && refinement) addRefinementRows(*refinement, key, r.spec.index, *r.refinement);
     ctx.log() << r.log;
     ctx.log() << r.spec.label() << " seed " << r.spec.seed << ": " << r.status << "\n";
     const bool s = r.success;
@@ -145,6 +148,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   }
   if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
   for (const auto& w : best.audit->checks) ctx.metric(key + ".best.audit." + trajectory::toString(w.check) + ".max", w.value);
+  if (best.refinement) recordRefinementMetrics(ctx, key, *best.refinement, p.modes);
   trajectory::Trajectory plan = subRunPlan(p, best);
   ctx.saveTrajectory(key + ".best", plan, p.model_file);
   if (p.open_loop) {
@@ -165,6 +169,7 @@ void run(const Config& cfg, RunContext& ctx) {
   Table& open_loop = ctx.table("open_loop");
   Table& open_loop_segments = ctx.table("open_loop_segments");
   Table& audit = ctx.table("audit");
+  Table* refinement = p.refinement ? &ctx.table("refinement") : nullptr;
   // Phase 0: the methods seeded at random (§V); phase 1: those seeded from
   // another method's best plan of this run (initial_guess.from_method).
   std::map<tr::Method, trajectory::Trajectory> best_plans;
@@ -210,7 +215,7 @@ void run(const Config& cfg, RunContext& ctx) {
         results.push_back(outcomes[i].ok ? subRunFromJson(nlohmann::json::parse(outcomes[i].output))
                                          : unsolved(specs[i], "worker failed: " + outcomes[i].error));
       }
-      if (auto plan = recordMethod(p, ctx, table, open_loop, open_loop_segments, audit, method, results)) best_plans.emplace(method, std::move(*plan));
+      if (auto plan = recordMethod(p, ctx, table, open_loop, open_loop_segments, audit, refinement, method, results)) best_plans.emplace(method, std::move(*plan));
     }
   }
 }

@@ -7,14 +7,15 @@
 
 namespace dircon::experiment {
 
-std::optional<NlpSizeExcess> nlpSizeExcess(const TrajectoryProblem& p) {
-  const multibody::Model& m = p.model;
+std::optional<NlpSizeExcess> nlpSizeExcess(const TrajectoryProblem& p) { return nlpSizeExcess(p.model, p.modes); }
+
+std::optional<NlpSizeExcess> nlpSizeExcess(const multibody::Model& m, const std::vector<transcription::ModeSpec>& modes) {
   const double nx = m.nx(), nu = m.nu(), dim = m.pointDim();
   MemoryEstimate mem;
   double variables = 0, largest = -1;
   NlpSizeExcess out;
-  for (std::size_t i = 0; i < p.modes.size(); ++i) {
-    const transcription::ModeSpec& mode = p.modes[i];
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const transcription::ModeSpec& mode = modes[i];
     const double forces = dim * (static_cast<double>(mode.contacts.size()) + static_cast<double>(m.loops.size()));
     double friction_rows = 0;
     for (const auto& [contact, f] : mode.friction)
@@ -27,7 +28,7 @@ std::optional<NlpSizeExcess> nlpSizeExcess(const TrajectoryProblem& p) {
     mem.add("mode '" + mode.name + "' Jacobian", knots * rows * 2 * per_knot, sizeof(double) + 2 * sizeof(int));
     if (mode_variables > largest) largest = mode_variables, out.mode = i;
   }
-  const std::string mode_name = p.modes.empty() ? "" : p.modes[out.mode].name;
+  const std::string mode_name = modes.empty() ? "" : modes[out.mode].name;
   if (variables > INT_MAX / 2) {
     out.what = "the NLP would have about " + std::to_string(static_cast<long long>(variables)) +
                " variables, more than Ipopt's int index allows; lower the knots (mode '" + mode_name + "' has the most)";

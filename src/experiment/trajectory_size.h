@@ -6,6 +6,10 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "dircon/transcription.h"
+#include "multibody/model.h"
 
 namespace dircon::experiment {
 
@@ -30,5 +34,7 @@ struct NlpSizeExcess {
 /// large, if it is: more variables than Ipopt's int index allows, or an
 /// estimate above kMaxRunBytes (memory_budget.h) for one sub-run.
 std::optional<NlpSizeExcess> nlpSizeExcess(const TrajectoryProblem& p);
+/// The same for `modes` of `model` (e.g. every mode at refinement.max_knots).
+std::optional<NlpSizeExcess> nlpSizeExcess(const multibody::Model& model, const std::vector<transcription::ModeSpec>& modes);
 
 }  // namespace dircon::experiment

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/error.h"
 #include "common/random.h"
 #include "dircon/initial_guess.h"
 #include "dircon/manifold_check.h"
 #include "dircon/plan_trajectory.h"
 #include "experiment/convergence_analysis.h"
 #include "experiment/plan_audit.h"
+#include "experiment/trajectory_refinement.h"
 #include "trajectory/cost_of_transport.h"
 
 namespace dircon::experiment {
@@ -31,6 +33,8 @@ nlohmann::json toJson(const SubRunResult& r) {
   j["cot"] = r.cot ? nlohmann::json(*r.cot) : nlohmann::json(nullptr);
   j["z"] = std::vector<double>(r.z.data(), r.z.data() + r.z.size());
   j["audit"] = r.audit ? toJson(*r.audit) : nlohmann::json(nullptr);
+  j["knots"] = r.knots;
+  j["refinement"] = r.refinement ? toJson(*r.refinement) : nlohmann::json(nullptr);
   return j;
 }
 
@@ -53,37 +57,100 @@ SubRunResult subRunFromJson(const nlohmann::json& j) {
   r.z = Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
   r.log = j.at("log").get<std::string>();
   if (!j.at("audit").is_null()) r.audit = planAuditFromJson(j.at("audit"));
+  r.knots = j.at("knots").get<std::vector<int>>();
+  if (!j.at("refinement").is_null()) r.refinement = subRunRefinementFromJson(j.at("refinement"));
   return r;
 }
+
+namespace {
+
+/// The sub-run's initial guess: seedNominalGuess, or seedFromPlan from `seed_plan`.
+void seedSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, const trajectory::Trajectory* seed_plan,
+                tr::Transcription& T, std::ostream& log) {
+  if (seed_plan) tr::seedFromPlan(T, *seed_plan, spec.seed, p.input_amplitude, &log);
+  else tr::seedNominalGuess(T, spec.seed, p.input_amplitude, &log);
+}
+
+/// One solve of T as a sub-run judges it: solveAndCheck, then the solver's
+/// status and the violation bound (success_violation).
+tr::RoundSolve solveOnce(const TrajectoryProblem& p, const tr::Transcription& T) {
+  tr::ManifoldCheck check;
+  tr::IpoptOptions ipopt = p.ipopt;
+  if (p.variable_scaling) ipopt.variable_scaling = T.variableScaling(p.variable_scaling->first, p.variable_scaling->second);
+  tr::RoundSolve s;
+  s.result = tr::solveAndCheck(T, ipopt, {}, &check);
+  const bool solved = tr::isSuccess(s.result.status, p.accept_acceptable);
+  s.success = solved && s.result.max_violation <= p.success_violation;
+  s.status = s.success ? "ok"
+             : solved  ? "violation " + std::to_string(s.result.max_violation) + " > " +
+                            std::to_string(p.success_violation) + " (" + s.result.worst_constraint + ")"
+                       : tr::toString(s.result.status);
+  return s;
+}
+
+/// The final transcription and solve of a sub-run, with or without refinement.
+struct SubRunSolve {
+  std::unique_ptr<tr::Transcription> T;
+  tr::RoundSolve solve;
+};
+
+SubRunSolve solveRefined(const TrajectoryProblem& p, const SubRunSpec& spec, const trajectory::Trajectory* seed_plan,
+                         std::ostream& log, SubRunResult& r) {
+  tr::RefinementProblem rp;
+  for (const auto& mode : p.modes) rp.coarse_knots.push_back(mode.num_knots);
+  rp.build = [&](const std::vector<int>& knots) { return buildTranscription(p, spec.method, tr::withKnots(p.modes, knots)); };
+  rp.seed = [&](tr::Transcription& T) { seedSubRun(p, spec, seed_plan, T, log); };
+  rp.solve = [&](const tr::Transcription& T) { return solveOnce(p, T); };
+  rp.estimate = segmentEstimator(p);
+  if (p.open_loop) rp.replay = [&](const trajectory::Trajectory& plan) { return maxSegmentReplayDeviation(p, plan); };
+  tr::RefinementResult res = tr::refineMesh(rp, *p.refinement, &log);
+  r.refinement = SubRunRefinement{tr::toString(res.status), res.rounds};
+  r.knots = res.knots();
+  for (const auto& round : res.rounds) {
+    r.iterations += round.iterations;
+    r.cpu_seconds += round.cpu_seconds;
+    r.wall_seconds += round.wall_seconds;
+  }
+  SubRunSolve out{std::move(res.transcription), {std::move(res.solve), res.success(), "ok"}};
+  const int last = static_cast<int>(res.rounds.size()) - 1;
+  if (res.status == tr::RefinementStatus::kEstimateFailed) {
+    out.solve.status = "refinement_estimate_failed";
+    out.solve.result.message += " (" + res.message + ")";
+  } else if (res.status == tr::RefinementStatus::kSolveFailed) {  // round 0 keeps the plain status
+    out.solve.status = (last == 0 ? "" : "refinement round " + std::to_string(last) + ": ") + res.rounds[last].status;
+  }
+  return out;
+}
+
+SubRunSolve solvePlain(const TrajectoryProblem& p, const SubRunSpec& spec, const trajectory::Trajectory* seed_plan,
+                       std::ostream& log, SubRunResult& r) {
+  SubRunSolve out{buildTranscription(p, spec.method), {}};
+  seedSubRun(p, spec, seed_plan, *out.T, log);
+  out.solve = solveOnce(p, *out.T);
+  r.iterations = out.solve.result.iterations;
+  r.cpu_seconds = out.solve.result.cpu_total;
+  r.wall_seconds = out.solve.result.seconds_total;
+  return out;
+}
+
+}  // namespace
 
 SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, const trajectory::Trajectory* seed_plan) {
   SubRunResult r;
   r.spec = spec;
   std::ostringstream log;
-  auto T = buildTranscription(p, spec.method);
   log << spec.label() << ": ";
-  if (seed_plan) tr::seedFromPlan(*T, *seed_plan, spec.seed, p.input_amplitude, &log);
-  else tr::seedNominalGuess(*T, spec.seed, p.input_amplitude, &log);
-  tr::ManifoldCheck check;
-  tr::IpoptOptions ipopt = p.ipopt;
-  if (p.variable_scaling) ipopt.variable_scaling = T->variableScaling(p.variable_scaling->first, p.variable_scaling->second);
-  const tr::SolveResult sol = tr::solveAndCheck(*T, ipopt, {}, &check);
+  const SubRunSolve s = p.refinement ? solveRefined(p, spec, seed_plan, log, r) : solvePlain(p, spec, seed_plan, log, r);
+  const tr::SolveResult& sol = s.solve.result;
   r.ipopt_status = tr::toString(sol.status);
   r.message = sol.message;
-  r.iterations = sol.iterations;
-  r.cpu_seconds = sol.cpu_total;
-  r.wall_seconds = sol.seconds_total;
   r.max_violation = sol.max_violation;
   r.cost = sol.cost;
-  const bool solved = tr::isSuccess(sol.status, p.accept_acceptable);
-  r.success = solved && sol.max_violation <= p.success_violation;
-  r.status = r.success ? "ok"
-             : solved  ? "violation " + std::to_string(sol.max_violation) + " > " + std::to_string(p.success_violation) +
-                            " (" + sol.worst_constraint + ")"
-                       : r.ipopt_status;
+  r.success = s.solve.success;
+  r.status = s.solve.status;
   std::optional<trajectory::Trajectory> plan;
   if (r.success) {
-    plan = tr::planTrajectory(*T, sol.z);
+    plan = tr::planTrajectory(*s.T, sol.z);
     r.audit = trajectory::auditPlan(p.model, *plan, auditOptions(p));
     if (p.audit.enforce && !r.audit->ok()) {
       r.success = false;
@@ -109,7 +176,12 @@ SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, con
 }
 
 trajectory::Trajectory subRunPlan(const TrajectoryProblem& p, const SubRunResult& r) {
-  return tr::planTrajectory(*buildTranscription(p, r.spec.method), r.z);
+  const auto T = r.knots.empty() ? buildTranscription(p, r.spec.method)
+                                 : buildTranscription(p, r.spec.method, tr::withKnots(p.modes, r.knots));
+  if (r.z.size() != T->problem().numVariables())
+    throw ArgumentError("subRunPlan: " + r.spec.label() + " has " + std::to_string(r.z.size()) +
+                        " values, its transcription " + std::to_string(T->problem().numVariables()) + " variables");
+  return tr::planTrajectory(*T, r.z);
 }
 
 }  // namespace dircon::experiment

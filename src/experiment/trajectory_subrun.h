@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiment/trajectory_config.h"
+#include "experiment/trajectory_refinement.h"
 #include "trajectory/audit.h"
 #include "trajectory/trajectory.h"
 
@@ -39,6 +40,11 @@ struct SubRunResult {
   /// The between-knot audit of the solved plan (plan_audit.h); none if the
   /// solve failed. With audit.enforce, a failed check fails the sub-run.
   std::optional<trajectory::PlanAudit> audit;
+  /// With `refinement:` (refinement_config.h): K per mode of the final
+  /// mesh (z is on it), and every round; iterations and CPU/wall seconds
+  /// above are then summed over the rounds. Empty / none: the config's mesh.
+  std::vector<int> knots;
+  std::optional<SubRunRefinement> refinement;
   std::string log;
 };
 
@@ -46,7 +52,9 @@ nlohmann::json toJson(const SubRunResult& r);
 SubRunResult subRunFromJson(const nlohmann::json& j);
 
 /// Builds, seeds (seedNominalGuess, or seedFromPlan from `seed_plan` if
-/// given: p.seed_from_method), solves (solveAndCheck) and measures.
+/// given: p.seed_from_method), solves (solveAndCheck; with p.refinement the
+/// rounds of transcription::refineMesh, the coarse one from that seed) and
+/// measures.
 /// Never throws on a solver failure (the status says it).
 SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec,
                          const trajectory::Trajectory* seed_plan = nullptr);

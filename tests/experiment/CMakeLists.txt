@@ -10,6 +10,8 @@ add_test(NAME python_plot_convergence
 # The trajectory-optimisation experiment: config errors by key, worker-count invariance.
 if(TARGET dircon_experiment_trajectory)
   dircon_add_test(test_trajectory_experiment test_trajectory_experiment.cpp LIBS dircon_experiment_trajectory)
+  # Mesh refinement in the sub-runs (issue 18): rounds, the stored final mesh, failed rounds, metrics.
+  dircon_add_test(test_trajectory_refinement test_trajectory_refinement.cpp LIBS dircon_experiment_trajectory)
 endif()
 # dircon_quick_tier_test(<example> <timeout s> [claims...]): the quick tier of
 # experiments/<example>.yaml run into build/results-<example>-quick (dashes

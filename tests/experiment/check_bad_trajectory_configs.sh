@@ -33,5 +33,20 @@ expect initial_q_beyond_limits 's/^  min_average_speed: 0.3$/  min_average_speed
   "params.initial_state.q.right_knee: -0.5 is outside the joint limits [0, 2.356]"
 expect initial_base_x_huge 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  initial_state: {q: {base_x: 1.0e300}}/' \
   "params.initial_state.q.base_x: 1e+300 is beyond +-1e+06"
+# Mesh refinement (issue 18): tolerances, rounds and knots refused by key before any solve.
+refine() { in_full "refinement: {position_tol: $1, velocity_tol: $2, max_rounds: $3, max_knots: $4}"; }
+expect refinement_zero_tolerance "$(refine 0.0 0.01 3 61)" \
+  "tiers.full.refinement.position_tol: expected a finite positive number"
+expect refinement_nan_tolerance "$(refine 0.001 .nan 3 61)" \
+  "tiers.full.refinement.velocity_tol: expected a finite positive number"
+expect refinement_no_rounds "$(refine 0.001 0.01 0 61)" "tiers.full.refinement.max_rounds: expected a positive integer"
+expect refinement_too_many_rounds "$(refine 0.001 0.01 11 61)" \
+  "tiers.full.refinement.max_rounds: at most 10 (kMaxRefinementRounds)"
+expect refinement_knots_below_the_mesh "$(refine 0.001 0.01 3 21)" \
+  "tiers.full.refinement.max_knots: 21 is below the 31 knots of mode 'left_stance'"
+expect refinement_knots_beyond_the_budget "$(refine 0.001 0.01 3 100000)" \
+  "tiers.full.refinement.max_knots: with every mode at 100000 knots one sub-run would need about"
+expect refinement_missing_key 's/^  success_violation: 1.0e-6$/  success_violation: 1.0e-6\n  refinement: {position_tol: 0.001}/' \
+  "params.refinement.velocity_tol: missing required key"
 expect_listed_invalid
 exit "$(bad_config_verdict)"

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "common/error.h"
+#include "config_text.h"
 #include "dircon/initial_guess.h"
 #include "dircon/plan_trajectory.h"
 #include "trajectory/trajectory_file.h"
@@ -37,12 +38,7 @@ params:
 tiers: {quick: {}, full: {}}
 )";
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not in the config";
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::replaced;
 
 Config quickTier(const std::string& text) {
   static const ExperimentFile* keep = nullptr;  // the tier's Config refers to the parsed file's nodes
