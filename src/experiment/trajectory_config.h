@@ -22,6 +22,7 @@
 #include "experiment/audit_config.h"
 #include "experiment/config.h"
 #include "experiment/gait_config.h"
+#include "experiment/refinement_config.h"
 #include "multibody/model.h"
 #include "multibody/terrain.h"
 #include "reference/ida_reference.h"
@@ -83,6 +84,8 @@ struct TrajectoryProblem {
   std::optional<reference::IdaOptions> open_loop;
   AuditConfig audit;  ///< `audit:` (audit_config.h; `guards:` goes into options)
   GaitConfig gait;    ///< `gait:`, `gait_bounds:` (gait_config.h)
+  /// `refinement:` (refinement_config.h): mesh refinement of every sub-run; none: one solve.
+  std::optional<transcription::RefinementOptions> refinement;
 };
 
 /// The experiment's schema (validated by the runner on every tier).
@@ -109,5 +112,8 @@ TrajectoryProblem loadTrajectoryProblem(const std::string& path, const std::stri
 /// the Transcription does (parseTrajectoryProblem has already caught those).
 std::unique_ptr<transcription::Transcription> buildTranscription(const TrajectoryProblem& p,
                                                                  transcription::Method method);
+/// The same on another mesh of p's modes (e.g. transcription::withKnots(p.modes, knots)).
+std::unique_ptr<transcription::Transcription> buildTranscription(const TrajectoryProblem& p, transcription::Method method,
+                                                                 const std::vector<transcription::ModeSpec>& modes);
 
 }  // namespace dircon::experiment

@@ -67,6 +67,7 @@ const std::vector<TableSpec> kTables = {
      "and the a-posteriori estimate"},
     auditTableSpec(),
     speedSweepTableSpec(),
+    refinementTableSpec(),
 };
 
 double median(std::vector<double> v) {
@@ -157,9 +158,10 @@ SubRunResult unsolved(const SubRunSpec& spec, const std::string& status) {
 
 /// Tables, metrics, the saved best plan and its open-loop check of one
 /// method's sub-runs (`results` in seed order); returns its best plan, if any.
-/// The tables one run (or one speed of a sweep) adds rows to.
+/// The tables one run (or one speed of a sweep) adds rows to (refinement: with `refinement:` only).
 struct RunTables {
   Table &subruns, &open_loop, &open_loop_segments, &audit;
+  Table* refinement;
 };
 
 std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, RunContext& ctx, RunTables& t,
@@ -167,9 +169,11 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
                                                    const std::vector<SubRunResult>& results) {
   const std::string key = prefix + tr::toString(method);
   Table &table = t.subruns, &open_loop = t.open_loop, &open_loop_segments = t.open_loop_segments, &audit = t.audit;
+  Table* refinement = t.refinement;
   std::vector<SubRunResult> ok;
   for (const SubRunResult& r : results) {
     if (r.audit) addAuditRows(audit, key, r.spec.index, *r.audit);
+    if (r.refinement && refinement) addRefinementRows(*refinement, key, r.spec.index, *r.refinement);
     ctx.log() << r.log;
     ctx.log() << r.spec.label() << " seed " << r.spec.seed << ": " << r.status << "\n";
     const bool s = r.success;
@@ -205,6 +209,7 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   }
   if (best.cot) ctx.metric(key + ".best.cot", *best.cot);
   for (const auto& w : best.audit->checks) ctx.metric(key + ".best.audit." + trajectory::toString(w.check) + ".max", w.value);
+  if (best.refinement) recordRefinementMetrics(ctx, key, *best.refinement, p.modes);
   trajectory::Trajectory plan = subRunPlan(p, best);
   recordGait(ctx, key, p, plan);  // plan_gait.h
   ctx.saveTrajectory(key + ".best", plan, p.model_file, p.options.terrain);
@@ -280,7 +285,8 @@ void run(const Config& cfg, RunContext& ctx) {
             << (p.speed_sweep.empty() ? "" : " per speed bound, " + std::to_string(p.speed_sweep.size()) + " speeds")
             << " on " << resolveWorkers(p.workers) << " worker process(es); sub-run seeds from run seed " << ctx.seed()
             << "\n";
-  RunTables tables{ctx.table("subruns"), ctx.table("open_loop"), ctx.table("open_loop_segments"), ctx.table("audit")};
+  RunTables tables{ctx.table("subruns"), ctx.table("open_loop"), ctx.table("open_loop_segments"), ctx.table("audit"),
+                   p.refinement ? &ctx.table("refinement") : nullptr};
   if (p.speed_sweep.empty()) return runMethods(p, ctx, tables, "");
   Table& sweep = ctx.table("speed_sweep");
   for (double v : p.speed_sweep) {
