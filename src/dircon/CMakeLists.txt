@@ -1,6 +1,6 @@
 # The trajectory-optimisation transcriptions (DIRCON and baselines) on Ipopt.
 add_library(dircon_transcription problem.cpp ipopt_solver.cpp transcription.cpp forward_prediction.cpp
-             fast_jacobians.cpp term_jacobians.cpp term_hessians.cpp hessian.cpp manifold_check.cpp plan_trajectory.cpp
+             fast_jacobians.cpp term_jacobians.cpp term_hessians.cpp segment_hessians.cpp hessian.cpp manifold_check.cpp plan_trajectory.cpp
              initial_guess.cpp periodic.cpp walking.cpp)
 target_include_directories(dircon_transcription PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dircon_transcription PUBLIC dircon_multibody dircon_trajectory PkgConfig::IPOPT)

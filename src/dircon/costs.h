@@ -66,6 +66,9 @@ class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
   /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
   /// equal to evaluateAutodiff()'s to rounding.
   void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
+  /// Per-point second derivatives of f̄ composed by the chain rule
+  /// (segment_hessians.h); AutoDiffTerm::hessian stays the nested-AD reference.
+  void hessian(const Eigen::VectorXd& z_local, const Eigen::VectorXd& w, Eigen::MatrixXd& H) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     const int n = model_.nq(), K = knotVars();

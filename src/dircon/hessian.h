@@ -32,14 +32,19 @@ namespace dircon::transcription {
 /// AD: the directions are cut in chunks of c = kMaxDirections and every pair
 /// of chunks I <= J is one pass of f on AD2 (inner seeds I, outer seeds J),
 /// ⌈nz/c⌉(⌈nz/c⌉+1)/2 passes in all; the J < I blocks are the transposes.
+/// If f is affine in the variables from `affine_from` on (jointly: every
+/// ∂²f/∂z_i∂z_j with i, j ≥ affine_from is 0), the chunk pairs that lie
+/// entirely there are skipped (left 0).
 template <class F>
-void autodiffWeightedHessian(const F& f, const Eigen::VectorXd& z, const Eigen::VectorXd& w, Eigen::MatrixXd& H) {
+void autodiffWeightedHessian(const F& f, const Eigen::VectorXd& z, const Eigen::VectorXd& w, Eigen::MatrixXd& H,
+                             int affine_from = -1) {
   constexpr int c = multibody::kMaxDirections;
   const int nz = static_cast<int>(z.size());
+  const int nonlinear = affine_from < 0 ? nz : std::min(affine_from, nz);
   H.setZero(nz, nz);
   multibody::VecX<AD2> zad(nz);
   multibody::VecX<AD2> out;
-  for (int I = 0; I < nz; I += c) {
+  for (int I = 0; I < nonlinear; I += c) {
     const int wi = std::min(c, nz - I);
     for (int J = I; J < nz; J += c) {
       const int wj = std::min(c, nz - J);

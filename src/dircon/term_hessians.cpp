@@ -7,6 +7,7 @@
 // cost. This file is the only one that instantiates eval<AD2>, which keeps
 // the second-order code out of the other translation units.
 #include <stdexcept>
+#include <vector>
 
 #include "dircon/collocation_defect.h"
 #include "dircon/collocation_guards.h"
@@ -15,6 +16,7 @@
 #include "dircon/hessian.h"
 #include "dircon/hybrid_constraints.h"
 #include "dircon/manifold_constraints.h"
+#include "dircon/segment_hessians.h"
 
 namespace dircon::transcription {
 using Eigen::MatrixXd;
@@ -45,6 +47,27 @@ template class AutoDiffTerm<RiserSide>;
 template class AutoDiffTerm<MidpointCoordinates>;
 template class AutoDiffTerm<MidpointTerrainGap>;
 template class AutoDiffTerm<MidpointVelocity>;
+
+void CollocationDefect::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
+  const int h_col = free_h_ ? static_cast<int>(z.size()) - 1 : -1;
+  if (!reduced()) return collocationDefectHessian(model_, set_, ws_, kind_, z, h_, h_col, w, H);
+  // Through the scatter λ̄ = E_S λ̄_S, γ̄ = E_S γ̄_S: the selected rows and columns.
+  const VectorXd full = expandSlack<double>(z);
+  MatrixXd H_full;
+  collocationDefectHessian(model_, set_, ws_, kind_, full, h_, free_h_ ? static_cast<int>(full.size()) - 1 : -1, w,
+                           H_full);
+  const int K = knotVars();
+  std::vector<int> keep(2 * K);
+  for (int i = 0; i < 2 * K; ++i) keep[i] = i;
+  for (int i = 0; i < ds_; ++i) keep.push_back(2 * K + slack_[i]);
+  for (int i = 0; i < ds_; ++i) keep.push_back(2 * K + d_ + slack_[i]);
+  if (free_h_) keep.push_back(static_cast<int>(full.size()) - 1);
+  H = H_full(keep, keep);
+}
+
+void AccelerationCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
+  accelerationCostHessian(model_, set_, ws_, w(0) * w_, rule_, z, h_, free_h_ ? 2 * knotVars() : -1, H);
+}
 
 void SquaredNormCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
   // c = w_ Σ z_i²: ∇²c = 2 w_ I.

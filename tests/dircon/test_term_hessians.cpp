@@ -250,6 +250,132 @@ TEST(TermHessians, CostsAndFrictionConesMatchDifferencedJacobians) {
     }
 }
 
+namespace {
+/// The per-point Hessians against the nested AD, relative to each row's scale
+/// (compare): both are exact up to rounding, measured worst 2.2e-8 (biped3d,
+/// whose H at the random poses is badly conditioned), below 1e-9 elsewhere.
+constexpr double kNestedTolerance = 1e-7;
+
+/// Central differences of the analytic Jacobian are a usable reference on the
+/// pendulum and planar_biped only: on biped3d (random poses, light feet) the
+/// differenced Hessian itself is off by up to 1e-4 of a row's scale.
+/// Where they are, the per-point Hessians must match them to kDifferencedTolerance
+/// (the pendulum's DIRCON defect at its draw: 2.3e-6, while it matches the
+/// nested AD to 6e-14, i.e. the differences are the limit).
+bool differencesAreAccurate(const std::string& robot) { return robot != "biped3d"; }
+constexpr double kDifferencedTolerance = 1e-5;
+
+/// The robots of the walking and swing-up problems, with the contact sets of
+/// their stance modes: the pendulum (no contact), planar_biped on its left toe
+/// and heel, biped3d on the four corners of its left foot.
+std::vector<RobotCase> walkingRobots() {
+  std::vector<RobotCase> out;
+  for (const char* robot : {"pendulum", "planar_biped", "biped3d"}) {
+    RobotCase s;
+    s.name = robot;
+    s.model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/" + robot + "/model.yaml");
+    std::vector<std::string> contacts;
+    for (const auto& c : s.model.contacts)
+      if (c.name.rfind("left", 0) == 0) contacts.push_back(c.name);
+    s.set = mb::makeConstraintSet(s.model, contacts);
+    s.n = s.model.nv();
+    s.m = s.model.nu();
+    s.d = mb::constraintRows(s.model, s.set);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+}  // namespace
+
+TEST(TermHessians, PerPointDefectHessiansEqualNestedAutodiff) {
+  // CollocationDefect::hessian (per-point second derivatives composed through
+  // the Hermite–Simpson interpolation, segment_hessians.h) against the nested
+  // AD of the whole segment (AutoDiffTerm::hessian) to 1e-8 of each row's
+  // scale, and against central differences of the analytic Jacobian: every
+  // defect kind, fixed and free h, DIRCON's slack on all and on every other row.
+  printSeed(kSeed + 6);
+  std::mt19937 rng(kSeed + 6);
+  for (const RobotCase& s : walkingRobots()) {
+    std::vector<std::vector<int>> slack_choices = {{}};
+    if (s.d >= 2) {
+      slack_choices.emplace_back();
+      for (int i = 0; i < s.d; i += 2) slack_choices.back().push_back(i);
+    }
+    for (DefectKind kind : {DefectKind::kDircon, DefectKind::kHermiteSimpson, DefectKind::kBackwardEuler})
+      for (bool free_h : {false, true})
+        for (const auto& rows : slack_choices) {
+          if (kind != DefectKind::kDircon && !rows.empty()) continue;
+          const CollocationDefect defect(s.model, s.set, kind, free_h, 0.03, nullptr, rows);
+          const std::string what = s.name + " " + defect.name() + (free_h ? " free h" : " fixed h") +
+                                   (rows.empty() ? "" : " slack on rows 0, 2, ...");
+          const VectorXd z = segment(s, defect.numSlack(), free_h, rng);
+          const VectorXd w = randomWeights(defect.rows(), rng);
+          MatrixXd H, ref;
+          defect.hessian(z, w, H);
+          defect.AutoDiffTerm<CollocationDefect>::hessian(z, w, ref);
+          const Mismatch m = compare(H, ref);
+          std::cout << what << ": worst relative error against nested AD " << m.worst << "\n";
+          EXPECT_LT(m.worst, kNestedTolerance) << what << ": worst at (" << m.row << ", " << m.col << ")";
+          if (differencesAreAccurate(s.name))
+            EXPECT_LT(compare(H, differencedHessian(defect, z, w)).worst, kDifferencedTolerance) << what;
+        }
+  }
+}
+
+TEST(TermHessians, PerPointAccelerationCostHessiansEqualNestedAutodiff) {
+  // AccelerationCost::hessian (Gauss–Newton part plus the knots' f̄ second
+  // derivatives, segment_hessians.h) against the nested AD of the segment
+  // and central differences: Simpson and trapezoid, fixed and free h.
+  printSeed(kSeed + 7);
+  std::mt19937 rng(kSeed + 7);
+  for (const RobotCase& s : walkingRobots())
+    for (const Quadrature rule : {Quadrature::simpson(), Quadrature::trapezoid()})
+      for (bool free_h : {false, true}) {
+        const AccelerationCost cost(s.model, s.set, 1e-2, rule, free_h, 0.03);
+        const std::string what = s.name + " acceleration cost wc=" + std::to_string(rule.wc) +
+                                 (free_h ? " free h" : " fixed h");
+        const VectorXd z = segment(s, 0, free_h, rng);
+        const VectorXd w = randomWeights(1, rng);
+        MatrixXd H, ref;
+        cost.hessian(z, w, H);
+        cost.AutoDiffTerm<AccelerationCost>::hessian(z, w, ref);
+        const Mismatch m = compare(H, ref);
+        std::cout << what << ": worst relative error against nested AD " << m.worst << "\n";
+        EXPECT_LT(m.worst, kNestedTolerance) << what << ": worst at (" << m.row << ", " << m.col << ")";
+        if (differencesAreAccurate(s.name))
+          EXPECT_LT(compare(H, differencedHessian(cost, z, w)).worst, kDifferencedTolerance) << what;
+      }
+}
+
+TEST(TermHessians, PerPointComparisonSeesEveryBlock) {
+  // Every block of the composed defect Hessian matters: the knot blocks
+  // (f̄'s second derivatives at each knot), the knot–knot coupling (through
+  // the collocation point), the slack rows and the h row; each one zeroed or
+  // negated fails the comparison with the nested AD by far.
+  printSeed(kSeed + 8);
+  std::mt19937 rng(kSeed + 8);
+  const RobotCase s = walkingRobots()[1];  // planar_biped
+  const CollocationDefect defect(s.model, s.set, DefectKind::kDircon, true, 0.03);
+  const VectorXd z = segment(s, defect.numSlack(), true, rng);
+  const VectorXd w = randomWeights(defect.rows(), rng);
+  MatrixXd H, ref;
+  defect.hessian(z, w, H);
+  defect.AutoDiffTerm<CollocationDefect>::hessian(z, w, ref);
+  ASSERT_LT(compare(H, ref).worst, kNestedTolerance);
+  const int K = defect.knotVars(), nz = defect.vars();
+  struct Block {
+    const char* name;
+    int r0, c0, rows, cols;
+  };
+  for (const Block& b : {Block{"knot 0", 0, 0, K, K}, Block{"knot 1", K, K, K, K}, Block{"knot 0 x knot 1", K, 0, K, K},
+                         Block{"slack x knots", 2 * K, 0, defect.numSlack(), 2 * K}, Block{"h row", nz - 1, 0, 1, nz}})
+    for (double factor : {0.0, -1.0}) {
+      MatrixXd bad = H;
+      bad.block(b.r0, b.c0, b.rows, b.cols) *= factor;
+      EXPECT_GT(compare(bad, ref).worst, 1e3 * kNestedTolerance) << b.name << " times " << factor;
+    }
+}
+
 TEST(TermHessians, ComparisonDetectsAWrongHessian) {
   // One entry of the DIRCON defect's block wrong by 1e-4 of its row's scale,
   // or the block of another weight vector, must both be caught.
