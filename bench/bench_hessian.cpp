@@ -6,6 +6,11 @@
 // with L-BFGS (memory 6, Ipopt's default, and 20). Counters: Ipopt
 // iterations, solved (1 only for Solve_Succeeded, not the acceptable level)
 // and the Hessian's nonzeros. Tables in README.md ("Known answer: one swing-up").
+// Issue 21: one ∇²L in units of one sparse Jacobian (thread CPU time) on the
+// 20-knot stance fixtures of bench_dircon.cpp and the planar walk, its split by
+// term kind (per-point composition and the nested AD before it), and the planar
+// walk solved with the exact Hessian and with L-BFGS from the same seed
+// (bench/README.md, "Exact Hessian by per-point second derivatives").
 #include <benchmark/benchmark.h>
 
 #include <ctime>
@@ -18,6 +23,7 @@
 #include "dircon/costs.h"
 #include "dircon/hessian.h"
 #include "dircon/initial_guess.h"
+#include "dircon/ipopt_solver.h"
 #include "dircon/walking.h"
 #include "transcription_fixture.h"
 
@@ -166,6 +172,26 @@ void BM_LagrangianHessianPlanarWalk(benchmark::State& state) {
   hessianInJacobians(state, p, p.initialGuess(), lambda);
 }
 
+/// The planar walk solved from the §V seed 2 with walkingIpoptOptions():
+/// `exact` true with hessian_approximation exact, else its L-BFGS default;
+/// counters: iterations, solved (Solve_Succeeded only), cost, cpu_s (thread CPU).
+void BM_PlanarWalkSolve(benchmark::State& state, bool exact) {
+  static const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml");
+  for (auto _ : state) {
+    auto tr = planarWalkTranscription(model, PlanarWalkSpec{});
+    seedNominalGuess(*tr, 2, 1.0, &std::cout);
+    IpoptOptions o = walkingIpoptOptions();
+    if (exact) o.hessian_approximation = "exact";
+    o.max_cpu_time = 600.0;
+    const double t0 = dircon::threadCpuSeconds();
+    const SolveResult r = solveWithIpopt(tr->problem(), o);
+    state.counters["cpu_s"] = dircon::threadCpuSeconds() - t0;
+    state.counters["iterations"] = r.iterations;
+    state.counters["solved"] = r.status == SolverStatus::kSolved ? 1 : 0;
+    state.counters["cost"] = r.cost;
+  }
+}
+
 /// The maximal-coordinate swing-up with N = state.range(0) segments;
 /// `memory` 0 is the exact Hessian, otherwise L-BFGS with that many pairs.
 void BM_SwingUpMaximal(benchmark::State& state, int memory) {
@@ -196,6 +222,8 @@ BENCHMARK_CAPTURE(BM_HessianByTerm, biped3d_nested, std::string("biped3d"), true
 BENCHMARK_CAPTURE(BM_LagrangianHessianStance, planar_biped, std::string("planar_biped"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LagrangianHessianPlanarWalk)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanarWalkSolve, exact, true)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_PlanarWalkSolve, lbfgs, false)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_SwingUpMaximal, exact, 0)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SwingUpMaximal, lbfgs6, 6)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SwingUpMaximal, lbfgs20, 20)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);

@@ -109,6 +109,9 @@ class MidpointVelocity : public AutoDiffTerm<MidpointVelocity> {
   /// Value and Jacobian from the cached f̄ and ∂f̄ of the two knots;
   /// equal to evaluateAutodiff()'s to rounding.
   void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
+  /// Per-point second derivatives of f̄ at the two knots (segment_hessians.h);
+  /// AutoDiffTerm::hessian stays the nested-AD reference.
+  void hessian(const Eigen::VectorXd& z_local, const Eigen::VectorXd& w, Eigen::MatrixXd& H) const override;
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     const int n = model_.nq(), K = knotVars();

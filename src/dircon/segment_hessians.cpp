@@ -181,4 +181,24 @@ void accelerationCostHessian(const mb::Model& model, const mb::ConstraintSet& se
   H(h_col, h_col) += 4.0 * s * rule.wc * ac.dot(Ac.col(h_col)) + (6.0 * s * rule.wc / (h * h)) * ac.dot(dv);
 }
 
+void midpointVelocityHessian(const mb::Model& model, const mb::ConstraintSet& set, const Workspace& ws,
+                             const VectorXd& omega, const VectorXd& z, double h, int h_col, MatrixXd& H) {
+  const int K = 2 * model.nv() + model.nu() + mb::constraintRows(model, set);
+  if (h_col >= 0) h = z(h_col);
+  H.setZero(z.size(), z.size());
+  MatrixXd Hk;
+  knotDynamicsHessian(model, set, ws, z.segment(0, K), (h / 8.0) * omega, Hk);
+  H.topLeftCorner(K, K) = Hk;
+  knotDynamicsHessian(model, set, ws, z.segment(K, K), (-h / 8.0) * omega, Hk);
+  H.block(K, K, K, K) = Hk;
+  if (h_col < 0) return;
+  KnotDynamics k0, k1;
+  knotDynamics(model, ws.deriv, set, z.segment(0, K), nullptr, false, k0);
+  knotDynamics(model, ws.deriv, set, z.segment(K, K), nullptr, false, k1);
+  RowVectorXd r = RowVectorXd::Zero(z.size());
+  r.segment(0, K) = (omega.transpose() / 8.0) * k0.D;
+  r.segment(K, K) = (-omega.transpose() / 8.0) * k1.D;
+  addCross(h_col, r, H);
+}
+
 }  // namespace dircon::transcription

@@ -44,4 +44,11 @@ void accelerationCostHessian(const multibody::Model& model, const multibody::Con
                              double s, const Quadrature& rule, const Eigen::VectorXd& z, double h, int h_col,
                              Eigen::MatrixXd& H);
 
+/// Σ_r ω_r ∇²v_c,r of the midpoint velocity (collocation_guards.h)
+/// v_c = ½(v0 + v1) + h/8 (a0 − a1) on z = (z0, z1 [, h at h_col]), ω (n)
+/// the row weights scattered onto the coordinates.
+void midpointVelocityHessian(const multibody::Model& model, const multibody::ConstraintSet& set, const Workspace& ws,
+                             const Eigen::VectorXd& omega, const Eigen::VectorXd& z, double h, int h_col,
+                             Eigen::MatrixXd& H);
+
 }  // namespace dircon::transcription

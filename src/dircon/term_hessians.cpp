@@ -69,6 +69,12 @@ void AccelerationCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H
   accelerationCostHessian(model_, set_, ws_, w(0) * w_, rule_, z, h_, free_h_ ? 2 * knotVars() : -1, H);
 }
 
+void MidpointVelocity::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
+  VectorXd omega = VectorXd::Zero(model_.nv());
+  for (int i = 0; i < rows(); ++i) omega(coordinates_[i]) += w(i);
+  midpointVelocityHessian(model_, set_, ws_, omega, z, h_, free_h_ ? 2 * knotVars() : -1, H);
+}
+
 void SquaredNormCost::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
   // c = w_ Σ z_i²: ∇²c = 2 w_ I.
   H = MatrixXd::Identity(z.size(), z.size()) * (2.0 * w(0) * w_);

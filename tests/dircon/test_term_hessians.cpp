@@ -11,6 +11,7 @@
 #include <random>
 
 #include "dircon/collocation_defect.h"
+#include "dircon/collocation_guards.h"
 #include "dircon/costs.h"
 #include "dircon/friction.h"
 #include "dircon/hessian.h"
@@ -285,6 +286,23 @@ std::vector<RobotCase> walkingRobots() {
   }
   return out;
 }
+
+/// A term's (per-point) Hessian for random weights against its nested-AD
+/// reference AutoDiffTerm<T>::hessian and, where accurate, central differences.
+template <class T>
+void checkAgainstNested(const T& term, const RobotCase& s, const VectorXd& z, std::mt19937& rng,
+                        const std::string& what) {
+  const VectorXd w = randomWeights(term.rows(), rng);
+  MatrixXd H, ref;
+  term.hessian(z, w, H);
+  term.AutoDiffTerm<T>::hessian(z, w, ref);
+  const Mismatch m = compare(H, ref);
+  std::cout << what << ": worst relative error against nested AD " << m.worst << "\n";
+  EXPECT_LT(m.worst, kNestedTolerance) << what << ": worst at (" << m.row << ", " << m.col << ")";
+  if (differencesAreAccurate(s.name)) {
+    EXPECT_LT(compare(H, differencedHessian(term, z, w)).worst, kDifferencedTolerance) << what;
+  }
+}
 }  // namespace
 
 TEST(TermHessians, PerPointDefectHessiansEqualNestedAutodiff) {
@@ -308,16 +326,7 @@ TEST(TermHessians, PerPointDefectHessiansEqualNestedAutodiff) {
           const CollocationDefect defect(s.model, s.set, kind, free_h, 0.03, nullptr, rows);
           const std::string what = s.name + " " + defect.name() + (free_h ? " free h" : " fixed h") +
                                    (rows.empty() ? "" : " slack on rows 0, 2, ...");
-          const VectorXd z = segment(s, defect.numSlack(), free_h, rng);
-          const VectorXd w = randomWeights(defect.rows(), rng);
-          MatrixXd H, ref;
-          defect.hessian(z, w, H);
-          defect.AutoDiffTerm<CollocationDefect>::hessian(z, w, ref);
-          const Mismatch m = compare(H, ref);
-          std::cout << what << ": worst relative error against nested AD " << m.worst << "\n";
-          EXPECT_LT(m.worst, kNestedTolerance) << what << ": worst at (" << m.row << ", " << m.col << ")";
-          if (differencesAreAccurate(s.name))
-            EXPECT_LT(compare(H, differencedHessian(defect, z, w)).worst, kDifferencedTolerance) << what;
+          checkAgainstNested(defect, s, segment(s, defect.numSlack(), free_h, rng), rng, what);
         }
   }
 }
@@ -334,17 +343,26 @@ TEST(TermHessians, PerPointAccelerationCostHessiansEqualNestedAutodiff) {
         const AccelerationCost cost(s.model, s.set, 1e-2, rule, free_h, 0.03);
         const std::string what = s.name + " acceleration cost wc=" + std::to_string(rule.wc) +
                                  (free_h ? " free h" : " fixed h");
-        const VectorXd z = segment(s, 0, free_h, rng);
-        const VectorXd w = randomWeights(1, rng);
-        MatrixXd H, ref;
-        cost.hessian(z, w, H);
-        cost.AutoDiffTerm<AccelerationCost>::hessian(z, w, ref);
-        const Mismatch m = compare(H, ref);
-        std::cout << what << ": worst relative error against nested AD " << m.worst << "\n";
-        EXPECT_LT(m.worst, kNestedTolerance) << what << ": worst at (" << m.row << ", " << m.col << ")";
-        if (differencesAreAccurate(s.name))
-          EXPECT_LT(compare(H, differencedHessian(cost, z, w)).worst, kDifferencedTolerance) << what;
+        checkAgainstNested(cost, s, segment(s, 0, free_h, rng), rng, what);
       }
+}
+
+TEST(TermHessians, PerPointMidpointVelocityHessiansEqualNestedAutodiff) {
+  // MidpointVelocity::hessian (the knots' f̄ second derivatives, h/8 apart)
+  // against the nested AD and central differences, on every coordinate and on two.
+  printSeed(kSeed + 9);
+  std::mt19937 rng(kSeed + 9);
+  for (const RobotCase& s : walkingRobots())
+    for (bool free_h : {false, true}) {
+      std::vector<int> all(s.n), two = {0, s.n - 1};
+      for (int i = 0; i < s.n; ++i) all[i] = i;
+      for (const auto& coordinates : {all, two}) {
+        const MidpointVelocity guard(s.model, s.set, coordinates, free_h, 0.03);
+        const std::string what = s.name + " midpoint velocity on " + std::to_string(coordinates.size()) +
+                                 " coordinates" + (free_h ? " free h" : " fixed h");
+        checkAgainstNested(guard, s, segment(s, 0, free_h, rng), rng, what);
+      }
+    }
 }
 
 TEST(TermHessians, PerPointComparisonSeesEveryBlock) {
