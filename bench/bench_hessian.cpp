@@ -24,7 +24,7 @@
 #include "dircon/hessian.h"
 #include "dircon/initial_guess.h"
 #include "dircon/ipopt_solver.h"
-#include "dircon/walking.h"
+#include "experiment/trajectory_config.h"
 #include "transcription_fixture.h"
 
 namespace {
@@ -155,13 +155,20 @@ void BM_HessianByTerm(benchmark::State& state, const std::string& robot, bool ne
   for (const auto& [name, t] : ms) state.counters["ms_" + name] = t;
 }
 
-/// The planar walk (dircon/walking.h defaults, the §V seed 2) at its seeded
-/// initial guess, multipliers N(0, 0.02²) from std::mt19937(42).
+/// The planar walk of experiments/planar_biped_walk.yaml (quick tier, as
+/// `dircon run` parses it; experiment::loadTrajectoryProblem).
+const dircon::experiment::TrajectoryProblem& planarWalk() {
+  static const auto walk = dircon::experiment::loadTrajectoryProblem(
+      std::string(DIRCON_SOURCE_DIR) + "/experiments/planar_biped_walk.yaml", "quick");
+  return walk;
+}
+
+/// The planar walk (planarWalk(), the §V seed 2) at its seeded initial
+/// guess, multipliers N(0, 0.02²) from std::mt19937(42).
 void BM_LagrangianHessianPlanarWalk(benchmark::State& state) {
-  static const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml");
   static const auto tr = [] {
-    auto t = planarWalkTranscription(model, PlanarWalkSpec{});
-    seedNominalGuess(*t, 2, 1.0, &std::cout);
+    auto t = dircon::experiment::buildTranscription(planarWalk(), Method::kDircon);
+    seedNominalGuess(*t, 2, planarWalk().input_amplitude, &std::cout);
     return t;
   }();
   const Problem& p = tr->problem();
@@ -172,15 +179,14 @@ void BM_LagrangianHessianPlanarWalk(benchmark::State& state) {
   hessianInJacobians(state, p, p.initialGuess(), lambda);
 }
 
-/// The planar walk solved from the §V seed 2 with walkingIpoptOptions():
+/// The planar walk solved from the §V seed 2 with the config's solver settings:
 /// `exact` true with hessian_approximation exact, else its L-BFGS default;
 /// counters: iterations, solved (Solve_Succeeded only), cost, cpu_s (thread CPU).
 void BM_PlanarWalkSolve(benchmark::State& state, bool exact) {
-  static const mb::Model model = mb::loadModel(std::string(DIRCON_ROBOTS_DIR) + "/planar_biped/model.yaml");
   for (auto _ : state) {
-    auto tr = planarWalkTranscription(model, PlanarWalkSpec{});
-    seedNominalGuess(*tr, 2, 1.0, &std::cout);
-    IpoptOptions o = walkingIpoptOptions();
+    auto tr = dircon::experiment::buildTranscription(planarWalk(), Method::kDircon);
+    seedNominalGuess(*tr, 2, planarWalk().input_amplitude, &std::cout);
+    IpoptOptions o = planarWalk().ipopt;
     if (exact) o.hessian_approximation = "exact";
     o.max_cpu_time = 600.0;
     const double t0 = dircon::threadCpuSeconds();
