@@ -22,7 +22,9 @@ struct Probe {
   PointOnBody a, b;
 };
 
-PointOnBody bodyOrigin(const multibody::Model& model, int body) { return {model.bodies[body].name, body, {}}; }
+PointOnBody bodyOrigin(const multibody::Model& model, int body) {
+  return {model.bodies[body].name, body, Eigen::Vector3d::Zero()};  // `{}` would leave Eigen's vector uninitialised
+}
 
 /// Links, feet and soles (audit.h); virtual bodies (mass 0) are left out.
 std::vector<Probe> probes(const multibody::Model& model) {
