@@ -4,5 +4,6 @@ dircon_add_test(test_reference_open_loop_check test_open_loop_check.cpp LIBS dir
 
 # Validation driver of the a-posteriori error estimate against the IDA replay
 # (not a test; src/dircon/README.md has its table).
-add_executable(validate_error_estimate validate_error_estimate.cpp)
+# Not a test and not in the default build (CI time): cmake --build build --target validate_error_estimate
+add_executable(validate_error_estimate EXCLUDE_FROM_ALL validate_error_estimate.cpp)
 target_link_libraries(validate_error_estimate PRIVATE dircon_reference dircon_transcription)
