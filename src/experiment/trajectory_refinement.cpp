@@ -1,9 +1,9 @@
 #include "experiment/trajectory_refinement.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "dircon/error_estimate.h"
+#include "experiment/plan_accuracy.h"
 #include "experiment/trajectory_config.h"
 #include "reference/open_loop_check.h"
 
@@ -65,9 +65,7 @@ std::function<trajectory::PlanSegmentErrors(const trajectory::Trajectory&)> segm
 }
 
 std::optional<double> maxSegmentReplayDeviation(const TrajectoryProblem& p, const trajectory::Trajectory& plan) {
-  reference::IdaOptions ida = *p.open_loop;
-  ida.manifold_tolerance = std::max(ida.manifold_tolerance, p.success_violation);  // the plan holds to this
-  const reference::OpenLoopCheck check = reference::checkOpenLoop(p.model, plan, ida);
+  const reference::OpenLoopCheck check = reference::checkOpenLoop(p.model, plan, *openLoopOptions(p));
   if (!check.ok()) return std::nullopt;
   return check.max_segment_deviation;
 }
