@@ -9,7 +9,7 @@
 
 #include "common/error.h"
 #include "dircon/gait_bounds.h"
-#include "experiment/trajectory_config.h"
+#include "paper_problems.h"
 #include "multibody/data.h"
 #include "multibody/kinematics.h"
 #include "nlp_checks.h"
@@ -33,11 +33,7 @@ Eigen::VectorXd randomState(const mb::Model& model, unsigned seed) {
   return x;
 }
 
-/// The planar walk of experiments/planar_biped_walk.yaml (quick tier), as `dircon run` parses it.
-dircon::experiment::TrajectoryProblem planarWalk() {
-  return dircon::experiment::loadTrajectoryProblem(std::string(DIRCON_SOURCE_DIR) + "/experiments/planar_biped_walk.yaml",
-                                                   "quick");
-}
+using dircon::testing::planarWalk;
 
 const Binding* findBinding(const Problem& p, const std::string& label) {
   for (const Binding& b : p.constraints())

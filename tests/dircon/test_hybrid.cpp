@@ -15,7 +15,7 @@
 #include "dircon/periodic.h"
 #include "dircon/plan_trajectory.h"
 #include "dircon/transcription.h"
-#include "experiment/trajectory_config.h"
+#include "paper_problems.h"
 #include "hybrid_systems.h"
 #include "nlp_checks.h"
 
@@ -24,11 +24,7 @@ namespace mb = dircon::multibody;
 
 namespace {
 
-/// The planar walk of experiments/planar_biped_walk.yaml (quick tier), as `dircon run` parses it.
-dircon::experiment::TrajectoryProblem planarWalk() {
-  return dircon::experiment::loadTrajectoryProblem(std::string(DIRCON_SOURCE_DIR) + "/experiments/planar_biped_walk.yaml",
-                                                   "quick");
-}
+using dircon::testing::planarWalk;
 /// The initial-guess seed of the walking solve below (seedNominalGuess).
 constexpr std::uint64_t kWalkSeed = 2;
 
@@ -424,8 +420,7 @@ TEST(Hybrid, ContactRowsLeftOutAsDependentBeforeAJumpDoNotSlideAfterIt) {
   // anchors moved along: some position row of the mode must object (before
   // the fix: right_flat's rows all vanished).
   // The modes of experiments/biped3d_walk.yaml, 3 knots each.
-  dircon::experiment::TrajectoryProblem walk = dircon::experiment::loadTrajectoryProblem(
-      std::string(DIRCON_SOURCE_DIR) + "/experiments/biped3d_walk.yaml", "quick");
+  dircon::experiment::TrajectoryProblem walk = dircon::testing::paperProblem("biped3d_walk");
   for (ModeSpec& m : walk.modes) m.num_knots = 3;
   const mb::Model& model = walk.model;
   Transcription tr(model, walk.modes, {});
