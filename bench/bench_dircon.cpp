@@ -19,9 +19,9 @@
 #include "bench_context.h"
 #include "transcription_fixture.h"
 #include "common/cpu_time.h"
-#include "dircon/initial_guess.h"
-#include "dircon/ipopt_solver.h"
-#include "dircon/transcription.h"
+#include "transcription/initial_guess.h"
+#include "transcription/ipopt_solver.h"
+#include "transcription/transcription.h"
 #include "experiment/trajectory_config.h"
 
 namespace {

@@ -1,8 +1,8 @@
-// Google Benchmark of the exact Hessian of the Lagrangian (src/dircon/
+// Google Benchmark of the exact Hessian of the Lagrangian (src/transcription/
 // hessian.h, issue 7): one evaluation of ∇²L (and, as a counter, of the
 // sparse constraint Jacobian) on the convergence experiment's systems (DIRCON, 32
 // segments), and the maximal-coordinate swing-up of
-// tests/dircon/test_two_coordinates.cpp solved with the exact Hessian and
+// tests/transcription/test_two_coordinates.cpp solved with the exact Hessian and
 // with L-BFGS (memory 6, Ipopt's default, and 20). Counters: Ipopt
 // iterations, solved (1 only for Solve_Succeeded, not the acceptable level)
 // and the Hessian's nonzeros. Tables in README.md ("Known answer: one swing-up").
@@ -17,13 +17,13 @@
 #include <iostream>
 #include <map>
 
-#include "../tests/dircon/swing_up.h"
+#include "../tests/transcription/swing_up.h"
 #include "common/cpu_time.h"
-#include "dircon/collocation_defect.h"
-#include "dircon/costs.h"
-#include "dircon/hessian.h"
-#include "dircon/initial_guess.h"
-#include "dircon/ipopt_solver.h"
+#include "transcription/collocation_defect.h"
+#include "transcription/costs.h"
+#include "transcription/hessian.h"
+#include "transcription/initial_guess.h"
+#include "transcription/ipopt_solver.h"
 #include "experiment/trajectory_config.h"
 #include "transcription_fixture.h"
 

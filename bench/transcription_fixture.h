@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 
-#include "dircon/transcription.h"
+#include "transcription/transcription.h"
 #include "multibody/model.h"
 
 namespace dircon::bench {

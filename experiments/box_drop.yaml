@@ -35,7 +35,7 @@ params:
   final_state: {at_rest: true}
   initial_guess: {input_amplitude: 5.0}
   seeds: 10
-  # bound_relax_factor 1e-8 (Ipopt's; the project default is 0, src/dircon/README.md) keeps the stored
+  # bound_relax_factor 1e-8 (Ipopt's; the project default is 0, src/transcription/README.md) keeps the stored
   # baseline: with 0 DIRCON is unchanged but backward Euler's seeds land elsewhere (quick tier: median
   # cost 9.56e-4 -> 9.66e-4, best seed 0 -> 1, seed 2 infeasible -> max_iterations).
   solver: {tol: 1.0e-8, constr_viol_tol: 1.0e-9, max_iter: 500, max_cpu_time: 30.0, limited_memory_max_history: 20,

@@ -9,7 +9,7 @@
 #                lifts off at the same instant and swings up
 #   stand_top    both feet flat on the top (impact of the right foot, the hand
 #                releases), ending statically stable: v = 0 and vdot = 0
-# The same problem as dircon::testing::buildClimb (tests/dircon/planar_climb.h,
+# The same problem as dircon::testing::buildClimb (tests/transcription/planar_climb.h,
 # test_dircon_planar_climb) with pin_feet = false, whose parameters were
 # measured there (README, "The planar climb"), except the start: here the whole
 # standing pose (initial_state pose: nominal), there base_x only.

@@ -624,7 +624,7 @@ def pendulum_maximal():
 
 
 def box_with_leg():
-    # The box with a leg of tests/dircon/test_systems.h (its hybrid tests), as a
+    # The box with a leg of tests/transcription/test_systems.h (its hybrid tests), as a
     # robot for the experiments: the hybrid convergence-order system (flight,
     # then landing on the foot at a known time).
     r = Robot("box_with_leg", "A 5 kg box (0.6 x 0.4 m) on a planar floating base with one actuated 1 kg leg "

@@ -23,7 +23,7 @@ target_compile_definitions(dircon_multibody PUBLIC DIRCON_ROBOTS_DIR="${DIRCON_R
 
 # Every module is required: a missing folder is a configure error, never a
 # silently smaller build.
-foreach(sub trajectory qp reference sim dircon lqr control experiment)
+foreach(sub trajectory qp reference sim transcription lqr control experiment)
   add_subdirectory(${sub})
 endforeach()
 

@@ -25,9 +25,9 @@
 #include <stdexcept>
 
 #include "control/qp_controller.h"
-#include "dircon/manifold_check.h"
-#include "dircon/plan_trajectory.h"
-#include "dircon/transcription.h"
+#include "transcription/manifold_check.h"
+#include "transcription/plan_trajectory.h"
+#include "transcription/transcription.h"
 #include "multibody/dynamics.h"
 #include "lqr/tvlqr.h"
 #include "multibody/model.h"

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <iostream>
 
-#include "dircon/ipopt_solver.h"
-#include "dircon/transcription.h"
+#include "transcription/ipopt_solver.h"
+#include "transcription/transcription.h"
 #include "multibody/model.h"
 
 int main(int argc, char** argv) {

@@ -12,7 +12,7 @@
 //     collocation_points: true TranscriptionOptions::collocation_guards
 //     velocity_limits: true    TranscriptionOptions::velocity_limits
 // Every key is optional; the defaults are the values shown.
-#include "dircon/transcription.h"
+#include "transcription/transcription.h"
 #include "experiment/config.h"
 #include "trajectory/audit.h"
 

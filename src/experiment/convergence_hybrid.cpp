@@ -8,8 +8,8 @@
 #include <random>
 
 #include "common/random.h"
-#include "dircon/manifold_check.h"
-#include "dircon/plan_trajectory.h"
+#include "transcription/manifold_check.h"
+#include "transcription/plan_trajectory.h"
 #include "experiment/convergence_analysis.h"
 #include "multibody/dynamics.h"
 #include "reference/impact_map.h"

@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "dircon/forward_prediction.h"
+#include "transcription/forward_prediction.h"
 #include "experiment/config.h"
 #include "experiment/registry.h"
 #include "reference/ida_reference.h"

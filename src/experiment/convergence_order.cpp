@@ -11,7 +11,7 @@
 
 #include "common/error.h"
 #include "common/random.h"
-#include "dircon/forward_prediction.h"
+#include "transcription/forward_prediction.h"
 #include "experiment/convergence_analysis.h"
 #include "experiment/convergence_hybrid.h"
 #include "experiment/memory_budget.h"
@@ -55,7 +55,7 @@ const Schema kSchema = {
                      ParamSpec("max_cpu_time", ParamType::kDouble).positive(),
                      ParamSpec("hessian", ParamType::kString,
                                "Hessian of the Lagrangian: Ipopt's L-BFGS (default) or exact from the terms' "
-                               "second derivatives (dircon/hessian.h)")
+                               "second derivatives (transcription/hessian.h)")
                          .oneOf({"limited_memory", "exact"})
                          .optional(),
                      ParamSpec("accept_acceptable", ParamType::kBool,
@@ -95,7 +95,7 @@ const std::vector<TableSpec> kTables = {
       {"psi_colloc", "m/s|rad/s", "max over the collocation points of |J(q_c) v_c|"},
       {"iterations", "1", "Ipopt iterations"},
       {"solve_seconds", "s", "wall time of the solve"},
-      {"ipopt_status", "", "the solver's status, after the post-solve manifold check (dircon/manifold_check.h)"},
+      {"ipopt_status", "", "the solver's status, after the post-solve manifold check (transcription/manifold_check.h)"},
       {"check_knot_residual", "mixed", "manifold check: worst imposed row (phi, psi, alpha, all rows) at a knot"},
       {"check_colloc_residual", "m|rad", "manifold check: worst |phi| row at a collocation point (chord midpoint for backward Euler)"},
       {"check_colloc_bound", "m|rad", "manifold check: its bound, 1e-6 + 100 x the median eq.-(10) prediction"},
@@ -413,7 +413,7 @@ void run(const Config& cfg, RunContext& ctx) {
       }
       ctx.metric(key + ".solved_runs", solved);
       if (solved == 0) continue;
-      // The post-solve manifold check (dircon/manifold_check.h) over the solved runs.
+      // The post-solve manifold check (transcription/manifold_check.h) over the solved runs.
       if (constrained) {
         ctx.metric(key + ".check.knot_residual_max", check_knot);
         if (method != tr::Method::kBaumgarteHermiteSimpson)

@@ -14,7 +14,7 @@ ParamSpec gaitParamSpec() {
 }
 
 ParamSpec gaitBoundsParamSpec() {
-  return ParamSpec("gait_bounds", ParamType::kMap, "touchdown speed, step length and cadence bounds (dircon/gait_bounds.h)")
+  return ParamSpec("gait_bounds", ParamType::kMap, "touchdown speed, step length and cadence bounds (transcription/gait_bounds.h)")
       .optional()
       .withFields({ParamSpec("touchdown_normal_speed", ParamType::kDouble, "[m/s] of each landing contact").positive().optional(),
                    ParamSpec("touchdown_tangential_speed", ParamType::kDouble, "[m/s] of each landing contact")

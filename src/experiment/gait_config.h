@@ -6,7 +6,7 @@
 //     feet: [left_foot, right_foot]     count as feet and ankles (trajectory/
 //     ankle_joints: [left_ankle, ...]   gait_metrics.h; default: bodies with
 //                                       >= 2 contacts, joints named *ankle*)
-//   gait_bounds:                        constraints (dircon/gait_bounds.h)
+//   gait_bounds:                        constraints (transcription/gait_bounds.h)
 //     touchdown_normal_speed: 0.5       |n·ṗ_C| <= b at the pre-impact knot [m/s]
 //     touchdown_tangential_speed: 0.5   |ṗ_C,t| <= b there [m/s]
 //     step_length: [0.2, 0.4]           foot origin ahead of the stance foot [m]
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "dircon/gait_bounds.h"
+#include "transcription/gait_bounds.h"
 #include "experiment/config.h"
 #include "multibody/model.h"
 

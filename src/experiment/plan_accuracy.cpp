@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "dircon/error_estimate.h"
+#include "transcription/error_estimate.h"
 
 namespace dircon::experiment {
 

@@ -2,7 +2,7 @@
 // The per-segment accuracy of a plan in the experiment layer (issue 18): the
 // open-loop IDA options of a config, and the text that names each mode's
 // largest position and velocity errors and worst segment, from the
-// a-posteriori estimate (dircon/error_estimate.h) and, where run, the IDA
+// a-posteriori estimate (transcription/error_estimate.h) and, where run, the IDA
 // segment replay (reference/open_loop_check.h). Used by the
 // trajectory-optimisation experiment's log and by `dircon audit`.
 #include <optional>

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "dircon/error_estimate.h"
+#include "transcription/error_estimate.h"
 #include "experiment/plan_accuracy.h"
 #include "experiment/plan_source.h"
 #include "experiment/plan_gait.h"

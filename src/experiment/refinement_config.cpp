@@ -7,7 +7,7 @@ namespace dircon::experiment {
 
 ParamSpec refinementParamSpec() {
   return ParamSpec("refinement", ParamType::kMap,
-                   "error-driven mesh refinement with continuation (dircon/mesh_refinement.h; absent: off)")
+                   "error-driven mesh refinement with continuation (transcription/mesh_refinement.h; absent: off)")
       .optional()
       .withFields({ParamSpec("position_tol", ParamType::kDouble, "[m|rad] largest per-segment estimate").positive(),
                    ParamSpec("velocity_tol", ParamType::kDouble, "[m/s|rad/s] largest per-segment estimate").positive(),

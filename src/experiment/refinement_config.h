@@ -4,7 +4,7 @@
 //
 //   refinement:           error-driven mesh refinement with continuation
 //     position_tol: 1e-3  [m|rad]      largest per-segment estimate of a mode
-//     velocity_tol: 1e-2  [m/s|rad/s]  (dircon/mesh_refinement.h)
+//     velocity_tol: 1e-2  [m/s|rad/s]  (transcription/mesh_refinement.h)
 //     max_rounds: 3       refinement rounds after the coarse solve (1 .. kMaxRefinementRounds)
 //     max_knots: 121      K of any mode at most: >= every mode's `knots`, and every
 //                         mode at max_knots within the size budget (trajectory_size.h)
@@ -13,7 +13,7 @@
 // required when `refinement` is given; allowed in tiers like any other key.
 #include <optional>
 
-#include "dircon/mesh_refinement.h"
+#include "transcription/mesh_refinement.h"
 #include "experiment/config.h"
 
 namespace dircon::experiment {

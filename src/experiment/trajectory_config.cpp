@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "dircon/periodic.h"
+#include "transcription/periodic.h"
 #include "experiment/runner.h"
 #include "experiment/speed_sweep.h"
 #include "multibody/kinematics.h"
@@ -119,7 +119,7 @@ Schema makeSchema() {
                          .optional()}),
     ParamSpec("forward_coordinate", ParamType::kString, "distance, average speed and COT along it (e.g. base_x)")
         .optional(),
-    ParamSpec("periodic", ParamType::kMap, "x_0 = M x_end up to forward translation (dircon/periodic.h)")
+    ParamSpec("periodic", ParamType::kMap, "x_0 = M x_end up to forward translation (transcription/periodic.h)")
         .optional()
         .withFields({ParamSpec("mirror", ParamType::kString, "model: the model file's mirror map; identity")
                          .oneOf({"model", "identity"}),

@@ -17,8 +17,8 @@
 
 #include <Eigen/Core>
 
-#include "dircon/ipopt_solver.h"
-#include "dircon/transcription.h"
+#include "transcription/ipopt_solver.h"
+#include "transcription/transcription.h"
 #include "experiment/audit_config.h"
 #include "experiment/config.h"
 #include "experiment/gait_config.h"

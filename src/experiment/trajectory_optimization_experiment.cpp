@@ -4,13 +4,13 @@
 // (worker_pool.h), per-sub-run metrics, the spread over the seeds, each
 // method's best plan saved as a trajectory file, checked open loop
 // against the IDA reference (reference/open_loop_check.h) and given the
-// a-posteriori per-segment error estimate (dircon/error_estimate.h).
+// a-posteriori per-segment error estimate (transcription/error_estimate.h).
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
 
-#include "dircon/error_estimate.h"
+#include "transcription/error_estimate.h"
 #include "experiment/plan_accuracy.h"
 #include "experiment/kinematics_command.h"
 #include "experiment/plan_audit.h"
@@ -61,7 +61,7 @@ const std::vector<TableSpec> kTables = {
       {"position", "m|rad", "max over q of |q_ida(t) - q_plan(t)| (the deviation's position part)"},
       {"velocity", "m/s|rad/s", "max over v of |v_ida(t) - v_plan(t)| (the deviation's velocity part)"},
       {"estimate_position", "m|rad",
-       "a-posteriori estimate of the position part without IDA (RK4 from knot k, dircon/error_estimate.h)"},
+       "a-posteriori estimate of the position part without IDA (RK4 from knot k, transcription/error_estimate.h)"},
       {"estimate_velocity", "m/s|rad/s", "the estimate's velocity part"}},
      "one segment of a best plan: its one-step error from the per-segment open-loop IDA replay (if configured) "
      "and the a-posteriori estimate"},

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dircon/error_estimate.h"
+#include "transcription/error_estimate.h"
 #include "experiment/plan_accuracy.h"
 #include "experiment/trajectory_config.h"
 #include "reference/open_loop_check.h"
@@ -93,11 +93,11 @@ TableSpec refinementTableSpec() {
            {"iterations", "1", "Ipopt iterations of the round"},
            {"cpu_seconds", "s", "CPU time of the round's solve"},
            {"cost", "mixed", "optimal cost of the round"},
-           {"max_position_estimate", "m|rad", "largest per-segment position estimate (dircon/error_estimate.h)"},
+           {"max_position_estimate", "m|rad", "largest per-segment position estimate (transcription/error_estimate.h)"},
            {"max_velocity_estimate", "m/s|rad/s", "largest per-segment velocity estimate"},
            {"max_replay_deviation", "m|rad (q), m/s|rad/s (v)", "largest IDA segment replay deviation (open_loop)"},
            {"modes_over_tolerance", "1", "modes whose estimate exceeds a tolerance (refined in the next round)"}},
-          "one round of the mesh refinement of one sub-run (dircon/mesh_refinement.h)"};
+          "one round of the mesh refinement of one sub-run (transcription/mesh_refinement.h)"};
 }
 
 void addRefinementRows(Table& table, const std::string& method, int seed_index, const SubRunRefinement& r) {

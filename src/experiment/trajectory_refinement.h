@@ -2,7 +2,7 @@
 // Mesh refinement in the trajectory-optimisation experiment (issue 18;
 // `refinement:` in the config, refinement_config.h): each sub-run solves its
 // coarse mesh from its seed, then refines it (transcription::refineMesh)
-// with the a-posteriori estimate of dircon/error_estimate.h, each round's
+// with the a-posteriori estimate of transcription/error_estimate.h, each round's
 // largest IDA segment replay deviation recorded where the config has
 // `open_loop`. The rounds travel with the sub-run's result (JSON), and the
 // best plan's rounds become metrics:
@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dircon/mesh_refinement.h"
+#include "transcription/mesh_refinement.h"
 #include "experiment/run_context.h"
 #include "trajectory/segment_error.h"
 #include "trajectory/trajectory.h"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dircon/transcription.h"
+#include "transcription/transcription.h"
 #include "multibody/model.h"
 
 namespace dircon::experiment {

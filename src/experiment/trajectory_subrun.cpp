@@ -5,9 +5,9 @@
 
 #include "common/error.h"
 #include "common/random.h"
-#include "dircon/initial_guess.h"
-#include "dircon/manifold_check.h"
-#include "dircon/plan_trajectory.h"
+#include "transcription/initial_guess.h"
+#include "transcription/manifold_check.h"
+#include "transcription/plan_trajectory.h"
 #include "experiment/convergence_analysis.h"
 #include "experiment/plan_audit.h"
 #include "experiment/trajectory_refinement.h"

@@ -5,7 +5,7 @@
 //   (M q)_i = s_i q_π(i)
 // with π a permutation of the coordinates and s_i = ±1. M must be an
 // involution (mirroring twice is the identity): π(π(i)) = i and
-// s_i s_π(i) = 1. Periodic gaits (dircon/periodic.h) tie the start of a
+// s_i s_π(i) = 1. Periodic gaits (transcription/periodic.h) tie the start of a
 // cycle to the mirrored end.
 #include <string>
 #include <utility>

@@ -1,5 +1,5 @@
 // The QP controller on a hybrid plan, in closed loop through an impact
-// (issue 19): the box with a leg (tests/dircon/test_systems.h) drops 0.3 m
+// (issue 19): the box with a leg (tests/transcription/test_systems.h) drops 0.3 m
 // onto its foot and balances upright on it (DIRCON, footDropModes, solved
 // here); the hybrid TVLQR with the jump update at the touchdown
 // (lqr::solveHybridConstrainedTvlqr, the paper's planar weights); the
@@ -16,13 +16,13 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "../dircon/hybrid_systems.h"
-#include "../dircon/test_systems.h"
+#include "../transcription/hybrid_systems.h"
+#include "../transcription/test_systems.h"
 #include "common/error.h"
 #include "control/hybrid_tracker.h"
-#include "dircon/manifold_check.h"
-#include "dircon/plan_trajectory.h"
-#include "dircon/transcription.h"
+#include "transcription/manifold_check.h"
+#include "transcription/plan_trajectory.h"
+#include "transcription/transcription.h"
 #include "lqr/hybrid_tvlqr.h"
 #include "sim/simulator.h"
 

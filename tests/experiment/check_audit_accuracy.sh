@@ -3,7 +3,7 @@
 # the stored 3D halt with its config, one estimate and one IDA replay line
 # per mode (swing, stop), the estimate within 5 % of the replay in both
 # parts, and the stop's first segment the worst (replay velocity 2.90 m/s|rad/s,
-# src/dircon/README.md). The audit's own verdict is not checked here.
+# src/transcription/README.md). The audit's own verdict is not checked here.
 # usage: check_audit_accuracy.sh <dircon> <source dir>
 set -uo pipefail
 dircon=$1 src=$2

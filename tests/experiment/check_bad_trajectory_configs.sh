@@ -40,7 +40,7 @@ expect sweep_unsorted "$(sweep '[0.4, 0.2]')" "params.speed_sweep[1]: the speeds
 expect sweep_repeated "$(sweep '[0.2, 0.2]')" "params.speed_sweep[1]: the speeds must be strictly ascending"
 expect sweep_negative "$(sweep '[-0.2, 0.4]')" "params.speed_sweep"
 expect full_sweep_unsorted "$(in_full 'speed_sweep: [0.6, 0.4]')" "tiers.full.speed_sweep[1]: the speeds must be strictly ascending"
-# Gait bounds and gait options (dircon/gait_bounds.h, experiment/gait_config.h).
+# Gait bounds and gait options (transcription/gait_bounds.h, experiment/gait_config.h).
 expect gait_touchdown_zero 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait_bounds: {touchdown_normal_speed: 0.0}/' \
   "params.gait_bounds.touchdown_normal_speed: expected a finite positive number"
 expect gait_step_length_reversed 's/^  min_average_speed: 0.3$/  min_average_speed: 0.3\n  gait_bounds: {step_length: [0.5, 0.3]}/' \

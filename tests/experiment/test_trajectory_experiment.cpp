@@ -9,8 +9,8 @@
 
 #include "common/error.h"
 #include "config_text.h"
-#include "dircon/initial_guess.h"
-#include "dircon/plan_trajectory.h"
+#include "transcription/initial_guess.h"
+#include "transcription/plan_trajectory.h"
 #include "trajectory/trajectory_file.h"
 #include "experiment/registry.h"
 #include "experiment/speed_sweep.h"

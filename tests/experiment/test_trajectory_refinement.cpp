@@ -1,6 +1,6 @@
 // Mesh refinement in the trajectory-optimisation experiment (issue 18;
 // experiment/trajectory_refinement.h, `refinement:` in the config): the
-// rounds of a sub-run with the real estimator (dircon/error_estimate.h), the
+// rounds of a sub-run with the real estimator (transcription/error_estimate.h), the
 // stored plan on the final mesh, a failed round failing the sub-run, and the
 // metrics of the best plan's rounds. The problem solves in a fraction of a
 // second: robots/pendulum swung up from hanging at rest to upright at rest
@@ -14,7 +14,7 @@
 
 #include "common/error.h"
 #include "config_text.h"
-#include "dircon/error_estimate.h"
+#include "transcription/error_estimate.h"
 #include "experiment/config.h"
 #include "experiment/trajectory_config.h"
 #include "experiment/trajectory_subrun.h"

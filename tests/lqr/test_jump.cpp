@@ -1,6 +1,6 @@
 // Known answers for the jump Riccati update of the hybrid TVLQR
 // (lqr/jump_linearization.h, lqr/hybrid_tvlqr.h) on the box with a leg
-// (tests/dircon/test_systems.h), with plans simulated here by fine RK4 of
+// (tests/transcription/test_systems.h), with plans simulated here by fine RK4 of
 // each mode's constrained dynamics:
 //   (a) the saltation matrix Π̄ equals central differences of the nonlinear
 //       hybrid flow map: a perturbed state at the switch time is carried to
@@ -14,7 +14,7 @@
 //       time-sensitivity term that matches the nonlinear flow; Π̄ = I when
 //       the release is time-triggered;
 //   (d) the same on a DIRCON plan (transcription::planTrajectory of the box
-//       dropping onto its foot, tests/dircon/hybrid_systems.h);
+//       dropping onto its foot, tests/transcription/hybrid_systems.h);
 //   and bad input (another robot, no guard, another terrain, a jump that is
 //   not the impact map, a grazing impact, NaN) is an error, a failed
 //   integration a status.
@@ -28,12 +28,12 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
-#include "../dircon/test_systems.h"
+#include "../transcription/test_systems.h"
 #include "common/error.h"
 #include "common/random.h"
-#include "../dircon/hybrid_systems.h"
-#include "dircon/manifold_check.h"
-#include "dircon/plan_trajectory.h"
+#include "../transcription/hybrid_systems.h"
+#include "transcription/manifold_check.h"
+#include "transcription/plan_trajectory.h"
 #include "lqr/hybrid_tvlqr.h"
 #include "multibody/dynamics.h"
 
@@ -476,7 +476,7 @@ TEST(HybridTvlqr, BadInputIsAnErrorAndAFailedIntegrationAStatus) {
 }
 
 TEST(HybridTvlqr, RunsOnADirconLandingPlan) {
-  // The box drops 0.3 m onto its foot (tests/dircon/test_hybrid.cpp): DIRCON,
+  // The box drops 0.3 m onto its foot (tests/transcription/test_hybrid.cpp): DIRCON,
   // then the plan of the solution, then the hybrid TVLQR through its impact.
   const BoxSystem sys;
   transcription::Transcription tr(sys.model, dircon::testing::footDropModes(6), {});

@@ -14,7 +14,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-#include "../dircon/test_systems.h"
+#include "../transcription/test_systems.h"
 #include "common/error.h"
 #include "lqr/tvlqr.h"
 #include "trajectory/cubic_hermite.h"

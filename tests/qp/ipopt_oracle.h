@@ -6,9 +6,9 @@
 // directly; tolerances are tightened to make its optimum good to ~1e-10.
 #include <memory>
 
-#include "dircon/costs.h"
-#include "dircon/ipopt_solver.h"
-#include "dircon/problem.h"
+#include "transcription/costs.h"
+#include "transcription/ipopt_solver.h"
+#include "transcription/problem.h"
 #include "qp/problem.h"
 
 namespace dircon::qp::testing {

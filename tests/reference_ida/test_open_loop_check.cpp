@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "dircon/error_estimate.h"
+#include "transcription/error_estimate.h"
 #include "multibody/constraints.h"
 #include "reference/impact_map.h"
 #include "reference/open_loop_check.h"

@@ -1,7 +1,7 @@
 // Validation driver (not a test): the a-posteriori segment error estimate
-// (dircon/error_estimate.h) against the IDA segment replay
+// (transcription/error_estimate.h) against the IDA segment replay
 // (reference/open_loop_check.h) on stored plans; the table of
-// src/dircon/README.md ("A-posteriori error estimate") comes from it.
+// src/transcription/README.md ("A-posteriori error estimate") comes from it.
 //
 //   validate_error_estimate RTOL MIN_SUBSTEPS MAX_SUBSTEP NAME MODEL PLAN [NAME MODEL PLAN ...]
 //
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "common/cpu_time.h"
-#include "dircon/error_estimate.h"
+#include "transcription/error_estimate.h"
 #include "multibody/constraints.h"
 #include "multibody/dynamics.h"
 #include "multibody/model.h"

@@ -12,10 +12,10 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "../dircon/test_systems.h"
+#include "../transcription/test_systems.h"
 #include "common/error.h"
-#include "dircon/ipopt_solver.h"
-#include "dircon/plan_trajectory.h"
+#include "transcription/ipopt_solver.h"
+#include "transcription/plan_trajectory.h"
 #include "lqr/tvlqr.h"
 #include "multibody/dynamics.h"
 #include "reference/ida_reference.h"

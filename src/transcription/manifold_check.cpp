@@ -1,0 +1,180 @@
+#include "transcription/manifold_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+#include "multibody/dynamics.h"
+
+namespace dircon::transcription {
+namespace mb = multibody;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+
+double maxAbs(const VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  return v[mid];
+}
+
+/// φ's residual on every row against its definition (tangential rows
+/// against their value at the mode's first knot).
+VectorXd phiResidual(const ModeLayout& L, const VectorXd& phi, const VectorXd& phi_first) {
+  VectorXd r(phi.size());
+  for (Eigen::Index i = 0; i < phi.size(); ++i)
+    r(i) = phi(i) - (L.rows[i].tangential ? phi_first(i) : L.rows[i].value);
+  return r;
+}
+
+/// Keeps the worst |value| and where it was.
+void keepWorst(const VectorXd& res, const std::string& where, double& worst, std::string& label) {
+  if (res.size() == 0) return;
+  Eigen::Index i;
+  const double v = res.cwiseAbs().maxCoeff(&i);
+  if (!(v <= worst)) {  // also takes NaN
+    worst = v;
+    label = where + " row " + std::to_string(i);
+  }
+}
+
+}  // namespace
+
+std::string ManifoldCheck::summary() const {
+  std::ostringstream s;
+  s << "knot residual " << knot_residual << " (tol " << knot_tol_used << (knot_worst.empty() ? "" : ", " + knot_worst)
+    << ")";
+  if (checked_between)
+    s << "; between knots |phi| " << colloc_residual << " (bound " << colloc_bound << " = floor + safety x median "
+      << "prediction " << colloc_prediction << (colloc_worst.empty() ? "" : ", " + colloc_worst) << ")";
+  s << "; gamma max " << gamma_max << ", velocity ratio " << gamma_velocity_ratio << " (tol " << gamma_tol_used << ")";
+  return s.str();
+}
+
+ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const ManifoldCheckOptions& o) {
+  checkSize("checkManifold", "z", z.size(), tr.problem().numVariables());
+  const mb::Model& model = tr.model();
+  const Method method = tr.method();
+  const bool hs = method == Method::kDircon || method == Method::kNaiveHermiteSimpson;
+  const bool baumgarte = method == Method::kBaumgarteHermiteSimpson;
+  const double a_bg = tr.options().baumgarte_rate;
+  ManifoldCheck c;
+  c.knot_tol_used = o.knot_tol;
+  c.gamma_tol_used = o.gamma_tol;
+  c.checked_between = !baumgarte;
+  std::vector<double> predictions;
+  mb::Data<double> data(model);
+  const int n = model.nv();
+  for (int j = 0; j < tr.numModes(); ++j) {
+    const ModeLayout& L = tr.layout(j);
+    if (L.d == 0) continue;
+    const ModeTrajectory T = tr.extract(j, z);
+    const std::string mode = "mode '" + tr.modeSpec(j).name + "'";
+    const double h = T.h;
+    // Knots: every row of what the method imposes.
+    MatrixXd A(n, L.K);  // knot accelerations f̄(x_k, u_k, λ_k)
+    std::vector<MatrixXd> J_knot(L.K);
+    VectorXd phi_first;
+    double v_scale = o.v_floor;
+    for (int k = 0; k < L.K; ++k) {
+      const VectorXd q = T.x.col(k).head(n), v = T.x.col(k).tail(n);
+      A.col(k) = mb::forwardDynamics(model, data, L.set, q, v, T.u.col(k), T.lambda.col(k));
+      VectorXd phi, Jdotv;
+      mb::constraintKinematics<double>(model, data, L.set, &phi, &J_knot[k], &Jdotv);
+      if (k == 0) phi_first = phi;
+      const MatrixXd& J = J_knot[k];
+      v_scale = std::max(v_scale, maxAbs(v));
+      const std::string at = mode + " knot " + std::to_string(k) + ": ";
+      const VectorXd phi_res = phiResidual(L, phi, phi_first);
+      if (!baumgarte) keepWorst(phi_res, at + "phi", c.knot_residual, c.knot_worst);
+      if (hs) {
+        keepWorst(J * v, at + "psi", c.knot_residual, c.knot_worst);
+        keepWorst(Jdotv + J * A.col(k), at + "alpha", c.knot_residual, c.knot_worst);
+      }
+      if (baumgarte) {
+        VectorXd r = Jdotv + J * A.col(k) + 2.0 * a_bg * (J * v);
+        for (int i = 0; i < L.d; ++i)
+          if (!L.rows[i].tangential) r(i) += a_bg * a_bg * phi_res(i);
+        keepWorst(r, at + "baumgarte alpha", c.knot_residual, c.knot_worst);
+      }
+    }
+    // Between the knots: φ at the collocation point (or chord midpoint).
+    for (int k = 0; k + 1 < L.K && !baumgarte; ++k) {
+      const VectorXd q_mid = hs ? VectorXd(T.x_c.col(k).head(n))
+                                : VectorXd(0.5 * (T.x.col(k).head(n) + T.x.col(k + 1).head(n)));
+      mb::forwardKinematics(model, data, q_mid);
+      VectorXd phi;
+      MatrixXd J;
+      mb::constraintKinematics<double>(model, data, L.set, &phi, &J, nullptr);
+      keepWorst(phiResidual(L, phi, phi_first), mode + " segment " + std::to_string(k) + ": phi", c.colloc_residual,
+                c.colloc_worst);
+      if (hs && L.K >= 3) {
+        const int i = std::clamp(k, 1, L.K - 2);  // second difference of the knot accelerations
+        const VectorXd q4 = (A.col(i + 1) - 2.0 * A.col(i) + A.col(i - 1)) / (h * h);
+        predictions.push_back(std::pow(h, 4) / 384.0 * maxAbs(J * q4));
+      } else if (!hs) {
+        predictions.push_back(h * h / 8.0 * maxAbs(J * A.col(k + 1)));
+      }
+    }
+    // DIRCON's velocity correction.
+    for (int k = 0; k + 1 < L.K && method == Method::kDircon; ++k) {
+      const VectorXd g = T.gamma_c.col(k);
+      c.gamma_max = std::max(c.gamma_max, maxAbs(g));
+      c.gamma_velocity_ratio = std::max(c.gamma_velocity_ratio, maxAbs(J_knot[k].transpose() * g) / v_scale);
+    }
+  }
+  // Jumps (eqs. 15-16): q⁺ = q⁻; with an impact H(q⁻)(v⁺ − v⁻) = J(q⁻)ᵀΛ and
+  // every row of J(q⁺) v⁺ = 0, else v⁺ = v⁻.
+  for (int i = 0; i < tr.numJumps(); ++i) {
+    const JumpLayout& jl = tr.jump(i);
+    const ModeLayout& A = tr.layout(jl.to - 1);
+    const ModeLayout& L = tr.layout(jl.to);
+    const VectorXd x_minus = z.segment(A.x[A.K - 1], 2 * n), x_plus = z.segment(L.x[0], 2 * n);
+    const std::string at = "jump into mode '" + tr.modeSpec(jl.to).name + "': ";
+    keepWorst(x_plus.head(n) - x_minus.head(n), at + "q continuity", c.knot_residual, c.knot_worst);
+    if (!jl.impact) {
+      keepWorst(x_plus.tail(n) - x_minus.tail(n), at + "v continuity", c.knot_residual, c.knot_worst);
+      continue;
+    }
+    mb::forwardKinematics(model, data, VectorXd(x_minus.head(n)));
+    const MatrixXd H = mb::massMatrix(model, data);
+    MatrixXd J;
+    mb::constraintKinematics<double>(model, data, L.set, nullptr, &J, nullptr);
+    const VectorXd r = H * (x_plus.tail(n) - x_minus.tail(n)) - J.transpose() * tr.impulse(i, z);
+    // Relative to the momentum scale, as the impulse map's rows are momenta.
+    const double p_scale = std::max(1.0, maxAbs(H * x_minus.tail(n)));
+    keepWorst(r / p_scale, at + "impact map (relative)", c.knot_residual, c.knot_worst);
+    mb::forwardKinematics(model, data, VectorXd(x_plus.head(n)));
+    mb::constraintKinematics<double>(model, data, L.set, nullptr, &J, nullptr);
+    keepWorst(J * x_plus.tail(n), at + "post-impact psi", c.knot_residual, c.knot_worst);
+  }
+  c.colloc_prediction = median(predictions);
+  c.colloc_bound = o.colloc_abs_tol + o.colloc_safety * c.colloc_prediction;
+  return c;
+}
+
+SolverStatus applyCheck(SolverStatus s, const ManifoldCheck& c) {
+  if (s != SolverStatus::kSolved && s != SolverStatus::kSolvedToAcceptableLevel) return s;
+  if (!c.knots_ok()) return SolverStatus::kConstraintViolated;
+  if (!c.between_ok()) return SolverStatus::kOffManifoldBetweenKnots;
+  return s;
+}
+
+SolveResult solveAndCheck(const Transcription& tr, const IpoptOptions& ipopt, const ManifoldCheckOptions& options,
+                          ManifoldCheck* check) {
+  SolveResult r = solveWithIpopt(tr.problem(), ipopt);
+  if (r.z.size() != tr.problem().numVariables()) return r;  // Ipopt gave no iterate: nothing to check
+  const ManifoldCheck c = checkManifold(tr, r.z, options);
+  if (check) *check = c;
+  const SolverStatus checked = applyCheck(r.status, c);
+  if (checked != r.status) r.message += " | rejected by the manifold check: " + c.summary();
+  r.status = checked;
+  return r;
+}
+
+}  // namespace dircon::transcription
