@@ -56,7 +56,7 @@ const std::vector<Command>& commands() {
        "audit a stored plan between its knots (penetration, limits, friction, stance drift); exit 1 on a violation",
        true,
        {{"config", "FILE", "the trajectory_optimization config of the plan: terrain, coordinate bounds, friction, "
-                           "audit tolerances (default: flat ground at z = 0, the model's limits, no cones)"},
+                           "audit tolerances (default: the plan's stored terrain, else flat ground at z = 0; the model's limits; no cones)"},
         {"tier", "NAME", "tier of the config (default quick)"},
         {"samples", "N", "evenly spaced samples per knot segment (default: the config's, else 40)"},
         {"robots", "DIR", "look robot names up in DIR first (repeatable)", true}}},

@@ -118,13 +118,21 @@ int runAudit(const AuditRequest& r, std::ostream& out) {
   } else {
     model_file = modelFileOfTrajectory(r.trajectory, r.robots);
   }
+  // Without --config the terrain is the plan's own (the file's, else the
+  // config its provenance names, else flat ground): plan_source.h.
+  std::string terrain_source = "the --config";
+  if (!problem) {
+    const PlanTerrain terrain = planTerrain(r.trajectory, nullptr, r.robots);
+    options.terrain = terrain.terrain;
+    terrain_source = terrain.source;
+  }
   if (r.samples) options.samples_per_segment = *r.samples;
   const multibody::Model model = problem ? problem->model : multibody::loadModel(model_file);
   const tj::Trajectory plan = tj::loadTrajectory(r.trajectory, model_file);
   const tj::PlanAudit audit = tj::auditPlan(model, plan, options);
   out << "dircon audit " << r.trajectory << (r.config ? " with " + *r.config + " (tier " + r.tier + ")" : "")
       << ": " << audit.samples << " samples (" << options.samples_per_segment
-      << " per knot segment plus the collocation points), terrain " << options.terrain.describe() << "\n"
+      << " per knot segment plus the collocation points), terrain " << options.terrain.describe() << " (" << terrain_source << ")\n"
       << auditText(audit) << (audit.ok() ? "PASS" : "FAIL: " + auditStatus(audit)) << "\n";
   tj::GaitOptions gait = problem ? gaitOptions(*problem) : tj::GaitOptions{};
   gait.terrain = options.terrain;

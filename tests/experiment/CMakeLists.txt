@@ -80,3 +80,6 @@ add_test(NAME dircon_inspect
 # `dircon audit` prints the per-segment accuracy of a stored plan (issue 18).
 add_test(NAME dircon_audit_accuracy
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_audit_accuracy.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})
+# `dircon audit` without --config uses the plan's own terrain (the climb's step).
+add_test(NAME dircon_audit_terrain
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_audit_terrain.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})
