@@ -20,7 +20,7 @@
 #include "transcription_fixture.h"
 #include "common/cpu_time.h"
 #include "transcription/initial_guess.h"
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/transcription.h"
 #include "experiment/trajectory_config.h"
 
@@ -48,6 +48,7 @@ extern "C" void dmumps_c(void* id) {
 }
 
 namespace {
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 

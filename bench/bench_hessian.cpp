@@ -21,13 +21,14 @@
 #include "common/cpu_time.h"
 #include "transcription/collocation_defect.h"
 #include "transcription/costs.h"
-#include "transcription/hessian.h"
+#include "nlp/hessian.h"
 #include "transcription/initial_guess.h"
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "experiment/trajectory_config.h"
 #include "transcription_fixture.h"
 
 namespace {
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 

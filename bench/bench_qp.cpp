@@ -120,7 +120,7 @@ void BM_QpIpopt(benchmark::State& state, const std::string& kind) {
   for (auto _ : state) {
     const auto r = testing::solveWithIpopt(s.qps[k], options);
     benchmark::DoNotOptimize(r.z.data());
-    if (!dircon::transcription::isSuccess(r.status)) state.SkipWithError(r.message.c_str());
+    if (!dircon::nlp::isSuccess(r.status)) state.SkipWithError(r.message.c_str());
     iterations += r.iterations;
     solves += 1;
     k = k + 1 < kSequence ? k + 1 : 1;

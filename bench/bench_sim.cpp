@@ -56,7 +56,7 @@ void BM_SimStanding(benchmark::State& state) {
   const Standing& s = standing(robot);
   sim::SimOptions options;
   options.control_rate = 1000.0;
-  if (dq) options.ida.jacobian = reference::IdaJacobian::kDifferenceQuotient;
+  if (dq) options.ida.jacobian = integration::IdaJacobian::kDifferenceQuotient;
   const sim::Simulator simulator(s.model, options);
   const sim::StandingPd& pd = *s.pd;
   const sim::Controller controller = [&pd](double t, const Eigen::VectorXd& x) {

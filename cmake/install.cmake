@@ -3,8 +3,9 @@
 #   P/include/dircon/<folder>/*.h       the headers (#include "multibody/model.h")
 #   P/lib/libdircon_*.a                 the libraries
 #   P/lib/cmake/dircon/                 the package: find_package(dircon) gives
-#                                       dircon::multibody, dircon::trajectory, dircon::qp, dircon::lqr, dircon::control, dircon::transcription,
-#                                       dircon::reference, dircon::experiment, dircon::all
+#                                       dircon::multibody, dircon::trajectory, dircon::nlp, dircon::integration, dircon::qp,
+#                                       dircon::lqr, dircon::control, dircon::transcription, dircon::reference,
+#                                       dircon::sim, dircon::experiment, dircon::all
 #   P/bin/dircon                        the experiment program
 #   P/share/dircon/robots/, experiments/   the suite's robots and configs (an
 #                                       installed dircon finds them there)
@@ -52,15 +53,14 @@ function(dircon_make_installable target export_name)
 endfunction()
 
 set(dircon_installed_targets "")
-foreach(pair multibody:dircon_multibody trajectory:dircon_trajectory qp:dircon_qp transcription:dircon_transcription reference:dircon_reference
+foreach(pair multibody:dircon_multibody trajectory:dircon_trajectory nlp:dircon_nlp integration:dircon_integration qp:dircon_qp
+             transcription:dircon_transcription reference:dircon_reference
              sim:dircon_sim lqr:dircon_lqr control:dircon_control experiment:dircon_experiment all:dircon_all)
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 export_name)
   list(GET pair 1 target)
-  if(TARGET ${target})
-    dircon_make_installable(${target} ${export_name})
-    list(APPEND dircon_installed_targets ${target})
-  endif()
+  dircon_make_installable(${target} ${export_name})
+  list(APPEND dircon_installed_targets ${target})
 endforeach()
 
 install(TARGETS ${dircon_installed_targets} EXPORT dirconTargets
@@ -78,9 +78,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/dirconConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/dirconConfig.cmake ${PROJECT_BINARY_DIR}/dirconConfigVersion.cmake
         DESTINATION ${DIRCON_INSTALL_CMAKEDIR})
 
-if(TARGET dircon)
-  install(TARGETS dircon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
+install(TARGETS dircon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/robots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dircon/robots
         PATTERN "*.py" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/experiments/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dircon/experiments)

@@ -1,6 +1,7 @@
 # One library per concern; dependencies point one way:
-# multibody -> trajectory -> dircon -> lqr -> control, with qp/ below control (Eigen only)
-# and reference/ and sim/ beside.
+# multibody -> trajectory -> transcription -> lqr -> control, with nlp/ below the
+# transcription (multibody only), qp/ below control (Eigen only), integration/
+# (the IDA stepper, multibody only) below reference/ and sim/, which are beside.
 # urdfdom parses with TinyXML and logs through console_bridge; the loader uses
 # both directly (raw <limit> attributes, urdfdom's reasons in the error text).
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
@@ -23,11 +24,11 @@ target_compile_definitions(dircon_multibody PUBLIC DIRCON_ROBOTS_DIR="${DIRCON_R
 
 # Every module is required: a missing folder is a configure error, never a
 # silently smaller build.
-foreach(sub trajectory qp reference sim transcription lqr control experiment)
+foreach(sub trajectory nlp integration qp reference sim transcription lqr control experiment)
   add_subdirectory(${sub})
 endforeach()
 
 # Convenience target for tools, benchmarks and examples.
 add_library(dircon_all INTERFACE)
-target_link_libraries(dircon_all INTERFACE dircon_multibody dircon_trajectory dircon_qp dircon_reference
-  dircon_sim dircon_transcription dircon_lqr dircon_control dircon_experiment)
+target_link_libraries(dircon_all INTERFACE dircon_multibody dircon_trajectory dircon_nlp dircon_integration dircon_qp
+  dircon_reference dircon_sim dircon_transcription dircon_lqr dircon_control dircon_experiment)

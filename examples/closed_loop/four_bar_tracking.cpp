@@ -106,13 +106,13 @@ dircon::trajectory::Trajectory planHalfTurn(const mb::Model& model) {
     dircon.setStateGuess(0, k, x);
   }
   dircon.addEffortCost(VectorXd::Ones(model.nu()));
-  tr::IpoptOptions ipopt;
+  nlp::IpoptOptions ipopt;
   ipopt.tol = 1e-8;
   ipopt.limited_memory_max_history = 20;
-  const tr::SolveResult result = tr::solveAndCheck(dircon, ipopt);
+  const nlp::SolveResult result = tr::solveAndCheck(dircon, ipopt);
   std::printf("plan: DIRCON, %d knots, Ipopt %s after %d iterations, effort %.6g\n", kKnots,
               tr::toString(result.status).c_str(), result.iterations, result.cost);
-  if (!tr::isSuccess(result.status)) throw std::runtime_error("no plan: " + result.message);
+  if (!nlp::isSuccess(result.status)) throw std::runtime_error("no plan: " + result.message);
   return tr::planTrajectory(dircon, result.z);
 }
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/transcription.h"
 #include "multibody/model.h"
 
@@ -33,13 +33,13 @@ int main(int argc, char** argv) {
     for (int k = 0; k < mode.num_knots; ++k)  // straight-line guess
       dircon.setStateGuess(0, k, hanging + (upright - hanging) * k / (mode.num_knots - 1.0));
     dircon.addEffortCost(Eigen::VectorXd::Ones(model.nu()));
-    tr::IpoptOptions options;
+    nlp::IpoptOptions options;
     options.tol = 1e-9;
-    const tr::SolveResult result = tr::solveWithIpopt(dircon.problem(), options);
+    const nlp::SolveResult result = nlp::solveWithIpopt(dircon.problem(), options);
     std::cout << model.name << ": nq = " << model.nq() << ", nu = " << model.nu() << "; Ipopt "
               << tr::toString(result.status) << " after " << result.iterations << " iterations, effort "
               << result.cost << "\n";
-    if (!tr::isSuccess(result.status)) {
+    if (!nlp::isSuccess(result.status)) {
       std::cerr << "swing_up: no solution: " << result.message << "\n";
       return 1;
     }

@@ -1,6 +1,6 @@
 #pragma once
 // CPU time of the calling thread, for the measured splits of a solve
-// (transcription/ipopt_solver.cpp, bench/bench_dircon.cpp).
+// (nlp/ipopt_solver.cpp, bench/bench_dircon.cpp).
 #include <ctime>
 
 namespace dircon {

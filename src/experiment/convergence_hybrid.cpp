@@ -41,7 +41,7 @@ HybridReference integrateHybrid(const HybridSystem& s, const reference::IdaOptio
   r.flight = reference::integrateIda(s.model, s.flight_set, *s.flight_input, s.x0,
                                      Eigen::VectorXd::LinSpaced(Nmax + 1, 0.0, s.T0), ida);
   if (!r.flight.ok()) {
-    r.failure = std::string("flight: ") + reference::toString(r.flight.status) + ": " + r.flight.message;
+    r.failure = std::string("flight: ") + integration::toString(r.flight.status) + ": " + r.flight.message;
     return r;
   }
   const reference::ImpactResult impact = reference::impactMap(s.model, s.stance_set, r.flight.x.col(Nmax));
@@ -49,7 +49,7 @@ HybridReference integrateHybrid(const HybridSystem& s, const reference::IdaOptio
   r.stance = reference::integrateIda(s.model, s.stance_set, *s.stance_input, impact.x_plus,
                                      Eigen::VectorXd::LinSpaced(Nmax + 1, s.T0, s.T0 + s.T1), ida);
   if (!r.stance.ok())
-    r.failure = std::string("stance: ") + reference::toString(r.stance.status) + ": " + r.stance.message;
+    r.failure = std::string("stance: ") + integration::toString(r.stance.status) + ": " + r.stance.message;
   return r;
 }
 
@@ -201,10 +201,10 @@ void runSystem(const HybridSystem& s, RunContext& ctx, Table& table, const Hybri
       T.fixState(0, 0, s.x0);
       const double inf = std::numeric_limits<double>::infinity();
       T.problem().setBounds(T.layout(0).x[0] + s.height_index, -inf, inf);
-      tr::IpoptOptions io = sw.fpo.ipopt;
+      nlp::IpoptOptions io = sw.fpo.ipopt;
       io.bound_relax_factor = 0.0;  // x0 and u are fixed exactly: keep them so
       tr::ManifoldCheck check;
-      const tr::SolveResult sol = tr::solveAndCheck(T, io, sw.fpo.check, &check);
+      const nlp::SolveResult sol = tr::solveAndCheck(T, io, sw.fpo.check, &check);
       const double h0 = s.T0 / N, h1 = s.T1 / N;
       if (!acceptedSolve(sol, sw.fpo, sw.accept_acceptable)) {
         ctx.fail(key + ".N=" + std::to_string(N), tr::toString(sol.status) + ": " + sol.message);
@@ -254,9 +254,9 @@ void runSystem(const HybridSystem& s, RunContext& ctx, Table& table, const Hybri
 
 }  // namespace
 
-bool acceptedSolve(const tr::SolveResult& solve, const tr::ForwardPredictionOptions& fpo, bool accept_acceptable) {
-  return tr::isSuccess(solve.status) ||
-         (accept_acceptable && solve.status == tr::SolverStatus::kSolvedToAcceptableLevel &&
+bool acceptedSolve(const nlp::SolveResult& solve, const tr::ForwardPredictionOptions& fpo, bool accept_acceptable) {
+  return nlp::isSuccess(solve.status) ||
+         (accept_acceptable && solve.status == nlp::SolverStatus::kSolvedToAcceptableLevel &&
           solve.max_violation <= 10.0 * fpo.ipopt.constr_viol_tol);
 }
 

@@ -17,7 +17,7 @@
 // from one IDA run (the foot's height at T₀ from q_home, subtracted).
 //
 // Reference: IDA (ida_reference.h) over the flight; the impact map solved at
-// x⁻(T₀) (reference::solveHeld); IDA over the stance from (q⁻, v⁺). Its
+// x⁻(T₀) (integration::solveHeld); IDA over the stance from (q⁻, v⁺). Its
 // error is bounded by tolerance refinement (rtol vs check_rtol) per phase.
 // Each transcription predicts both modes with N segments each (fixed h₀ =
 // T₀/N, h₁ = T₁/N), the inputs fixed at every knot, and its max state error
@@ -79,7 +79,7 @@ void runHybridSystems(const std::vector<HybridSystem>& systems, RunContext& ctx,
 /// A solve that counts as a result: Ipopt succeeded, or (if accepted) stopped
 /// at its acceptable level while feasible to 10 constr_viol_tol (the defect
 /// rows are O(x/h), so round-off alone reaches ~1e-12 |x|/h).
-bool acceptedSolve(const transcription::SolveResult& solve, const transcription::ForwardPredictionOptions& fpo,
+bool acceptedSolve(const nlp::SolveResult& solve, const transcription::ForwardPredictionOptions& fpo,
                    bool accept_acceptable);
 
 }  // namespace dircon::experiment

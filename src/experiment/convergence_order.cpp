@@ -55,7 +55,7 @@ const Schema kSchema = {
                      ParamSpec("max_cpu_time", ParamType::kDouble).positive(),
                      ParamSpec("hessian", ParamType::kString,
                                "Hessian of the Lagrangian: Ipopt's L-BFGS (default) or exact from the terms' "
-                               "second derivatives (transcription/hessian.h)")
+                               "second derivatives (nlp/hessian.h)")
                          .oneOf({"limited_memory", "exact"})
                          .optional(),
                      ParamSpec("accept_acceptable", ParamType::kBool,
@@ -351,12 +351,12 @@ void run(const Config& cfg, RunContext& ctx) {
     const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
     const reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida);
     if (!ref.ok()) {
-      ctx.fail(s.name + ".reference", std::string(reference::toString(ref.status)) + ": " + ref.message);
+      ctx.fail(s.name + ".reference", std::string(integration::toString(ref.status)) + ": " + ref.message);
       continue;
     }
     const reference::IdaResult chk = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida_check);
     if (!chk.ok()) {
-      ctx.fail(s.name + ".reference_check", std::string(reference::toString(chk.status)) + ": " + chk.message);
+      ctx.fail(s.name + ".reference_check", std::string(integration::toString(chk.status)) + ": " + chk.message);
       continue;
     }
     const double ref_acc = (ref.x - chk.x).cwiseAbs().maxCoeff();

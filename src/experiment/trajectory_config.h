@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/transcription.h"
 #include "experiment/audit_config.h"
 #include "experiment/config.h"
@@ -74,7 +74,7 @@ struct TrajectoryProblem {
   std::map<transcription::Method, transcription::Method> seed_from_method;
   int seeds = 1;                 ///< K per method
   int workers = 0;               ///< 0: one per core
-  transcription::IpoptOptions ipopt;
+  nlp::IpoptOptions ipopt;
   bool accept_acceptable = false;
   /// solver.variable_scaling (forces, inputs): IpoptOptions::variable_scaling
   /// from Transcription::variableScaling per sub-run; absent: none.

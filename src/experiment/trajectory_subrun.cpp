@@ -75,11 +75,11 @@ void seedSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, const trajec
 /// status and the violation bound (success_violation).
 tr::RoundSolve solveOnce(const TrajectoryProblem& p, const tr::Transcription& T) {
   tr::ManifoldCheck check;
-  tr::IpoptOptions ipopt = p.ipopt;
+  nlp::IpoptOptions ipopt = p.ipopt;
   if (p.variable_scaling) ipopt.variable_scaling = T.variableScaling(p.variable_scaling->first, p.variable_scaling->second);
   tr::RoundSolve s;
   s.result = tr::solveAndCheck(T, ipopt, {}, &check);
-  const bool solved = tr::isSuccess(s.result.status, p.accept_acceptable);
+  const bool solved = nlp::isSuccess(s.result.status, p.accept_acceptable);
   s.success = solved && s.result.max_violation <= p.success_violation;
   s.status = s.success ? "ok"
              : solved  ? "violation " + std::to_string(s.result.max_violation) + " > " +
@@ -141,7 +141,7 @@ SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, con
   std::ostringstream log;
   log << spec.label() << ": ";
   const SubRunSolve s = p.refinement ? solveRefined(p, spec, seed_plan, log, r) : solvePlain(p, spec, seed_plan, log, r);
-  const tr::SolveResult& sol = s.solve.result;
+  const nlp::SolveResult& sol = s.solve.result;
   r.ipopt_status = tr::toString(sol.status);
   r.message = sol.message;
   r.max_violation = sol.max_violation;

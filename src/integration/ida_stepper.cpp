@@ -1,4 +1,4 @@
-#include "reference/ida_stepper.h"
+#include "integration/ida_stepper.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +22,7 @@
 #include "multibody/jacobian.h"
 #include "multibody/row_space.h"
 
-namespace dircon::reference {
+namespace dircon::integration {
 
 using multibody::AD;
 using multibody::ConstraintSet;
@@ -765,4 +765,4 @@ void IdaStepper::drift(const Eigen::VectorXd& q, const Eigen::VectorXd& v, doubl
 StepperCounters IdaStepper::counters() const { return impl_->counters(); }
 const std::string& IdaStepper::message() const { return impl_->message; }
 
-}  // namespace dircon::reference
+}  // namespace dircon::integration

@@ -55,7 +55,7 @@
 #include "multibody/data.h"
 #include "multibody/model.h"
 
-namespace dircon::reference {
+namespace dircon::integration {
 
 /// Outcome of an integration; every IDA return flag maps to one of these.
 enum class IntegratorStatus {
@@ -254,4 +254,4 @@ class IdaStepper {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace dircon::reference
+}  // namespace dircon::integration

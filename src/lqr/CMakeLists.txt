@@ -1,6 +1,6 @@
 # Equality-constrained time-varying LQR (paper §III-B) along a plan, with
-# SUNDIALS CVODE. SUNDIALS is linked STATICALLY, as in src/reference (Simbody
-# exports old copies of SUNDIALS symbols; see src/reference/CMakeLists.txt).
+# SUNDIALS CVODE. SUNDIALS is linked STATICALLY, as in src/integration (Simbody
+# exports old copies of SUNDIALS symbols; see src/integration/CMakeLists.txt).
 add_library(dircon_lqr status.cpp weights.cpp mode_linearization.cpp matrix_hermite.cpp tvlqr.cpp jump_linearization.cpp
   hybrid_tvlqr.cpp)
 target_include_directories(dircon_lqr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -102,7 +102,7 @@ void checkDynamicsInputs(const char* where, const Model& model, const Eigen::Mat
 /// x = A⁻¹ b for a symmetric positive definite A: Eigen's LLT for double and
 /// AD (the vector solve through solveVector, kkt.h, which keeps the
 /// derivative of an entry whose value is exactly 0); for other scalars (the nested AD of dircon's exact Hessian,
-/// transcription/hessian.h, for which Eigen's blocked LLT does not compile) a plain
+/// nlp/hessian.h, for which Eigen's blocked LLT does not compile) a plain
 /// unblocked Cholesky A = L Lᵀ and two triangular solves.
 template <class S>
 VecX<S> solveSpd(const MatX<S>& A, const VecX<S>& b) {

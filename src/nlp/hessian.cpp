@@ -1,8 +1,8 @@
-#include "transcription/hessian.h"
+#include "nlp/hessian.h"
 
 #include <unordered_map>
 
-namespace dircon::transcription {
+namespace dircon::nlp {
 
 LagrangianHessian::LagrangianHessian(const Problem& problem) : problem_(problem) {
   std::unordered_map<long long, int> index;  // row·n + col -> slot
@@ -47,4 +47,4 @@ void LagrangianHessian::values(const Eigen::VectorXd& z, double obj_factor, cons
   }
 }
 
-}  // namespace dircon::transcription
+}  // namespace dircon::nlp

@@ -12,8 +12,9 @@
 //
 // A term gives its block through Term::hessian (term.h). The dynamics terms
 // (AutoDiffTerm) take it by forward-over-forward autodiff of their templated
-// eval<S>() with S = AD2 (workspace.h; term_hessians.cpp); the quadratic costs are
-// analytic and the linear terms have none.
+// eval<S>() with S = multibody::AD2 (multibody/second_order_ad.h; instantiated
+// in transcription/term_hessians.cpp); the quadratic costs are analytic and
+// the linear terms have none.
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -21,10 +22,10 @@
 #include <Eigen/Core>
 
 #include "common/error.h"
-#include "transcription/problem.h"
-#include "transcription/workspace.h"
+#include "multibody/second_order_ad.h"
+#include "nlp/problem.h"
 
-namespace dircon::transcription {
+namespace dircon::nlp {
 
 /// H = Σ_r w_r ∇²f_r(z) (nz x nz, symmetric) of a templated vector function f
 /// (as multibody::autodiffJacobian takes it: `template <class S> void
@@ -42,8 +43,8 @@ void autodiffWeightedHessian(const F& f, const Eigen::VectorXd& z, const Eigen::
   const int nz = static_cast<int>(z.size());
   const int nonlinear = affine_from < 0 ? nz : std::min(affine_from, nz);
   H.setZero(nz, nz);
-  multibody::VecX<AD2> zad(nz);
-  multibody::VecX<AD2> out;
+  multibody::VecX<multibody::AD2> zad(nz);
+  multibody::VecX<multibody::AD2> out;
   for (int I = 0; I < nonlinear; I += c) {
     const int wi = std::min(c, nz - I);
     for (int J = I; J < nz; J += c) {
@@ -102,4 +103,4 @@ class LagrangianHessian {
   std::vector<int> rows_, cols_;
 };
 
-}  // namespace dircon::transcription
+}  // namespace dircon::nlp

@@ -1,4 +1,4 @@
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 
 #include <atomic>
 #include <chrono>
@@ -16,9 +16,9 @@
 #include <coin/IpTNLP.hpp>
 
 #include "common/cpu_time.h"
-#include "transcription/hessian.h"
+#include "nlp/hessian.h"
 
-namespace dircon::transcription {
+namespace dircon::nlp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -427,4 +427,4 @@ SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& o) {
   return r;
 }
 
-}  // namespace dircon::transcription
+}  // namespace dircon::nlp

@@ -4,10 +4,10 @@
 // default, or exact from the terms' second derivatives: hessian.h).
 #include <string>
 
-#include "transcription/problem.h"
-#include "transcription/solver_status.h"
+#include "nlp/problem.h"
+#include "nlp/solver_status.h"
 
-namespace dircon::transcription {
+namespace dircon::nlp {
 
 struct IpoptOptions {
   double tol = 1e-8;
@@ -87,4 +87,4 @@ struct SolveResult {
 /// counts such failures and names the first.
 SolveResult solveWithIpopt(const Problem& problem, const IpoptOptions& options = {});
 
-}  // namespace dircon::transcription
+}  // namespace dircon::nlp

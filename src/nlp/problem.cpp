@@ -1,4 +1,4 @@
-#include "transcription/problem.h"
+#include "nlp/problem.h"
 
 #include <cmath>
 #include <set>
@@ -6,7 +6,7 @@
 
 #include "common/error.h"
 
-namespace dircon::transcription {
+namespace dircon::nlp {
 namespace {
 void append(Eigen::VectorXd& v, const Eigen::VectorXd& tail) {
   const Eigen::Index n = v.size();
@@ -220,4 +220,4 @@ double Problem::maxViolation(const Eigen::VectorXd& z, std::string* worst) const
   return worst_v;
 }
 
-}  // namespace dircon::transcription
+}  // namespace dircon::nlp

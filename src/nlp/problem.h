@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "transcription/term.h"
+#include "nlp/term.h"
 
-namespace dircon::transcription {
+namespace dircon::nlp {
 
 /// A named, contiguous range of decision variables.
 struct VariableBlock {
@@ -83,4 +83,4 @@ class Problem {
   int num_rows_ = 0;
 };
 
-}  // namespace dircon::transcription
+}  // namespace dircon::nlp

@@ -6,7 +6,7 @@
 // post-solve check; they are failures.
 #include <string>
 
-namespace dircon::transcription {
+namespace dircon::nlp {
 
 enum class SolverStatus {
   kSolved,                   ///< converged to the requested tolerance
@@ -34,4 +34,4 @@ std::string toString(SolverStatus status);
 /// True for kSolved, or for kSolvedToAcceptableLevel if accept_acceptable.
 bool isSuccess(SolverStatus status, bool accept_acceptable = false);
 
-}  // namespace dircon::transcription
+}  // namespace dircon::nlp

@@ -12,7 +12,7 @@
 
 #include "multibody/jacobian.h"
 
-namespace dircon::transcription {
+namespace dircon::nlp {
 
 class Term {
  public:
@@ -65,4 +65,4 @@ class AutoDiffTerm : public Term {
   }
 };
 
-}  // namespace dircon::transcription
+}  // namespace dircon::nlp

@@ -12,6 +12,12 @@ namespace dircon::reference {
 
 using multibody::ConstraintSet;
 using multibody::Model;
+using integration::IdaStepper;
+using integration::IntegrationError;
+using integration::IntegratorStatus;
+using integration::StepOutcome;
+using integration::StepperCounters;
+using integration::StepperMode;
 
 const IdaResult& IdaResult::orThrow() const {
   if (!ok()) throw IntegrationError(status, std::string("integrateIda: ") + toString(status) + ": " + message);

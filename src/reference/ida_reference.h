@@ -73,7 +73,7 @@
 
 #include "multibody/constraints.h"
 #include "multibody/model.h"
-#include "reference/ida_stepper.h"
+#include "integration/ida_stepper.h"
 #include "trajectory/first_order_hold.h"
 
 namespace dircon::trajectory {
@@ -88,7 +88,7 @@ using trajectory::FirstOrderHold;
 /// Options of the reference run: the stepper's tolerances and limits
 /// (IdaStepperOptions: rtol, atol, max_steps over the whole run,
 /// max_step_size, initial_step, algebraic_atol, jacobian) plus these.
-struct IdaOptions : IdaStepperOptions {
+struct IdaOptions : integration::IdaStepperOptions {
   /// Also stop exactly at every output time (no restart there) instead of
   /// interpolating IDA's history polynomial to it.
   bool stop_at_outputs = true;
@@ -100,7 +100,7 @@ struct IdaOptions : IdaStepperOptions {
 /// on failure the trajectory fields are empty and only status, message and
 /// the statistics are meaningful.
 struct IdaResult {
-  IntegratorStatus status = IntegratorStatus::kOther;
+  integration::IntegratorStatus status = integration::IntegratorStatus::kOther;
   std::string message;  ///< empty on success; else the flag name, time and IDA's own message
 
   Eigen::VectorXd t;       ///< output times, nt
@@ -118,7 +118,7 @@ struct IdaResult {
   long nonlinear_failures = 0;
   int restarts = 0;                     ///< IDAReInit calls at input knots
 
-  bool ok() const { return status == IntegratorStatus::kSuccess; }
+  bool ok() const { return status == integration::IntegratorStatus::kSuccess; }
   /// Returns *this if ok(), else throws IntegrationError with the message.
   const IdaResult& orThrow() const;
 };

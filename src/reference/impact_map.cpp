@@ -2,9 +2,12 @@
 
 #include "common/check.h"
 #include "multibody/dynamics.h"
-#include "reference/ida_stepper.h"
+#include "integration/ida_stepper.h"
 
 namespace dircon::reference {
+using integration::HeldRows;
+using integration::HeldSolution;
+using integration::StepperMode;
 
 ImpactResult impactMap(const multibody::Model& m, const multibody::ConstraintSet& set, const Eigen::VectorXd& x_minus) {
   checkSize("impactMap", "x_minus", x_minus.size(), 2 * m.nq());

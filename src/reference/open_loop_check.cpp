@@ -7,6 +7,7 @@
 #include "reference/impact_map.h"
 
 namespace dircon::reference {
+using integration::IntegratorStatus;
 
 namespace {
 

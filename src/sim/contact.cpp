@@ -49,10 +49,10 @@ void checkContactOptions(const char* where, const ContactOptions& o) {
     bad("terrain parameters must be finite");
 }
 
-reference::StepperMode stepperMode(const Model& model, const Mode& mode, double mu) {
+integration::StepperMode stepperMode(const Model& model, const Mode& mode, double mu) {
   checkSize("stepperMode", "mode", static_cast<Eigen::Index>(mode.size()),
             static_cast<Eigen::Index>(model.contacts.size()));
-  reference::StepperMode m;
+  integration::StepperMode m;
   m.set.loops = true;
   for (size_t c = 0; c < mode.size(); ++c) {
     if (mode[c].state == ContactState::kOff) continue;
@@ -85,7 +85,7 @@ Eigen::Vector3d tangential(const Model& model, const Eigen::Vector3d& a_W) {
 
 std::vector<Eigen::Vector3d> contactForces(const Model& model, const Mode& mode, const Eigen::VectorXd& lambda) {
   std::vector<Eigen::Vector3d> f(model.contacts.size(), Eigen::Vector3d::Zero());
-  const reference::StepperMode sm = stepperMode(model, mode, 0.0);
+  const integration::StepperMode sm = stepperMode(model, mode, 0.0);
   for (size_t k = 0; k < sm.set.contacts.size(); ++k) {
     const int off = multibody::contactRowOffset(model, sm.set, static_cast<int>(k));
     for (int a = 0; a < model.pointDim(); ++a) f[sm.set.contacts[k]](model.constraint_axes[a]) = lambda(off + a);
@@ -99,7 +99,7 @@ double weightScale(const Model& model) { return model.totalMass() * std::max(mod
 
 std::vector<Eigen::Vector3d> modeContactForces(const Model& model, Data<double>& data, const ContactOptions& options,
                                                const Mode& mode, const Eigen::VectorXd& lambda) {
-  const reference::StepperMode sm = stepperMode(model, mode, options.mu);
+  const integration::StepperMode sm = stepperMode(model, mode, options.mu);
   const double tol = options.force_tolerance * weightScale(model);
   return contactForces(model, mode, admissibleForces(model, data, sm, options.mu, lambda, tol));
 }
@@ -182,12 +182,12 @@ struct ImpactTrial {
 
 ImpactTrial solveImpactMode(const Model& model, Data<double>& data, const Eigen::MatrixXd& H, const Eigen::VectorXd& f,
                             double mu, double tol, const Mode& m) {
-  const reference::StepperMode sm = stepperMode(model, m, mu);
+  const integration::StepperMode sm = stepperMode(model, m, mu);
   Eigen::MatrixXd J;
   multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
-  const reference::HeldRows held = reference::heldRows(model, sm, J);
-  const reference::HeldSolution sol = reference::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
-  const Eigen::VectorXd lambda = reference::fullForces(model, sm, held, sol.force);
+  const integration::HeldRows held = integration::heldRows(model, sm, J);
+  const integration::HeldSolution sol = integration::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
+  const Eigen::VectorXd lambda = integration::fullForces(model, sm, held, sol.force);
   return {sol.x, contactForces(model, m, admissibleForces(model, data, sm, mu, lambda, tol))};
 }
 
@@ -340,7 +340,7 @@ ModeChoice chooseMode(const Model& model, Data<double>& data, const ContactOptio
   if (!model.planar() && !cand.empty()) {
     Mode all(model.contacts.size());
     for (int c : cand) all[c].state = ContactState::kStick;
-    const auto acc = reference::modeDynamics(model, data, stepperMode(model, all, mu), q, v, u);
+    const auto acc = integration::modeDynamics(model, data, stepperMode(model, all, mu), q, v, u);
     const auto F = modeContactForces(model, data, options, all, acc.lambda);
     for (size_t i = 0; i < cand.size(); ++i) stick_ft[i] = tangential(model, F[cand[i]]);
   }
@@ -370,7 +370,7 @@ ModeChoice chooseMode(const Model& model, Data<double>& data, const ContactOptio
   ModeChoice res;
   res.ok = enumerate(opts, [&](const std::vector<const Option*>& choice) {
     const Mode m = modeOf(model.contacts.size(), cand, choice);
-    const auto acc = reference::modeDynamics(model, data, stepperMode(model, m, mu), q, v, u);
+    const auto acc = integration::modeDynamics(model, data, stepperMode(model, m, mu), q, v, u);
     const std::vector<Eigen::Vector3d> F = modeContactForces(model, data, options, m, acc.lambda);
     for (size_t i = 0; i < cand.size(); ++i) {
       const Eigen::Vector3d a = Jc[i] * acc.vdot + Jdotv_c[i];

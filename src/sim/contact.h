@@ -16,7 +16,7 @@
 // Impact (touchdown, or a disturbance impulse p on a body). With v⁻ the
 // velocity before and the candidate contacts those touching the terrain
 // (|g| ≤ gap_tolerance), choose for each candidate stick / slide / off and
-// solve the inelastic impact of the held rows (reference::solveHeld):
+// solve the inelastic impact of the held rows (integration::solveHeld):
 //   H (v⁺ - v⁻) = J_pᵀ p + Wᵀ Λ,   G v⁺ = 0,
 // with G, W the held rows and force rows of the choice (ida_stepper.h). The
 // choice is the first (stick before slide before off, contact by contact in
@@ -36,7 +36,7 @@
 // along its slip or leave; one at rest may stick, start sliding (planar ±x;
 // spatial: against the sticking tangential force) or leave. The chosen mode
 // is the first consistent with the constrained accelerations and forces of
-// reference::modeDynamics:
+// integration::modeDynamics:
 //   stick: λ_n ≥ 0, ‖λ_t‖ ≤ μ λ_n;  slide: λ_n ≥ 0, and from rest a_t · e ≥ 0;
 //   off:   a_n ≥ 0 (the point does not accelerate into the terrain).
 // At a root the triggering contact's old state is tried last (else the
@@ -64,10 +64,10 @@
 
 #include <Eigen/Core>
 
+#include "integration/ida_stepper.h"
 #include "multibody/data.h"
 #include "multibody/model.h"
 #include "multibody/terrain.h"
-#include "reference/ida_stepper.h"
 
 namespace dircon::sim {
 
@@ -99,7 +99,7 @@ void checkContactOptions(const char* where, const ContactOptions& options);
 
 /// The stepper mode (constraint set of the held contacts with the model's
 /// loops, sliding laws t_W = -μ e) of a contact mode.
-reference::StepperMode stepperMode(const multibody::Model& model, const Mode& mode, double mu);
+integration::StepperMode stepperMode(const multibody::Model& model, const Mode& mode, double mu);
 
 /// Per-contact kinematics at (q, v): gap, world position and velocity.
 struct PointState {
@@ -120,7 +120,7 @@ Eigen::Vector3d tangential(const multibody::Model& model, const Eigen::Vector3d&
 std::vector<Eigen::Vector3d> contactForces(const multibody::Model& model, const Mode& mode,
                                            const Eigen::VectorXd& lambda);
 
-/// Forces of every contact of a mode from reference::modeDynamics's λ at the
+/// Forces of every contact of a mode from integration::modeDynamics's λ at the
 /// configuration in `data`, the redundant part chosen by admissibleForces
 /// (force_distribution.h) with the tolerance force_tolerance × m g.
 std::vector<Eigen::Vector3d> modeContactForces(const multibody::Model& model, multibody::Data<double>& data,

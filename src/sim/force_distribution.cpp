@@ -23,9 +23,9 @@ struct HeldContact {
   bool sliding = false;
 };
 
-std::vector<HeldContact> heldContacts(const Model& model, const reference::StepperMode& mode,
-                                      const reference::HeldRows& held) {
-  const int nrow = reference::normalAxisRow(model);
+std::vector<HeldContact> heldContacts(const Model& model, const integration::StepperMode& mode,
+                                      const integration::HeldRows& held) {
+  const int nrow = integration::normalAxisRow(model);
   std::vector<HeldContact> out(mode.set.contacts.size());
   for (const auto& s : mode.sliding) out[s.k].sliding = true;
   for (size_t k = 0; k < out.size(); ++k) {
@@ -85,13 +85,13 @@ bool admissible(const std::vector<HeldContact>& contacts, const Eigen::VectorXd&
 }  // namespace
 
 Eigen::VectorXd admissibleForces(const Model& model, multibody::Data<double>& data,
-                                 const reference::StepperMode& mode, double mu, const Eigen::VectorXd& lambda,
+                                 const integration::StepperMode& mode, double mu, const Eigen::VectorXd& lambda,
                                  double tol) {
   if (mode.set.contacts.empty()) return lambda;
   Eigen::MatrixXd J;
   multibody::constraintKinematics<double>(model, data, mode.set, nullptr, &J, nullptr);
   checkSize("admissibleForces", "lambda", lambda.size(), J.rows());
-  const reference::HeldRows held = reference::heldRows(model, mode, J);
+  const integration::HeldRows held = integration::heldRows(model, mode, J);
   const Eigen::Index k = static_cast<Eigen::Index>(held.rows.size());
   Eigen::VectorXd L0(k);
   for (Eigen::Index i = 0; i < k; ++i) L0(i) = lambda(held.rows[i]);
@@ -124,7 +124,7 @@ Eigen::VectorXd admissibleForces(const Model& model, multibody::Data<double>& da
   }
   const qp::Result res = qp::solve(p);
   if (res.status != qp::Status::kOptimal) return lambda;
-  return reference::fullForces(model, mode, held, L0 + N * res.x);
+  return integration::fullForces(model, mode, held, L0 + N * res.x);
 }
 
 }  // namespace dircon::sim

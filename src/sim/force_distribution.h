@@ -4,7 +4,7 @@
 // With rank-deficient held rows (four corners of a flat foot: 12 rows of
 // rank 6), the forces Λ on the held rows are fixed only up to the null space
 // of Wᵀ: every Λ = Λ₀ + N z (N an orthonormal basis of null(Wᵀ)) gives the
-// same generalized force Wᵀ Λ, hence the same motion. reference::solveHeld
+// same generalized force Wᵀ Λ, hence the same motion. integration::solveHeld
 // returns the least-norm Λ₀ (Λ₀ ⊥ null(Wᵀ)), which may put a lightly loaded
 // corner outside its cone (or pull) although another distribution with the
 // same net wrench has every corner inside. The simulator's forces are
@@ -21,19 +21,19 @@
 //   to the polygon's 1 - cos(π/K) = 1.9 % under-approximation of the cone).
 #include <Eigen/Core>
 
+#include "integration/ida_stepper.h"
 #include "multibody/data.h"
 #include "multibody/model.h"
-#include "reference/ida_stepper.h"
 
 namespace dircon::sim {
 
 constexpr int kFrictionFacets = 16;
 
-/// The forces λ (the set's d rows, as reference::modeDynamics and
-/// reference::fullForces give them) of `mode` chosen as above. Needs
+/// The forces λ (the set's d rows, as integration::modeDynamics and
+/// integration::fullForces give them) of `mode` chosen as above. Needs
 /// multibody::forwardKinematics at the configuration of λ in `data`.
 Eigen::VectorXd admissibleForces(const multibody::Model& model, multibody::Data<double>& data,
-                                 const reference::StepperMode& mode, double mu, const Eigen::VectorXd& lambda,
+                                 const integration::StepperMode& mode, double mu, const Eigen::VectorXd& lambda,
                                  double tol);
 
 }  // namespace dircon::sim

@@ -12,7 +12,7 @@ namespace dircon::sim {
 
 using multibody::Data;
 using multibody::Model;
-using reference::IntegratorStatus;
+using integration::IntegratorStatus;
 
 const char* toString(SimStatus status) {
   switch (status) {
@@ -60,7 +60,8 @@ const char* toString(EventKind kind) {
 
 const SimResult& SimResult::orThrow() const {
   if (!ok())
-    throw reference::IntegrationError(integrator_status, std::string("Simulator: ") + toString(status) + ": " + message);
+    throw integration::IntegrationError(integrator_status,
+                                        std::string("Simulator: ") + toString(status) + ": " + message);
   return *this;
 }
 
@@ -78,7 +79,7 @@ Simulator::Simulator(const Model& model, const SimOptions& options) : model_(mod
        << " Hz must be positive and finite";
     throw ArgumentError(os.str());
   }
-  reference::checkStepperOptions(where, options.ida);
+  integration::checkStepperOptions(where, options.ida);
   checkContactOptions(where, options.contact);
   if (options.max_events_at_one_time <= 0)
     throw ArgumentError(std::string(where) + ": argument 'options.max_events_at_one_time' must be positive");
@@ -116,7 +117,7 @@ struct Run {
   const Controller& controller;
   const std::vector<int>& impulse_bodies;
   Data<double> data;
-  reference::IdaStepper stepper;
+  integration::IdaStepper stepper;
   Mode mode;
   Eigen::VectorXd u_hold;
   Eigen::VectorXd x;
@@ -188,7 +189,7 @@ struct Run {
     bool need_forces = false;
     for (const auto& r : roots) need_forces |= r.kind != RootKind::kGap;
     if (need_forces) {
-      const auto acc = reference::modeDynamics(model, data, stepperMode(model, mode, opt.contact.mu), xr.head(n),
+      const auto acc = integration::modeDynamics(model, data, stepperMode(model, mode, opt.contact.mu), xr.head(n),
                                                xr.tail(n), u_hold);
       F = modeContactForces(model, data, opt.contact, mode, acc.lambda);
     }
@@ -326,7 +327,7 @@ struct Run {
   bool integrateTo(double t_stop) {
     while (t < t_stop) {
       if (need_start && !startPhase()) return false;
-      const reference::StepOutcome out = stepper.step(t_stop);
+      const integration::StepOutcome out = stepper.step(t_stop);
       if (!out.ok()) {
         res.integrator_status = out.status;
         t = out.t;

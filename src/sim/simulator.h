@@ -1,7 +1,7 @@
 #pragma once
 // A hybrid rigid-contact simulator (issue 8): continuous phases of the
 // constrained dynamics of the active contacts integrated with SUNDIALS IDA on
-// the index-2 GGL form (reference::IdaStepper), events found as roots, an
+// the index-2 GGL form (integration::IdaStepper), events found as roots, an
 // inelastic impact at every touchdown, a controller sampled at a fixed rate
 // with zero-order hold, and impulsive disturbances. Contact laws, the impact
 // map and the active-set choice are in contact.h.
@@ -14,7 +14,7 @@
 //          starts the phase touching, so its round-off is no new touchdown);
 //   stick  g = λ_n (lift-off) and g = μ λ_n - ‖λ_t‖ (the force leaves the cone);
 //   slide  g = λ_n (lift-off) and g = v_t · e (the slip stops or reverses);
-// with λ from reference::modeDynamics at the root's (q, v), not from IDA's
+// with λ from integration::modeDynamics at the root's (q, v), not from IDA's
 // un-error-controlled algebraic unknowns.
 //
 // Events. Touchdown: solveImpact (v⁻ → v⁺, impulses in the cone), then
@@ -40,7 +40,7 @@
 // Simulator (or several) may run on many threads at once.
 //
 // Failures are never results: SimResult::status says what failed
-// (kIntegratorFailure carries the IDA-derived reference::IntegratorStatus in
+// (kIntegratorFailure carries the IDA-derived integration::IntegratorStatus in
 // integrator_status), the message names the time and the mode, and the
 // trajectory up to the failure is kept but flagged by !ok().
 #include <functional>
@@ -50,8 +50,8 @@
 
 #include <Eigen/Core>
 
+#include "integration/ida_stepper.h"
 #include "multibody/model.h"
-#include "reference/ida_stepper.h"
 #include "sim/contact.h"
 #include "sim/fall_detector.h"
 
@@ -81,15 +81,15 @@ struct Impulse {
 
 struct SimOptions {
   double control_rate = 1000.0;  ///< Hz, controller samples (zero-order hold)
-  reference::IdaStepperOptions ida = defaultIda();
+  integration::IdaStepperOptions ida = defaultIda();
   ContactOptions contact;
   std::vector<Impulse> impulses;
   int max_events_at_one_time = 50;
   /// If set, checked at every sample: a fall ends the run (EndReason::kFell).
   std::optional<FallCriteria> fall;
   /// The stepper defaults of the simulator: rtol = atol = 1e-10.
-  static reference::IdaStepperOptions defaultIda() {
-    reference::IdaStepperOptions o;
+  static integration::IdaStepperOptions defaultIda() {
+    integration::IdaStepperOptions o;
     o.rtol = 1e-10;
     o.atol = 1e-10;
     return o;
@@ -120,7 +120,7 @@ struct SimEvent {
 
 struct SimResult {
   SimStatus status = SimStatus::kSuccess;
-  reference::IntegratorStatus integrator_status = reference::IntegratorStatus::kSuccess;
+  integration::IntegratorStatus integrator_status = integration::IntegratorStatus::kSuccess;
   std::string message;  ///< empty on success
   EndReason end_reason = EndReason::kTimeReached;
   FallCheck fall;       ///< the criterion that fired (end_reason kFell), with its detail
@@ -137,7 +137,7 @@ struct SimResult {
   int phase_starts = 0; ///< stepper starts (phases)
 
   bool ok() const { return status == SimStatus::kSuccess; }
-  /// Returns *this if ok(), else throws reference::IntegrationError.
+  /// Returns *this if ok(), else throws integration::IntegrationError.
   const SimResult& orThrow() const;
 };
 

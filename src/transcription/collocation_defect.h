@@ -31,7 +31,7 @@
 // Hermite–Simpson baselines pin λ̄ by their midpoint acceleration rows).
 #include "transcription/fast_jacobians.h"
 #include "transcription/manifold_constraints.h"
-#include "transcription/term.h"
+#include "nlp/term.h"
 #include "transcription/workspace.h"
 #include "multibody/dynamics.h"
 
@@ -76,7 +76,7 @@ void hermiteSegment(const multibody::Model& model, const multibody::ConstraintSe
   u_c = 0.5 * (u0 + u1);
 }
 
-class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
+class CollocationDefect : public nlp::AutoDiffTerm<CollocationDefect> {
  public:
   /// `h_fixed` is used when `free_time_step` is false.
   /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
@@ -181,7 +181,7 @@ class CollocationDefect : public AutoDiffTerm<CollocationDefect> {
 /// rows, a = 0 for the naive formulation; the a² term only where the row has
 /// a fixed target (RowTarget::free_position false). Local variables as CollocationDefect of
 /// kind kHermiteSimpson: x_k, u_k, λ_k, x_{k+1}, u_{k+1}, λ_{k+1}, λ̄ [, h].
-class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
+class MidpointAcceleration : public nlp::AutoDiffTerm<MidpointAcceleration> {
  public:
   /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   MidpointAcceleration(const multibody::Model& model, const multibody::ConstraintSet& set,

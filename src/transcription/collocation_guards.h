@@ -19,7 +19,7 @@
 
 #include "transcription/fast_jacobians.h"
 #include "transcription/knot_accelerations.h"
-#include "transcription/term.h"
+#include "nlp/term.h"
 #include "transcription/workspace.h"
 #include "multibody/dynamics.h"
 #include "multibody/terrain.h"
@@ -34,7 +34,7 @@ multibody::VecX<S> midpointConfiguration(const multibody::VecX<S>& z, int n, con
 
 /// Rows Derived::rowsAt<S>(q_c, out) of the collocation configuration.
 template <class Derived>
-class MidpointConfigurationRows : public AutoDiffTerm<Derived> {
+class MidpointConfigurationRows : public nlp::AutoDiffTerm<Derived> {
  public:
   MidpointConfigurationRows(const multibody::Model& model, bool free_h, double h)
       : model_(model), free_h_(free_h), h_(h), ws_(model) {}
@@ -94,7 +94,7 @@ class MidpointTerrainGap : public MidpointConfigurationRows<MidpointTerrainGap> 
 };
 
 /// v_c,i of the listed coordinates (one row each) [m/s|rad/s].
-class MidpointVelocity : public AutoDiffTerm<MidpointVelocity> {
+class MidpointVelocity : public nlp::AutoDiffTerm<MidpointVelocity> {
  public:
   /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   MidpointVelocity(const multibody::Model& model, const multibody::ConstraintSet& set, std::vector<int> coordinates,

@@ -5,7 +5,7 @@
 
 #include "transcription/fast_jacobians.h"
 #include "transcription/knot_accelerations.h"
-#include "transcription/term.h"
+#include "nlp/term.h"
 #include "transcription/quadrature.h"
 #include "transcription/workspace.h"
 #include "multibody/dynamics.h"
@@ -19,7 +19,7 @@ namespace dircon::transcription {
 /// rows `mid_rows` of y (DIRCON's λ̄ on the independent rows): its term is
 /// then y_cᵀ R_S y_c with R_S the diagonal of those rows.
 /// Local variables: y_k (p), y_{k+1} (p) [, y_c (p, or |mid_rows|) if explicit_mid] [, h].
-class QuadraticSegmentCost : public Term {
+class QuadraticSegmentCost : public nlp::Term {
  public:
   QuadraticSegmentCost(std::string name, Eigen::VectorXd R_diag, Quadrature rule, bool explicit_mid, bool free_h,
                        double h, double weight = 1.0, const std::vector<int>& mid_rows = {})
@@ -51,7 +51,7 @@ class QuadraticSegmentCost : public Term {
 /// point, the Hermite spline's slope a_c = v̇_s(t_c) = 3/(2h)(v_{k+1} − v_k)
 /// − ¼(a_k + a_{k+1}) (eqs. 6, 8: equal to f̄(x_c, u_c, λ̄_k) on a feasible
 /// point). Local variables: x_k (2n), u_k (m), λ_k (d), x_{k+1}, u_{k+1}, λ_{k+1} [, h].
-class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
+class AccelerationCost : public nlp::AutoDiffTerm<AccelerationCost> {
  public:
   /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   AccelerationCost(const multibody::Model& model, const multibody::ConstraintSet& set, double weight, Quadrature rule,
@@ -93,7 +93,7 @@ class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
 
 /// w Σ_i z_i², e.g. the regularisation of an impulse Λ (not integrated in
 /// time). Exact gradient 2 w z.
-class SquaredNormCost : public Term {
+class SquaredNormCost : public nlp::Term {
  public:
   SquaredNormCost(int size, double weight, std::string name) : n_(size), w_(weight), name_(std::move(name)) {}
   std::string name() const override { return name_; }
@@ -113,7 +113,7 @@ class SquaredNormCost : public Term {
 
 /// A linear constraint A z_local (bounds set at binding), e.g. periodicity
 /// x_N − P x_0 = 0 or a minimum average speed.
-class LinearTerm : public Term {
+class LinearTerm : public nlp::Term {
  public:
   LinearTerm(Eigen::MatrixXd A, std::string name) : A_(std::move(A)), name_(std::move(name)) {}
   std::string name() const override { return name_; }

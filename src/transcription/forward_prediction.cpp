@@ -67,7 +67,7 @@ ForwardPrediction forwardPredict(const multibody::Model& model, const std::vecto
   }
   tr.fixState(0, 0, x0);
   ForwardPrediction out;
-  IpoptOptions io = o.ipopt;
+  nlp::IpoptOptions io = o.ipopt;
   io.bound_relax_factor = 0.0;  // x0 and u are fixed exactly: keep them so
   out.solve = solveAndCheck(tr, io, o.check, &out.check);
   out.layout = tr.layout(0);

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/manifold_check.h"
 #include "transcription/transcription.h"
 
@@ -22,12 +22,12 @@ struct ForwardPredictionOptions {
   /// per knot interval (0: x0 at every knot). Only the starting point of
   /// the NLP; the solution does not depend on it.
   int guess_substeps = 8;
-  IpoptOptions ipopt;
+  nlp::IpoptOptions ipopt;
   ManifoldCheckOptions check;  ///< the post-solve manifold check (manifold_check.h)
 };
 
 struct ForwardPrediction {
-  SolveResult solve;       ///< check isSuccess(solve.status) before using traj
+  nlp::SolveResult solve;       ///< check nlp::isSuccess(solve.status) before using traj
   ManifoldCheck check;     ///< post-solve manifold check (already folded into solve.status)
   ModeTrajectory traj;     ///< knots t_k = k h, k = 0..N
   ModeLayout layout;

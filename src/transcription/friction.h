@@ -8,13 +8,13 @@
 //     facets are μ λ_n ∓ λ_x >= 0.                                  (N_d rows)
 #include <cmath>
 
-#include "transcription/term.h"
+#include "nlp/term.h"
 
 namespace dircon::transcription {
 
 enum class FrictionModel { kNone, kCone, kPolyhedral };
 
-class FrictionCone : public AutoDiffTerm<FrictionCone> {
+class FrictionCone : public nlp::AutoDiffTerm<FrictionCone> {
  public:
   /// dim: 2 (planar: x, z) or 3 (x, y, z). facets used for kPolyhedral
   /// (forced to 2 in the plane).

@@ -21,7 +21,7 @@
 #include <utility>
 #include <vector>
 
-#include "transcription/term.h"
+#include "nlp/term.h"
 #include "transcription/transcription.h"
 #include "transcription/workspace.h"
 #include "multibody/kinematics.h"
@@ -29,7 +29,7 @@
 namespace dircon::transcription {
 
 /// Rows (n·ṗ_C, |ṗ_C,t|²) per listed contact at x = (q, v).
-class TouchdownVelocity : public AutoDiffTerm<TouchdownVelocity> {
+class TouchdownVelocity : public nlp::AutoDiffTerm<TouchdownVelocity> {
  public:
   TouchdownVelocity(const multibody::Model& model, std::vector<int> contacts)
       : model_(model), contacts_(std::move(contacts)), ws_(model) {}
@@ -58,7 +58,7 @@ class TouchdownVelocity : public AutoDiffTerm<TouchdownVelocity> {
 };
 
 /// One row: x of body `foot`'s origin minus the mean x of the `stance` bodies' origins, at q.
-class StepLength : public AutoDiffTerm<StepLength> {
+class StepLength : public nlp::AutoDiffTerm<StepLength> {
  public:
   StepLength(const multibody::Model& model, int foot, std::vector<int> stance)
       : model_(model), foot_(foot), stance_(std::move(stance)), ws_(model) {}

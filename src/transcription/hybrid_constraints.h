@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "transcription/term.h"
+#include "nlp/term.h"
 #include "transcription/workspace.h"
 #include "multibody/dynamics.h"
 #include "multibody/terrain.h"
@@ -38,7 +38,7 @@ namespace dircon::transcription {
 /// H(q⁻)(v⁺ − v⁻) − J(q⁻)ᵀΛ (n rows), J of the post-jump active set `set`.
 /// Local variables: x⁻ = (q⁻, v⁻) (2n), v⁺ (n), Λ (d). Jacobian exact, by
 /// forward-mode AD (q enters through H and J).
-class ImpactMap : public AutoDiffTerm<ImpactMap> {
+class ImpactMap : public nlp::AutoDiffTerm<ImpactMap> {
  public:
   ImpactMap(const multibody::Model& model, const multibody::ConstraintSet& set)
       : model_(model), set_(set), d_(multibody::constraintRows(model, set)), ws_(model) {}
@@ -67,7 +67,7 @@ class ImpactMap : public AutoDiffTerm<ImpactMap> {
 /// One row per listed contact, a function of its world position p_W(q):
 /// Derived::row<S>(i, p_W). Local variables: q (n). Exact by AD.
 template <class Derived>
-class ContactPointRows : public AutoDiffTerm<Derived> {
+class ContactPointRows : public nlp::AutoDiffTerm<Derived> {
  public:
   ContactPointRows(const multibody::Model& model, std::vector<int> contacts)
       : model_(model), contacts_(std::move(contacts)), ws_(model) {}

@@ -18,7 +18,7 @@ void checkSigma(const char* where, double input_sigma) {
 }
 
 /// Sets a variable's guess inside its bounds; pinned variables stay.
-auto boundedSetter(Problem& p) {
+auto boundedSetter(nlp::Problem& p) {
   return [&p](int i, double value) {
     const double lo = p.variableLower()(i), hi = p.variableUpper()(i);
     if (lo == hi) return;
@@ -76,7 +76,7 @@ void seedFromPlan(Transcription& tr, const trajectory::Trajectory& plan, std::ui
   }
   if (log) *log << "initial guess from a plan, input noise seed " << seed << "\n";
   std::mt19937_64 rng(seed);
-  Problem& p = tr.problem();
+  nlp::Problem& p = tr.problem();
   auto set = boundedSetter(p);
   multibody::Data<double> data(model);
   for (int j = 0; j < tr.numModes(); ++j) {

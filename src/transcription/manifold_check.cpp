@@ -158,20 +158,20 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
   return c;
 }
 
-SolverStatus applyCheck(SolverStatus s, const ManifoldCheck& c) {
-  if (s != SolverStatus::kSolved && s != SolverStatus::kSolvedToAcceptableLevel) return s;
-  if (!c.knots_ok()) return SolverStatus::kConstraintViolated;
-  if (!c.between_ok()) return SolverStatus::kOffManifoldBetweenKnots;
+nlp::SolverStatus applyCheck(nlp::SolverStatus s, const ManifoldCheck& c) {
+  if (s != nlp::SolverStatus::kSolved && s != nlp::SolverStatus::kSolvedToAcceptableLevel) return s;
+  if (!c.knots_ok()) return nlp::SolverStatus::kConstraintViolated;
+  if (!c.between_ok()) return nlp::SolverStatus::kOffManifoldBetweenKnots;
   return s;
 }
 
-SolveResult solveAndCheck(const Transcription& tr, const IpoptOptions& ipopt, const ManifoldCheckOptions& options,
-                          ManifoldCheck* check) {
-  SolveResult r = solveWithIpopt(tr.problem(), ipopt);
+nlp::SolveResult solveAndCheck(const Transcription& tr, const nlp::IpoptOptions& ipopt,
+                               const ManifoldCheckOptions& options, ManifoldCheck* check) {
+  nlp::SolveResult r = nlp::solveWithIpopt(tr.problem(), ipopt);
   if (r.z.size() != tr.problem().numVariables()) return r;  // Ipopt gave no iterate: nothing to check
   const ManifoldCheck c = checkManifold(tr, r.z, options);
   if (check) *check = c;
-  const SolverStatus checked = applyCheck(r.status, c);
+  const nlp::SolverStatus checked = applyCheck(r.status, c);
   if (checked != r.status) r.message += " | rejected by the manifold check: " + c.summary();
   r.status = checked;
   return r;

@@ -39,7 +39,7 @@
 //    an unbounded γ̄).
 #include <string>
 
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/transcription.h"
 
 namespace dircon::transcription {
@@ -78,14 +78,14 @@ ManifoldCheck checkManifold(const Transcription& tr, const Eigen::VectorXd& z,
 /// The status of a plan after the check: a success (kSolved or
 /// kSolvedToAcceptableLevel) that fails it becomes kConstraintViolated
 /// (knots) or kOffManifoldBetweenKnots; any other status is kept.
-SolverStatus applyCheck(SolverStatus ipopt_status, const ManifoldCheck& check);
+nlp::SolverStatus applyCheck(nlp::SolverStatus ipopt_status, const ManifoldCheck& check);
 
 /// Solves tr's NLP with Ipopt, then checks the plan. A success (kSolved or
 /// kSolvedToAcceptableLevel) that fails the check becomes
 /// kConstraintViolated or kOffManifoldBetweenKnots, with the reason appended
 /// to the message; other statuses are kept. `check` (may be null) receives
 /// the check, which is run whatever the status.
-SolveResult solveAndCheck(const Transcription& tr, const IpoptOptions& ipopt,
-                          const ManifoldCheckOptions& options = {}, ManifoldCheck* check = nullptr);
+nlp::SolveResult solveAndCheck(const Transcription& tr, const nlp::IpoptOptions& ipopt,
+                               const ManifoldCheckOptions& options = {}, ManifoldCheck* check = nullptr);
 
 }  // namespace dircon::transcription

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "transcription/fast_jacobians.h"
-#include "transcription/term.h"
+#include "nlp/term.h"
 #include "transcription/workspace.h"
 #include "multibody/dynamics.h"
 
@@ -28,7 +28,7 @@ struct RowTarget {
 };
 
 /// φ_sel(q) − target = 0. Local variables: q (n), anchors (num_anchors).
-class PositionConstraint : public AutoDiffTerm<PositionConstraint> {
+class PositionConstraint : public nlp::AutoDiffTerm<PositionConstraint> {
  public:
   PositionConstraint(const multibody::Model& model, const multibody::ConstraintSet& set,
                      std::vector<RowTarget> targets, int num_anchors)
@@ -60,7 +60,7 @@ class PositionConstraint : public AutoDiffTerm<PositionConstraint> {
 };
 
 /// ψ_sel = (J v)_sel = 0 (eq. 4). Local variables: x = (q, v).
-class VelocityConstraint : public AutoDiffTerm<VelocityConstraint> {
+class VelocityConstraint : public nlp::AutoDiffTerm<VelocityConstraint> {
  public:
   /// With a shared `knot_cache`, the Jacobian [∂(Jv)/∂q  J] is taken from the
   /// knot's KnotDynamics when present; otherwise by AD.
@@ -94,7 +94,7 @@ class VelocityConstraint : public AutoDiffTerm<VelocityConstraint> {
 /// stabilised: α + 2a ψ + a² (φ − φ_target) = 0, the a² term only on rows
 /// with a fixed target (not free_position).
 /// Local variables: x (2n), u (m), λ (d).
-class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
+class AccelerationConstraint : public nlp::AutoDiffTerm<AccelerationConstraint> {
  public:
   /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   AccelerationConstraint(const multibody::Model& model, const multibody::ConstraintSet& set,
@@ -144,7 +144,7 @@ class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
 /// bounds and friction model, hold the robot still: it can stay there.
 /// It implies α = J̇v + J f̄ = 0 (eq. 5), which is then not imposed.
 /// Local variables: x (2n), u (m), λ (d). Jacobian exact, by AD.
-class StaticEquilibrium : public AutoDiffTerm<StaticEquilibrium> {
+class StaticEquilibrium : public nlp::AutoDiffTerm<StaticEquilibrium> {
  public:
   StaticEquilibrium(const multibody::Model& model, const multibody::ConstraintSet& set)
       : model_(model), set_(set), ws_(model), d_(multibody::constraintRows(model, set)) {}

@@ -38,7 +38,7 @@ void checkEstimateShape(const trajectory::PlanSegmentErrors& e, const trajectory
 
 /// Solves `tr` and records the round.
 RefinementRound solveRound(const RefinementProblem& problem, const Transcription& tr, const std::vector<int>& knots,
-                           SolveResult* result) {
+                           nlp::SolveResult* result) {
   RoundSolve s = problem.solve(tr);
   RefinementRound r;
   r.knots = knots;

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/transcription.h"
 #include "trajectory/segment_error.h"
 #include "trajectory/trajectory.h"
@@ -66,7 +66,7 @@ std::vector<ModeSpec> withKnots(std::vector<ModeSpec> modes, const std::vector<i
 /// One round's solve as the caller judges it (e.g. solveAndCheck, then its
 /// own success rule: status and violation).
 struct RoundSolve {
-  SolveResult result;
+  nlp::SolveResult result;
   bool success = false;
   std::string status;  ///< "ok", or why the round failed
 };
@@ -115,7 +115,7 @@ struct RefinementResult {
   /// The last round's transcription and solve: its z is the result when
   /// success(); after a failure it is the failed round's, never an earlier plan.
   std::unique_ptr<Transcription> transcription;
-  SolveResult solve;
+  nlp::SolveResult solve;
   trajectory::PlanSegmentErrors estimate;  ///< of the last plan estimated
   /// The last round solved and was estimated (kTolerancesMet, kMaxRounds or kKnotCap).
   bool success() const;

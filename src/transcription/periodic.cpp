@@ -14,9 +14,9 @@ namespace {
 /// The equality bindings of tr that constrain nothing but the variables in
 /// `allowed` (at the cycle's two ends: φ and ψ at x_0 and x_end, with their
 /// anchors).
-std::vector<const Binding*> bindingsWithin(const Problem& p, const std::set<int>& allowed) {
-  std::vector<const Binding*> out;
-  for (const Binding& b : p.constraints()) {
+std::vector<const nlp::Binding*> bindingsWithin(const nlp::Problem& p, const std::set<int>& allowed) {
+  std::vector<const nlp::Binding*> out;
+  for (const nlp::Binding& b : p.constraints()) {
     if (b.lower != b.upper) continue;
     bool inside = true;
     for (int v : b.vars) inside = inside && allowed.count(v);
@@ -57,13 +57,13 @@ void addPeriodicity(Transcription& tr, const MirrorMap& mirror, const std::vecto
   // rows and 6 rows of J v). Keep only the periodicity rows independent of
   // those constraints, judged at a periodic pair: x_end = (q_nominal of the
   // last mode, 0), x_0 = M x_end.
-  Problem& problem = tr.problem();
+  nlp::Problem& problem = tr.problem();
   std::set<int> allowed(vars.begin(), vars.end());
   for (const ModeLayout* L : {&first, &last}) allowed.insert(L->anchor_vars.begin(), L->anchor_vars.end());
-  const std::vector<const Binding*> ends = bindingsWithin(problem, allowed);
+  const std::vector<const nlp::Binding*> ends = bindingsWithin(problem, allowed);
   std::map<int, int> column;  // global variable -> column of the stacked Jacobian
   for (int v : vars) column.emplace(v, static_cast<int>(column.size()));
-  for (const Binding* b : ends)
+  for (const nlp::Binding* b : ends)
     for (int v : b->vars) column.emplace(v, static_cast<int>(column.size()));
   Eigen::VectorXd z = problem.initialGuess();
   const ModeSpec& last_spec = tr.modeSpec(tr.numModes() - 1);
@@ -72,10 +72,10 @@ void addPeriodicity(Transcription& tr, const MirrorMap& mirror, const std::vecto
   z.segment(last.x[last.K - 1], 2 * n) = x_end;
   z.segment(first.x[0], 2 * n) = mirror.apply(x_end);
   int num_end_rows = 0;
-  for (const Binding* b : ends) num_end_rows += b->term->rows();
+  for (const nlp::Binding* b : ends) num_end_rows += b->term->rows();
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(num_end_rows + A.rows(), column.size());
   int row = 0;
-  for (const Binding* b : ends) {
+  for (const nlp::Binding* b : ends) {
     Eigen::VectorXd value;
     Eigen::MatrixXd jac;
     b->term->evaluate(problem.gather(*b, z), value, &jac);

@@ -1,6 +1,6 @@
 #include "transcription/segment_hessians.h"
 
-#include "transcription/hessian.h"
+#include "nlp/hessian.h"
 
 namespace dircon::transcription {
 namespace mb = multibody;
@@ -62,7 +62,7 @@ void backwardEulerHessian(const mb::Model& model, const mb::ConstraintSet& set, 
 
 void knotDynamicsHessian(const mb::Model& model, const mb::ConstraintSet& set, const Workspace& ws,
                          const VectorXd& z_knot, const VectorXd& c, MatrixXd& H) {
-  autodiffWeightedHessian(PointDynamics{model, set, ws, false}, z_knot, c, H, 2 * model.nv());
+  nlp::autodiffWeightedHessian(PointDynamics{model, set, ws, false}, z_knot, c, H, 2 * model.nv());
 }
 
 void midpointDynamicsHessian(const mb::Model& model, const mb::ConstraintSet& set, const Workspace& ws,
@@ -74,7 +74,7 @@ void midpointDynamicsHessian(const mb::Model& model, const mb::ConstraintSet& se
     w.resize(2 * n);
     w << w_f, w_J;
   }
-  autodiffWeightedHessian(PointDynamics{model, set, ws, with_gamma}, y, w, H, 2 * n);
+  nlp::autodiffWeightedHessian(PointDynamics{model, set, ws, with_gamma}, y, w, H, 2 * n);
 }
 
 // Derivation (README.md, "Per-point second derivatives"): with ẋ_i = [v_i; a_i],

@@ -6,50 +6,50 @@
 // (eq. 5), ψ = J v (eq. 4), φ (eq. 3), the friction cones and the acceleration
 // cost. This file is the only one that instantiates eval<AD2>, which keeps
 // the second-order code out of the other translation units.
-#include <stdexcept>
 #include <vector>
 
+#include "nlp/hessian.h"
 #include "transcription/collocation_defect.h"
 #include "transcription/collocation_guards.h"
 #include "transcription/costs.h"
 #include "transcription/friction.h"
 #include "transcription/gait_bounds.h"
-#include "transcription/hessian.h"
 #include "transcription/hybrid_constraints.h"
 #include "transcription/manifold_constraints.h"
 #include "transcription/segment_hessians.h"
 
-namespace dircon::transcription {
-using Eigen::MatrixXd;
-using Eigen::VectorXd;
-
-void Term::hessian(const VectorXd&, const VectorXd&, MatrixXd&) const {
-  throw std::logic_error("term '" + name() +
-                         "' has no Hessian: use hessian_approximation limited-memory with it, or implement "
-                         "Term::hessian");
-}
+// The nested-AD Hessian of nlp::AutoDiffTerm (term.h), instantiated here for
+// the transcription's terms only (explicit instantiations live in the
+// template's namespace).
+namespace dircon::nlp {
 
 template <class Derived>
-void AutoDiffTerm<Derived>::hessian(const VectorXd& z_local, const VectorXd& w, MatrixXd& H) const {
+void AutoDiffTerm<Derived>::hessian(const Eigen::VectorXd& z_local, const Eigen::VectorXd& w, Eigen::MatrixXd& H) const {
   autodiffWeightedHessian(EvalFn{static_cast<const Derived&>(*this)}, z_local, w, H);
 }
 
-template class AutoDiffTerm<CollocationDefect>;
-template class AutoDiffTerm<MidpointAcceleration>;
-template class AutoDiffTerm<AccelerationConstraint>;
-template class AutoDiffTerm<VelocityConstraint>;
-template class AutoDiffTerm<PositionConstraint>;
-template class AutoDiffTerm<StaticEquilibrium>;
-template class AutoDiffTerm<AccelerationCost>;
-template class AutoDiffTerm<FrictionCone>;
-template class AutoDiffTerm<ImpactMap>;
-template class AutoDiffTerm<TerrainGap>;
-template class AutoDiffTerm<RiserSide>;
-template class AutoDiffTerm<MidpointCoordinates>;
-template class AutoDiffTerm<MidpointTerrainGap>;
-template class AutoDiffTerm<MidpointVelocity>;
-template class AutoDiffTerm<TouchdownVelocity>;
-template class AutoDiffTerm<StepLength>;
+template class AutoDiffTerm<transcription::CollocationDefect>;
+template class AutoDiffTerm<transcription::MidpointAcceleration>;
+template class AutoDiffTerm<transcription::AccelerationConstraint>;
+template class AutoDiffTerm<transcription::VelocityConstraint>;
+template class AutoDiffTerm<transcription::PositionConstraint>;
+template class AutoDiffTerm<transcription::StaticEquilibrium>;
+template class AutoDiffTerm<transcription::AccelerationCost>;
+template class AutoDiffTerm<transcription::FrictionCone>;
+template class AutoDiffTerm<transcription::ImpactMap>;
+template class AutoDiffTerm<transcription::TerrainGap>;
+template class AutoDiffTerm<transcription::RiserSide>;
+template class AutoDiffTerm<transcription::MidpointCoordinates>;
+template class AutoDiffTerm<transcription::MidpointTerrainGap>;
+template class AutoDiffTerm<transcription::MidpointVelocity>;
+template class AutoDiffTerm<transcription::TouchdownVelocity>;
+template class AutoDiffTerm<transcription::StepLength>;
+
+}  // namespace dircon::nlp
+
+namespace dircon::transcription {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 
 void CollocationDefect::hessian(const VectorXd& z, const VectorXd& w, MatrixXd& H) const {
   const int h_col = free_h_ ? static_cast<int>(z.size()) - 1 : -1;

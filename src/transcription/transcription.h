@@ -54,7 +54,7 @@
 #include "transcription/friction.h"
 #include "transcription/hybrid_constraints.h"
 #include "transcription/manifold_constraints.h"
-#include "transcription/problem.h"
+#include "nlp/problem.h"
 #include "transcription/quadrature.h"
 
 namespace dircon::transcription {
@@ -204,8 +204,8 @@ class Transcription {
  public:
   Transcription(const multibody::Model& model, std::vector<ModeSpec> modes, TranscriptionOptions options);
 
-  Problem& problem() { return problem_; }
-  const Problem& problem() const { return problem_; }
+  nlp::Problem& problem() { return problem_; }
+  const nlp::Problem& problem() const { return problem_; }
   const ModeLayout& layout(int mode) const;
   int numModes() const { return static_cast<int>(layouts_.size()); }
   /// Jump i joins modes i and i + 1 (i = 0 .. numModes() − 2).
@@ -280,7 +280,7 @@ class Transcription {
   const multibody::Model& model_;
   std::vector<ModeSpec> modes_;
   TranscriptionOptions options_;
-  Problem problem_;
+  nlp::Problem problem_;
   std::vector<ModeLayout> layouts_;
   std::vector<JumpLayout> jumps_;
   /// (stance start mode, contact, axis slot) -> global anchor index.

@@ -4,32 +4,12 @@
 #include <memory>
 
 #include "multibody/derivatives.h"
+#include "multibody/second_order_ad.h"
 
 namespace dircon::transcription {
 
-/// Second-order forward-mode scalar for the exact Hessian (hessian.h): an AD
-/// whose derivatives are themselves AD, so that
-/// x.derivatives()(b).derivatives()(a) = ∂²x/∂z_b∂z_a for the
-/// kMaxDirections "outer" directions b and "inner" directions a seeded.
-using AD2 = Eigen::AutoDiffScalar<Eigen::Matrix<multibody::AD, multibody::kMaxDirections, 1>>;
-
-}  // namespace dircon::transcription
-
-namespace Eigen {
-// Eigen declares AD2 x AD (its derivative scalar) in matrix expressions; the
-// templated algorithms also mix AD2 with double constants (0.5 * x, the
-// model's double matrices), as they do with AD.
-template <class BinaryOp>
-struct ScalarBinaryOpTraits<dircon::transcription::AD2, double, BinaryOp> {
-  typedef dircon::transcription::AD2 ReturnType;
-};
-template <class BinaryOp>
-struct ScalarBinaryOpTraits<double, dircon::transcription::AD2, BinaryOp> {
-  typedef dircon::transcription::AD2 ReturnType;
-};
-}  // namespace Eigen
-
-namespace dircon::transcription {
+/// The second-order scalar of the exact Hessian (multibody/second_order_ad.h).
+using multibody::AD2;
 
 struct Workspace {
   explicit Workspace(const multibody::Model& model) : deriv(model), model_(&model) {}

@@ -53,8 +53,8 @@ struct Landing {
     tr.fixState(0, 0, x0);
     tr.addEffortCost(VectorXd::Ones(model.nu()));
     tr.addForceRegularization(1e-6);
-    const transcription::SolveResult r = transcription::solveAndCheck(tr, transcription::IpoptOptions{});
-    if (!transcription::isSuccess(r.status)) throw std::runtime_error("landing plan: " + r.message);
+    const nlp::SolveResult r = transcription::solveAndCheck(tr, nlp::IpoptOptions{});
+    if (!nlp::isSuccess(r.status)) throw std::runtime_error("landing plan: " + r.message);
     return transcription::planTrajectory(tr, r.z);
   }
 };

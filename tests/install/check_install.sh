@@ -7,8 +7,8 @@ extra=("${@:5}")
 rm -rf "$work" && mkdir -p "$work"
 prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
-for f in bin/dircon lib/cmake/dircon/dirconConfig.cmake include/dircon/dircon/transcription.h \
-         include/dircon/multibody/model.h share/dircon/robots/pendulum/model.yaml \
+for f in bin/dircon lib/cmake/dircon/dirconConfig.cmake include/dircon/transcription/transcription.h \
+         include/dircon/nlp/problem.h include/dircon/integration/ida_stepper.h include/dircon/multibody/model.h share/dircon/robots/pendulum/model.yaml \
          share/dircon/experiments/convergence_order.yaml; do
   [ -e "$prefix/$f" ] || { echo "FAIL: $prefix/$f was not installed"; exit 1; }
 done

@@ -6,12 +6,12 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "integration/ida_stepper.h"
 #include "multibody/dynamics.h"
-#include "reference/ida_stepper.h"
 #include "test_systems.h"
 
 using namespace dircon;
-using namespace dircon::reference;
+using namespace dircon::integration;
 
 namespace {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Test systems for the IDA reference:
+// Test systems for the IDA stepper and the IDA reference:
 //  - robot(name): robots/<name>/model.yaml,
 //  - pendulumPinnedFloating: robots/pendulum as a planar floating body (x, z,
 //    pitch) whose pivot is held by a point-to-world loop, optionally also by a
@@ -12,7 +12,7 @@
 #include "multibody/dynamics.h"
 #include "multibody/model.h"
 
-namespace dircon::reference::test {
+namespace dircon::integration::test {
 
 /// robots/<name>/model.yaml (pendulum: bob of 1 kg at 1 m, I_cm = 0.001, nu = 1).
 inline multibody::Model robot(const std::string& name) {
@@ -86,4 +86,4 @@ inline Eigen::VectorXd holdingInput(const multibody::Model& model, const multibo
   return sol.head(model.nu());
 }
 
-}  // namespace dircon::reference::test
+}  // namespace dircon::integration::test

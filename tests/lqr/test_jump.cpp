@@ -485,8 +485,8 @@ TEST(HybridTvlqr, RunsOnADirconLandingPlan) {
   tr.fixState(0, 0, x0);
   tr.addEffortCost(VectorXd::Ones(1));
   tr.addForceRegularization(1e-6);
-  const transcription::SolveResult r = transcription::solveAndCheck(tr, transcription::IpoptOptions{});
-  ASSERT_TRUE(transcription::isSuccess(r.status)) << r.message;
+  const nlp::SolveResult r = transcription::solveAndCheck(tr, nlp::IpoptOptions{});
+  ASSERT_TRUE(nlp::isSuccess(r.status)) << r.message;
   const trajectory::Trajectory plan = transcription::planTrajectory(tr, r.z);
   const HybridTvlqrSolution sol = solveHybridConstrainedTvlqr(sys.model, plan);
   ASSERT_TRUE(sol.ok()) << sol.message;

@@ -17,10 +17,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "transcription/ipopt_solver.h"
-#include "transcription/problem.h"
+#include "nlp/ipopt_solver.h"
+#include "nlp/problem.h"
 
-using namespace dircon::transcription;
+using namespace dircon::nlp;
 
 namespace {
 

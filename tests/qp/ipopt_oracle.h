@@ -1,20 +1,20 @@
 #pragma once
 // The independent oracle for the QP tests and benchmark: the same QP as a
-// dircon::transcription::Problem (one quadratic cost term, one
+// dircon::nlp::Problem (one quadratic cost term, one
 // transcription::LinearTerm per constraint group) solved by the project's Ipopt adapter. The adapter
 // offers only Ipopt's limited-memory Hessian, so Ipopt does not see H
 // directly; tolerances are tightened to make its optimum good to ~1e-10.
 #include <memory>
 
 #include "transcription/costs.h"
-#include "transcription/ipopt_solver.h"
-#include "transcription/problem.h"
+#include "nlp/ipopt_solver.h"
+#include "nlp/problem.h"
 #include "qp/problem.h"
 
 namespace dircon::qp::testing {
 
 /// ½xᵀHx + gᵀx as a one-row cost term.
-class QuadraticCostTerm : public transcription::Term {
+class QuadraticCostTerm : public nlp::Term {
  public:
   QuadraticCostTerm(Eigen::MatrixXd H, Eigen::VectorXd g) : H_(std::move(H)), g_(std::move(g)) {}
   std::string name() const override { return "qp_cost"; }
@@ -32,10 +32,10 @@ class QuadraticCostTerm : public transcription::Term {
   Eigen::VectorXd g_;
 };
 
-inline transcription::Problem toNlp(const Problem& qp) {
+inline nlp::Problem toNlp(const Problem& qp) {
   const int n = qp.numVariables();
   const double inf = std::numeric_limits<double>::infinity();
-  transcription::Problem nlp;
+  nlp::Problem nlp;
   const Eigen::VectorXd lo = qp.hasBounds() ? qp.x_lo : Eigen::VectorXd::Constant(n, -inf);
   const Eigen::VectorXd hi = qp.hasBounds() ? qp.x_hi : Eigen::VectorXd::Constant(n, inf);
   // Start at the box midpoint where finite (Ipopt pushes it inside anyway).
@@ -57,8 +57,8 @@ inline transcription::Problem toNlp(const Problem& qp) {
   return nlp;
 }
 
-inline transcription::IpoptOptions oracleOptions() {
-  transcription::IpoptOptions o;
+inline nlp::IpoptOptions oracleOptions() {
+  nlp::IpoptOptions o;
   o.tol = 1e-12;
   o.constr_viol_tol = 1e-12;
   o.acceptable_tol = 1e-10;
@@ -68,9 +68,9 @@ inline transcription::IpoptOptions oracleOptions() {
   return o;
 }
 
-inline transcription::SolveResult solveWithIpopt(const Problem& qp,
-                                                 const transcription::IpoptOptions& options = oracleOptions()) {
-  return transcription::solveWithIpopt(toNlp(qp), options);
+inline nlp::SolveResult solveWithIpopt(const Problem& qp,
+                                       const nlp::IpoptOptions& options = oracleOptions()) {
+  return nlp::solveWithIpopt(toNlp(qp), options);
 }
 
 }  // namespace dircon::qp::testing

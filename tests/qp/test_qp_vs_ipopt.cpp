@@ -19,7 +19,7 @@ namespace dircon::qp {
 namespace {
 
 constexpr std::uint64_t kSeed = 20261216;
-using transcription::SolverStatus;
+using nlp::SolverStatus;
 
 struct Case {
   const char* name;
@@ -41,7 +41,7 @@ void compareWithIpopt(const Case& c, int count) {
       continue;
     }
     ASSERT_EQ(ours.status, Status::kOptimal) << ours.message;
-    ASSERT_TRUE(transcription::isSuccess(ipopt.status)) << ipopt.message;
+    ASSERT_TRUE(nlp::isSuccess(ipopt.status)) << ipopt.message;
     const double x_scale = 1 + qp.x_star.cwiseAbs().maxCoeff();
     const double dx = (ours.x - ipopt.z).cwiseAbs().maxCoeff();
     std::printf("  seed %llu: |x - x_ipopt| = %.2e, |f - f_ipopt| = %.2e, |x - x*| = %.2e, %d iterations (Ipopt %d)\n",
@@ -65,7 +65,7 @@ TEST(QpVsIpopt, ControllerShaped) {
     const Result ours = solve(qp.problem);
     const auto ipopt = testing::solveWithIpopt(qp.problem);
     ASSERT_EQ(ours.status, Status::kOptimal) << ours.message;
-    ASSERT_TRUE(transcription::isSuccess(ipopt.status)) << ipopt.message;
+    ASSERT_TRUE(nlp::isSuccess(ipopt.status)) << ipopt.message;
     const double x_scale = 1 + ours.x.cwiseAbs().maxCoeff();
     const double dx = (ours.x - ipopt.z).cwiseAbs().maxCoeff();
     std::printf("  seed %llu: |x - x_ipopt| = %.2e, |f - f_ipopt| = %.2e, %d active bounds\n",

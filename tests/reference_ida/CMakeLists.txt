@@ -1,5 +1,4 @@
 dircon_add_test(test_reference_ida test_ida_reference.cpp LIBS dircon_reference)
-dircon_add_test(test_reference_ida_stepper test_ida_stepper.cpp LIBS dircon_reference)
 dircon_add_test(test_reference_open_loop_check test_open_loop_check.cpp LIBS dircon_reference dircon_transcription)
 
 # Validation driver of the a-posteriori error estimate against the IDA replay

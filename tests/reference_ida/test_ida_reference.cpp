@@ -15,9 +15,10 @@
 #include "common/error.h"
 #include "multibody/dynamics.h"
 #include "reference/ida_reference.h"
-#include "test_systems.h"
+#include "../integration/test_systems.h"
 
 using namespace dircon;
+using namespace dircon::integration;
 using namespace dircon::reference;
 using multibody::ConstraintSet;
 using multibody::Model;

@@ -330,7 +330,7 @@ TEST(Simulator, ControllerFailureIsReported) {
       sim.run(x0, 0.0, 0.1, [](double t, const Eigen::VectorXd&) { return Eigen::VectorXd::Constant(1, t > 0.05 ? NAN : 0.0); });
   EXPECT_EQ(nan_u.status, SimStatus::kControllerError);
   EXPECT_NE(nan_u.message.find("non-finite"), std::string::npos) << nan_u.message;
-  EXPECT_THROW(nan_u.orThrow(), reference::IntegrationError);
+  EXPECT_THROW(nan_u.orThrow(), integration::IntegrationError);
   const SimResult wrong =
       sim.run(x0, 0.0, 0.1, [](double, const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(3); });
   EXPECT_EQ(wrong.status, SimStatus::kControllerError);
@@ -346,7 +346,7 @@ TEST(Simulator, IntegratorFailureIsReported) {
   x0 << 0.3, 0.0;
   const SimResult r = Simulator(m, opt).run(x0, 0.0, 0.1, zeroController(m));
   EXPECT_EQ(r.status, SimStatus::kIntegratorFailure);
-  EXPECT_EQ(r.integrator_status, reference::IntegratorStatus::kTooMuchWork) << r.message;
+  EXPECT_EQ(r.integrator_status, integration::IntegratorStatus::kTooMuchWork) << r.message;
   EXPECT_FALSE(r.message.empty());
 }
 

@@ -341,7 +341,7 @@ TEST(SpatialContact, RedundantCornerForcesStayInTheConesWithTheSameNetWrench) {
   ContactOptions o;
   o.mu = mu;
   multibody::Data<double> data(m);
-  const auto acc = reference::modeDynamics(m, data, stepperMode(m, mode, mu), q, v, Eigen::VectorXd::Zero(0));
+  const auto acc = integration::modeDynamics(m, data, stepperMode(m, mode, mu), q, v, Eigen::VectorXd::Zero(0));
   EXPECT_LT(acc.vdot.norm(), 1e-12);
   const auto least_norm = contactForces(m, mode, acc.lambda);
   const auto F = modeContactForces(m, data, o, mode, acc.lambda);

@@ -14,13 +14,14 @@
 
 #include "../transcription/test_systems.h"
 #include "common/error.h"
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/plan_trajectory.h"
 #include "lqr/tvlqr.h"
 #include "multibody/dynamics.h"
 #include "reference/ida_reference.h"
 
 using namespace dircon;
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;

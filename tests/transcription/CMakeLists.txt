@@ -13,7 +13,6 @@ dircon_add_test(test_dircon_planar_climb test_planar_climb.cpp LIBS dircon_trans
 # planar climb exploration driver (not a test; see planar_climb.h).
 add_executable(climb_explore EXCLUDE_FROM_ALL climb_explore.cpp)  # cmake --build build --target climb_explore
 target_link_libraries(climb_explore PRIVATE dircon_transcription)
-dircon_add_test(test_dircon_ipopt_callbacks test_ipopt_callbacks.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_collocation_guards test_collocation_guards.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_error_estimate test_error_estimate.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_gait_bounds test_gait_bounds.cpp LIBS dircon_transcription dircon_experiment_trajectory)

@@ -6,7 +6,7 @@
 #include <map>
 #include <string>
 
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/manifold_check.h"
 #include "transcription/transcription.h"
 
@@ -33,9 +33,9 @@ inline bool parseExploreArgs(int argc, char** argv, std::map<std::string, std::s
 /// shared keys hess, iter, cpu, print, mem, tol, fscale, uscale (forces ×fscale,
 /// torques ×uscale; both 1: no variable scaling), runs the manifold check and
 /// prints the status line and the check.
-inline transcription::SolveResult exploreSolve(transcription::Transcription& tr,
-                                               std::map<std::string, std::string>& a,
-                                               transcription::IpoptOptions ip) {
+inline nlp::SolveResult exploreSolve(transcription::Transcription& tr,
+                                     std::map<std::string, std::string>& a,
+                                               nlp::IpoptOptions ip) {
   ip.hessian_approximation = a["hess"];
   ip.max_iter = std::stoi(a["iter"]);
   ip.max_cpu_time = std::stod(a["cpu"]);
@@ -45,8 +45,8 @@ inline transcription::SolveResult exploreSolve(transcription::Transcription& tr,
   if (std::stod(a["fscale"]) != 1.0 || std::stod(a["uscale"]) != 1.0)
     ip.variable_scaling = tr.variableScaling(std::stod(a["fscale"]), std::stod(a["uscale"]));
   transcription::ManifoldCheck check;
-  const transcription::SolveResult r = transcription::solveAndCheck(tr, ip, {}, &check);
-  std::cout << "status " << transcription::toString(r.status) << " iterations " << r.iterations << " cpu "
+  const nlp::SolveResult r = transcription::solveAndCheck(tr, ip, {}, &check);
+  std::cout << "status " << nlp::toString(r.status) << " iterations " << r.iterations << " cpu "
             << r.cpu_total << " s (callbacks " << r.cpu_callbacks << ") violation " << r.max_violation
             << " at " << r.worst_constraint << " cost " << r.cost << "\n"
             << "check: " << check.summary() << "\n";

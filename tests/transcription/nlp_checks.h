@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include "transcription/ipopt_solver.h"
-#include "transcription/problem.h"
+#include "nlp/ipopt_solver.h"
+#include "nlp/problem.h"
 
 namespace dircon::testing {
 
@@ -16,7 +16,7 @@ struct Mismatch {
   std::string where;
 };
 
-inline Eigen::MatrixXd denseJacobian(const transcription::Problem& p, const Eigen::VectorXd& z) {
+inline Eigen::MatrixXd denseJacobian(const nlp::Problem& p, const Eigen::VectorXd& z) {
   std::vector<int> r, c;
   p.jacobianStructure(r, c);
   Eigen::VectorXd vals;
@@ -27,7 +27,7 @@ inline Eigen::MatrixXd denseJacobian(const transcription::Problem& p, const Eige
 }
 
 /// Compares J with central differences (step 1e-6) of the constraint values.
-inline Mismatch compareWithCentralDifferences(const transcription::Problem& p, const Eigen::VectorXd& z,
+inline Mismatch compareWithCentralDifferences(const nlp::Problem& p, const Eigen::VectorXd& z,
                                               const Eigen::MatrixXd& J) {
   Mismatch m;
   const double step = 1e-6;
@@ -55,7 +55,7 @@ inline Mismatch compareWithCentralDifferences(const transcription::Problem& p, c
 
 /// One term's Jacobian at z_local against central differences (step 1e-6) of
 /// its values: max over entries of |J − J_fd| / (1 + max |J|).
-inline double termJacobianMismatch(const transcription::Term& term, const Eigen::VectorXd& z) {
+inline double termJacobianMismatch(const nlp::Term& term, const Eigen::VectorXd& z) {
   Eigen::VectorXd value;
   Eigen::MatrixXd J;
   term.evaluate(z, value, &J);
@@ -72,7 +72,7 @@ inline double termJacobianMismatch(const transcription::Term& term, const Eigen:
 }
 
 /// The initial guess plus seeded N(0, sigma²) noise.
-inline Eigen::VectorXd randomPoint(const transcription::Problem& p, unsigned seed, double sigma = 0.05) {
+inline Eigen::VectorXd randomPoint(const nlp::Problem& p, unsigned seed, double sigma = 0.05) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma);
   Eigen::VectorXd z = p.initialGuess();
@@ -81,7 +81,7 @@ inline Eigen::VectorXd randomPoint(const transcription::Problem& p, unsigned see
 }
 
 /// Randomises the initial guess around the nominal one (seeded), inside the bounds.
-inline void randomiseGuess(transcription::Problem& p, unsigned seed) {
+inline void randomiseGuess(nlp::Problem& p, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.1);
   for (int i = 0; i < p.numVariables(); ++i) {
@@ -96,9 +96,9 @@ inline void randomiseGuess(transcription::Problem& p, unsigned seed) {
 /// Ipopt's first-order derivative checker at the initial guess (no iteration).
 /// Ipopt's derivative checker at the starting point; with `second_order` it
 /// also checks the exact Hessian of the Lagrangian (hessian.h).
-inline transcription::SolveResult checkDerivatives(const transcription::Problem& p, double perturbation = 1e-7,
-                                                    bool second_order = false) {
-  transcription::IpoptOptions o;
+inline nlp::SolveResult checkDerivatives(const nlp::Problem& p, double perturbation = 1e-7,
+                                         bool second_order = false) {
+  nlp::IpoptOptions o;
   o.derivative_test_perturbation = perturbation;
   o.derivative_test = true;
   if (second_order) {
@@ -107,7 +107,7 @@ inline transcription::SolveResult checkDerivatives(const transcription::Problem&
   }
   o.max_iter = 0;  // the checker runs at the starting point, before any iteration
   o.derivative_test_tol = 1e-4;
-  return transcription::solveWithIpopt(p, o);
+  return nlp::solveWithIpopt(p, o);
 }
 
 }  // namespace dircon::testing

@@ -13,7 +13,7 @@ namespace dircon::testing {
 constexpr double kSwingUpT = 2.0;
 
 struct SwingUp {
-  transcription::SolveResult solve;
+  nlp::SolveResult solve;
   transcription::ManifoldCheck check;
   transcription::ModeTrajectory traj;
 };
@@ -30,8 +30,8 @@ inline Eigen::VectorXd swingUpState(bool maximal, double theta, double theta_dot
 /// coordinate solves stall at the acceptable level (dual infeasibility
 /// ~1e-9); the exact Hessian (hessian_approximation "exact") needs 4x fewer
 /// iterations but 3-6x the CPU time: src/transcription/README.md, "Known answer: one swing-up".
-inline transcription::IpoptOptions swingUpIpoptOptions() {
-  transcription::IpoptOptions io;
+inline nlp::IpoptOptions swingUpIpoptOptions() {
+  nlp::IpoptOptions io;
   io.tol = 1e-10;
   io.constr_viol_tol = 1e-10;
   io.max_iter = 1000;
@@ -44,7 +44,7 @@ inline transcription::IpoptOptions swingUpIpoptOptions() {
 /// force of the constrained dynamics at each guessed knot; or (jump_guess >=
 /// 0) hanging up to that knot and upright after it, at rest.
 inline SwingUp swingUp(const multibody::Model& model, bool maximal, int N, transcription::Method method,
-                       int jump_guess = -1, const transcription::IpoptOptions& io = swingUpIpoptOptions()) {
+                       int jump_guess = -1, const nlp::IpoptOptions& io = swingUpIpoptOptions()) {
   namespace tr = transcription;
   constexpr double kPi = 3.14159265358979323846;
   tr::ModeSpec mode;

@@ -6,13 +6,14 @@
 #include <iostream>
 
 #include "transcription/collocation_guards.h"
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/plan_trajectory.h"
 #include "transcription/transcription.h"
 #include "hybrid_systems.h"
 #include "multibody/kinematics.h"
 #include "test_systems.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 

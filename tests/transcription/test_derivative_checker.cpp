@@ -5,12 +5,13 @@
 #include <gtest/gtest.h>
 
 #include "transcription/costs.h"
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/transcription.h"
 #include "hybrid_systems.h"
 #include "nlp_checks.h"
 #include "test_systems.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 using dircon::testing::checkDerivatives;

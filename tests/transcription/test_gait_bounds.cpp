@@ -14,6 +14,7 @@
 #include "multibody/kinematics.h"
 #include "nlp_checks.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 

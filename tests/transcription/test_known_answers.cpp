@@ -6,10 +6,11 @@
 #include <cmath>
 
 #include "transcription/costs.h"
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/transcription.h"
 #include "test_systems.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 
 namespace {

@@ -18,6 +18,7 @@
 #include "multibody/dynamics.h"
 #include "swing_up.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 namespace tj = dircon::trajectory;

@@ -12,6 +12,7 @@
 #include "transcription/manifold_check.h"
 #include "planar_climb.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 

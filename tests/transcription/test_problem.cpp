@@ -3,10 +3,11 @@
 
 #include "common/error.h"
 #include "transcription/costs.h"
-#include "transcription/ipopt_solver.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/transcription.h"
 #include "test_systems.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 using dircon::ArgumentError;
 

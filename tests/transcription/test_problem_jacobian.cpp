@@ -7,6 +7,7 @@
 #include "hybrid_systems.h"
 #include "nlp_checks.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 using dircon::testing::compareWithCentralDifferences;

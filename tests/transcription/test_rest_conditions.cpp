@@ -12,6 +12,7 @@
 #include "hybrid_systems.h"
 #include "nlp_checks.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 

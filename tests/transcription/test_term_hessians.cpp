@@ -14,12 +14,13 @@
 #include "transcription/collocation_guards.h"
 #include "transcription/costs.h"
 #include "transcription/friction.h"
-#include "transcription/hessian.h"
-#include "transcription/ipopt_solver.h"
+#include "nlp/hessian.h"
+#include "nlp/ipopt_solver.h"
 #include "transcription/manifold_constraints.h"
 #include "transcription/transcription.h"
 #include "test_systems.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 using Eigen::MatrixXd;

@@ -16,6 +16,7 @@
 #include "swing_up.h"
 #include "test_systems.h"
 
+using namespace dircon::nlp;
 using namespace dircon::transcription;
 namespace mb = dircon::multibody;
 using Eigen::VectorXd;
@@ -65,7 +66,7 @@ TEST(TwoCoordinates, SwingUpCostsConvergeToOneValue) {
 }
 
 TEST(TwoCoordinates, ExactHessianSolvesTheMaximalSwingUp) {
-  // Ipopt on the exact Hessian of the Lagrangian (transcription/hessian.h) reaches
+  // Ipopt on the exact Hessian of the Lagrangian (nlp/hessian.h) reaches
   // Solve_Succeeded (not only the acceptable level) at the optimum L-BFGS
   // finds, in fewer iterations (README: 15 against 57 at N = 10).
   const mb::Model maximal = dircon::testing::pendulumMaximal();
