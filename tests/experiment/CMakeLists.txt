@@ -8,12 +8,10 @@ add_test(NAME python_plot_convergence
           ${DIRCON_SOURCE_DIR}/paper_figures/plot_convergence.py ${CMAKE_CURRENT_BINARY_DIR}/plot_convergence_test)
 
 # The trajectory-optimisation experiment: config errors by key, worker-count invariance.
-if(TARGET dircon_experiment_trajectory)
-  dircon_add_test(test_trajectory_experiment test_trajectory_experiment.cpp LIBS dircon_experiment_trajectory)
-  dircon_add_test(test_plan_source test_plan_source.cpp LIBS dircon_experiment_trajectory)
-  # Mesh refinement in the sub-runs (issue 18): rounds, the stored final mesh, failed rounds, metrics.
-  dircon_add_test(test_trajectory_refinement test_trajectory_refinement.cpp LIBS dircon_experiment_trajectory)
-endif()
+dircon_add_test(test_trajectory_experiment test_trajectory_experiment.cpp LIBS dircon_experiment_trajectory)
+dircon_add_test(test_plan_source test_plan_source.cpp LIBS dircon_experiment_trajectory)
+# Mesh refinement in the sub-runs (issue 18): rounds, the stored final mesh, failed rounds, metrics.
+dircon_add_test(test_trajectory_refinement test_trajectory_refinement.cpp LIBS dircon_experiment_trajectory)
 # dircon_quick_tier_test(<example> <timeout s> [claims...]): the quick tier of
 # experiments/<example>.yaml run into build/results-<example>-quick (dashes
 # for underscores) and checked against results/baselines/<example>.quick.json
@@ -31,37 +29,35 @@ function(dircon_quick_tier_test example timeout)
   set_tests_properties(${example}_quick_tier PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
-if(TARGET dircon)
-  # Bad trajectory-optimisation configs, each refused by key before any
-  # solve, errors in tiers.full by a quick run too (issue 23).
-  add_test(NAME trajectory_optimization_bad_configs
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_trajectory_configs.sh $<TARGET_FILE:dircon>
-                   ${DIRCON_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bad-trajectory-configs)
-  # The quick tier of experiments/box_drop.yaml against its baseline, with
-  # the known answers: every DIRCON seed solves and passes the between-knot
-  # audit, its plan replays open loop to 1e-6. (Backward Euler's plans fail
-  # the audit since issue 18: its stance foot moves 2.6-7.3 cm/s between the
-  # knots, so it has no best plan to compare with.) The flight is the exact
-  # parabola, so its per-segment replay and estimate are round-off (measured
-  # 5e-11 IDA, 1e-15 estimate) and the stance at rest as small.
-  dircon_quick_tier_test(box_drop 300
-                         "dircon.success_rate>=1"
-                         "dircon.open_loop.max_deviation<1e-6"
-                         "dircon.open_loop.flight.max_segment_position<1e-8"
-                         "dircon.open_loop.flight.max_segment_velocity<1e-8"
-                         "dircon.error_estimate.flight.max_position<1e-10"
-                         "dircon.error_estimate.stand.max_velocity<1e-10")
-  # The walking, climbing and halting quick tiers (paper §IV): since issue 18
-  # no plan passes the between-knot audit (src/trajectory/README.md,
-  # "Between-knot audit"; failures audit_failed:<check>), and the climb's and
-  # one walk seed's guarded optima fail the manifold check between knots. Their
-  # baselines hold these success counts (0) exactly; the claims on the best
-  # plans (violation, speed, duration) return when refinement makes plans pass.
-  dircon_quick_tier_test(planar_biped_walk 600)
-  dircon_quick_tier_test(biped3d_walk 1800)
-  dircon_quick_tier_test(planar_climb 600)
-  dircon_quick_tier_test(biped3d_halt 600)
-endif()
+# Bad trajectory-optimisation configs, each refused by key before any
+# solve, errors in tiers.full by a quick run too (issue 23).
+add_test(NAME trajectory_optimization_bad_configs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_trajectory_configs.sh $<TARGET_FILE:dircon>
+                 ${DIRCON_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bad-trajectory-configs)
+# The quick tier of experiments/box_drop.yaml against its baseline, with
+# the known answers: every DIRCON seed solves and passes the between-knot
+# audit, its plan replays open loop to 1e-6. (Backward Euler's plans fail
+# the audit since issue 18: its stance foot moves 2.6-7.3 cm/s between the
+# knots, so it has no best plan to compare with.) The flight is the exact
+# parabola, so its per-segment replay and estimate are round-off (measured
+# 5e-11 IDA, 1e-15 estimate) and the stance at rest as small.
+dircon_quick_tier_test(box_drop 300
+                       "dircon.success_rate>=1"
+                       "dircon.open_loop.max_deviation<1e-6"
+                       "dircon.open_loop.flight.max_segment_position<1e-8"
+                       "dircon.open_loop.flight.max_segment_velocity<1e-8"
+                       "dircon.error_estimate.flight.max_position<1e-10"
+                       "dircon.error_estimate.stand.max_velocity<1e-10")
+# The walking, climbing and halting quick tiers (paper §IV): since issue 18
+# no plan passes the between-knot audit (src/trajectory/README.md,
+# "Between-knot audit"; failures audit_failed:<check>), and the climb's and
+# one walk seed's guarded optima fail the manifold check between knots. Their
+# baselines hold these success counts (0) exactly; the claims on the best
+# plans (violation, speed, duration) return when refinement makes plans pass.
+dircon_quick_tier_test(planar_biped_walk 600)
+dircon_quick_tier_test(biped3d_walk 1800)
+dircon_quick_tier_test(planar_climb 600)
+dircon_quick_tier_test(biped3d_halt 600)
 
 # The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
 # synthetic table and on the stored full tier; skipped (77) without matplotlib.
