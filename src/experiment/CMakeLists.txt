@@ -35,14 +35,17 @@ file(GLOB dircon_experiment_sources CONFIGURE_DEPENDS
 add_executable(dircon main.cpp ${dircon_experiment_sources})
 target_link_libraries(dircon PRIVATE dircon_experiment)
 # The trajectory-optimisation experiment's config and sub-runs
-# (trajectory_config.h), a library so that the tests can use them. (The
+# (trajectory_config.h), a library so that the tests can use them. Named
+# trajopt, not trajectory: it is the experiment of trajectory *optimisation*
+# (plans by the transcriptions, their audits, refinement and replay), built
+# on dircon_transcription, not a wrapper of the trajectory module. (The
 # worker pool is in dircon_experiment: the staging directories' signal
 # handler kills the workers.)
-add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_size.cpp trajectory_subrun.cpp speed_sweep.cpp
+add_library(dircon_experiment_trajopt trajectory_config.cpp trajectory_size.cpp trajectory_subrun.cpp speed_sweep.cpp
             audit_config.cpp plan_audit.cpp plan_accuracy.cpp plan_source.cpp kinematics_command.cpp gait_config.cpp plan_gait.cpp
             refinement_config.cpp trajectory_refinement.cpp)
-target_link_libraries(dircon_experiment_trajectory PUBLIC dircon_experiment dircon_transcription dircon_reference)
-target_link_libraries(dircon PRIVATE dircon_experiment_trajectory dircon_transcription dircon_reference)
+target_link_libraries(dircon_experiment_trajopt PUBLIC dircon_experiment dircon_transcription dircon_reference)
+target_link_libraries(dircon PRIVATE dircon_experiment_trajopt dircon_transcription dircon_reference)
 
 # The commit the program was built from, compiled in (provenance "build").
 set(DIRCON_BUILD_INFO_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/dircon_build_info.h)

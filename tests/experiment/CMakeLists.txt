@@ -8,10 +8,10 @@ add_test(NAME python_plot_convergence
           ${DIRCON_SOURCE_DIR}/paper_figures/plot_convergence.py ${CMAKE_CURRENT_BINARY_DIR}/plot_convergence_test)
 
 # The trajectory-optimisation experiment: config errors by key, worker-count invariance.
-dircon_add_test(test_trajectory_experiment test_trajectory_experiment.cpp LIBS dircon_experiment_trajectory)
-dircon_add_test(test_plan_source test_plan_source.cpp LIBS dircon_experiment_trajectory)
+dircon_add_test(test_trajectory_experiment test_trajectory_experiment.cpp LIBS dircon_experiment_trajopt)
+dircon_add_test(test_plan_source test_plan_source.cpp LIBS dircon_experiment_trajopt)
 # Mesh refinement in the sub-runs (issue 18): rounds, the stored final mesh, failed rounds, metrics.
-dircon_add_test(test_trajectory_refinement test_trajectory_refinement.cpp LIBS dircon_experiment_trajectory)
+dircon_add_test(test_trajectory_refinement test_trajectory_refinement.cpp LIBS dircon_experiment_trajopt)
 # dircon_quick_tier_test(<example> <timeout s> [claims...]): the quick tier of
 # experiments/<example>.yaml run into build/results-<example>-quick (dashes
 # for underscores) and checked against results/baselines/<example>.quick.json
