@@ -34,8 +34,8 @@ using sundials::VectorPtr;
 using sundials::view;
 
 
-/// Everything the right-hand side needs.
-struct Problem {
+/// The Riccati ODE of one mode: everything its right-hand side needs.
+struct RiccatiOde {
   ModeLinearization lin;
   MatrixXd Q, Qf;
   VectorXd r_inv;
@@ -44,7 +44,7 @@ struct Problem {
   Eigen::Index piece = -1;  ///< the spline interval being integrated (its cubic at both ends)
   std::string callback_error, cvode_message;
 
-  Problem(const multibody::Model& model, const trajectory::Trajectory& plan, int mode, const TvlqrOptions& o)
+  RiccatiOde(const multibody::Model& model, const trajectory::Trajectory& plan, int mode, const TvlqrOptions& o)
       : lin(model, plan, mode, o.q_nominal, o.fdot_step), N2(model.nx()), p(lin.reducedDim()) {}
 
   int size() const { return p * N2 + p * p; }
@@ -95,7 +95,7 @@ struct Problem {
 };
 
 int rhsCallback(sunrealtype t, N_Vector yv, N_Vector ydotv, void* user) {
-  auto* pr = static_cast<Problem*>(user);
+  auto* pr = static_cast<RiccatiOde*>(user);
   try {
     const VectorXd y = view(yv);
     if (!y.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
@@ -113,7 +113,7 @@ int rhsCallback(sunrealtype t, N_Vector yv, N_Vector ydotv, void* user) {
 }
 
 void errorHandler(int /*code*/, const char* module, const char* function, char* msg, void* user) {
-  static_cast<Problem*>(user)->cvode_message = std::string(module) + "::" + function + ": " + msg;
+  static_cast<RiccatiOde*>(user)->cvode_message = std::string(module) + "::" + function + ": " + msg;
 }
 
 void checkOptions(const TvlqrOptions& o) {
@@ -217,7 +217,7 @@ class Sampler {
  public:
   static constexpr int kOverBudget = 1;  ///< cover(): more than max_samples samples
 
-  Sampler(Problem& pr, const TvlqrOptions& o) : pr_(pr), tol_(o.sample_tolerance), budget_(o.max_samples) {}
+  Sampler(RiccatiOde& pr, const TvlqrOptions& o) : pr_(pr), tol_(o.sample_tolerance), budget_(o.max_samples) {}
 
   /// The sample at (t, y) on spline interval `piece`.
   Sample make(double t, const VectorXd& y, Eigen::Index piece) {
@@ -285,7 +285,7 @@ class Sampler {
   double max_error = 0.0;
 
  private:
-  Problem& pr_;
+  RiccatiOde& pr_;
   double tol_;
   long budget_;
 };
@@ -307,7 +307,7 @@ std::vector<double> stopTimes(double t_lo, double t_hi, const TvlqrOptions& o) {
 /// The backward integration of one mode (file comment of tvlqr.h).
 class ModeIntegrator {
  public:
-  ModeIntegrator(Problem& pr, const TvlqrOptions& o) : pr_(pr), o_(o), sampler_(pr, o) {}
+  ModeIntegrator(RiccatiOde& pr, const TvlqrOptions& o) : pr_(pr), o_(o), sampler_(pr, o) {}
 
   /// CVODE from y(T); the first sample. An empty optional on success.
   std::optional<TvlqrSolution> start(double T, const VectorXd& y0);
@@ -319,7 +319,7 @@ class ModeIntegrator {
  private:
   TvlqrSolution failure(int flag, const char* call, double t) const;
 
-  Problem& pr_;
+  RiccatiOde& pr_;
   const TvlqrOptions& o_;
   Sampler sampler_;
   ContextPtr ctx_;
@@ -449,7 +449,7 @@ TvlqrSolution ModeIntegrator::result() const {
 }
 
 /// y(T): P(T) from the QR factor of F(T)ᵀ, S_y(T) = P S_T Pᵀ.
-VectorXd terminalState(Problem& pr, double T, const MatrixXd& S_T) {
+VectorXd terminalState(RiccatiOde& pr, double T, const MatrixXd& S_T) {
   MatrixXd F;
   pr.lin.manifold(T, F);
   MatrixXd PT;
@@ -470,7 +470,7 @@ VectorXd terminalState(Problem& pr, double T, const MatrixXd& S_T) {
 TvlqrSolution solveMode(const multibody::Model& model, const trajectory::Trajectory& plan, int mode,
                         const TvlqrOptions& options, const MatrixXd* S_end) {
   checkOptions(options);
-  Problem pr(model, plan, mode, options);
+  RiccatiOde pr(model, plan, mode, options);
   const LqrWeights w = options.weights.q_diag.size() == 0 && options.weights.r_diag.size() == 0
                            ? LqrWeights::paperPlanar(model.nq(), model.nu())
                            : options.weights;
