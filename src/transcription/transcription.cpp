@@ -63,6 +63,29 @@ int normalSlot(const multibody::Model& model, const multibody::Terrain& terrain,
   return slot;
 }
 
+/// The pose a mode's rows are chosen and its guess is made at: q_nominal, by
+/// default the robot's home pose.
+const Eigen::VectorXd& nominalPose(const multibody::Model& model, const ModeSpec& s) {
+  return s.q_nominal.size() ? s.q_nominal : model.q_home;
+}
+
+/// What knot k of a mode of K knots holds (ModeSpec::start_rest, end_rest).
+Rest restAt(const ModeSpec& s, int K, int k) { return k == 0 ? s.start_rest : k == K - 1 ? s.end_rest : Rest::kFree; }
+
+/// The error for a mode whose active set has lost rank at its nominal pose.
+std::string rankDeficiency(const multibody::Model& model, const ModeSpec& s, int d, int rank, int rank_home) {
+  std::ostringstream msg;
+  msg << "mode '" << s.name << "' (contacts: [";
+  for (size_t i = 0; i < s.contacts.size(); ++i) msg << (i ? ", " : "") << s.contacts[i];
+  msg << "], loops: [";
+  for (size_t i = 0; i < model.loops.size(); ++i) msg << (i ? ", " : "") << model.loops[i].name;
+  msg << "]): the constraint Jacobian has rank " << rank << " of " << d << " rows at "
+      << (s.q_nominal.size() ? "q_nominal" : "the home pose") << " (rank " << std::max(rank, rank_home)
+      << " at the home pose); choosing rows there would silently drop manifold constraints. "
+      << "Give a q_nominal where the active set has its full rank.";
+  return msg.str();
+}
+
 }  // namespace
 
 std::string toString(Method m) {
@@ -185,6 +208,17 @@ std::vector<int> Transcription::segmentVars(const ModeLayout& L, int k, bool wit
   return v;
 }
 
+/// What choosing a mode's rows (buildMode's first stages) hands its variables and terms.
+struct Transcription::ModeRows {
+  Eigen::VectorXd phi_nom;  ///< φ at the nominal pose
+  Eigen::MatrixXd J_nom;    ///< its Jacobian
+  /// The mode's anchors, one per (stance, contact, tangential axis), and their initial guesses.
+  std::vector<std::tuple<int, int, int>> anchor_keys;
+  std::vector<double> anchor_guess;
+  std::vector<RowTarget> first_targets;  ///< what the mode's first knot holds
+  bool impact = false;                   ///< the jump into the mode activates a contact
+};
+
 void Transcription::buildMode(int j) {
   const ModeSpec& s = modes_[j];
   ModeLayout L;
@@ -193,36 +227,41 @@ void Transcription::buildMode(int j) {
   L.n = model_.nv();
   L.m = model_.nu();
   L.d = multibody::constraintRows(model_, L.set);
-  const Method method = options_.method;
-  const bool hs = method != Method::kBackwardEuler;
-  const std::string prefix = modes_.size() > 1 ? s.name + "." : "";
+  ModeRows r;
+  chooseRows(j, L, r);
+  chooseTargets(j, L, r);
+  chooseFirstKnotTargets(j, L, r);
+  addKnotVariables(j, L);
+  addSlackVariables(j, L);
+  addAnchorVariables(j, L, r);
+  if (s.free_time_step) {
+    L.h = problem_.addVariables(costPrefix(j) + "h", 1, Eigen::VectorXd::Constant(1, s.h_min),
+                                Eigen::VectorXd::Constant(1, s.h_max), Eigen::VectorXd::Constant(1, s.h))
+              .start;
+  }
+  addModeTerms(j, L, r);
+  layouts_.push_back(L);
+  // Friction cones on the knot forces.
+  addFrictionCones(j, L.lambda, "");
+}
+
+void Transcription::chooseRows(int j, ModeLayout& L, ModeRows& r) {
+  const ModeSpec& s = modes_[j];
   // The rows are chosen at q_nominal, by default the robot's home pose.
-  const Eigen::VectorXd q_nom = s.q_nominal.size() ? s.q_nominal : model_.q_home;
+  const Eigen::VectorXd& q_nom = nominalPose(model_, s);
 
   // Which rows of φ are independent at the nominal configuration, and what each is held at.
   multibody::Data<double> data(model_);
-  Eigen::VectorXd phi_nom;
-  Eigen::MatrixXd J_nom;
   auto rankAt = [&](const Eigen::VectorXd& q, std::vector<int>& rows) {
     multibody::forwardKinematics(model_, data, q);
-    multibody::constraintKinematics<double>(model_, data, L.set, &phi_nom, &J_nom, nullptr);
-    return multibody::independentRows(J_nom, rows);  // the same choice as the constrained dynamics
+    multibody::constraintKinematics<double>(model_, data, L.set, &r.phi_nom, &r.J_nom, nullptr);
+    return multibody::independentRows(r.J_nom, rows);  // the same choice as the constrained dynamics
   };
   std::vector<int> home_rows;
   const int rank_home = s.q_nominal.size() ? rankAt(model_.q_home, home_rows) : -1;
   const int rank = rankAt(q_nom, L.selected_rows);
-  if (L.d > 0 && (rank == 0 || rank < rank_home)) {  // rank_home −1: q_nom is the home pose
-    std::ostringstream msg;
-    msg << "mode '" << s.name << "' (contacts: [";
-    for (size_t i = 0; i < s.contacts.size(); ++i) msg << (i ? ", " : "") << s.contacts[i];
-    msg << "], loops: [";
-    for (size_t i = 0; i < model_.loops.size(); ++i) msg << (i ? ", " : "") << model_.loops[i].name;
-    msg << "]): the constraint Jacobian has rank " << rank << " of " << L.d << " rows at "
-        << (s.q_nominal.size() ? "q_nominal" : "the home pose") << " (rank " << std::max(rank, rank_home)
-        << " at the home pose); choosing rows there would silently drop manifold constraints. "
-        << "Give a q_nominal where the active set has its full rank.";
-    throw ArgumentError(msg.str());
-  }
+  if (L.d > 0 && (rank == 0 || rank < rank_home))  // rank_home −1: q_nom is the home pose
+    throw ArgumentError(rankDeficiency(model_, s, L.d, rank, rank_home));
   const int loop_rows = multibody::constraintRows(model_, multibody::ConstraintSet{{}, true});
   const int pd = model_.pointDim();
   // Every row's definition: loops at 0, a contact's normal at its surface (the
@@ -239,33 +278,41 @@ void Transcription::buildMode(int j) {
       L.rows[row].tangential = true;
       continue;
     }
-    auto it = s.surface_height.find(name);
-    const auto key = std::make_pair(stanceStart(j, c), c);
-    auto known = stance_height_.find(key);
-    if (known == stance_height_.end()) {
-      L.rows[row].value = it == s.surface_height.end() ? options_.terrain.height(p_W.x(), p_W.y()) : it->second;
-      stance_height_[key] = L.rows[row].value;
-      // A touchdown: the rows are chosen and the guess is made at the nominal
-      // pose, so the new contact must touch its surface there.
-      const double off = phi_nom(row) - L.rows[row].value;
-      if (j > 0 && !(std::abs(off) <= kTouchTolerance))
-        throw ArgumentError(where + ": touches down at the jump into this mode, but its nominal pose (" +
-                            (s.q_nominal.size() ? "q_nominal" : "the home pose") + ") puts it " +
-                            std::to_string(std::abs(off)) + " m " + (off > 0 ? "above" : "below") +
-                            " its surface (height " + std::to_string(L.rows[row].value) + ", " +
-                            options_.terrain.describe() + "); give the mode a q_nominal where its contacts "
-                            "touch the terrain");
-    } else {
-      L.rows[row].value = known->second;
-      if (it != s.surface_height.end() && it->second != known->second)
-        throw ArgumentError(where + ": surface_height " + std::to_string(it->second) + " differs from " +
-                            std::to_string(known->second) + " of the same stance in mode '" +
-                            modes_[key.first].name + "'");
-    }
+    L.rows[row].value = normalRowValue(j, c, p_W, r.phi_nom(row), where);
   }
+}
+
+double Transcription::normalRowValue(int j, int c, const Eigen::Vector3d& p_W, double phi_nom,
+                                     const std::string& where) {
+  const ModeSpec& s = modes_[j];
+  auto it = s.surface_height.find(model_.contacts[c].name);
+  const auto key = std::make_pair(stanceStart(j, c), c);
+  auto known = stance_height_.find(key);
+  if (known != stance_height_.end()) {
+    if (it != s.surface_height.end() && it->second != known->second)
+      throw ArgumentError(where + ": surface_height " + std::to_string(it->second) + " differs from " +
+                          std::to_string(known->second) + " of the same stance in mode '" +
+                          modes_[key.first].name + "'");
+    return known->second;
+  }
+  const double value = it == s.surface_height.end() ? options_.terrain.height(p_W.x(), p_W.y()) : it->second;
+  stance_height_[key] = value;
+  // A touchdown: the rows are chosen and the guess is made at the nominal
+  // pose, so the new contact must touch its surface there.
+  const double off = phi_nom - value;
+  if (j > 0 && !(std::abs(off) <= kTouchTolerance))
+    throw ArgumentError(where + ": touches down at the jump into this mode, but its nominal pose (" +
+                        (s.q_nominal.size() ? "q_nominal" : "the home pose") + ") puts it " +
+                        std::to_string(std::abs(off)) + " m " + (off > 0 ? "above" : "below") +
+                        " its surface (height " + std::to_string(value) + ", " + options_.terrain.describe() +
+                        "); give the mode a q_nominal where its contacts touch the terrain");
+  return value;
+}
+
+void Transcription::chooseTargets(int j, ModeLayout& L, ModeRows& r) const {
+  const int loop_rows = multibody::constraintRows(model_, multibody::ConstraintSet{{}, true});
+  const int pd = model_.pointDim();
   // Anchors: one per (stance, contact, tangential axis), shared over the stance.
-  std::vector<std::tuple<int, int, int>> anchor_keys;
-  std::vector<double> anchor_guess;
   for (int row : L.selected_rows) {
     RowTarget t;
     t.row = row;
@@ -274,21 +321,24 @@ void Transcription::buildMode(int j) {
       t.free_position = true;
       // A free variable of the stance (DIRCON, naive HS, backward Euler, which
       // impose φ); Baumgarte only stabilises ψ on this row.
-      if (method != Method::kBaumgarteHermiteSimpson) {
+      if (options_.method != Method::kBaumgarteHermiteSimpson) {
         const int c = L.set.contacts[(row - loop_rows) / pd];
         const auto key = std::make_tuple(stanceStart(j, c), c, (row - loop_rows) % pd);
-        auto it = std::find(anchor_keys.begin(), anchor_keys.end(), key);
-        t.anchor = static_cast<int>(it - anchor_keys.begin());
-        if (it == anchor_keys.end()) {
-          anchor_keys.push_back(key);
-          anchor_guess.push_back(phi_nom(row));
+        auto it = std::find(r.anchor_keys.begin(), r.anchor_keys.end(), key);
+        t.anchor = static_cast<int>(it - r.anchor_keys.begin());
+        if (it == r.anchor_keys.end()) {
+          r.anchor_keys.push_back(key);
+          r.anchor_guess.push_back(r.phi_nom(row));
         }
       }
-      t.value = phi_nom(row);  // the anchor's initial guess
+      t.value = r.phi_nom(row);  // the anchor's initial guess
     }
     L.targets.push_back(t);
   }
-  L.num_anchors = static_cast<int>(anchor_keys.size());
+  L.num_anchors = static_cast<int>(r.anchor_keys.size());
+}
+
+void Transcription::chooseFirstKnotTargets(int j, const ModeLayout& L, ModeRows& r) const {
   // After a jump, the first knot holds only what q⁺ = q⁻ does not already
   // give: the rows held at x⁻ are the previous mode's selected rows (and
   // loops) of contacts still active, with their shared anchors. Of the
@@ -297,42 +347,47 @@ void Transcription::buildMode(int j) {
   // the next knot: a flat foot's corner row left out as dependent in the
   // previous mode), and the remaining rows only where they are independent
   // of the held ones.
-  std::vector<RowTarget> first_targets = L.targets;
-  if (j > 0) {
-    const ModeLayout& A = layouts_[j - 1];
-    std::vector<int> held, candidates, candidate_targets;
-    for (int row : A.selected_rows) {
-      if (row < loop_rows) {
-        held.push_back(row);
-        continue;
-      }
-      const int c = A.set.contacts[(row - loop_rows) / pd];
-      const auto it = std::find(L.set.contacts.begin(), L.set.contacts.end(), c);
-      if (it != L.set.contacts.end())
-        held.push_back(loop_rows + static_cast<int>(it - L.set.contacts.begin()) * pd + (row - loop_rows) % pd);
-    }
-    first_targets.clear();
-    for (int i = 0; i < static_cast<int>(L.targets.size()); ++i) {
-      const RowTarget& t = L.targets[i];
-      if (std::find(held.begin(), held.end(), t.row) != held.end()) continue;
-      if (t.anchor >= 0 && !anchor_index_.count(anchor_keys[t.anchor])) {
-        first_targets.push_back(t);
-        continue;
-      }
-      candidates.push_back(t.row);
-      candidate_targets.push_back(i);
-    }
-    for (int i : multibody::independentRowsBeyond(J_nom, held, candidates))
-      first_targets.push_back(L.targets[candidate_targets[i]]);
-    std::sort(first_targets.begin(), first_targets.end(),
-              [](const RowTarget& a, const RowTarget& b) { return a.row < b.row; });
-  }
-  const bool impact = j > 0 && [&] {
+  r.first_targets = L.targets;
+  r.impact = j > 0 && [&] {
     for (int c : L.set.contacts)
       if (!activeIn(j - 1, c)) return true;
     return false;
   }();
+  if (j == 0) return;
+  const int loop_rows = multibody::constraintRows(model_, multibody::ConstraintSet{{}, true});
+  const int pd = model_.pointDim();
+  const ModeLayout& A = layouts_[j - 1];
+  std::vector<int> held, candidates, candidate_targets;
+  for (int row : A.selected_rows) {
+    if (row < loop_rows) {
+      held.push_back(row);
+      continue;
+    }
+    const int c = A.set.contacts[(row - loop_rows) / pd];
+    const auto it = std::find(L.set.contacts.begin(), L.set.contacts.end(), c);
+    if (it != L.set.contacts.end())
+      held.push_back(loop_rows + static_cast<int>(it - L.set.contacts.begin()) * pd + (row - loop_rows) % pd);
+  }
+  r.first_targets.clear();
+  for (int i = 0; i < static_cast<int>(L.targets.size()); ++i) {
+    const RowTarget& t = L.targets[i];
+    if (std::find(held.begin(), held.end(), t.row) != held.end()) continue;
+    if (t.anchor >= 0 && !anchor_index_.count(r.anchor_keys[t.anchor])) {
+      r.first_targets.push_back(t);
+      continue;
+    }
+    candidates.push_back(t.row);
+    candidate_targets.push_back(i);
+  }
+  for (int i : multibody::independentRowsBeyond(r.J_nom, held, candidates))
+    r.first_targets.push_back(L.targets[candidate_targets[i]]);
+  std::sort(r.first_targets.begin(), r.first_targets.end(),
+            [](const RowTarget& a, const RowTarget& b) { return a.row < b.row; });
+}
 
+void Transcription::addKnotVariables(int j, ModeLayout& L) {
+  const ModeSpec& s = modes_[j];
+  const std::string prefix = costPrefix(j);
   // Variables: per knot x_k, u_k, λ_k contiguously.
   const int n = L.n, m = L.m, d = L.d;
   Eigen::VectorXd q_lo = options_.joint_limits ? model_.q_lower : Eigen::VectorXd::Constant(n, -kInf);
@@ -341,7 +396,7 @@ void Transcription::buildMode(int j) {
   const Eigen::VectorXd v_lim = options_.velocity_limits ? model_.velocity_limit : Eigen::VectorXd::Constant(n, kInf);
   x_lo << q_lo, -v_lim;
   x_hi << q_hi, v_lim;
-  x0 << q_nom.cwiseMax(q_lo).cwiseMin(q_hi), Eigen::VectorXd::Zero(n);
+  x0 << nominalPose(model_, s).cwiseMax(q_lo).cwiseMin(q_hi), Eigen::VectorXd::Zero(n);
   const Eigen::VectorXd u_lim =
       options_.torque_limits ? model_.torque_limit : Eigen::VectorXd::Constant(m, kInf);
   Eigen::VectorXd l_lo = Eigen::VectorXd::Constant(d, -kInf);
@@ -352,26 +407,32 @@ void Transcription::buildMode(int j) {
     }
   }
   const Eigen::VectorXd l_hi = Eigen::VectorXd::Constant(d, kInf);
-  auto rest = [&](int k) { return k == 0 ? s.start_rest : k == L.K - 1 ? s.end_rest : Rest::kFree; };
   for (int k = 0; k < L.K; ++k) {
     const std::string kk = "[" + std::to_string(k) + "]";
     Eigen::VectorXd xk_lo = x_lo, xk_hi = x_hi;
-    if (rest(k) != Rest::kFree) xk_lo.tail(n).setZero(), xk_hi.tail(n).setZero();  // v = 0
+    if (restAt(s, L.K, k) != Rest::kFree) xk_lo.tail(n).setZero(), xk_hi.tail(n).setZero();  // v = 0
     L.x.push_back(problem_.addVariables(prefix + "x" + kk, 2 * n, xk_lo, xk_hi, x0).start);
     L.u.push_back(problem_.addVariables(prefix + "u" + kk, m, -u_lim, u_lim, Eigen::VectorXd::Zero(m)).start);
     L.lambda.push_back(
         problem_.addVariables(prefix + "lambda" + kk, d, l_lo, l_hi, l_lo.cwiseMax(0.0).cwiseMin(0.0)).start);
   }
+  L.lambda_lower = l_lo;
+}
+
+void Transcription::addSlackVariables(int j, ModeLayout& L) {
+  const Method method = options_.method;
+  const bool hs = method != Method::kBackwardEuler;
+  const std::string prefix = costPrefix(j);
   // DIRCON's λ̄, γ̄ on the independent rows only (collocation_defect.h);
   // the baselines pin all d rows of λ̄ by their midpoint acceleration.
   if (method == Method::kDircon && options_.slack_on_independent_rows) {
     L.slack_rows = L.selected_rows;
   } else {
-    for (int i = 0; i < d; ++i) L.slack_rows.push_back(i);
+    for (int i = 0; i < L.d; ++i) L.slack_rows.push_back(i);
   }
   const int ds = L.numSlack();
   Eigen::VectorXd lc_lo(ds);
-  for (int i = 0; i < ds; ++i) lc_lo(i) = l_lo(L.slack_rows[i]);
+  for (int i = 0; i < ds; ++i) lc_lo(i) = L.lambda_lower(L.slack_rows[i]);
   for (int k = 0; k + 1 < L.K; ++k) {
     const std::string kk = "[" + std::to_string(k) + "]";
     L.lambda_c.push_back(hs ? problem_.addVariables(prefix + "lambda_c" + kk, ds, lc_lo,
@@ -380,30 +441,33 @@ void Transcription::buildMode(int j) {
                             : -1);
     L.gamma_c.push_back(method == Method::kDircon ? problem_.addVariables(prefix + "gamma_c" + kk, ds).start : -1);
   }
+}
+
+void Transcription::addAnchorVariables(int j, ModeLayout& L, const ModeRows& r) {
   std::vector<int> fresh_anchors;  // anchors first needed in this mode
   for (int i = 0; i < L.num_anchors; ++i)
-    if (!anchor_index_.count(anchor_keys[i])) fresh_anchors.push_back(i);
+    if (!anchor_index_.count(r.anchor_keys[i])) fresh_anchors.push_back(i);
   if (!fresh_anchors.empty()) {
     const int na = static_cast<int>(fresh_anchors.size());
     Eigen::VectorXd a0(na), a_lo = Eigen::VectorXd::Constant(na, -kInf), a_hi = Eigen::VectorXd::Constant(na, kInf);
     for (int i = 0; i < na; ++i) {
-      a0(i) = anchor_guess[fresh_anchors[i]];
+      a0(i) = r.anchor_guess[fresh_anchors[i]];
       // On a step, a contact stays on the side (ground or top) it starts on:
       // its normal target is that side's height.
       const auto& terrain = options_.terrain;
-      if (terrain.kind == multibody::Terrain::Kind::kStep && model_.constraint_axes[std::get<2>(anchor_keys[fresh_anchors[i]])] == 0)
+      if (terrain.kind == multibody::Terrain::Kind::kStep && model_.constraint_axes[std::get<2>(r.anchor_keys[fresh_anchors[i]])] == 0)
         (a0(i) >= terrain.step_x ? a_lo(i) : a_hi(i)) = terrain.step_x;
     }
-    const int start = problem_.addVariables(prefix + "contact_position", na, a_lo, a_hi, a0).start;
-    for (int i = 0; i < na; ++i) anchor_index_[anchor_keys[fresh_anchors[i]]] = start + i;
+    const int start = problem_.addVariables(costPrefix(j) + "contact_position", na, a_lo, a_hi, a0).start;
+    for (int i = 0; i < na; ++i) anchor_index_[r.anchor_keys[fresh_anchors[i]]] = start + i;
   }
-  for (const auto& key : anchor_keys) L.anchor_vars.push_back(anchor_index_.at(key));
-  if (s.free_time_step) {
-    L.h = problem_.addVariables(prefix + "h", 1, Eigen::VectorXd::Constant(1, s.h_min),
-                                Eigen::VectorXd::Constant(1, s.h_max), Eigen::VectorXd::Constant(1, s.h))
-              .start;
-  }
+  for (const auto& key : r.anchor_keys) L.anchor_vars.push_back(anchor_index_.at(key));
+}
 
+void Transcription::addModeTerms(int j, ModeLayout& L, const ModeRows& r) {
+  const ModeSpec& s = modes_[j];
+  const Method method = options_.method;
+  const std::string prefix = costPrefix(j);
   // Terms, created once per mode and bound at every knot / segment.
   const DefectKind kind = method == Method::kDircon          ? DefectKind::kDircon
                           : method == Method::kBackwardEuler ? DefectKind::kBackwardEuler
@@ -413,59 +477,61 @@ void Transcription::buildMode(int j) {
                                                     kind == DefectKind::kDircon ? L.slack_rows : std::vector<int>{});
   for (int k = 0; k + 1 < L.K; ++k)
     problem_.addEquality(defect, segmentVars(L, k, true), prefix + defect->name() + "[" + std::to_string(k) + "]");
-
-  const bool constrained = !L.selected_rows.empty();
-  if (constrained) {
-    auto withAnchors = [&](std::vector<int> v) {
-      v.insert(v.end(), L.anchor_vars.begin(), L.anchor_vars.end());
-      return v;
-    };
-    const bool pos = method != Method::kBaumgarteHermiteSimpson;
-    const bool vel = method == Method::kDircon || method == Method::kNaiveHermiteSimpson;
-    const bool acc = method != Method::kBackwardEuler;
-    auto position = std::make_shared<PositionConstraint>(model_, L.set, L.targets, L.num_anchors);
-    auto position_first = j == 0 ? position
-                                 : std::make_shared<PositionConstraint>(model_, L.set, first_targets, L.num_anchors);
-    auto velocity = std::make_shared<VelocityConstraint>(model_, L.set, L.selected_rows, L.knot_cache);
-    const double a = method == Method::kBaumgarteHermiteSimpson ? options_.baumgarte_rate : 0.0;
-    auto accel = std::make_shared<AccelerationConstraint>(model_, L.set, L.targets, a, L.knot_cache);
-    // A fixed initial state (TranscriptionOptions::initial_state): only the rows defining anchors.
-    const bool fixed_start = j == 0 && options_.initial_state.size() > 0;
-    if (fixed_start) {
-      std::vector<RowTarget> anchored;
-      for (const RowTarget& t : L.targets)
-        if (t.anchor >= 0) anchored.push_back(t);
-      position_first = std::make_shared<PositionConstraint>(model_, L.set, anchored, L.num_anchors);
-    }
-    for (int k = 0; k < L.K; ++k) {
-      const std::string kk = "[" + std::to_string(k) + "]";
-      const auto& pos_k = k == 0 ? position_first : position;
-      if (pos && pos_k->rows() > 0)
-        problem_.addEquality(pos_k, withAnchors(range(L.x[k], n)), prefix + position->name() + kk);
-      // After a jump without impact, v⁺ = v⁻ and ψ(x⁺) = 0 follows from ψ(x⁻) = 0;
-      // at rest, v = 0 gives ψ = 0, and static equilibrium (below) gives α = 0;
-      // a fixed initial state is checked instead (checkAndFixInitialState).
-      if (vel && (k > 0 || j == 0 || impact) && rest(k) == Rest::kFree && !(k == 0 && fixed_start))
-        problem_.addEquality(velocity, range(L.x[k], 2 * n), prefix + velocity->name() + kk);
-      if (acc && rest(k) != Rest::kStatic)
-        problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
-    }
-    if (method == Method::kNaiveHermiteSimpson || method == Method::kBaumgarteHermiteSimpson) {
-      auto mid = std::make_shared<MidpointAcceleration>(model_, L.set, L.targets, a, s.free_time_step, s.h,
-                                                        L.knot_cache);
-      for (int k = 0; k + 1 < L.K; ++k)
-        problem_.addEquality(mid, segmentVars(L, k, false), prefix + mid->name() + "[" + std::to_string(k) + "]");
-    }
-  }
+  if (!L.selected_rows.empty()) addManifoldTerms(j, L, r);
   for (int k : {0, L.K - 1}) {
-    if (rest(k) != Rest::kStatic) continue;
+    if (restAt(s, L.K, k) != Rest::kStatic) continue;
     auto still = std::make_shared<StaticEquilibrium>(model_, L.set);
-    problem_.addEquality(still, range(L.x[k], 2 * n + m + d), prefix + still->name() + "[" + std::to_string(k) + "]");
+    problem_.addEquality(still, range(L.x[k], 2 * L.n + L.m + L.d),
+                         prefix + still->name() + "[" + std::to_string(k) + "]");
   }
-  L.lambda_lower = l_lo;
-  layouts_.push_back(L);
-  // Friction cones on the knot forces.
-  addFrictionCones(j, L.lambda, "");
+}
+
+void Transcription::addManifoldTerms(int j, const ModeLayout& L, const ModeRows& r) {
+  const ModeSpec& s = modes_[j];
+  const Method method = options_.method;
+  const std::string prefix = costPrefix(j);
+  const int n = L.n, m = L.m, d = L.d;
+  auto withAnchors = [&](std::vector<int> v) {
+    v.insert(v.end(), L.anchor_vars.begin(), L.anchor_vars.end());
+    return v;
+  };
+  const bool pos = method != Method::kBaumgarteHermiteSimpson;
+  const bool vel = method == Method::kDircon || method == Method::kNaiveHermiteSimpson;
+  const bool acc = method != Method::kBackwardEuler;
+  auto position = std::make_shared<PositionConstraint>(model_, L.set, L.targets, L.num_anchors);
+  auto position_first = j == 0 ? position
+                               : std::make_shared<PositionConstraint>(model_, L.set, r.first_targets, L.num_anchors);
+  auto velocity = std::make_shared<VelocityConstraint>(model_, L.set, L.selected_rows, L.knot_cache);
+  const double a = method == Method::kBaumgarteHermiteSimpson ? options_.baumgarte_rate : 0.0;
+  auto accel = std::make_shared<AccelerationConstraint>(model_, L.set, L.targets, a, L.knot_cache);
+  // A fixed initial state (TranscriptionOptions::initial_state): only the rows defining anchors.
+  const bool fixed_start = j == 0 && options_.initial_state.size() > 0;
+  if (fixed_start) {
+    std::vector<RowTarget> anchored;
+    for (const RowTarget& t : L.targets)
+      if (t.anchor >= 0) anchored.push_back(t);
+    position_first = std::make_shared<PositionConstraint>(model_, L.set, anchored, L.num_anchors);
+  }
+  for (int k = 0; k < L.K; ++k) {
+    const std::string kk = "[" + std::to_string(k) + "]";
+    const Rest rest = restAt(s, L.K, k);
+    const auto& pos_k = k == 0 ? position_first : position;
+    if (pos && pos_k->rows() > 0)
+      problem_.addEquality(pos_k, withAnchors(range(L.x[k], n)), prefix + position->name() + kk);
+    // After a jump without impact, v⁺ = v⁻ and ψ(x⁺) = 0 follows from ψ(x⁻) = 0;
+    // at rest, v = 0 gives ψ = 0, and static equilibrium (below) gives α = 0;
+    // a fixed initial state is checked instead (checkAndFixInitialState).
+    if (vel && (k > 0 || j == 0 || r.impact) && rest == Rest::kFree && !(k == 0 && fixed_start))
+      problem_.addEquality(velocity, range(L.x[k], 2 * n), prefix + velocity->name() + kk);
+    if (acc && rest != Rest::kStatic)
+      problem_.addEquality(accel, range(L.x[k], 2 * n + m + d), prefix + accel->name() + kk);
+  }
+  if (method == Method::kNaiveHermiteSimpson || method == Method::kBaumgarteHermiteSimpson) {
+    auto mid = std::make_shared<MidpointAcceleration>(model_, L.set, L.targets, a, s.free_time_step, s.h,
+                                                      L.knot_cache);
+    for (int k = 0; k + 1 < L.K; ++k)
+      problem_.addEquality(mid, segmentVars(L, k, false), prefix + mid->name() + "[" + std::to_string(k) + "]");
+  }
 }
 
 void Transcription::addFrictionCones(int j, const std::vector<int>& starts, const std::string& what) {

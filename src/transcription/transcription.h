@@ -259,6 +259,26 @@ class Transcription {
 
  private:
   void buildMode(int j);
+  /// buildMode's stages, in this order; ModeRows carries what the row choice
+  /// hands on to the variables and terms.
+  struct ModeRows;
+  /// The independent rows at the nominal pose (rank checked) and every row's definition.
+  void chooseRows(int j, ModeLayout& L, ModeRows& r);
+  /// The target of mode j's normal row of contact c: its stance's surface height.
+  double normalRowValue(int j, int c, const Eigen::Vector3d& p_W, double phi_nom, const std::string& where);
+  /// The selected rows' targets and the anchors they refer to.
+  void chooseTargets(int j, ModeLayout& L, ModeRows& r) const;
+  /// What the first knot holds after the jump into mode j (all targets in mode 0).
+  void chooseFirstKnotTargets(int j, const ModeLayout& L, ModeRows& r) const;
+  /// x_k, u_k, λ_k with their bounds; sets L.lambda_lower.
+  void addKnotVariables(int j, ModeLayout& L);
+  /// λ̄_k, γ̄_k on ModeLayout::slack_rows.
+  void addSlackVariables(int j, ModeLayout& L);
+  /// The contact positions first needed in mode j; L.anchor_vars for all of them.
+  void addAnchorVariables(int j, ModeLayout& L, const ModeRows& r);
+  /// The defects, the manifold terms and static equilibrium at rest.
+  void addModeTerms(int j, ModeLayout& L, const ModeRows& r);
+  void addManifoldTerms(int j, const ModeLayout& L, const ModeRows& r);
   void buildJump(int j);
   /// Friction cones of mode j's contacts on the force vectors starting at `starts`.
   void addFrictionCones(int j, const std::vector<int>& starts, const std::string& what);
