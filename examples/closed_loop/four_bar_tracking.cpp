@@ -111,7 +111,7 @@ dircon::trajectory::Trajectory planHalfTurn(const mb::Model& model) {
   ipopt.limited_memory_max_history = 20;
   const nlp::SolveResult result = tr::solveAndCheck(dircon, ipopt);
   std::printf("plan: DIRCON, %d knots, Ipopt %s after %d iterations, effort %.6g\n", kKnots,
-              tr::toString(result.status).c_str(), result.iterations, result.cost);
+              nlp::toString(result.status).c_str(), result.iterations, result.cost);
   if (!nlp::isSuccess(result.status)) throw std::runtime_error("no plan: " + result.message);
   return tr::planTrajectory(dircon, result.z);
 }

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     options.tol = 1e-9;
     const nlp::SolveResult result = nlp::solveWithIpopt(dircon.problem(), options);
     std::cout << model.name << ": nq = " << model.nq() << ", nu = " << model.nu() << "; Ipopt "
-              << tr::toString(result.status) << " after " << result.iterations << " iterations, effort "
+              << nlp::toString(result.status) << " after " << result.iterations << " iterations, effort "
               << result.cost << "\n";
     if (!nlp::isSuccess(result.status)) {
       std::cerr << "swing_up: no solution: " << result.message << "\n";

@@ -207,9 +207,9 @@ void runSystem(const HybridSystem& s, RunContext& ctx, Table& table, const Hybri
       const nlp::SolveResult sol = tr::solveAndCheck(T, io, sw.fpo.check, &check);
       const double h0 = s.T0 / N, h1 = s.T1 / N;
       if (!acceptedSolve(sol, sw.fpo, sw.accept_acceptable)) {
-        ctx.fail(key + ".N=" + std::to_string(N), tr::toString(sol.status) + ": " + sol.message);
-        table.addRow({s.name, tr::toString(method), N, h0, h1, tr::toString(sol.status), NAN, NAN, NAN, NAN, NAN,
-                      sol.iterations, sol.seconds_total, tr::toString(sol.status), check.knot_residual});
+        ctx.fail(key + ".N=" + std::to_string(N), nlp::toString(sol.status) + ": " + sol.message);
+        table.addRow({s.name, tr::toString(method), N, h0, h1, nlp::toString(sol.status), NAN, NAN, NAN, NAN, NAN,
+                      sol.iterations, sol.seconds_total, nlp::toString(sol.status), check.knot_residual});
         ctx.log() << key << " N=" << N << ": FAILED " << sol.message << "\n";
         continue;
       }
@@ -223,7 +223,7 @@ void runSystem(const HybridSystem& s, RunContext& ctx, Table& table, const Hybri
       const double impulse_err = maxAbs(T.impulse(0, sol.z) - ref.impulse);
       const double height_err = std::abs(A.x(s.height_index, 0) - s.x0(s.height_index));
       table.addRow({s.name, tr::toString(method), N, h0, h1, "ok", before, after, final_err, impulse_err, height_err,
-                    sol.iterations, sol.seconds_total, tr::toString(sol.status), check.knot_residual});
+                    sol.iterations, sol.seconds_total, nlp::toString(sol.status), check.knot_residual});
       ctx.log() << key << " N=" << N << ": state error before " << before << ", after " << after << ", impulse "
                 << impulse_err << " (" << sol.iterations << " it)\n";
       ++se.solved;

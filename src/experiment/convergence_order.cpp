@@ -385,9 +385,9 @@ void run(const Config& cfg, RunContext& ctx) {
         const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
         const double h = s.T / N;
         if (!acceptedSolve(fp.solve, fpo, accept_acceptable)) {
-          ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
-          table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
-                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, tr::toString(fp.solve.status),
+          ctx.fail(key + ".N=" + std::to_string(N), nlp::toString(fp.solve.status) + ": " + fp.solve.message);
+          table.addRow({s.name, tr::toString(method), N, h, nlp::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
+                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, nlp::toString(fp.solve.status),
                         fp.check.knot_residual, fp.check.colloc_residual, fp.check.colloc_bound,
                         fp.check.gamma_velocity_ratio});
           ctx.log() << key << " N=" << N << ": FAILED " << fp.solve.message << "\n";
@@ -397,7 +397,7 @@ void run(const Config& cfg, RunContext& ctx) {
         const Row r = measure(s, fp, ref, stride, method);
         table.addRow({s.name, tr::toString(method), N, h, "ok", r.final_err, r.max_err,
                       constrained ? r.force_err : 0.0, r.phi_k, r.phi_c, r.psi_k, r.psi_c, fp.solve.iterations,
-                      fp.solve.seconds_total, tr::toString(fp.solve.status), fp.check.knot_residual,
+                      fp.solve.seconds_total, nlp::toString(fp.solve.status), fp.check.knot_residual,
                       fp.check.colloc_residual, fp.check.colloc_bound, fp.check.gamma_velocity_ratio});
         check_knot = std::max(check_knot, fp.check.knot_residual);
         if (fp.check.checked_between)

@@ -84,7 +84,7 @@ tr::RoundSolve solveOnce(const TrajectoryProblem& p, const tr::Transcription& T)
   s.status = s.success ? "ok"
              : solved  ? "violation " + std::to_string(s.result.max_violation) + " > " +
                             std::to_string(p.success_violation) + " (" + s.result.worst_constraint + ")"
-                       : tr::toString(s.result.status);
+                       : nlp::toString(s.result.status);
   return s;
 }
 
@@ -142,7 +142,7 @@ SubRunResult solveSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, con
   log << spec.label() << ": ";
   const SubRunSolve s = p.refinement ? solveRefined(p, spec, seed_plan, log, r) : solvePlain(p, spec, seed_plan, log, r);
   const nlp::SolveResult& sol = s.solve.result;
-  r.ipopt_status = tr::toString(sol.status);
+  r.ipopt_status = nlp::toString(sol.status);
   r.message = sol.message;
   r.max_violation = sol.max_violation;
   r.cost = sol.cost;
