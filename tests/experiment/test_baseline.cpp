@@ -13,10 +13,10 @@ using namespace dircon::experiment::testing;
 
 namespace {
 RunResults run(std::map<std::string, double> metrics, std::map<std::string, std::string> failures = {}) {
-  return RunResults{"convergence_order", "quick", std::move(metrics), std::move(failures)};
+  return RunResults{"convergence_order", "quick", std::move(metrics), std::move(failures), std::nullopt};
 }
 Baseline baseline() {
-  Baseline b{"convergence_order", "quick", {}};
+  Baseline b{"convergence_order", "quick", {}, std::nullopt};
   b.metrics["four_bar.dircon.order"] = {3.0, 0.1, 0.0};    // |x - 3| <= 0.1
   b.metrics["four_bar.dircon.error"] = {100.0, 0.0, 0.01};  // |x - 100| <= 1
   return b;

@@ -189,12 +189,12 @@ TEST(Schema, TheSchemaFileMatchesTheCsvHeaderAndCarriesUnits) {
 // ---------------------------------------------------------- baselines ----
 
 TEST(Baseline, ADirectionTurnsAnImprovementIntoANoteAndARegressionStillFails) {
-  Baseline b{"toy", "quick", {}};
+  Baseline b{"toy", "quick", {}, std::nullopt};
   b.metrics["err"] = {1.0, 0.1, 0.0, Direction::kLowerIsBetter};
   b.metrics["order"] = {4.0, 0.1, 0.0, Direction::kHigherIsBetter};
   b.metrics["two"] = {1.0, 0.1, 0.0};
   const auto check = [&](double err, double order, double two) {
-    return checkAgainstBaseline(RunResults{"toy", "quick", {{"err", err}, {"order", order}, {"two", two}}, {}}, b);
+    return checkAgainstBaseline(RunResults{"toy", "quick", {{"err", err}, {"order", order}, {"two", two}}, {}, std::nullopt}, b);
   };
   const CheckReport better = check(0.5, 4.5, 1.05);
   EXPECT_TRUE(better.passed()) << better.text();
@@ -213,7 +213,7 @@ TEST(Baseline, ADirectionTurnsAnImprovementIntoANoteAndARegressionStillFails) {
   EXPECT_EQ(back.metrics.at("two").direction, Direction::kTwoSided);
   EXPECT_FALSE(readJsonFile(file, "b")["metrics"]["two"].contains("direction"));  // the default is not written
   // makeBaseline keeps the direction of an existing metric.
-  const Baseline remade = makeBaseline(RunResults{"toy", "quick", {{"err", 0.5}}, {}}, back, 1e-12, 1e-6);
+  const Baseline remade = makeBaseline(RunResults{"toy", "quick", {{"err", 0.5}}, {}, std::nullopt}, back, 1e-12, 1e-6);
   EXPECT_EQ(remade.metrics.at("err").direction, Direction::kLowerIsBetter);
   const fs::path bad = dir.write("bad.json", R"({"experiment": "toy", "tier": "quick",
       "metrics": {"a": {"value": 1, "abs_tol": 0, "rel_tol": 0, "direction": "up"}}})");
@@ -222,11 +222,11 @@ TEST(Baseline, ADirectionTurnsAnImprovementIntoANoteAndARegressionStillFails) {
 
 TEST(Baseline, AnEmptyBaselineIsNeitherWrittenNorCheckedAgainst) {
   ScratchDir dir;
-  expectThrowWith([&] { makeBaseline(RunResults{"toy", "quick", {}, {}}, std::nullopt, 0, 0); },
+  expectThrowWith([&] { makeBaseline(RunResults{"toy", "quick", {}, {}, std::nullopt}, std::nullopt, 0, 0); },
                   {"the run (experiment 'toy', tier 'quick') has no metrics; refusing to write an empty baseline"});
   const fs::path empty = dir.write("e.json", R"({"experiment": "toy", "tier": "quick", "metrics": {}})");
   expectThrowWith([&] { readBaseline(empty); }, {"e.json: metrics: no metrics"});
-  const CheckReport rep = checkAgainstBaseline(RunResults{"toy", "quick", {{"a", 1}}, {}}, Baseline{"toy", "quick", {}});
+  const CheckReport rep = checkAgainstBaseline(RunResults{"toy", "quick", {{"a", 1}}, {}, std::nullopt}, Baseline{"toy", "quick", {}, std::nullopt});
   EXPECT_FALSE(rep.passed());
   EXPECT_TRUE(contains(rep.text(), "the baseline has no metrics")) << rep.text();
 }
