@@ -7,6 +7,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <sstream>
 
 #include "common/error.h"
@@ -323,6 +324,136 @@ Setup readSetup(const Config& cfg) {
 /// Every tier of a config, before any runs (validateTiers): the run's own reading.
 void check(const Config& cfg) { readSetup(cfg); }
 
+/// A system's IDA reference and the error floor below which errors measure
+/// the reference, not the method; nothing if either IDA run failed (recorded).
+struct Reference {
+  reference::IdaResult ref;
+  double floor = 0.0;
+};
+
+std::optional<Reference> computeReference(const System& s, const HybridSweep& sweep, int Nmax, RunContext& ctx) {
+  const reference::IdaOptions &ida = sweep.ida, &ida_check = sweep.ida_check;
+  const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(kOutputsPerSegment * Nmax + 1, 0.0, s.T);
+  Reference out{reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida), 0.0};
+  const reference::IdaResult& ref = out.ref;
+  if (!ref.ok()) {
+    ctx.fail(s.name + ".reference", std::string(reference::toString(ref.status)) + ": " + ref.message);
+    return std::nullopt;
+  }
+  const reference::IdaResult chk = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida_check);
+  if (!chk.ok()) {
+    ctx.fail(s.name + ".reference_check", std::string(reference::toString(chk.status)) + ": " + chk.message);
+    return std::nullopt;
+  }
+  const double ref_acc = (ref.x - chk.x).cwiseAbs().maxCoeff();
+  ctx.metric(s.name + ".reference.tolerance_refinement", ref_acc);
+  // Tolerance refinement: with check_rtol = rtol / 10 the difference of
+  // the two runs bounds the error of the rtol run (its error is about
+  // 10/9 of the difference if the error scales with rtol). Errors within
+  // error_floor_factor of that bound measure the reference, not the
+  // method, and are not fitted.
+  out.floor = sweep.floor_factor * ref_acc;
+  ctx.metric(s.name + ".reference.error_floor", out.floor);
+  ctx.log() << s.name << ": IDA " << ref.steps << " steps, |x(rtol " << ida_check.rtol << ") - x(rtol " << ida.rtol
+            << ")| = " << ref_acc << ", drift phi " << ref.max_phi_drift << " psi " << ref.max_Jv_drift << "\n";
+  return out;
+}
+
+/// What one method's sweep over N on one system leaves for the fits.
+struct MethodSweep {
+  std::vector<double> hs, errs, ferrs, phics;
+  double check_knot = 0.0, check_colloc_ratio = 0.0, check_gamma = 0.0;
+  int solved = 0;
+  double last_phi_c_h4 = NAN;
+};
+
+/// Forward prediction of one system with one method at every N of the sweep:
+/// a table row each (nan on a failed solve, recorded as a failure).
+MethodSweep sweepMethod(const System& s, tr::Method method, const reference::IdaResult& ref,
+                        const HybridSweep& sweep, int Nmax, RunContext& ctx, Table& table) {
+  const std::string key = s.name + "." + tr::toString(method);
+  const bool constrained = mb::constraintRows(s.model, s.set) > 0;
+  tr::ForwardPredictionOptions fpo = sweep.fpo;
+  fpo.method = method;
+  MethodSweep out;
+  for (int N : sweep.Ns) {
+    const int stride = kOutputsPerSegment * Nmax / N;
+    Eigen::MatrixXd U(s.model.nu(), N + 1);
+    for (int k = 0; k <= N; ++k) U.col(k) = s.input->value(s.T * k / N);
+    const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
+    const double h = s.T / N;
+    if (!acceptedSolve(fp.solve, fpo, sweep.accept_acceptable)) {
+      ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
+      table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
+                    NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, tr::toString(fp.solve.status),
+                    fp.check.knot_residual, fp.check.colloc_residual, fp.check.colloc_bound,
+                    fp.check.gamma_velocity_ratio});
+      ctx.log() << key << " N=" << N << ": FAILED " << fp.solve.message << "\n";
+      continue;
+    }
+    ++out.solved;
+    const Row r = measure(s, fp, ref, stride, method);
+    table.addRow({s.name, tr::toString(method), N, h, "ok", r.final_err, r.max_err,
+                  constrained ? r.force_err : 0.0, r.phi_k, r.phi_c, r.psi_k, r.psi_c, fp.solve.iterations,
+                  fp.solve.seconds_total, tr::toString(fp.solve.status), fp.check.knot_residual,
+                  fp.check.colloc_residual, fp.check.colloc_bound, fp.check.gamma_velocity_ratio});
+    out.check_knot = std::max(out.check_knot, fp.check.knot_residual);
+    if (fp.check.checked_between)
+      out.check_colloc_ratio = std::max(out.check_colloc_ratio, fp.check.colloc_residual / fp.check.colloc_bound);
+    out.check_gamma = std::max(out.check_gamma, fp.check.gamma_velocity_ratio);
+    ctx.log() << key << " N=" << N << ": max state error " << r.max_err << ", phi_c " << r.phi_c << " ("
+              << fp.solve.iterations << " it, " << fp.solve.seconds_total << " s)\n";
+    out.hs.push_back(h);
+    out.errs.push_back(r.max_err);
+    out.ferrs.push_back(r.force_err);
+    out.phics.push_back(r.phi_c);
+    out.last_phi_c_h4 = r.phi_c_over_h4;
+  }
+  return out;
+}
+
+/// The metrics of one method on one system: the manifold check's worst
+/// values, the fitted orders and, for DIRCON, eq. (10)'s constant.
+void reportMethod(const System& s, tr::Method method, const MethodSweep& m, const Reference& r,
+                  const HybridSweep& sweep, int Nmax, RunContext& ctx) {
+  const std::string key = s.name + "." + tr::toString(method);
+  const bool constrained = mb::constraintRows(s.model, s.set) > 0;
+  // The post-solve manifold check (transcription/manifold_check.h) over the solved runs.
+  if (constrained) {
+    ctx.metric(key + ".check.knot_residual_max", m.check_knot);
+    if (method != tr::Method::kBaumgarteHermiteSimpson)
+      ctx.metric(key + ".check.colloc_residual_over_bound_max", m.check_colloc_ratio);
+    if (method == tr::Method::kDircon) ctx.metric(key + ".check.gamma_velocity_ratio_max", m.check_gamma);
+  }
+  const PowerFit f = fitPowerLaw(m.hs, m.errs, r.floor);
+  if (f.points >= 2) {
+    ctx.metric(key + ".order", f.order);
+    if (std::isfinite(f.stderr_order)) ctx.metric(key + ".order_stderr", f.stderr_order);
+    ctx.metric(key + ".fit_points", f.points);
+  } else {
+    ctx.fail(key + ".order", "fewer than two errors above the floor " + std::to_string(r.floor));
+  }
+  ctx.metric(key + ".max_state_error_finest", m.errs.back());
+  if (!constrained) return;
+  const PowerFit ff = fitPowerLaw(m.hs, m.ferrs, r.floor);
+  if (ff.points >= 2) ctx.metric(key + ".force_order", ff.order);
+  if (method != tr::Method::kBackwardEuler) {
+    // From the plan alone, not the reference: φ holds at the knots to
+    // constr_viol_tol, so smaller φ(q_c) are not resolved.
+    const PowerFit pf = fitPowerLaw(m.hs, m.phics, sweep.fpo.ipopt.constr_viol_tol);
+    if (pf.points >= 2) ctx.metric(key + ".phi_colloc_order", pf.order);
+  }
+  if (method == tr::Method::kDircon && std::isfinite(m.last_phi_c_h4)) {
+    // Eq. (10): φ(q_c) = c h⁴ d⁴φ/dt⁴. Our derivation gives c = 1/384
+    // (the cubic Hermite interpolation error at the midpoint, h⁴/384 ·
+    // q⁽⁴⁾, seen through J); the paper prints c = 233/1142.
+    const double jq4 = maxJq4(s, r.ref, Nmax, kOutputsPerSegment);
+    ctx.metric(key + ".phi_colloc_over_h4", m.last_phi_c_h4);
+    ctx.metric(key + ".phi_colloc_over_h4_predicted_1_384", jq4 / 384.0);
+    ctx.metric(key + ".phi_colloc_over_h4_predicted_paper", jq4 * 233.0 / 1142.0);
+  }
+}
+
 void run(const Config& cfg, RunContext& ctx) {
   // Every system is read first, so a bad robot or contact name stops the
   // run before anything is computed. Each system draws from its own
@@ -330,10 +461,7 @@ void run(const Config& cfg, RunContext& ctx) {
   // one system does not change the others.
   Setup setup = readSetup(cfg);
   const HybridSweep& sweep = setup.sweep;
-  const std::vector<tr::Method>& methods = sweep.methods;
-  const std::vector<int>& Ns = sweep.Ns;
-  const int Nmax = *std::max_element(Ns.begin(), Ns.end());
-  const int out_per_seg = kOutputsPerSegment;
+  const int Nmax = *std::max_element(sweep.Ns.begin(), sweep.Ns.end());
   for (System& s : setup.systems) {
     const std::uint64_t sys_seed = systemSeed(ctx.seed(), s.name);
     std::mt19937_64 rng(sys_seed);
@@ -341,113 +469,14 @@ void run(const Config& cfg, RunContext& ctx) {
     drawStart(s, sweep.input_segments, rng, ctx.log());
   }
   startHybridSystems(setup.hybrid_systems, ctx, sweep);
-  const std::vector<System>& systems = setup.systems;
-  const reference::IdaOptions &ida = sweep.ida, &ida_check = sweep.ida_check;
-  const double floor_factor = sweep.floor_factor;
-  const bool accept_acceptable = sweep.accept_acceptable;
-  tr::ForwardPredictionOptions fpo = sweep.fpo;  // .method per method
   Table& table = ctx.table("convergence");
-  for (const System& s : systems) {
-    const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
-    const reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida);
-    if (!ref.ok()) {
-      ctx.fail(s.name + ".reference", std::string(reference::toString(ref.status)) + ": " + ref.message);
-      continue;
-    }
-    const reference::IdaResult chk = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida_check);
-    if (!chk.ok()) {
-      ctx.fail(s.name + ".reference_check", std::string(reference::toString(chk.status)) + ": " + chk.message);
-      continue;
-    }
-    const double ref_acc = (ref.x - chk.x).cwiseAbs().maxCoeff();
-    ctx.metric(s.name + ".reference.tolerance_refinement", ref_acc);
-    // Tolerance refinement: with check_rtol = rtol / 10 the difference of
-    // the two runs bounds the error of the rtol run (its error is about
-    // 10/9 of the difference if the error scales with rtol). Errors within
-    // error_floor_factor of that bound measure the reference, not the
-    // method, and are not fitted.
-    const double sys_floor = floor_factor * ref_acc;
-    ctx.metric(s.name + ".reference.error_floor", sys_floor);
-    ctx.log() << s.name << ": IDA " << ref.steps << " steps, |x(rtol " << ida_check.rtol << ") - x(rtol " << ida.rtol
-              << ")| = " << ref_acc << ", drift phi " << ref.max_phi_drift << " psi " << ref.max_Jv_drift << "\n";
-    const bool constrained = mb::constraintRows(s.model, s.set) > 0;
-    for (tr::Method method : methods) {
-      const std::string key = s.name + "." + tr::toString(method);
-      std::vector<double> hs, errs, ferrs, phics;
-      double check_knot = 0.0, check_colloc_ratio = 0.0, check_gamma = 0.0;
-      int solved = 0;
-      double last_phi_c_h4 = NAN;
-      fpo.method = method;
-      for (int N : Ns) {
-        const int stride = out_per_seg * Nmax / N;
-        Eigen::MatrixXd U(s.model.nu(), N + 1);
-        for (int k = 0; k <= N; ++k) U.col(k) = s.input->value(s.T * k / N);
-        const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
-        const double h = s.T / N;
-        if (!acceptedSolve(fp.solve, fpo, accept_acceptable)) {
-          ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
-          table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
-                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, tr::toString(fp.solve.status),
-                        fp.check.knot_residual, fp.check.colloc_residual, fp.check.colloc_bound,
-                        fp.check.gamma_velocity_ratio});
-          ctx.log() << key << " N=" << N << ": FAILED " << fp.solve.message << "\n";
-          continue;
-        }
-        ++solved;
-        const Row r = measure(s, fp, ref, stride, method);
-        table.addRow({s.name, tr::toString(method), N, h, "ok", r.final_err, r.max_err,
-                      constrained ? r.force_err : 0.0, r.phi_k, r.phi_c, r.psi_k, r.psi_c, fp.solve.iterations,
-                      fp.solve.seconds_total, tr::toString(fp.solve.status), fp.check.knot_residual,
-                      fp.check.colloc_residual, fp.check.colloc_bound, fp.check.gamma_velocity_ratio});
-        check_knot = std::max(check_knot, fp.check.knot_residual);
-        if (fp.check.checked_between)
-          check_colloc_ratio = std::max(check_colloc_ratio, fp.check.colloc_residual / fp.check.colloc_bound);
-        check_gamma = std::max(check_gamma, fp.check.gamma_velocity_ratio);
-        ctx.log() << key << " N=" << N << ": max state error " << r.max_err << ", phi_c " << r.phi_c << " ("
-                  << fp.solve.iterations << " it, " << fp.solve.seconds_total << " s)\n";
-        hs.push_back(h);
-        errs.push_back(r.max_err);
-        ferrs.push_back(r.force_err);
-        phics.push_back(r.phi_c);
-        last_phi_c_h4 = r.phi_c_over_h4;
-      }
-      ctx.metric(key + ".solved_runs", solved);
-      if (solved == 0) continue;
-      // The post-solve manifold check (transcription/manifold_check.h) over the solved runs.
-      if (constrained) {
-        ctx.metric(key + ".check.knot_residual_max", check_knot);
-        if (method != tr::Method::kBaumgarteHermiteSimpson)
-          ctx.metric(key + ".check.colloc_residual_over_bound_max", check_colloc_ratio);
-        if (method == tr::Method::kDircon) ctx.metric(key + ".check.gamma_velocity_ratio_max", check_gamma);
-      }
-      const PowerFit f = fitPowerLaw(hs, errs, sys_floor);
-      if (f.points >= 2) {
-        ctx.metric(key + ".order", f.order);
-        if (std::isfinite(f.stderr_order)) ctx.metric(key + ".order_stderr", f.stderr_order);
-        ctx.metric(key + ".fit_points", f.points);
-      } else {
-        ctx.fail(key + ".order", "fewer than two errors above the floor " + std::to_string(sys_floor));
-      }
-      ctx.metric(key + ".max_state_error_finest", errs.back());
-      if (constrained) {
-        const PowerFit ff = fitPowerLaw(hs, ferrs, sys_floor);
-        if (ff.points >= 2) ctx.metric(key + ".force_order", ff.order);
-        if (method != tr::Method::kBackwardEuler) {
-          // From the plan alone, not the reference: φ holds at the knots to
-          // constr_viol_tol, so smaller φ(q_c) are not resolved.
-          const PowerFit pf = fitPowerLaw(hs, phics, fpo.ipopt.constr_viol_tol);
-          if (pf.points >= 2) ctx.metric(key + ".phi_colloc_order", pf.order);
-        }
-        if (method == tr::Method::kDircon && std::isfinite(last_phi_c_h4)) {
-          // Eq. (10): φ(q_c) = c h⁴ d⁴φ/dt⁴. Our derivation gives c = 1/384
-          // (the cubic Hermite interpolation error at the midpoint, h⁴/384 ·
-          // q⁽⁴⁾, seen through J); the paper prints c = 233/1142.
-          const double jq4 = maxJq4(s, ref, Nmax, out_per_seg);
-          ctx.metric(key + ".phi_colloc_over_h4", last_phi_c_h4);
-          ctx.metric(key + ".phi_colloc_over_h4_predicted_1_384", jq4 / 384.0);
-          ctx.metric(key + ".phi_colloc_over_h4_predicted_paper", jq4 * 233.0 / 1142.0);
-        }
-      }
+  for (const System& s : setup.systems) {
+    const std::optional<Reference> r = computeReference(s, sweep, Nmax, ctx);
+    if (!r) continue;
+    for (tr::Method method : sweep.methods) {
+      const MethodSweep m = sweepMethod(s, method, r->ref, sweep, Nmax, ctx, table);
+      ctx.metric(s.name + "." + tr::toString(method) + ".solved_runs", m.solved);
+      if (m.solved > 0) reportMethod(s, method, m, *r, sweep, Nmax, ctx);
     }
   }
   runHybridSystems(setup.hybrid_systems, ctx, sweep);  // across an impact (convergence_hybrid.h)
