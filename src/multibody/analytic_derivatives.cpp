@@ -71,7 +71,6 @@ void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, Derivativ
   const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
   const int d = static_cast<int>(out.lambda.size()), r = out.rank;
   Data<double>& data = ws.d;
-  const Eigen::LLT<MatrixXd>& Hllt = f.H_llt;
   // R1 = −∂(τ − Jᵀλ)/∂(q, v) + B du at a = v̇ (nv x nz), then X = L⁻¹ R1.
   inverseDynamics(model, data, out.vdot);
   inverseDynamicsDerivativesFromData(model, data, ws.rnea);
@@ -81,7 +80,6 @@ void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, Derivativ
   X.rightCols(m) = model.B;
   MatrixXd dlambda(d, nz);
   if (d > 0) {
-    const MatrixXd& J = f.J;
     const std::vector<int>& rows = f.rows;
     MatrixXd block, block_v;
     constraintForceDerivative(model, data, set, out.lambda, block);
@@ -93,28 +91,17 @@ void constrainedForwardDynamicsDerivativesAnalytic(const Model& model, Derivativ
       dmu.row(i).head(n) = -block.row(rows[i]);
       dmu.row(i).segment(n, n) = -block_v.row(rows[i]);
     }
-    // With H = L Lᵀ, X = L⁻¹R1 and Z = L⁻¹J_rᵀ (from the values):
-    //   (ZᵀZ) dμ = R2 − Zᵀ X,   dv̇ = L⁻ᵀ (X + Z dμ).
-    Hllt.matrixL().solveInPlace(X);
-    dmu.noalias() -= f.Z.transpose() * X;
-    f.ZtZ_llt.solveInPlace(dmu);
-    X.noalias() += f.Z * dmu;
-    Hllt.matrixU().solveInPlace(X);
-    dlambda = leastNormForce(f, dmu);  // T M dμ; λ = μ at full rank
+    // (ZᵀZ) dμ = R2 − Zᵀ L⁻¹R1,   dv̇ = L⁻ᵀ (L⁻¹R1 + Z dμ)   (kkt.h).
+    kktSensitivity(f, X, dmu);
+    // dλ = T (TᵀT)⁻¹ dμ + N ∂(J w)/∂q, w = Pᵀλ (the second term at r < d only).
+    MatrixXd P;
     if (r < d) {
-      // J = T J_r with T the identity on the selected rows and T_o = J_o J_rᵀ(J_r J_rᵀ)⁻¹ on the
-      // others (d − r); with M = (TᵀT)⁻¹, TᵀT = 1 + T_oᵀT_o:
-      //   dλ = T M dμ + N ∂(J w)/∂q,  w = Pᵀλ,  P = T M (J_r J_rᵀ)⁻¹ J_r,  N = 1 − P Jᵀ.
-      const MatrixXd P = forcePseudoInverse(f);
-      const VectorXd w = P.transpose() * out.lambda;
-      constraintVelocityDerivative(model, data, set, w, block);  // ∂(J w)/∂q, d x n
-      MatrixXd JtB(n, n);
-      JtB.noalias() = J.transpose() * block;
-      block.noalias() -= P * JtB;  // N ∂(J w)/∂q
-      dlambda.leftCols(n) += block;
+      P = forcePseudoInverse(f);
+      constraintVelocityDerivative(model, data, set, VectorXd(P.transpose() * out.lambda), block);
     }
+    dlambda = forceSensitivity(f, dmu, P, block);
   } else {
-    Hllt.solveInPlace(X);
+    kktSensitivity(f, X, dlambda);
   }
   out.dvdot_dq = X.leftCols(n);
   out.dvdot_dv = X.middleCols(n, n);

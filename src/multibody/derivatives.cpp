@@ -141,19 +141,12 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
   const KktFactors<double>& f = ws.factors;
   const int n = model.nv(), m = model.nu(), nz = 2 * n + m;
   const int d = static_cast<int>(out.lambda.size()), r = out.rank;
-  const Eigen::LLT<Eigen::MatrixXd>& Hllt = f.H_llt;
-  const Eigen::MatrixXd& J = f.J;
-  const std::vector<int>& rows = f.rows;
-  const Eigen::MatrixXd& Jr = f.Jr;  // independent rows (r x nv), J = T J_r
+  const std::vector<int>& rows = f.rows;  // the r independent rows J_r of J = T J_r
   // P = (Jᵀ)⁺ = T (TᵀT)⁻¹ (J_r J_rᵀ)⁻¹ J_r (d x nv); N = I − P Jᵀ projects
   // onto null(Jᵀ) (zero at full rank).
-  Eigen::MatrixXd P, N;
-  if (r == d) {
-    P.resize(0, n);  // not needed: λ = μ, dλ = dμ
-  } else {
-    P = forcePseudoInverse(f);
-    N = Eigen::MatrixXd::Identity(d, d) - P * J.transpose();
-  }
+  Eigen::MatrixXd P;
+  if (r == d) P.resize(0, n);  // not needed: λ = μ, dλ = dμ
+  else P = forcePseudoInverse(f);
   const Eigen::VectorXd w = r == d ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(P.transpose() * out.lambda);
   // One AD pass over z = (q, v): G = ∂/∂z [ID − τ_p; Jᵀλ; J v̇ + J̇v; J w].
   Eigen::VectorXd z(2 * n);
@@ -166,20 +159,15 @@ void constrainedForwardDynamicsDerivatives(const Model& model, DerivativeWorkspa
   // With f = Jᵀλ = J_rᵀμ and λ = (Jᵀ)⁺ f, the derivative of the pseudo-inverse at
   // constant rank gives dλ = −P dJᵀλ + N dJ (Pᵀλ) + P df, and df = dJᵀλ + J_rᵀ dμ, so
   //   dλ = P J_rᵀ dμ + N ∂(J w) = T (TᵀT)⁻¹ dμ + N ∂(J w)   (= dμ at full rank).
-  Eigen::MatrixXd R1 = Eigen::MatrixXd::Zero(n, nz);
-  R1.leftCols(2 * n) = G.middleRows(n, n) - G.topRows(n);
-  R1.rightCols(m) = model.B;
-  Eigen::MatrixXd dvdot = Hllt.solve(R1);
-  Eigen::MatrixXd dlambda = Eigen::MatrixXd::Zero(d, nz);
-  if (r > 0) {
-    Eigen::MatrixXd R2r = Eigen::MatrixXd::Zero(r, nz);
-    for (int i = 0; i < r; ++i) R2r.row(i).head(2 * n) = -G.row(2 * n + rows[i]);
-    const Eigen::MatrixXd Y = Hllt.solve(Jr.transpose());  // H⁻¹ J_rᵀ
-    const Eigen::MatrixXd dmu = (Jr * Y).llt().solve(R2r - Jr * dvdot);
-    dvdot.noalias() += Y * dmu;
-    dlambda = leastNormForce(f, dmu);  // T (TᵀT)⁻¹ dμ; dμ at full rank
-    if (r < d) dlambda.leftCols(2 * n).noalias() += N * G.bottomRows(d);
-  }
+  // Both solved by kktSensitivity (kkt.h), dλ by forceSensitivity.
+  Eigen::MatrixXd dvdot = Eigen::MatrixXd::Zero(n, nz);
+  dvdot.leftCols(2 * n) = G.middleRows(n, n) - G.topRows(n);
+  dvdot.rightCols(m) = model.B;
+  Eigen::MatrixXd dmu = Eigen::MatrixXd::Zero(r, nz);
+  for (int i = 0; i < r; ++i) dmu.row(i).head(2 * n) = -G.row(2 * n + rows[i]);
+  kktSensitivity(f, dvdot, dmu);
+  const Eigen::MatrixXd dlambda =
+      d > 0 ? forceSensitivity(f, dmu, P, G.bottomRows(d).leftCols(n)) : Eigen::MatrixXd(0, nz);
   out.dvdot_dq = dvdot.leftCols(n);
   out.dvdot_dv = dvdot.middleCols(n, n);
   out.dvdot_du = dvdot.rightCols(m);

@@ -60,6 +60,37 @@ MatrixXd rowDependence(const MatrixXd& J, const MatrixXd& Jr) {
   return (Jr * Jr.transpose()).ldlt().solve(Jr * J.transpose()).transpose();
 }
 
+void kktSensitivity(const KktFactors<double>& fac, MatrixXd& R1_dx, MatrixXd& R2_dmu) {
+  checkSize("kktSensitivity", "R1 (rows)", R1_dx.rows(), fac.J.cols());
+  const Eigen::LLT<MatrixXd>& Hllt = fac.H_llt;
+  if (fac.J.rows() == 0) {
+    Hllt.solveInPlace(R1_dx);
+    return;
+  }
+  checkSize("kktSensitivity", "R2 (rows)", R2_dmu.rows(), static_cast<Eigen::Index>(fac.rows.size()));
+  checkSize("kktSensitivity", "R2 (columns)", R2_dmu.cols(), R1_dx.cols());
+  Hllt.matrixL().solveInPlace(R1_dx);
+  R2_dmu.noalias() -= fac.Z.transpose() * R1_dx;
+  fac.ZtZ_llt.solveInPlace(R2_dmu);
+  R1_dx.noalias() += fac.Z * R2_dmu;
+  Hllt.matrixU().solveInPlace(R1_dx);
+}
+
+MatrixXd forceSensitivity(const KktFactors<double>& fac, const MatrixXd& dmu, const MatrixXd& P,
+                          const MatrixXd& dJw_dq) {
+  MatrixXd dlambda = leastNormForce(fac, dmu);  // T (TᵀT)⁻¹ dμ; dμ at full rank
+  const Eigen::Index d = fac.J.rows(), n = fac.J.cols();
+  if (static_cast<Eigen::Index>(fac.rows.size()) == d) return dlambda;
+  checkSize("forceSensitivity", "P (rows)", P.rows(), d);
+  checkSize("forceSensitivity", "dJw_dq (rows)", dJw_dq.rows(), d);
+  MatrixXd JtB(n, dJw_dq.cols());
+  JtB.noalias() = fac.J.transpose() * dJw_dq;
+  MatrixXd null_term = dJw_dq;
+  null_term.noalias() -= P * JtB;  // N ∂(J w)/∂q
+  dlambda.leftCols(dJw_dq.cols()) += null_term;
+  return dlambda;
+}
+
 KktSolution<double> solveKkt(const MatrixXd& H, const MatrixXd& G, const MatrixXd& W, const VectorXd& f,
                              const VectorXd& b) {
   const char* where = "solveKkt";

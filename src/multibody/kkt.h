@@ -159,6 +159,26 @@ MatX<S> forcePseudoInverse(const KktFactors<S>& fac) {
   return leastNormForce(fac, Pr);
 }
 
+/// The KKT sensitivity: implicit differentiation of a solveKkt solution
+/// (x, μ) in c directions at once, shared by both derivative paths of the
+/// constrained dynamics (derivatives.cpp, analytic_derivatives.cpp). With
+/// the factors of that solveKkt call and the right-hand sides R1 (nv x c)
+/// and R2 (r x c, on fac.rows) of
+///   H dx − J_rᵀ dμ = R1,   J_r dx = R2,
+/// by the half-solves of the values (X = L⁻¹R1, Z = L⁻¹J_rᵀ):
+///   (ZᵀZ) dμ = R2 − ZᵀX,   dx = L⁻ᵀ (X + Z dμ);
+/// dx overwrites R1 and dμ R2. Without rows (d = 0), dx = H⁻¹R1.
+void kktSensitivity(const KktFactors<double>& fac, Eigen::MatrixXd& R1_dx, Eigen::MatrixXd& R2_dmu);
+
+/// The derivative of solveKkt's least-norm force λ = T (TᵀT)⁻¹ μ in the
+/// directions of dμ (r x c, from kktSensitivity): at constant rank
+///   dλ = T (TᵀT)⁻¹ dμ + N ∂(J w)/∂q,   N = 1 − P Jᵀ,  w = Pᵀλ,
+/// P = forcePseudoInverse(fac); the second term (rank-deficient J only,
+/// added to the first nq columns) from the caller's dJw_dq = ∂(J(q) w)/∂q at
+/// fixed w (d x nq). At full rank dλ = dμ and P, dJw_dq are not read.
+Eigen::MatrixXd forceSensitivity(const KktFactors<double>& fac, const Eigen::MatrixXd& dmu, const Eigen::MatrixXd& P,
+                                 const Eigen::MatrixXd& dJw_dq);
+
 /// Solves the KKT system with the rows J of fac.J (d x nv, set by the
 /// caller; d may be 0):
 ///   H x = f + Jᵀλ,   J x = b          (H: nv x nv SPD; f: nv; b: d)
