@@ -6,3 +6,4 @@ dircon_add_test(test_multibody_analytic_derivatives test_analytic_derivatives.cp
 dircon_add_test(test_multibody_terrain test_terrain.cpp LIBS dircon_multibody)
 dircon_add_test(test_multibody_kkt test_kkt.cpp LIBS dircon_multibody)
 dircon_add_test(test_multibody_public_urdfs test_public_urdfs.cpp LIBS dircon_multibody)
+dircon_add_test(test_multibody_impact_map test_impact_map.cpp LIBS dircon_multibody)
