@@ -206,16 +206,7 @@ class MidpointAcceleration : public AutoDiffTerm<MidpointAcceleration> {
     hermiteSegment(model_, set_, data, z, h, xc, xdc, uc);
     const multibody::VecX<S> ac =
         multibody::forwardDynamics(model_, data, set_, xc.head(n_), xc.tail(n_), uc, z.segment(2 * K, d_));
-    multibody::VecX<S> phi, Jdotv;
-    multibody::MatX<S> J;
-    multibody::constraintKinematics<S>(model_, data, set_, &phi, &J, &Jdotv);
-    out.resize(rows());
-    for (int i = 0; i < rows(); ++i) {
-      const RowTarget& t = targets_[i];
-      out(i) = Jdotv(t.row) + J.row(t.row).dot(ac);
-      if (a_ > 0.0) out(i) += 2.0 * a_ * J.row(t.row).dot(xc.tail(n_));
-      if (a_ > 0.0 && !t.free_position) out(i) += a_ * a_ * (phi(t.row) - t.value);
-    }
+    accelerationResidual(model_, data, set_, targets_, a_, xc.tail(n_), ac, out);
   }
 
  private:

@@ -1,4 +1,5 @@
 #include "transcription/fast_jacobians.h"
+#include "transcription/manifold_constraints.h"
 
 #include <cstdint>
 #include <cstring>
@@ -21,12 +22,16 @@ void addSlopeJacobian(const KnotDynamics& kd, int n, double scale, int col, Matr
 
 }  // namespace
 
-MatrixXd KnotDynamics::accelerationResidualJacobian(double alpha) const {
-  MatrixXd R = dalpha_dx;
-  if (alpha > 0.0 && J.rows() > 0) {
-    const int n = static_cast<int>(J.cols());
-    R.leftCols(n) += 2.0 * alpha * dpsi_dq + alpha * alpha * J;  // ∂(2αJv + α²φ)/∂q
-    R.rightCols(n) += 2.0 * alpha * J;                          // ∂(2αJv)/∂v
+MatrixXd accelerationResidualJacobian(const KnotDynamics& kd, const std::vector<RowTarget>& targets, double alpha) {
+  const int n = static_cast<int>(kd.J.cols());
+  MatrixXd R(static_cast<Eigen::Index>(targets.size()), 2 * n);
+  for (Eigen::Index i = 0; i < R.rows(); ++i) {
+    const RowTarget& t = targets[i];
+    R.row(i) = kd.dalpha_dx.row(t.row);
+    if (!(alpha > 0.0)) continue;
+    if (t.free_position) R.row(i).head(n) += 2.0 * alpha * kd.dpsi_dq.row(t.row);  // ∂(2αJv)/∂q
+    else R.row(i).head(n) += 2.0 * alpha * kd.dpsi_dq.row(t.row) + alpha * alpha * kd.J.row(t.row);  // + ∂(α²φ)/∂q
+    R.row(i).tail(n) += 2.0 * alpha * kd.J.row(t.row);  // ∂(2αJv)/∂v
   }
   return R;
 }

@@ -28,11 +28,9 @@ namespace dircon::transcription {
 /// ∂(J v)/∂q (eq. 4) and ∂(J(q)ᵀγ)/∂q, from the analytic recursive
 /// derivatives of multibody/analytic_derivatives.h (one factorisation of H;
 /// implicit differentiation of H f̄ + C − Bu − Jᵀλ = 0).
-struct KnotDynamics : multibody::DynamicsPointDerivatives {
-  /// ∂r/∂(q, v) (d x 2n) of the acceleration residual r = J̇v + J a + 2α J v + α² φ
-  /// at fixed a (Baumgarte-stabilised eq. 5 when α > 0).
-  Eigen::MatrixXd accelerationResidualJacobian(double alpha) const;
-};
+/// (The acceleration residual's Jacobian from these blocks:
+/// accelerationResidualJacobian, manifold_constraints.h.)
+struct KnotDynamics : multibody::DynamicsPointDerivatives {};
 
 /// KnotDynamics at z_knot = (q, v, u, λ); `gamma` (d) may be null. Without
 /// `rates`, dalpha_dx and dpsi_dq are left empty (0 rows), which saves the

@@ -27,6 +27,40 @@ struct RowTarget {
   bool free_position = false;
 };
 
+/// The acceleration residual on the target rows (eq. 5, optionally
+/// Baumgarte stabilised), the one formula of AccelerationConstraint (at a
+/// knot) and MidpointAcceleration (at the collocation point):
+///   r_i = (J̇v + J a)_i + 2α (J v)_i + α² (φ_i − value_i),
+/// the α terms only for α > 0, the α² term only on rows with a fixed target
+/// (not free_position). `data` holds the kinematics at (q, v) (e.g. after
+/// forwardDynamics there); `a` is the acceleration v̇. Its Jacobian at fixed
+/// a is accelerationResidualJacobian (below).
+template <class S, class DV, class DA>
+void accelerationResidual(const multibody::Model& model, const multibody::Data<S>& data,
+                          const multibody::ConstraintSet& set, const std::vector<RowTarget>& targets, double alpha,
+                          const Eigen::MatrixBase<DV>& v, const Eigen::MatrixBase<DA>& a, multibody::VecX<S>& out) {
+  multibody::VecX<S> phi, Jdotv;
+  multibody::MatX<S> J;
+  multibody::constraintKinematics<S>(model, data, set, &phi, &J, &Jdotv);
+  out.resize(static_cast<Eigen::Index>(targets.size()));
+  for (Eigen::Index i = 0; i < out.size(); ++i) {
+    const RowTarget& t = targets[i];
+    out(i) = Jdotv(t.row) + J.row(t.row).dot(a);
+    if (alpha > 0.0) out(i) += 2.0 * alpha * J.row(t.row).dot(v);
+    if (alpha > 0.0 && !t.free_position) out(i) += alpha * alpha * (phi(t.row) - t.value);
+  }
+}
+
+/// ∂r/∂(q, v) (targets x 2n) of accelerationResidual at fixed a, from the
+/// analytic blocks of `kd` (computed with rates, fast_jacobians.h):
+///   ∂(J̇v + J a)/∂(q, v) + 2α [∂(J v)/∂q, J] + α² [J, 0]   (the last on fixed-target rows).
+/// Written from the blocks rather than by AD of accelerationResidual for
+/// speed (src/transcription/README.md, "One acceleration residual");
+/// tests/transcription/test_fast_jacobians.cpp (AccelerationTermsMatchAutodiff)
+/// ties the two, on free and fixed rows, plain and Baumgarte.
+Eigen::MatrixXd accelerationResidualJacobian(const KnotDynamics& kd, const std::vector<RowTarget>& targets,
+                                             double alpha);
+
 /// φ_sel(q) − target = 0. Local variables: q (n), anchors (num_anchors).
 class PositionConstraint : public AutoDiffTerm<PositionConstraint> {
  public:
@@ -116,16 +150,7 @@ class AccelerationConstraint : public AutoDiffTerm<AccelerationConstraint> {
     const auto v = z.segment(n, n);
     const multibody::VecX<S> vdot =
         multibody::forwardDynamics(model_, data, set_, q, v, z.segment(2 * n, m), z.segment(2 * n + m, d_));
-    multibody::VecX<S> phi, Jdotv;
-    multibody::MatX<S> J;
-    multibody::constraintKinematics<S>(model_, data, set_, &phi, &J, &Jdotv);
-    out.resize(rows());
-    for (int i = 0; i < rows(); ++i) {
-      const RowTarget& t = targets_[i];
-      out(i) = Jdotv(t.row) + J.row(t.row).dot(vdot);
-      if (a_ > 0.0) out(i) += 2.0 * a_ * J.row(t.row).dot(v);
-      if (a_ > 0.0 && !t.free_position) out(i) += a_ * a_ * (phi(t.row) - t.value);
-    }
+    accelerationResidual(model_, data, set_, targets_, a_, v, vdot, out);
   }
 
  private:

@@ -92,20 +92,17 @@ void MidpointAcceleration::evaluate(const VectorXd& z, VectorXd& value, MatrixXd
   eval(z, out);
   value = out;
   if (!jac) return;
-  const int n = n_, nz = vars();
+  const int nz = vars();
   const int h_col = free_h_ ? nz - 1 : -1;
   const double h = free_h_ ? z(nz - 1) : h_;
   hermiteSegmentJacobian(model_, ws_.deriv, set_, *knots_, z, h, h_col, nullptr, true, seg_);
-  // r = J̇v + J f̄_c + 2a J v_c + a² φ at x_c:  ∂r/∂z = R ∂x_c/∂z + J ∂f̄_c/∂z.
-  const MatrixXd R = seg_.mid.accelerationResidualJacobian(a_);
+  // r(x_c, f̄_c) (accelerationResidual):  ∂r/∂z = R ∂x_c/∂z + J ∂f̄_c/∂z.
+  const MatrixXd R = accelerationResidualJacobian(seg_.mid, targets_, a_);
   const MatrixXd& J = seg_.mid.J;
   jac->resize(rows(), nz);
   for (int i = 0; i < rows(); ++i) {
-    const RowTarget& t = targets_[i];
-    Eigen::RowVectorXd Rr = R.row(t.row);
-    if (a_ > 0.0 && t.free_position) Rr.head(n) -= a_ * a_ * J.row(t.row);  // no a² φ term on this row
-    jac->row(i).noalias() = Rr * seg_.dx_c;
-    jac->row(i).noalias() += J.row(t.row) * seg_.dfbar_c;
+    jac->row(i).noalias() = R.row(i) * seg_.dx_c;
+    jac->row(i).noalias() += J.row(targets_[i].row) * seg_.dfbar_c;
   }
 }
 
@@ -116,15 +113,13 @@ void AccelerationConstraint::evaluate(const VectorXd& z, VectorXd& value, Matrix
   if (!jac) return;
   const int n = model_.nv();
   const KnotDynamics& kd = knots_->get(model_, ws_.deriv, set_, z);
-  // r = J̇v + J f̄ + 2a J v + a² φ:  ∂r/∂(x, u, λ) = [R 0 0] + J D.
-  const MatrixXd R = kd.accelerationResidualJacobian(a_);
+  // r(x, f̄) (accelerationResidual):  ∂r/∂(x, u, λ) = [R 0 0] + J D.
+  const MatrixXd R = accelerationResidualJacobian(kd, targets_, a_);
   const MatrixXd& J = kd.J;
   jac->resize(rows(), vars());
   for (int i = 0; i < rows(); ++i) {
-    const RowTarget& t = targets_[i];
-    jac->row(i).noalias() = J.row(t.row) * kd.D;
-    jac->row(i).head(2 * n) += R.row(t.row);
-    if (a_ > 0.0 && t.free_position) jac->row(i).head(n) -= a_ * a_ * J.row(t.row);  // no a² φ term on this row
+    jac->row(i).noalias() = J.row(targets_[i].row) * kd.D;
+    jac->row(i).head(2 * n) += R.row(i);
   }
 }
 
