@@ -1,7 +1,11 @@
 // The assembled NLP's sparse constraint Jacobian and cost gradient against
-// central finite differences, on the Atlas-like robots, every method.
+// central finite differences, on the Atlas-like robots, every method; and the
+// impact rows at the impact map's solution (multibody/impact_map.h).
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
+#include "multibody/impact_map.h"
 #include "transcription/periodic.h"
 #include "transcription/transcription.h"
 #include "hybrid_systems.h"
@@ -167,5 +171,43 @@ TEST(ProblemJacobian, ComparisonDetectsAWrongImpactMapDerivative) {
       EXPECT_LT(m.worst, 1e-7) << m.where;
       EXPECT_EQ(ipopt_errors, 0);
     }
+  }
+}
+
+// The NLP's impact rows (ImpactMap: H(q⁻)(v⁺ − v⁻) − J(q⁻)ᵀΛ, eq. 16 as a
+// residual) vanish at the impact map's solution (multibody/impact_map.h),
+// also for any other Λ with the same Jᵀ Λ (two box corners: rank 3 of 4
+// rows), and not at a v⁺ off by 1e-3 in one coordinate.
+TEST(ImpactResidual, VanishesAtTheImpactMapsSolution) {
+  const mb::Model box = dircon::testing::boxWithLeg();
+  for (const std::vector<std::string>& contacts :
+       {std::vector<std::string>{"foot"}, std::vector<std::string>{"corner_front", "corner_back"}}) {
+    SCOPED_TRACE(contacts.front());
+    const auto set = mb::makeConstraintSet(box, contacts);
+    const ImpactMap residual(box, set);
+    const int n = box.nv(), d = mb::constraintRows(box, set);
+    Eigen::VectorXd q(n), v_minus(n);
+    q << 0.1, 0.45, 0.2, -0.3;
+    v_minus << 0.4, -2.0, 0.3, 1.0;
+    mb::Data<double> data(box);
+    const mb::ImpactMapResult<double> jump = mb::impactMap(box, data, set, q, v_minus);
+    Eigen::VectorXd z(3 * n + d), value;
+    z << q, v_minus, jump.v_plus, jump.impulse;
+    residual.evaluate(z, value, nullptr);
+    const double scale = std::max(1.0, jump.impulse.lpNorm<Eigen::Infinity>());
+    EXPECT_LT(value.lpNorm<Eigen::Infinity>(), 1e-12 * scale);
+    if (jump.rank < d) {
+      Eigen::MatrixXd J;
+      mb::forwardKinematics(box, data, q);
+      mb::constraintKinematics<double>(box, data, set, nullptr, &J, nullptr);
+      const Eigen::VectorXd null_dir = Eigen::FullPivLU<Eigen::MatrixXd>(J.transpose()).kernel().col(0);
+      z.tail(d) += null_dir;
+      residual.evaluate(z, value, nullptr);
+      EXPECT_LT(value.lpNorm<Eigen::Infinity>(), 1e-12 * scale) << "a Λ + null(Jᵀ) is the same impulse";
+      z.tail(d) = jump.impulse;
+    }
+    z(2 * n + 1) += 1e-3;
+    residual.evaluate(z, value, nullptr);
+    EXPECT_GT(value.lpNorm<Eigen::Infinity>(), 1e-4);
   }
 }
