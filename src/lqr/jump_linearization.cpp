@@ -7,28 +7,13 @@
 #include "common/check.h"
 #include "common/error.h"
 #include "multibody/derivatives.h"
-#include "multibody/jacobian.h"
+#include "multibody/impact_map.h"
 
 namespace dircon::lqr {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-using multibody::AD;
-using multibody::VecX;
-
-/// Δ(x) = (q, Π(q) v) of a set, for multibody::autodiffJacobian.
-struct ResetMap {
-  const multibody::Model& model;
-  const multibody::ConstraintSet& set;
-  multibody::Data<AD>& data;
-  void operator()(const VecX<AD>& x, VecX<AD>& out) const {
-    const int n = model.nq();
-    out.resize(2 * n);
-    out.head(n) = x.head(n);
-    out.tail(n) = impactVelocity<AD>(model, data, set, x.head(n), x.tail(n));
-  }
-};
 
 /// ẋ = (v, v̇) of the constrained dynamics of `set` at (x, u).
 VectorXd stateRate(const multibody::Model& model, multibody::Data<double>& data, const multibody::ConstraintSet& set,
@@ -75,6 +60,112 @@ void JumpOptions::check(const char* where) const {
     throw ArgumentError(std::string(where) + ": argument 'options.terrain' is not finite: " + terrain.describe());
 }
 
+namespace {
+
+/// The contacts a transition adds (an impact) and releases, as indices into
+/// model.contacts, with the sets of both modes.
+struct ContactChange {
+  multibody::ConstraintSet set_pre, set_post;
+  std::vector<int> added, released;
+};
+
+ContactChange contactChange(const multibody::Model& model, const trajectory::Mode& pre,
+                            const trajectory::Mode& post) {
+  ContactChange c{multibody::makeConstraintSet(model, pre.contacts), multibody::makeConstraintSet(model, post.contacts),
+                  {}, {}};
+  const auto has = [](const std::vector<int>& list, int i) { return std::find(list.begin(), list.end(), i) != list.end(); };
+  for (int i : c.set_post.contacts)
+    if (!has(c.set_pre.contacts, i)) c.added.push_back(i);
+  for (int i : c.set_pre.contacts)
+    if (!has(c.set_post.contacts, i)) c.released.push_back(i);
+  return c;
+}
+
+/// Π_x and the jump residual |x⁺ − Δ(x⁻)|∞; throws if the plan's jump is not Δ.
+void resetMap(const multibody::Model& model, const ContactChange& change, const JumpOptions& options,
+              const std::string& what, JumpLinearization& J) {
+  VectorXd x_reset = J.x_minus;
+  if (J.kind == TransitionKind::kImpact) multibody::impactMapJacobian(model, change.set_post, J.x_minus, &x_reset, J.Pi_x);
+  else J.Pi_x = MatrixXd::Identity(model.nx(), model.nx());
+  J.jump_residual = (J.x_plus - x_reset).lpNorm<Eigen::Infinity>();
+  if (J.jump_residual <= options.jump_tolerance * std::max(1.0, J.x_minus.lpNorm<Eigen::Infinity>())) return;
+  std::ostringstream os;
+  os << "linearizeJump: " << what << ": the plan's post-transition state differs from "
+     << (J.kind == TransitionKind::kImpact ? "the impact map (eqs. 15-16)" : "its pre-transition state (a release)")
+     << " by " << J.jump_residual << " (options.jump_tolerance " << options.jump_tolerance << ")";
+  throw ArgumentError(os.str());
+}
+
+/// Impact guard: the mean terrain gap of the added contacts and its gradient.
+void impactGuard(const multibody::Model& model, const std::vector<int>& added, const JumpOptions& options,
+                 const std::string& what, JumpLinearization& J) {
+  const int n = model.nq();
+  multibody::Data<double> data(model);
+  multibody::forwardKinematics(model, data, VectorXd(J.x_minus.head(n)));
+  multibody::Mat3X<double> J_WC;
+  for (int c : added) {
+    const auto& C = model.contacts[c];
+    const double gap = options.terrain.gap<double>(multibody::pointPosition(data, C));
+    if (!(std::abs(gap) <= options.guard_tolerance)) {
+      std::ostringstream os;
+      os << "linearizeJump: " << what << ": contact '" << C.name << "' is " << gap << " m from the terrain "
+         << options.terrain.describe() << " at the plan's impact (options.guard_tolerance "
+         << options.guard_tolerance << "; a plan for another terrain?)";
+      throw ArgumentError(os.str());
+    }
+    multibody::pointJacobian(model, data, C, J_WC);
+    J.guard_value += gap / added.size();
+    J.guard_gradient.head(n) += J_WC.row(2) / static_cast<double>(added.size());
+  }
+}
+
+/// Release guard (ReleaseGuard::kNormalForce): the mean normal force of the
+/// released contacts in mode j − 1's constrained dynamics, its gradient and
+/// its rate through the first-order hold's last slope.
+void releaseGuard(const multibody::Model& model, const trajectory::Mode& pre, const ContactChange& change,
+                  JumpLinearization& J) {
+  const int n = model.nq();
+  const int zrow = normalRow(model, "linearizeJump");
+  multibody::DerivativeWorkspace ws(model);
+  multibody::ConstrainedDynamicsDerivatives d;
+  multibody::constrainedForwardDynamicsDerivatives(model, ws, change.set_pre, J.x_minus.head(n), J.x_minus.tail(n),
+                                                   J.u_minus, d);
+  const Eigen::VectorXd& tk = pre.input.times();
+  const Eigen::Index last = tk.size() - 1;
+  const VectorXd udot = (pre.input.values().col(last) - pre.input.values().col(last - 1)) / (tk(last) - tk(last - 1));
+  const auto& pre_contacts = change.set_pre.contacts;
+  for (int c : change.released) {
+    const int k = static_cast<int>(std::find(pre_contacts.begin(), pre_contacts.end(), c) - pre_contacts.begin());
+    const int row = multibody::contactRowOffset(model, change.set_pre, k) + zrow;
+    const double w = 1.0 / change.released.size();
+    J.guard_value += w * d.lambda(row);
+    J.guard_gradient.head(n) += w * d.dlambda_dq.row(row);
+    J.guard_gradient.tail(n) += w * d.dlambda_dv.row(row);
+    J.guard_time_derivative += w * d.dlambda_du.row(row).dot(udot);
+  }
+}
+
+/// The guard's rate along mode j − 1 (throws on a grazing switch or an
+/// impact that moves away) and the saltation matrix Π̄.
+void saltation(const std::string& what, const JumpOptions& options, JumpLinearization& J) {
+  J.guard_rate = J.guard_gradient.dot(J.f_minus) + J.guard_time_derivative;
+  const bool grazing = !(std::abs(J.guard_rate) > options.grazing_tolerance);
+  if (grazing || (J.kind == TransitionKind::kImpact && J.guard_rate > 0.0)) {
+    std::ostringstream os;
+    os << "linearizeJump: " << what << ": the guard's rate along mode " << J.from << " is " << J.guard_rate
+       << (J.kind == TransitionKind::kImpact ? " m/s (the touching contacts' mean normal velocity)"
+                                             : " N/s (the released contacts' mean normal force rate)")
+       << (grazing ? ": a grazing switch has no time sensitivity (options.grazing_tolerance " +
+                         std::to_string(options.grazing_tolerance) + ")"
+                   : ": the contacts move away from the terrain, so this is not an impact");
+    if (J.kind == TransitionKind::kRelease) os << "; ReleaseGuard::kTime switches at the planned time";
+    throw ArgumentError(os.str());
+  }
+  J.Pi_bar = J.Pi_x + (J.f_plus - J.Pi_x * J.f_minus) * (J.guard_gradient / J.guard_rate);
+}
+
+}  // namespace
+
 JumpLinearization linearizeJump(const multibody::Model& model, const trajectory::Trajectory& plan, int to,
                                 const JumpOptions& options) {
   const char* where = "linearizeJump";
@@ -88,108 +179,33 @@ JumpLinearization linearizeJump(const multibody::Model& model, const trajectory:
   }
   const trajectory::Mode &pre = plan.mode(to - 1), &post = plan.mode(to);
   const std::string what = describeTransition(plan, to);
-  const auto set_pre = multibody::makeConstraintSet(model, pre.contacts);
-  const auto set_post = multibody::makeConstraintSet(model, post.contacts);
-  std::vector<int> added, released;  // contact indices into model.contacts
-  for (int c : set_post.contacts)
-    if (std::find(set_pre.contacts.begin(), set_pre.contacts.end(), c) == set_pre.contacts.end()) added.push_back(c);
-  for (int c : set_pre.contacts)
-    if (std::find(set_post.contacts.begin(), set_post.contacts.end(), c) == set_post.contacts.end())
-      released.push_back(c);
-  if (added.empty() && released.empty())
+  const ContactChange change = contactChange(model, pre, post);
+  if (change.added.empty() && change.released.empty())
     throw ArgumentError(std::string(where) + ": " + what + " changes no contact, so it has no guard");
 
-  const int n = model.nq(), N2 = model.nx();
   JumpLinearization J;
   J.from = to - 1;
   J.to = to;
-  J.kind = added.empty() ? TransitionKind::kRelease : TransitionKind::kImpact;
+  J.kind = change.added.empty() ? TransitionKind::kRelease : TransitionKind::kImpact;
   J.time_sensitivity = !(J.kind == TransitionKind::kRelease && options.release_guard == ReleaseGuard::kTime);
-  for (int c : added.empty() ? released : added) J.guard_contacts.push_back(model.contacts[c].name);
+  for (int c : change.added.empty() ? change.released : change.added) J.guard_contacts.push_back(model.contacts[c].name);
   J.t = pre.endTime();
   J.x_minus = pre.state.value(pre.endTime());
   J.x_plus = post.state.value(post.startTime());
   J.u_minus = pre.input.value(pre.endTime());
   J.u_plus = post.input.value(post.startTime());
-
-  // Π_x and the jump residual.
+  resetMap(model, change, options, what, J);
   multibody::Data<double> data(model);
-  VectorXd x_reset = J.x_minus;
-  if (J.kind == TransitionKind::kImpact) {
-    multibody::Data<AD> data_ad(model);
-    multibody::autodiffJacobian(ResetMap{model, set_post, data_ad}, J.x_minus, &x_reset, J.Pi_x);
-  } else {
-    J.Pi_x = MatrixXd::Identity(N2, N2);
-  }
-  J.jump_residual = (J.x_plus - x_reset).lpNorm<Eigen::Infinity>();
-  if (!(J.jump_residual <= options.jump_tolerance * std::max(1.0, J.x_minus.lpNorm<Eigen::Infinity>()))) {
-    std::ostringstream os;
-    os << where << ": " << what << ": the plan's post-transition state differs from "
-       << (J.kind == TransitionKind::kImpact ? "the impact map (eqs. 15-16)" : "its pre-transition state (a release)")
-       << " by " << J.jump_residual << " (options.jump_tolerance " << options.jump_tolerance << ")";
-    throw ArgumentError(os.str());
-  }
-  J.f_minus = stateRate(model, data, set_pre, J.x_minus, J.u_minus);
-  J.f_plus = stateRate(model, data, set_post, J.x_plus, J.u_plus);
+  J.f_minus = stateRate(model, data, change.set_pre, J.x_minus, J.u_minus);
+  J.f_plus = stateRate(model, data, change.set_post, J.x_plus, J.u_plus);
   if (!J.time_sensitivity) {
     J.Pi_bar = J.Pi_x;
     return J;
   }
-
-  // The guard: value, gradient, time derivative.
-  J.guard_gradient = Eigen::RowVectorXd::Zero(N2);
-  if (J.kind == TransitionKind::kImpact) {
-    multibody::forwardKinematics(model, data, VectorXd(J.x_minus.head(n)));
-    multibody::Mat3X<double> J_WC;
-    for (int c : added) {
-      const auto& C = model.contacts[c];
-      const double gap = options.terrain.gap<double>(multibody::pointPosition(data, C));
-      if (!(std::abs(gap) <= options.guard_tolerance)) {
-        std::ostringstream os;
-        os << where << ": " << what << ": contact '" << C.name << "' is " << gap << " m from the terrain "
-           << options.terrain.describe() << " at the plan's impact (options.guard_tolerance "
-           << options.guard_tolerance << "; a plan for another terrain?)";
-        throw ArgumentError(os.str());
-      }
-      multibody::pointJacobian(model, data, C, J_WC);
-      J.guard_value += gap / added.size();
-      J.guard_gradient.head(n) += J_WC.row(2) / static_cast<double>(added.size());
-    }
-  } else {
-    const int zrow = normalRow(model, where);
-    multibody::DerivativeWorkspace ws(model);
-    multibody::ConstrainedDynamicsDerivatives d;
-    multibody::constrainedForwardDynamicsDerivatives(model, ws, set_pre, J.x_minus.head(n), J.x_minus.tail(n),
-                                                     J.u_minus, d);
-    const Eigen::VectorXd& tk = pre.input.times();
-    const Eigen::Index last = tk.size() - 1;
-    const VectorXd udot =
-        (pre.input.values().col(last) - pre.input.values().col(last - 1)) / (tk(last) - tk(last - 1));
-    for (int c : released) {
-      const int k = static_cast<int>(std::find(set_pre.contacts.begin(), set_pre.contacts.end(), c) -
-                                     set_pre.contacts.begin());
-      const int row = multibody::contactRowOffset(model, set_pre, k) + zrow;
-      const double w = 1.0 / released.size();
-      J.guard_value += w * d.lambda(row);
-      J.guard_gradient.head(n) += w * d.dlambda_dq.row(row);
-      J.guard_gradient.tail(n) += w * d.dlambda_dv.row(row);
-      J.guard_time_derivative += w * d.dlambda_du.row(row).dot(udot);
-    }
-  }
-  J.guard_rate = J.guard_gradient.dot(J.f_minus) + J.guard_time_derivative;
-  const bool grazing = !(std::abs(J.guard_rate) > options.grazing_tolerance);
-  if (grazing || (J.kind == TransitionKind::kImpact && J.guard_rate > 0.0)) {
-    std::ostringstream os;
-    os << where << ": " << what << ": the guard's rate along mode " << J.from << " is " << J.guard_rate
-       << (J.kind == TransitionKind::kImpact ? " m/s (the touching contacts' mean normal velocity)"
-                                             : " N/s (the released contacts' mean normal force rate)")
-       << (grazing ? ": a grazing switch has no time sensitivity (options.grazing_tolerance " +
-                         std::to_string(options.grazing_tolerance) + ")"
-                   : ": the contacts move away from the terrain, so this is not an impact");
-    if (J.kind == TransitionKind::kRelease) os << "; ReleaseGuard::kTime switches at the planned time";
-    throw ArgumentError(os.str());
-  }
-  J.Pi_bar = J.Pi_x + (J.f_plus - J.Pi_x * J.f_minus) * (J.guard_gradient / J.guard_rate);
+  J.guard_gradient = Eigen::RowVectorXd::Zero(model.nx());
+  if (J.kind == TransitionKind::kImpact) impactGuard(model, change.added, options, what, J);
+  else releaseGuard(model, pre, change, J);
+  saltation(what, options, J);
   return J;
 }
 

@@ -19,9 +19,10 @@
 // when J⁺ is rank-deficient) is never formed. If C⁺ only releases contacts,
 // Δ is the identity (no impulse).
 //   Π_x = ∂Δ/∂x⁻ = [I, 0; ∂(Π v⁻)/∂q⁻, Π]   (2n x 2n),
-// by forward-mode AD of impactVelocity (below), which uses the
-// factorisations of multibody::constrainedForwardDynamics (H = L Lᵀ,
-// Z = L⁻¹J_rᵀ, ZᵀZ = J_r H⁻¹ J_rᵀ), the project's one constrained solve.
+// by forward-mode AD through the project's one impact map
+// (multibody::impactMapJacobian, multibody/impact_map.h), which solves the
+// KKT system of multibody::solveKkt (H = L Lᵀ, Z = L⁻¹J_rᵀ,
+// ZᵀZ = J_r H⁻¹ J_rᵀ).
 //
 // Guard: the switch happens where g(x, t) = g_s, the level of g at the plan's
 // switch (x⁻, t_s):
@@ -112,28 +113,6 @@ struct JumpLinearization {
   Eigen::MatrixXd Pi_bar;             ///< Π̄ (2n x 2n)
   double jump_residual = 0.0;         ///< max |x⁺ − Δ(x⁻)|
 };
-
-/// v⁺ = Π(q) v (file comment) for the constraint set `set`: the velocity
-/// after an inelastic impact that makes every row of `set` hold. Needs no
-/// forwardKinematics; overwrites `data`. v unchanged for an empty set.
-///
-/// The vector solves go through multibody::solveVector (kkt.h), which keeps
-/// the derivative of an entry whose value is exactly 0 (e.g. at a vertical
-/// leg, J_r v has a zero entry whose q-derivative is not zero).
-template <class S>
-multibody::VecX<S> impactVelocity(const multibody::Model& model, multibody::Data<S>& data,
-                                  const multibody::ConstraintSet& set, const multibody::VecX<S>& q,
-                                  const multibody::VecX<S>& v) {
-  multibody::KktFactors<S> f;
-  const multibody::VecX<S> u = multibody::VecX<S>::Zero(model.nu());
-  multibody::constrainedForwardDynamics(model, data, set, q, v, u, f);
-  if (f.Jr.rows() == 0) return v;
-  const multibody::VecX<S> Jv = f.Jr * v;
-  const multibody::VecX<S> mu = multibody::solveVector(f.ZtZ_llt, Jv);  // (J_r H⁻¹ J_rᵀ)⁻¹ J_r v (r)
-  multibody::VecX<S> w = f.Z * mu;                                        // L⁻¹ J_rᵀ μ
-  multibody::solveVectorInPlace(f.H_llt.matrixU(), w);                    // H⁻¹ J_rᵀ μ
-  return v - w;
-}
 
 /// Linearises the transition into mode `to` (1 ≤ to < numModes) of `plan`.
 /// Throws ArgumentError naming the argument, the modes and the contacts for:
