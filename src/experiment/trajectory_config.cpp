@@ -140,6 +140,11 @@ Schema makeSchema() {
     ParamSpec("final_state", ParamType::kMap, "constraints on x at the last knot").optional().withFields(stateFields()),
     ParamSpec("initial_guess", ParamType::kMap, "paper §V: nominal pose, white-noise inputs")
         .withFields({ParamSpec("input_amplitude", ParamType::kDouble, "std. dev. of u [N m|N]").nonNegative(),
+                     ParamSpec("states", ParamType::kString,
+                               "nominal: each mode's nominal pose (default, §V); keyframes: from each mode's "
+                               "nominal pose to the next's (transcription::seedKeyframeGuess)")
+                         .oneOf({"nominal", "keyframes"})
+                         .optional(),
                      ParamSpec("from_method", ParamType::kMap,
                                "method -> another of `methods` whose best plan of this run seeds it "
                                "(plus the seed's input noise; transcription::seedFromPlan)")
@@ -720,7 +725,9 @@ TrajectoryProblem parseTrajectoryProblem(const Config& cfg) {
   p.modes.front().start_rest = rest(p.initial);
   p.modes.back().end_rest = rest(p.final);
   p.input_amplitude = cfg.child("initial_guess").getDouble("input_amplitude", Sign::kNonNegative);
-  parseSeedFromMethod(cfg.child("initial_guess"), p);
+  const Config guess = cfg.child("initial_guess");
+  p.keyframe_guess = guess.has("states") && guess.getString("states") == "keyframes";
+  parseSeedFromMethod(guess, p);
   p.seeds = cfg.getInt("seeds", Sign::kPositive);
   if (p.seeds > kMaxSeeds) cfg.invalid("seeds", "", "at most " + std::to_string(kMaxSeeds) + " per method (kMaxSeeds)");
   p.workers = cfg.has("workers") ? cfg.getInt("workers", Sign::kNonNegative) : 0;

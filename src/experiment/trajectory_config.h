@@ -67,6 +67,9 @@ struct TrajectoryProblem {
   StateConstraint initial, final;
   // seeding and solving
   double input_amplitude = 0.0;  ///< std. dev. of the white-noise input guess
+  /// initial_guess.states: keyframes: the states from each mode's nominal pose
+  /// to the next's (transcription::seedKeyframeGuess); nominal (false): constant.
+  bool keyframe_guess = false;
   /// initial_guess.from_method: method -> the method whose best plan of the
   /// same run seeds its sub-runs (transcription::seedFromPlan, plus each
   /// seed's white noise of input_amplitude on the inputs); the others start

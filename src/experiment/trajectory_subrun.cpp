@@ -68,6 +68,7 @@ namespace {
 void seedSubRun(const TrajectoryProblem& p, const SubRunSpec& spec, const trajectory::Trajectory* seed_plan,
                 tr::Transcription& T, std::ostream& log) {
   if (seed_plan) tr::seedFromPlan(T, *seed_plan, spec.seed, p.input_amplitude, &log);
+  else if (p.keyframe_guess) tr::seedKeyframeGuess(T, spec.seed, p.input_amplitude, &log);
   else tr::seedNominalGuess(T, spec.seed, p.input_amplitude, &log);
 }
 

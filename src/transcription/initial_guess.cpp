@@ -59,6 +59,30 @@ void seedNominalGuess(Transcription& tr, std::uint64_t seed, double input_sigma,
   }
 }
 
+void seedKeyframeGuess(Transcription& tr, std::uint64_t seed, double input_sigma, std::ostream* log) {
+  seedNominalGuess(tr, seed, input_sigma, log);
+  if (log) *log << "initial guess states: key frames at the nominal poses, smoothstep between\n";
+  auto set = boundedSetter(tr.problem());
+  const Eigen::VectorXd& q_home = tr.model().q_home;
+  auto nominal = [&](int j) -> const Eigen::VectorXd& {
+    const ModeSpec& s = tr.modeSpec(std::min(j, tr.numModes() - 1));
+    return s.q_nominal.size() ? s.q_nominal : q_home;
+  };
+  for (int j = 0; j < tr.numModes(); ++j) {
+    const ModeLayout& L = tr.layout(j);
+    const Eigen::VectorXd dq = nominal(j + 1) - nominal(j);
+    const double T = (L.K - 1) * tr.modeSpec(j).h;
+    for (int k = 0; k < L.K; ++k) {
+      const double tau = L.K > 1 ? static_cast<double>(k) / (L.K - 1) : 0.0;
+      const double s = tau * tau * (3.0 - 2.0 * tau), ds = 6.0 * tau * (1.0 - tau);
+      for (int i = 0; i < L.n; ++i) {
+        set(L.x[k] + i, nominal(j)(i) + s * dq(i));
+        set(L.x[k] + L.n + i, T > 0.0 ? ds * dq(i) / T : 0.0);
+      }
+    }
+  }
+}
+
 void seedFromPlan(Transcription& tr, const trajectory::Trajectory& plan, std::uint64_t seed, double input_sigma,
                   std::ostream* log) {
   checkSigma("seedFromPlan", input_sigma);

@@ -19,6 +19,17 @@ namespace dircon::transcription {
 /// ArgumentError if input_sigma is negative or not finite.
 void seedNominalGuess(Transcription& tr, std::uint64_t seed, double input_sigma, std::ostream* log);
 
+/// seedNominalGuess, then the states replaced by a key-frame guess through
+/// the nominal poses: mode j's nominal pose is the key frame at its start
+/// (its touchdowns touch there) and mode j+1's at its end (the last mode
+/// holds its own), joined by a smoothstep in time,
+///   q_k = q_j + s(τ_k) (q_{j+1} − q_j),  v_k = s'(τ_k) (q_{j+1} − q_j) / T_j,
+///   τ_k = k / (K_j − 1),  s(τ) = 3τ² − 2τ³,  T_j = (K_j − 1) h_j (h's guess),
+/// so the guess is at rest at every key frame and its velocities are the
+/// derivative of its positions. Clipped to the bounds; pinned variables
+/// (e.g. a fixed first state) keep their values.
+void seedKeyframeGuess(Transcription& tr, std::uint64_t seed, double input_sigma, std::ostream* log);
+
 /// Seeds `tr` from another plan of the same mode sequence (e.g. DIRCON's
 /// solution as the start of a backward-Euler solve of the same gait): mode j
 /// of `tr` gets mode j of `plan`, sampled at K_j equally spaced knots over

@@ -366,6 +366,21 @@ TEST(TrajectoryConfig, FromMethodSeedsAMethodFromAnotherMethodsPlan) {
   EXPECT_EQ(r.iterations, 1);
 }
 
+TEST(TrajectoryConfig, InitialGuessStatesChoosesTheKeyframeGuess) {
+  EXPECT_FALSE(parse(kBase).keyframe_guess);  // default: each mode's nominal pose (§V)
+  const std::string nominal = replaced(kBase, "initial_guess: {input_amplitude: 5.0}",
+                                       "initial_guess: {input_amplitude: 5.0, states: nominal}");
+  EXPECT_FALSE(parse(nominal).keyframe_guess);
+  const std::string text = replaced(nominal, "states: nominal", "states: keyframes");
+  TrajectoryProblem p = parse(text);
+  EXPECT_TRUE(p.keyframe_guess);
+  expectRefused(replaced(nominal, "states: nominal", "states: spline"), {"params.initial_guess.states", "spline"});
+  // A sub-run seeds from the key frames (transcription::seedKeyframeGuess), and says so.
+  p.ipopt.max_iter = 1;
+  const SubRunResult r = solveSubRun(p, {transcription::Method::kDircon, 0, 3});
+  EXPECT_NE(r.log.find("initial guess states: key frames at the nominal poses"), std::string::npos) << r.log;
+}
+
 TEST(TrajectorySubRuns, ResultsDoNotDependOnTheWorkerCount) {
   const TrajectoryProblem p = parse(kBase);
   std::vector<SubRunSpec> specs;
