@@ -9,10 +9,11 @@
 #                lifts off at the same instant and swings up
 #   stand_top    both feet flat on the top (impact of the right foot, the hand
 #                releases), ending statically stable: v = 0 and vdot = 0
-# The same problem as dircon::testing::buildClimb (tests/transcription/planar_climb.h,
-# test_dircon_planar_climb) with pin_feet = false, whose parameters were
-# measured there (README, "The planar climb"), except the start: here the whole
-# standing pose (initial_state pose: nominal), there base_x only.
+# The one definition of the climb: test_dircon_planar_climb loads this file
+# (tests/transcription/paper_problems.h, experiment::loadTrajectoryProblem).
+# Its parameters were measured with the test builder it replaced
+# (tests/transcription/planar_climb.h and the climb_explore driver, removed
+# after cd2bf49; README, "The planar climb").
 #   dircon run experiments/planar_climb.yaml --tier quick --out /tmp/res
 experiment: trajectory_optimization
 description: planar climber climbs a 0.3 m step with hand and feet in five contact modes (paper Sec. IV-B, Fig. 6)
@@ -24,13 +25,14 @@ params:
   methods: [dircon]
   # Nominal poses (each mode's constant state seed, paper §V; the touchdowns
   # touch their surface there, which the transcription requires) are
-  # climbPoses() of planar_climb.h, printed by `climb_explore poses=1`: the
+  # solved by poseWithContactsAt (Gauss-Newton on the contact points; the
+  # removed planar_climb.h, at cd2bf49) and checked by test_dircon_planar_climb: the
   # home pose before the step; bent forward with the hand 0.25 m beyond the
   # riser on the top; the left heel 0.10 m beyond the riser on the top; the
   # home pose on the top. Every mode: free h in [0.02, 0.3] s (the optimum
   # chooses 0.02 s in stand and reach, where nothing moves much, and
   # 0.2-0.3 s in the swings); 2-facet friction = the exact planar cone, mu 1.
-  # K = 6 per mode: measured (climb_explore, seeds 1-3) K = 6 Solved and passes
+  # K = 6 per mode: measured (seeds 1-3) K = 6 Solved and passes
   # the manifold check from every seed; at K = 8 two of three seeds fail the
   # between-knots check (the stance foot 1.4 mm into the ground in the last
   # segment of swing_left, before the left foot's impact) and at K = 10 the
@@ -87,7 +89,7 @@ params:
       q_nominal: {base_x: 0.5732850688970621, base_z: 1.2154106200870167}
       friction: {all: {mu: 1.0, model: polyhedron}}
   limits: {joints: true, torques: true}   # the model's joints are continuous; torque limits bind (elbow)
-  # Measured (planar_climb.h, climb_explore cb=none|knees|arm): without these
+  # Measured (knees, arm, both dropped in turn): without these
   # bounds seeds reach max_iter 3000 (the knees straighten, the leg Jacobian
   # turns singular and gamma grows; the elbow bends backwards): the knees stay
   # bent, the arm within one turn, the elbow one way.
@@ -99,7 +101,7 @@ params:
   costs:
     effort: {weight: 1.0e-3}     # w ∫ uᵀu dt, scaled so that the cost is O(100)
     # The smoothing term at 30x the effort weight, not the paper's 1e-4 x:
-    # measured at K = 6 (planar_climb.h, acceleration_weight): 1e-4 Solved in
+    # measured at K = 6: 1e-4 Solved in
     # 2073 iterations but the hand left the step top by 1.4 mm between the
     # last knots of swing_right (arm and leg thrown at 8-17 rad/s into the
     # impact; manifold check failed); 1e-3 still off (2.7 mm); 1e-2 Solved

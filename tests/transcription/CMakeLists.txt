@@ -8,11 +8,7 @@ dircon_add_test(test_dircon_two_coordinates test_two_coordinates.cpp LIBS dircon
 dircon_add_test(test_dircon_term_hessians test_term_hessians.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_rest_conditions test_rest_conditions.cpp LIBS dircon_transcription)
 
-dircon_add_test(test_dircon_planar_climb test_planar_climb.cpp LIBS dircon_transcription)
-
-# planar climb exploration driver (not a test; see planar_climb.h).
-add_executable(climb_explore EXCLUDE_FROM_ALL climb_explore.cpp)  # cmake --build build --target climb_explore
-target_link_libraries(climb_explore PRIVATE dircon_transcription)
+dircon_add_test(test_dircon_planar_climb test_planar_climb.cpp LIBS dircon_transcription dircon_experiment_trajectory)
 dircon_add_test(test_dircon_ipopt_callbacks test_ipopt_callbacks.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_collocation_guards test_collocation_guards.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_error_estimate test_error_estimate.cpp LIBS dircon_transcription)
