@@ -36,6 +36,15 @@ def find_dircon(dircon=None):
                      "(bash scripts/build.sh dircon) or pass --dircon / set $DIRCON")
 
 
+def add_source_arguments(ap):
+    """The command-line options that say where a plan's kinematics come from (the
+    arguments of compute): --dircon, --config, --tier, --robots."""
+    ap.add_argument("--dircon", help="the dircon binary (default: $DIRCON, else build/src/experiment/dircon)")
+    ap.add_argument("--config", help="the plan's trajectory_optimization config (the terrain of an old file)")
+    ap.add_argument("--tier", help="tier of --config (default quick)")
+    ap.add_argument("--robots", action="append", help="directory holding <robot>/model.yaml (repeatable)")
+
+
 def run_dircon(dircon, trajectory, out_json, samples=None, config=None, tier=None, robots=()):
     """Runs `dircon kinematics`; returns its stdout. ValueError with its message on failure."""
     cmd = [dircon, "kinematics", trajectory, "--out", out_json]

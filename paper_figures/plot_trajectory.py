@@ -335,10 +335,7 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("trajectory", help="a trajectory file (<name>.trajectory.json)")
     ap.add_argument("out_dir", help="directory for the figures (created if missing)")
-    ap.add_argument("--dircon", help="the dircon binary (default: $DIRCON, else build/src/experiment/dircon)")
-    ap.add_argument("--config", help="the plan's trajectory_optimization config (the terrain of an old file)")
-    ap.add_argument("--tier", help="tier of --config (default quick)")
-    ap.add_argument("--robots", action="append", help="directory holding <robot>/model.yaml (repeatable)")
+    pk.add_source_arguments(ap)
     ap.add_argument("--samples", type=int, help="samples per mode (dircon kinematics --samples; default 61)")
     ap.add_argument("--frames", type=int, default=0, help="key frames, evenly spaced (default: each mode's start, "
                                                           "middle, and the end)")

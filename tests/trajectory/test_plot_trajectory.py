@@ -126,6 +126,24 @@ def check_stored_figures(pt, source_dir, dircon, work):
             check("step (x >= 0.35" in text and "provenance.json" in text, f"climb terrain: {text}")
 
 
+def check_climb_keyframes(pk, source_dir, dircon, work):
+    """2b. The climb's Fig. 6 key frames (plot_climb_keyframes.py): one panel per
+    contact event, in time order from the start to the end; a walk is refused."""
+    import plot_climb_keyframes as ck
+    climb = os.path.join(source_dir, "results", "planar_climb", "dircon.best.trajectory.json")
+    kin = pk.compute(climb, dircon, log=lambda s: None)
+    events = ck.event_samples(kin)
+    times = [kin.t[i] for _, i in events]
+    check(len(events) == 8 and times == sorted(times), f"climb events out of order: {times}")
+    check(times[0] == kin.start_time and times[-1] == kin.end_time, f"climb events span: {times}")
+    check([kin.modes[kin.mode[i]]["name"] for _, i in events][1] == "reach", "the hand's touchdown frame")
+    out = os.path.join(work, "climb_keyframes.png")
+    check(ck.main([climb, out, "--dircon", dircon, "--no-pdf"]) == 0 and os.path.getsize(out) > 0, "climb key frames")
+    walk_dir = os.path.join(source_dir, "results", "planar_biped_walk")
+    walk = os.path.join(walk_dir, sorted(f for f in os.listdir(walk_dir) if f.endswith(".trajectory.json"))[0])
+    check(ck.main([walk, os.path.join(work, "walk_keyframes.png"), "--dircon", dircon]) == 1, "a walk is not a climb")
+
+
 def main(source_dir, work, dircon):
     try:
         import matplotlib  # noqa: F401
@@ -142,6 +160,7 @@ def main(source_dir, work, dircon):
     box_file = os.path.join(source_dir, "results", "convergence_order", "box_landing.dircon.N8.trajectory.json")
     box = check_box_landing(pk, pt, box_file, dircon, work)
     check_stored_figures(pt, source_dir, dircon, work)
+    check_climb_keyframes(pk, source_dir, dircon, work)
 
     # 3. A stored terrain reaches the figure.
     stepped = dict(box, terrain={"kind": "step", "z0": 0.0, "step_x": 0.4, "step_height": 0.1})
