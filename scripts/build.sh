@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Configures and builds in Release into ./build (or $BUILD_DIR).
-#   bash scripts/build.sh            every target (libraries, CLI, tests, benchmarks, examples)
+#   bash scripts/build.sh            the default targets (libraries, CLI, tests, examples;
+#                                    the benchmarks are built by scripts/bench.sh)
 #   bash scripts/build.sh dircon     only the named targets and what they need
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -8,8 +8,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-# Only the `dircon` CLI and the libraries it links: the tests, benchmarks and
-# examples are built by scripts/test.sh.
+# Only the `dircon` CLI and the libraries it links: the tests and examples
+# are built by scripts/test.sh, the benchmarks by scripts/bench.sh.
 bash scripts/build.sh dircon
 BUILD_DIR=${BUILD_DIR:-build}
 out="$BUILD_DIR/results-quick"

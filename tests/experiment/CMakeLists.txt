@@ -61,6 +61,13 @@ if(TARGET dircon)
   dircon_quick_tier_test(biped3d_walk 1800)
   dircon_quick_tier_test(planar_climb 600)
   dircon_quick_tier_test(biped3d_halt 600)
+  # Their seconds measured on a fresh clone (CTestCostData.txt of the CI run
+  # at 241cfc0): without a cost file of its own (a fresh clone), ctest -j
+  # starts the tests in descending COST, so the longest no longer start last.
+  set_tests_properties(biped3d_walk_quick_tier PROPERTIES COST 63)
+  set_tests_properties(planar_climb_quick_tier PROPERTIES COST 47)
+  set_tests_properties(planar_biped_walk_quick_tier PROPERTIES COST 39)
+  set_tests_properties(biped3d_halt_quick_tier PROPERTIES COST 27)
 endif()
 
 # The figure across an impact (paper_figures/plot_convergence_hybrid.py) on a
