@@ -16,7 +16,9 @@ add_library(dircon_multibody
   multibody/analytic_derivatives.cpp
   multibody/linearization.cpp
   multibody/kkt.cpp
-  multibody/mirror.cpp)
+  multibody/mirror.cpp
+  multibody/instantiations_double.cpp
+  multibody/instantiations_ad.cpp)
 target_include_directories(dircon_multibody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(dircon_multibody PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE yaml-cpp)
 target_compile_definitions(dircon_multibody PUBLIC DIRCON_ROBOTS_DIR="${DIRCON_ROBOTS_DIR}")

@@ -106,3 +106,10 @@ void constraintKinematics(const Model& model, const Data<S>& data, const Constra
 }
 
 }  // namespace dircon::multibody
+
+// Specialisations instantiated once, in instantiations_{double,ad}.cpp (instantiations.h).
+#include "multibody/instantiations.h"
+namespace dircon::multibody {
+DIRCON_MULTIBODY_CONSTRAINTS_INSTANTIATIONS(extern, double)
+DIRCON_MULTIBODY_CONSTRAINTS_INSTANTIATIONS(extern, AD)
+}  // namespace dircon::multibody

@@ -203,3 +203,10 @@ ConstrainedAccel<S> constrainedForwardDynamics(const Model& model, Data<S>& data
 }
 
 }  // namespace dircon::multibody
+
+// Specialisations instantiated once, in instantiations_{double,ad}.cpp (instantiations.h).
+#include "multibody/instantiations.h"
+namespace dircon::multibody {
+DIRCON_MULTIBODY_DYNAMICS_INSTANTIATIONS(extern, double)
+DIRCON_MULTIBODY_DYNAMICS_INSTANTIATIONS(extern, AD)
+}  // namespace dircon::multibody

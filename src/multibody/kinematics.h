@@ -159,3 +159,11 @@ S potentialEnergy(const Model& model, const Data<S>& data, const Eigen::MatrixBa
 }
 
 }  // namespace dircon::multibody
+
+// Specialisations instantiated once, in instantiations_{double,ad}.cpp (instantiations.h).
+#include "multibody/scalar.h"
+#include "multibody/instantiations.h"
+namespace dircon::multibody {
+DIRCON_MULTIBODY_KINEMATICS_INSTANTIATIONS(extern, double)
+DIRCON_MULTIBODY_KINEMATICS_INSTANTIATIONS(extern, AD)
+}  // namespace dircon::multibody

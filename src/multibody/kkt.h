@@ -251,3 +251,10 @@ KktSolution<double> solveKkt(const Eigen::MatrixXd& H, const Eigen::MatrixXd& G,
                              const Eigen::VectorXd& f, const Eigen::VectorXd& b);
 
 }  // namespace dircon::multibody
+
+// Specialisations instantiated once, in instantiations_{double,ad}.cpp (instantiations.h).
+#include "multibody/instantiations.h"
+namespace dircon::multibody {
+DIRCON_MULTIBODY_KKT_INSTANTIATIONS(extern, double)
+DIRCON_MULTIBODY_KKT_INSTANTIATIONS(extern, AD)
+}  // namespace dircon::multibody
