@@ -323,6 +323,7 @@ std::string toString(SolverStatus s) {
     case SolverStatus::kFeasiblePointFound: return "feasible_point_found";
     case SolverStatus::kConstraintViolated: return "solved_but_constraint_violated";
     case SolverStatus::kOffManifoldBetweenKnots: return "solved_but_off_manifold_between_knots";
+    case SolverStatus::kNotPeriodic: return "solved_but_not_periodic";
   }
   return "unknown";
 }

@@ -43,6 +43,21 @@ void keepWorst(const VectorXd& res, const std::string& where, double& worst, std
   }
 }
 
+/// Every row of x_0 − M x_end that addPeriodicity recorded (periodic.h).
+void checkPeriodicity(const Transcription& tr, const VectorXd& z, ManifoldCheck& c) {
+  const auto& P = tr.periodicity();
+  c.checked_periodic = P.has_value();
+  if (!P) return;
+  VectorXd local(P->vars.size());
+  for (size_t i = 0; i < P->vars.size(); ++i) local(i) = z(P->vars[i]);
+  const VectorXd r = P->A * local;
+  for (Eigen::Index i = 0; i < r.size(); ++i)
+    if (!(std::abs(r(i)) <= c.periodic_residual)) {  // also takes NaN
+      c.periodic_residual = std::abs(r(i));
+      c.periodic_worst = "x_0 - M x_end row " + P->row_names[i];
+    }
+}
+
 }  // namespace
 
 std::string ManifoldCheck::summary() const {
@@ -51,7 +66,10 @@ std::string ManifoldCheck::summary() const {
     << ")";
   if (checked_between)
     s << "; between knots |phi| " << colloc_residual << " (bound " << colloc_bound << " = floor + safety x median "
-      << "prediction " << colloc_prediction << (colloc_worst.empty() ? "" : ", " + colloc_worst) << ")";
+      << "prediction of the mode " << colloc_prediction << (colloc_worst.empty() ? "" : ", " + colloc_worst) << ")";
+  if (checked_periodic)
+    s << "; periodicity |x_0 - M x_end| " << periodic_residual << " (tol " << periodic_tol_used
+      << (periodic_worst.empty() ? "" : ", " + periodic_worst) << ")";
   s << "; gamma max " << gamma_max << ", velocity ratio " << gamma_velocity_ratio << " (tol " << gamma_tol_used << ")";
   return s.str();
 }
@@ -66,8 +84,9 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
   ManifoldCheck c;
   c.knot_tol_used = o.knot_tol;
   c.gamma_tol_used = o.gamma_tol;
+  c.periodic_tol_used = o.periodic_tol;
   c.checked_between = !baumgarte;
-  std::vector<double> predictions;
+  double worst_ratio = -1.0;  // max over modes of worst |φ| / bound_j
   mb::Data<double> data(model);
   const int n = model.nv();
   for (int j = 0; j < tr.numModes(); ++j) {
@@ -104,6 +123,8 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
       }
     }
     // Between the knots: φ at the collocation point (or chord midpoint).
+    ModeBetweenKnots between;
+    between.mode = tr.modeSpec(j).name;
     for (int k = 0; k + 1 < L.K && !baumgarte; ++k) {
       const VectorXd q_mid = hs ? VectorXd(T.x_c.col(k).head(n))
                                 : VectorXd(0.5 * (T.x.col(k).head(n) + T.x.col(k + 1).head(n)));
@@ -111,15 +132,28 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
       VectorXd phi;
       MatrixXd J;
       mb::constraintKinematics<double>(model, data, L.set, &phi, &J, nullptr);
-      keepWorst(phiResidual(L, phi, phi_first), mode + " segment " + std::to_string(k) + ": phi", c.colloc_residual,
-                c.colloc_worst);
+      keepWorst(phiResidual(L, phi, phi_first), mode + " segment " + std::to_string(k) + ": phi", between.residual,
+                between.worst);
       if (hs && L.K >= 3) {
         const int i = std::clamp(k, 1, L.K - 2);  // second difference of the knot accelerations
         const VectorXd q4 = (A.col(i + 1) - 2.0 * A.col(i) + A.col(i - 1)) / (h * h);
-        predictions.push_back(std::pow(h, 4) / 384.0 * maxAbs(J * q4));
+        between.predictions.push_back(std::pow(h, 4) / 384.0 * maxAbs(J * q4));
       } else if (!hs) {
-        predictions.push_back(h * h / 8.0 * maxAbs(J * A.col(k + 1)));
+        between.predictions.push_back(h * h / 8.0 * maxAbs(J * A.col(k + 1)));
       }
+    }
+    if (!baumgarte) {
+      between.prediction = median(between.predictions);
+      between.bound = o.colloc_abs_tol + o.colloc_safety * between.prediction;
+      const double ratio = between.residual / between.bound;
+      if (!(ratio <= worst_ratio)) {  // also takes NaN
+        worst_ratio = ratio;
+        c.colloc_residual = between.residual;
+        c.colloc_worst = between.worst;
+        c.colloc_prediction = between.prediction;
+        c.colloc_bound = between.bound;
+      }
+      c.between.push_back(std::move(between));
     }
     // DIRCON's velocity correction.
     for (int k = 0; k + 1 < L.K && method == Method::kDircon; ++k) {
@@ -153,14 +187,15 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
     mb::constraintKinematics<double>(model, data, L.set, nullptr, &J, nullptr);
     keepWorst(J * x_plus.tail(n), at + "post-impact psi", c.knot_residual, c.knot_worst);
   }
-  c.colloc_prediction = median(predictions);
-  c.colloc_bound = o.colloc_abs_tol + o.colloc_safety * c.colloc_prediction;
+  if (c.colloc_bound == 0.0) c.colloc_bound = o.colloc_abs_tol;  // no mode with constraints
+  checkPeriodicity(tr, z, c);
   return c;
 }
 
 SolverStatus applyCheck(SolverStatus s, const ManifoldCheck& c) {
   if (s != SolverStatus::kSolved && s != SolverStatus::kSolvedToAcceptableLevel) return s;
   if (!c.knots_ok()) return SolverStatus::kConstraintViolated;
+  if (!c.periodic_ok()) return SolverStatus::kNotPeriodic;
   if (!c.between_ok()) return SolverStatus::kOffManifoldBetweenKnots;
   return s;
 }

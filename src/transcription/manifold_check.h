@@ -25,10 +25,18 @@
 //    midpoint of a first-order plan is off by ≈ h²/8 · J q̈. Per segment the
 //    prediction p_k uses q⁽⁴⁾ ≈ Δ²a/h² from the knot accelerations
 //    a_k = f̄(x_k, u_k, λ_k) (backward Euler: q̈ ≈ a_{k+1}). A spurious plan
-//    inflates its own local estimate, so the bound uses the plan's typical
-//    (median) prediction:
-//        bound = colloc_abs_tol + colloc_safety · median_k p_k.
-//    Worst |φ| > bound  →  SolverStatus::kOffManifoldBetweenKnots.
+//    inflates its own local estimate, so each mode's bound uses that mode's
+//    typical (median) prediction, over the segments of mode j:
+//        bound_j = colloc_abs_tol + colloc_safety · median_{k in j} p_k.
+//    Per mode because eq. (10)'s error scales with the mode's own h⁴ and
+//    q⁽⁴⁾ (its contact set's dynamics): a plan-wide median let refining one
+//    mode (smaller h, smaller p_k) tighten the bound of the others, whose
+//    mesh and error did not change (src/transcription/README.md).
+//    Worst |φ| of mode j > bound_j  →  SolverStatus::kOffManifoldBetweenKnots.
+//
+// 4. Periodicity (periodic.h): if the transcription has it, every row of
+//    x_0 − M x_end (all but the forward position rows), whether imposed or
+//    not. Worst |row| > periodic_tol  →  SolverStatus::kNotPeriodic.
 //
 // 3. DIRCON's velocity correction γ̄ (eq. 11: J(q_c)ᵀγ̄ = O(h³)): the
 //    correction it would make through the regular J(q_k) of its segment's
@@ -38,6 +46,7 @@
 //    through a singular J(q_c), e.g. a pendulum bob through its pivot, needs
 //    an unbounded γ̄).
 #include <string>
+#include <vector>
 
 #include "transcription/ipopt_solver.h"
 #include "transcription/transcription.h"
@@ -50,15 +59,33 @@ struct ManifoldCheckOptions {
   double colloc_safety = 100.0;  ///< κ: multiple of the median eq.-(10) prediction
   double gamma_tol = 0.1;        ///< bound on gamma_velocity_ratio
   double v_floor = 1e-3;         ///< speed scale floor of gamma_velocity_ratio
+  double periodic_tol = 1e-6;    ///< absolute, on every row of x_0 − M x_end (m, rad, m/s, rad/s)
+};
+
+/// The between-knots check of one mode, against its own bound.
+struct ModeBetweenKnots {
+  std::string mode;
+  double residual = 0.0;            ///< worst |φ| row at its collocation points (chord midpoints)
+  std::string worst;
+  std::vector<double> predictions;  ///< p_k per segment (eq. 10 / chord prediction)
+  double prediction = 0.0;          ///< their median
+  double bound = 0.0;               ///< colloc_abs_tol + colloc_safety · prediction
 };
 
 struct ManifoldCheck {
   double knot_residual = 0.0;     ///< worst imposed-quantity row at a knot (all rows)
   std::string knot_worst;         ///< e.g. "mode 'stance' knot 4: psi row 2"
+  /// Between the knots, of the mode whose worst |φ| is the largest fraction
+  /// of its own bound (all three from that mode):
   double colloc_residual = 0.0;   ///< worst |φ| row between the knots
-  double colloc_prediction = 0.0; ///< median_k p_k (eq. 10 / chord prediction)
+  double colloc_prediction = 0.0; ///< median_k p_k over the mode (eq. 10 / chord prediction)
   double colloc_bound = 0.0;      ///< the bound the residual was held to
   std::string colloc_worst;
+  std::vector<ModeBetweenKnots> between;  ///< per mode with constraints (empty for Baumgarte)
+  bool checked_periodic = false;  ///< the transcription has periodicity rows
+  double periodic_residual = 0.0; ///< worst |row| of x_0 − M x_end
+  std::string periodic_worst;     ///< e.g. "x_0 - M x_end row q[right_knee]"
+  bool periodic_ok() const { return !(periodic_residual > periodic_tol_used); }
   double gamma_max = 0.0;         ///< max_k ‖γ̄_k‖∞ (DIRCON)
   double gamma_velocity_ratio = 0.0;
   bool checked_between = false;   ///< false for Baumgarte (nothing to compare)
@@ -66,7 +93,7 @@ struct ManifoldCheck {
   bool between_ok() const {
     return !(colloc_residual > colloc_bound) && !(gamma_velocity_ratio > gamma_tol_used);
   }
-  double knot_tol_used = 0.0, gamma_tol_used = 0.0;
+  double knot_tol_used = 0.0, gamma_tol_used = 0.0, periodic_tol_used = 0.0;
   /// One line for logs.
   std::string summary() const;
 };
@@ -77,7 +104,8 @@ ManifoldCheck checkManifold(const Transcription& tr, const Eigen::VectorXd& z,
 
 /// The status of a plan after the check: a success (kSolved or
 /// kSolvedToAcceptableLevel) that fails it becomes kConstraintViolated
-/// (knots) or kOffManifoldBetweenKnots; any other status is kept.
+/// (knots), kNotPeriodic or kOffManifoldBetweenKnots, in that order; any
+/// other status is kept.
 SolverStatus applyCheck(SolverStatus ipopt_status, const ManifoldCheck& check);
 
 /// Solves tr's NLP with Ipopt, then checks the plan. A success (kSolved or

@@ -1,10 +1,12 @@
 #include "transcription/plan_trajectory.h"
 
+#include "common/check.h"
 #include "multibody/dynamics.h"
 
 namespace dircon::transcription {
 
 trajectory::Trajectory planTrajectory(const Transcription& tr, const Eigen::VectorXd& z) {
+  checkSize("planTrajectory", "z", z.size(), tr.problem().numVariables());
   const multibody::Model& model = tr.model();
   const int n = model.nv();
   const bool collocation = tr.method() != Method::kBackwardEuler;

@@ -18,6 +18,7 @@ namespace dircon::transcription {
 ///   impulse: Λ of the jump into mode j (Transcription::impulse), empty
 ///     without an impact.
 /// Mode 0 starts at t = 0 and mode j at the end of mode j − 1.
+/// Throws ArgumentError unless z has tr's numVariables() entries.
 trajectory::Trajectory planTrajectory(const Transcription& tr, const Eigen::VectorXd& z);
 
 }  // namespace dircon::transcription

@@ -13,6 +13,37 @@ void append(Eigen::VectorXd& v, const Eigen::VectorXd& tail) {
   v.conservativeResize(n + tail.size());
   v.tail(tail.size()) = tail;
 }
+/// The rows `keep` of another term: values and Jacobian rows picked, the
+/// Hessian weights scattered back onto the full term.
+class RowSubsetTerm : public Term {
+ public:
+  RowSubsetTerm(std::shared_ptr<const Term> full, std::vector<int> keep) : full_(std::move(full)), keep_(std::move(keep)) {}
+  std::string name() const override { return full_->name(); }
+  int rows() const override { return static_cast<int>(keep_.size()); }
+  int vars() const override { return full_->vars(); }
+  void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override {
+    Eigen::VectorXd all;
+    Eigen::MatrixXd all_jac;
+    full_->evaluate(z, all, jac ? &all_jac : nullptr);
+    value.resize(rows());
+    if (jac) jac->resize(rows(), vars());
+    for (int k = 0; k < rows(); ++k) {
+      value(k) = all(keep_[k]);
+      if (jac) jac->row(k) = all_jac.row(keep_[k]);
+    }
+  }
+  void hessian(const Eigen::VectorXd& z, const Eigen::VectorXd& w, Eigen::MatrixXd& H) const override {
+    Eigen::VectorXd w_full = Eigen::VectorXd::Zero(full_->rows());
+    for (int k = 0; k < rows(); ++k) w_full(keep_[k]) = w(k);
+    full_->hessian(z, w_full, H);
+  }
+  bool hessianIsZero() const override { return full_->hessianIsZero(); }
+
+ private:
+  std::shared_ptr<const Term> full_;
+  std::vector<int> keep_;
+};
+
 }  // namespace
 
 VariableBlock Problem::addVariables(const std::string& name, int size, const Eigen::VectorXd& lower,
@@ -75,6 +106,30 @@ void Problem::addConstraint(std::shared_ptr<const Term> term, std::vector<int> v
   Binding b{std::move(term), std::move(vars), lower, upper, label, num_rows_};
   num_rows_ += b.term->rows();
   constraints_.push_back(std::move(b));
+}
+
+void Problem::keepConstraintRows(int index, const std::vector<int>& rows) {
+  if (index < 0 || index >= static_cast<int>(constraints_.size()))
+    throw ArgumentError("Problem::keepConstraintRows: binding index " + std::to_string(index) + " out of range");
+  Binding& b = constraints_[index];
+  const int old_rows = b.term->rows();
+  for (size_t k = 0; k < rows.size(); ++k)
+    if (rows[k] < 0 || rows[k] >= old_rows || (k > 0 && rows[k] <= rows[k - 1]))
+      throw ArgumentError("Problem::keepConstraintRows('" + b.label + "'): rows must be increasing in [0, " +
+                          std::to_string(old_rows) + ")");
+  if (static_cast<int>(rows.size()) == old_rows) return;
+  const int removed = old_rows - static_cast<int>(rows.size());
+  for (size_t i = index + 1; i < constraints_.size(); ++i) constraints_[i].row_start -= removed;
+  num_rows_ -= removed;
+  if (rows.empty()) {  // nothing left: the binding goes
+    constraints_.erase(constraints_.begin() + index);
+    return;
+  }
+  Eigen::VectorXd lower(rows.size()), upper(rows.size());
+  for (size_t k = 0; k < rows.size(); ++k) lower(k) = b.lower(rows[k]), upper(k) = b.upper(rows[k]);
+  b.term = std::make_shared<RowSubsetTerm>(b.term, rows);
+  b.lower = lower;
+  b.upper = upper;
 }
 
 void Problem::addEquality(std::shared_ptr<const Term> term, std::vector<int> vars, const std::string& label) {

@@ -43,6 +43,13 @@ class Problem {
   void addEquality(std::shared_ptr<const Term> term, std::vector<int> vars, const std::string& label);
   /// Binds a cost term (rows must be 1), added to the objective.
   void addCost(std::shared_ptr<const Term> term, std::vector<int> vars, const std::string& label);
+  /// Keeps only `rows` (strictly increasing, within the term's rows) of
+  /// constraint binding `index`, with their bounds; the rows of the bindings
+  /// after it move up. For rows found implied by other constraints after the
+  /// binding was added (e.g. periodic.h); with no rows left the binding is
+  /// removed (the later bindings' indices move down by one). Throws
+  /// ArgumentError on a bad index or row list.
+  void keepConstraintRows(int index, const std::vector<int>& rows);
 
   void setBounds(int index, double lower, double upper);
   void setInitialGuess(int index, double value);

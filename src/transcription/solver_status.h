@@ -28,6 +28,7 @@ enum class SolverStatus {
   // (transcription/manifold_check.h) rejects the plan:
   kConstraintViolated,       ///< an active constraint row (any, not only the imposed ones) fails at a knot
   kOffManifoldBetweenKnots,  ///< knots on the manifold, but the path leaves it between them (eq. 10 bound)
+  kNotPeriodic,              ///< a periodic cycle's x_0 is not M x_end on some row (periodic.h)
 };
 
 std::string toString(SolverStatus status);

@@ -46,6 +46,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -200,6 +201,14 @@ struct ModeTrajectory {
   double h = 0.0;
 };
 
+/// A cycle's periodicity (periodic.h, addPeriodicity): A z[vars] = 0 on
+/// every row, kept for the post-solve check (manifold_check.h).
+struct PeriodicityRows {
+  Eigen::MatrixXd A;
+  std::vector<int> vars;
+  std::vector<std::string> row_names;  ///< per row of A, e.g. "q[left_knee]", "v[back]"
+};
+
 class Transcription {
  public:
   Transcription(const multibody::Model& model, std::vector<ModeSpec> modes, TranscriptionOptions options);
@@ -252,6 +261,10 @@ class Transcription {
   /// The running-cost rule of this transcription (see Quadrature).
   Quadrature quadrature() const;
 
+  /// Records the periodicity rows that addPeriodicity imposed (for the check).
+  void setPeriodicity(PeriodicityRows rows) { periodicity_ = std::move(rows); }
+  const std::optional<PeriodicityRows>& periodicity() const { return periodicity_; }
+
   const ModeSpec& modeSpec(int mode) const;
   const TranscriptionOptions& options() const { return options_; }
 
@@ -287,6 +300,7 @@ class Transcription {
   std::map<std::tuple<int, int, int>, int> anchor_index_;
   /// (stance start mode, contact) -> normal target (surface height).
   std::map<std::pair<int, int>, double> stance_height_;
+  std::optional<PeriodicityRows> periodicity_;
 };
 
 }  // namespace dircon::transcription

@@ -18,3 +18,4 @@ dircon_add_test(test_dircon_collocation_guards test_collocation_guards.cpp LIBS 
 dircon_add_test(test_dircon_error_estimate test_error_estimate.cpp LIBS dircon_transcription)
 dircon_add_test(test_dircon_gait_bounds test_gait_bounds.cpp LIBS dircon_transcription dircon_experiment_trajectory)
 dircon_add_test(test_dircon_mesh_refinement test_mesh_refinement.cpp LIBS dircon_transcription)
+dircon_add_test(test_dircon_periodic test_periodic.cpp LIBS dircon_transcription)

@@ -6,6 +6,7 @@
 // the plans the post-solve manifold check must reject are rejected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -226,4 +227,53 @@ TEST(TwoCoordinates, TorqueLimitedMaximalSwingUpsMeetTheirConstraintsWithTheDefa
       EXPECT_LE(s.check.knot_residual, 1e-9);
     }
   }
+}
+
+TEST(ManifoldCheck, BetweenKnotsBoundIsPerMode) {
+  // Issue 18: eq. (10) predicts φ(q_c) ≈ h⁴/384 · J q⁽⁴⁾ per segment, with
+  // the h and the q⁽⁴⁾ of the segment's own mode. A plan-wide median held a
+  // coarse mode to the predictions of a finely meshed one (refining one mode
+  // of the planar walk failed its unrefined double-support modes). The
+  // maximal-coordinate swing-up split at t = 1 s into a coarse mode (h = 0.25)
+  // and a fine one (h = 0.025, 40 of the plan's 44 segments).
+  const mb::Model model = dircon::testing::pendulumMaximal();
+  ModeSpec coarse, fine;
+  coarse.name = "coarse";
+  coarse.num_knots = 5;
+  coarse.h = 0.25;
+  fine.name = "fine";
+  fine.num_knots = 41;
+  fine.h = 0.025;
+  Transcription t(model, {coarse, fine}, {});
+  t.addEffortCost(VectorXd::Ones(1));
+  const auto set = mb::makeConstraintSet(model, {});
+  mb::Data<double> data(model);
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < t.layout(j).K; ++k) {
+      const double time = j == 0 ? 0.25 * k : 1.0 + 0.025 * k;
+      const VectorXd x = dircon::testing::swingUpState(true, kPi * time / 2.0, kPi / 2.0);
+      t.setStateGuess(j, k, x);
+      t.setForceGuess(j, k, mb::constrainedForwardDynamics(model, data, set, x.head(3), x.tail(3), VectorXd::Zero(1)).lambda);
+    }
+  t.fixState(0, 0, dircon::testing::swingUpState(true, 0.0, 0.0));
+  t.fixState(1, 40, dircon::testing::swingUpState(true, kPi, 0.0));
+  ManifoldCheck c;
+  const SolveResult r = solveAndCheck(t, dircon::testing::swingUpIpoptOptions(), {}, &c);
+  std::cout << c.summary() << "\n";
+  ASSERT_EQ(r.status, SolverStatus::kSolved) << r.message;
+  ASSERT_EQ(c.between.size(), 2u);
+  const ManifoldCheckOptions o;
+  for (const ModeBetweenKnots& m : c.between) {
+    EXPECT_EQ(m.predictions.size(), static_cast<size_t>(m.mode == "coarse" ? 4 : 40));
+    EXPECT_DOUBLE_EQ(m.bound, o.colloc_abs_tol + o.colloc_safety * m.prediction);
+    EXPECT_LE(m.residual, m.bound) << m.mode;
+    std::cout << m.mode << ": residual " << m.residual << ", prediction " << m.prediction << ", bound " << m.bound << "\n";
+  }
+  // The plan-wide rule would have rejected the coarse mode.
+  std::vector<double> all = c.between[0].predictions;
+  all.insert(all.end(), c.between[1].predictions.begin(), c.between[1].predictions.end());
+  std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
+  const double plan_wide = o.colloc_abs_tol + o.colloc_safety * all[all.size() / 2];
+  EXPECT_GT(c.between[0].residual, plan_wide) << "plan-wide bound " << plan_wide;
+  EXPECT_GT(c.between[0].prediction, 100.0 * c.between[1].prediction);  // (h ratio 10)^4, within the q⁽⁴⁾ change
 }
