@@ -43,6 +43,17 @@ add_library(dircon_experiment_trajectory trajectory_config.cpp trajectory_size.c
             refinement_config.cpp trajectory_refinement.cpp)
 target_link_libraries(dircon_experiment_trajectory PUBLIC dircon_experiment dircon_transcription dircon_reference)
 target_link_libraries(dircon PRIVATE dircon_experiment_trajectory dircon_transcription dircon_reference)
+# The closed-loop tracking experiment's parts (issue 19): the mirrored gait,
+# the closed loop under qp / tvlqr / open_loop, its metrics.
+add_library(dircon_experiment_tracking
+  mirrored_gait.cpp
+  closed_loop.cpp
+  tracking_metrics.cpp
+  tracking_config.cpp
+  tangent_perturbation.cpp
+)
+target_link_libraries(dircon_experiment_tracking PUBLIC dircon_experiment_trajectory dircon_control dircon_sim dircon_lqr)
+target_link_libraries(dircon PRIVATE dircon_experiment_tracking)
 
 # The commit the program was built from, compiled in (provenance "build").
 set(DIRCON_BUILD_INFO_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/dircon_build_info.h)

@@ -80,3 +80,6 @@ add_test(NAME dircon_inspect
 # `dircon audit` prints the per-segment accuracy of a stored plan (issue 18).
 add_test(NAME dircon_audit_accuracy
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_audit_accuracy.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})
+
+# The closed-loop tracking experiment (issue 19): mirrored gait, closed loop, metrics, config errors.
+dircon_add_test(test_tracking_experiment test_tracking.cpp LIBS dircon_experiment_tracking)
