@@ -33,10 +33,10 @@ params:
   periodicity_tolerance: 1.0e-6
   fall: {pelvis_body: pelvis, min_pelvis_height: 0.6, max_torso_angle: 0.8, foot_bodies: [left_foot, right_foot]}
 tiers:
-  # The quick tier: one step, QP and open loop, a budget of 20000 IDA steps
-  # (the walk's closed loop spends it within ~0.06 s of simulated time: README).
+  # The quick tier: one step, QP and open loop, a budget of 10000 IDA steps
+  # (the walk's closed loop spends it in the first double support: README).
   quick:
     steps: 1
     controllers: [qp, open_loop]
-    simulator: {max_steps: 20000}
+    simulator: {max_steps: 10000}
   full: {}

@@ -17,6 +17,7 @@
 #include "experiment/tangent_perturbation.h"
 #include "experiment/tracking_config.h"
 #include "experiment/tracking_metrics.h"
+#include "trajectory/cost_of_transport.h"
 
 namespace dircon::experiment {
 namespace {
@@ -26,6 +27,7 @@ const std::vector<TableSpec> kTables = {
      {{"controller", "", "control law: qp, tvlqr or open_loop"},
       {"t", "s", "control sample time"},
       {"step", "1", "gait step k (the plan mirrored k times)"},
+      {"status", "", "ok, or how the run ended if it failed (its rows are then the trace up to the failure)"},
       {"coordinate", "", "a tracked coordinate"},
       {"q", "m|rad", "executed position"},
       {"q_nominal", "m|rad", "nominal position (the mirrored plan)"},
@@ -60,15 +62,20 @@ const std::vector<TableSpec> kTables = {
      "one perturbation size of the basin sweep"},
 };
 
-void writeExecuted(RunContext& ctx, const TrackingProblem& p, const MirroredGait& gait, ControllerKind kind,
+/// The run's tables, each started once (RunContext::table).
+struct Tables {
+  Table &executed, &steps, &impacts;
+};
+
+void writeExecuted(Table& table, const TrackingProblem& p, const MirroredGait& gait, ControllerKind kind,
                    const sim::SimResult& r) {
-  Table& table = ctx.table("executed");
+  const std::string status = r.ok() ? "ok" : "failed: " + std::string(sim::toString(r.status));
   const int n = p.model->nv();
   for (Eigen::Index k = 0; k < r.t.size(); ++k) {
     const Eigen::VectorXd x0 = gait.nominalState(r.t(k));
     for (size_t i = 0; i < p.tracked.size(); ++i) {
       const int c = p.tracked[i];
-      table.addRow({toString(kind), r.t(k), gait.stepAt(r.t(k)), p.tracked_names[i], r.x(c, k), x0(c), r.x(n + c, k),
+      table.addRow({toString(kind), r.t(k), gait.stepAt(r.t(k)), status, p.tracked_names[i], r.x(c, k), x0(c), r.x(n + c, k),
                     x0(n + c)});
     }
   }
@@ -97,7 +104,7 @@ void recordSummary(RunContext& ctx, const std::string& c, const ClosedLoopRun& r
   }
 }
 
-void recordErrors(RunContext& ctx, const std::string& c, const TrackingMetrics& m, bool completed) {
+void recordErrors(RunContext& ctx, Tables& tables, const std::string& c, const TrackingMetrics& m, bool completed) {
   for (size_t k = 0; k < m.steps.size(); ++k) {
     const StepError& e = m.steps[k];
     const std::string s = c + ".step" + std::to_string(k);
@@ -105,7 +112,7 @@ void recordErrors(RunContext& ctx, const std::string& c, const TrackingMetrics& 
     ctx.metric(s + ".q_rms", e.q_rms);
     ctx.metric(s + ".v_max", e.v_max);
     ctx.metric(s + ".v_rms", e.v_rms);
-    ctx.table("steps").addRow({c, static_cast<int>(k), e.q_max, e.q_rms, e.v_max, e.v_rms});
+    tables.steps.addRow({c, static_cast<int>(k), e.q_max, e.q_rms, e.v_max, e.v_rms});
   }
   for (size_t k = 0; k < m.impacts.size(); ++k) {
     const ImpactError& i = m.impacts[k];
@@ -113,7 +120,7 @@ void recordErrors(RunContext& ctx, const std::string& c, const TrackingMetrics& 
     ctx.metric(s + ".q_before", i.q_before);
     ctx.metric(s + ".q_after", i.q_after);
     if (i.q_step_end > 0.0) ctx.metric(s + ".recovered", i.recovered ? 1.0 : 0.0);
-    ctx.table("impacts").addRow({c, i.step, i.t_planned, i.touchdown, i.q_before, i.q_after, i.q_step_end,
+    tables.impacts.addRow({c, i.step, i.t_planned, i.touchdown, i.q_before, i.q_after, i.q_step_end,
                                  i.recovered ? 1 : 0});
   }
   if (completed && m.executed_cot > 0.0) {
@@ -123,7 +130,7 @@ void recordErrors(RunContext& ctx, const std::string& c, const TrackingMetrics& 
   ctx.metric(c + ".distance", m.executed_distance);
 }
 
-void runOne(RunContext& ctx, const TrackingProblem& p, const MirroredGait& gait, const lqr::HybridTvlqrSolution& lqr,
+void runOne(RunContext& ctx, Tables& tables, const TrackingProblem& p, const MirroredGait& gait, const lqr::HybridTvlqrSolution& lqr,
             ControllerKind kind) {
   const std::string c = toString(kind);
   ClosedLoopSetup setup = p.setup;
@@ -139,8 +146,9 @@ void runOne(RunContext& ctx, const TrackingProblem& p, const MirroredGait& gait,
   ctx.log() << "  simulated " << m.simulated_time << " s of " << gait.endTime() - gait.startTime() << ", COT "
             << m.executed_cot << " (nominal " << m.nominal_cot << "), distance " << m.executed_distance << " m\n";
   if (kind != ControllerKind::kOpenLoop) recordSummary(ctx, c, run);
-  recordErrors(ctx, c, m, completed);
-  writeExecuted(ctx, p, gait, kind, run.sim);
+  // A failed run has no errors or COT to report (its trace is in executed.csv, marked).
+  if (run.sim.ok()) recordErrors(ctx, tables, c, m, completed);
+  writeExecuted(tables.executed, p, gait, kind, run.sim);
 }
 
 /// The basin sweep: per size, `trials` runs from seeded random starts on the
@@ -151,6 +159,7 @@ void runBasin(RunContext& ctx, const TrackingProblem& p, const MirroredGait& gai
   ClosedLoopSetup setup = p.setup;
   setup.controller = b.controller;
   const Eigen::VectorXd x0 = p.plan->state(p.plan->startTime());
+  Table& table = ctx.table("basin");
   double largest = 0.0;
   bool all_so_far = true;
   for (size_t i = 0; i < b.sizes.size(); ++i) {
@@ -168,7 +177,7 @@ void runBasin(RunContext& ctx, const TrackingProblem& p, const MirroredGait& gai
                          << run.sim.endDescription() << "\n";
     }
     const double fraction = static_cast<double>(tracked) / b.trials;
-    ctx.table("basin").addRow({b.sizes[i], b.trials, tracked, fell, failed, fraction});
+    table.addRow({b.sizes[i], b.trials, tracked, fell, failed, fraction});
     ctx.log() << "basin size " << b.sizes[i] << ": " << tracked << " / " << b.trials << " tracked\n";
     all_so_far = all_so_far && fraction >= b.success_fraction;
     if (all_so_far) largest = b.sizes[i];
@@ -192,7 +201,8 @@ void run(const Config& cfg, RunContext& ctx) {
   ctx.metric("nominal.cot", trajectory::costOfTransport(*p.plan, *p.model, gait.forwardIndex()));
   ctx.metric("nominal.step_duration", gait.stepDuration());
   ctx.metric("nominal.step_length", gait.stepLength());
-  for (ControllerKind kind : p.controllers) runOne(ctx, p, gait, lqr, kind);
+  Tables tables{ctx.table("executed"), ctx.table("steps"), ctx.table("impacts")};
+  for (ControllerKind kind : p.controllers) runOne(ctx, tables, p, gait, lqr, kind);
   if (p.basin) runBasin(ctx, p, gait, lqr);
 }
 

@@ -83,3 +83,10 @@ add_test(NAME dircon_audit_accuracy
 
 # The closed-loop tracking experiment (issue 19): mirrored gait, closed loop, metrics, config errors.
 dircon_add_test(test_tracking_experiment test_tracking.cpp LIBS dircon_experiment_tracking)
+if(TARGET dircon)
+  # The tracking experiment's quick tier (issue 19): one step of the planar
+  # walk, QP and open loop, 10000 IDA steps each; today both runs end as
+  # budgeted integrator failures in the first double support
+  # (src/experiment/README.md, "Closed-loop tracking"). ~18 s wall at load 18.
+  dircon_quick_tier_test(planar_biped_track 240 "qp.control.qp_failed<=0" "qp.control.steps>=20")
+endif()

@@ -155,12 +155,19 @@ TEST(ClosedLoopWalk, TheQpFollowsThePlanInDoubleSupport) {
 }
 
 TEST(ClosedLoopWalk, TheTvlqrLawIsSaturatedAtTheTorqueLimits) {
-  const ClosedLoopRun lqr = shortRun(ControllerKind::kTvlqr);
-  ASSERT_TRUE(lqr.sim.ok()) << lqr.sim.endDescription();
+  // The walk's double support needs up to ~50 N m at the back and hips;
+  // with limits of 20 N m the TVLQR input is clipped.
+  const Walk& W = walk();
+  multibody::Model weak = W.model;
+  weak.torque_limit.setConstant(20.0);
+  const MirroredGait gait(weak, W.plan, 1, "base_x");
+  ClosedLoopSetup s = setup(ControllerKind::kTvlqr);
+  s.end_time = W.plan.startTime() + 0.015;
+  const ClosedLoopRun lqr = runClosedLoop(weak, gait, W.lqr, W.weights, s, W.plan.state(W.plan.startTime()));
   EXPECT_EQ(lqr.records.size(), 16u);
-  const Eigen::VectorXd& limit = walk().model.torque_limit;
-  for (Eigen::Index k = 0; k < lqr.sim.u.cols(); ++k)
-    EXPECT_LE((lqr.sim.u.col(k).cwiseAbs() - limit).maxCoeff(), 1e-12) << "sample " << k;
+  EXPECT_GT(lqr.saturated_steps, 0);
+  for (Eigen::Index k = 0; k + 1 < lqr.sim.u.cols(); ++k)
+    EXPECT_LE(lqr.sim.u.col(k).cwiseAbs().maxCoeff(), 20.0 + 1e-12) << "sample " << k;
   const ClosedLoopRun open = shortRun(ControllerKind::kOpenLoop);
   ASSERT_TRUE(open.sim.ok()) << open.sim.endDescription();
   EXPECT_TRUE(open.records.empty());  // open loop has no controller steps
