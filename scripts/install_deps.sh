@@ -4,7 +4,8 @@ set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config git
       libeigen3-dev coinor-libipopt-dev libsundials-dev libsimbody-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
       libyaml-cpp-dev nlohmann-json3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
-      libopenblas0-serial python3-matplotlib python3-pil ${DIRCON_EXTRA_PACKAGES:-})
+      libopenblas0-serial python3-matplotlib python3-pil
+      slurm-wlm munge ${DIRCON_EXTRA_PACKAGES:-})  # slurm-wlm, munge: the single-node Slurm of tests/experiment/check_slurm.sh
 SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 missing=()
 for p in "${pkgs[@]}"; do

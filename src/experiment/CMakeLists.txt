@@ -3,7 +3,9 @@
 
 add_library(dircon_experiment
   config.cpp run_context.cpp registry.cpp files.cpp provenance.cpp runner.cpp baseline.cpp cli.cpp
-  memory_budget.cpp build_info.cpp worker_pool.cpp inspect.cpp)
+  memory_budget.cpp build_info.cpp worker_pool.cpp inspect.cpp
+  campaign.cpp
+  slurm.cpp)
 target_include_directories(dircon_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dircon_experiment PUBLIC dircon_multibody dircon_trajectory yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE OpenSSL::Crypto)

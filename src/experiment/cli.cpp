@@ -1,6 +1,7 @@
 #include "experiment/cli.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -14,6 +15,7 @@
 #include "experiment/inspect.h"
 #include "experiment/provenance.h"
 #include "experiment/runner.h"
+#include "experiment/worker_pool.h"
 
 namespace dircon::experiment {
 namespace fs = std::filesystem;
@@ -44,7 +46,29 @@ const std::vector<Command>& commands() {
                               defaultRobotsDir() + ")",
          true},
         {"replace", "", "replace a results directory that cannot be read or holds another tier's results "
-                        "(refused without it)"}}},
+                        "(refused without it)"},
+        {"workers", "N", "worker processes for the sub-runs (default: the experiment's, else one per core); "
+                         "never changes the metrics"},
+        {"progress", "", "draw the progress line (done/total, failed, ETA) also when stderr is not a terminal"},
+        {"resume", "", "continue an interrupted run from the sub-runs it stored (<out>/.<name>.campaign)"},
+        {"fresh", "", "discard the stored sub-runs of an interrupted run and start over"},
+        {"slurm", "", "compute the sub-runs as Slurm array jobs (sbatch --wait), then write the results here"},
+        {"partition", "NAME", "the Slurm partition (with --slurm; default: the cluster's default)"},
+        {"chunk-size", "N", "sub-runs per Slurm array task (with --slurm; default 1)"},
+        {"sbatch-option", "OPT", "passed to sbatch as it is, e.g. --sbatch-option=--time=10 (with --slurm)", true},
+        {"allow-missing", "", "write the results even if sub-runs are missing (a Slurm task died), each marked "
+                              "failed (refused without it)"}}},
+      {"merge", "<config.yaml>",
+       "write the results of a run from its stored sub-runs only (computes none); refused if any is missing", true,
+       {{"tier", "NAME", "tier of the config (default quick)"},
+        {"out", "DIR", "parent of the results directory, as for run"},
+        {"seed", "N", "RNG seed, as for run"},
+        {"robots", "DIR", "look robot names up in DIR first (repeatable)", true},
+        {"replace", "", "as for run"},
+        {"allow-missing", "", "write the results with the missing sub-runs marked failed"}}},
+      {"slurm-task", "<campaign-dir>",
+       "(run by a Slurm array task of `dircon run --slurm`) compute and store this task's chunk of sub-runs", true,
+       {{"stage", "N", "the sub-run call whose chunk to compute (required)"}}},
       {"check", "<results-dir>", "compare a run's metrics.json with a baseline; exit 1 on any failure", true,
        {{"baseline", "FILE", "the baseline JSON (required)"},
         {"allow-config-mismatch", "", "a baseline of another config (name or hash) is a warning, not a failure"}}},
@@ -197,7 +221,46 @@ void reportModifiedTree(const fs::path& results_dir, std::ostream& out) {
     out << "note: run from a modified tree: " << why << "\n";
 }
 
-int cmdRun(const Parsed& p, const Registry& registry, const std::vector<std::string>& args, std::ostream& out) {
+/// --<key> of `command` as an integer in [lo, hi] (`what` says what it counts).
+int parseCount(const std::string& command, const std::string& key, const std::string& s, int lo, int hi,
+               const std::string& what) {
+  const bool digits = !s.empty() && s.size() <= 9 && s.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || std::stoi(s) < lo || std::stoi(s) > hi)
+    throw UsageError("dircon " + command + ": --" + key + ": expected an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "] (" + what + "), got '" + s + "'");
+  return std::stoi(s);
+}
+
+/// The campaign options of `dircon run` (or merge): each Slurm option only with --slurm.
+CampaignOptions campaignOptions(const Parsed& p, const std::string& command) {
+  CampaignOptions c;
+  c.allow_missing = p.has("allow-missing");
+  if (command == "merge") {
+    c.mode = CampaignMode::kMerge;
+    return c;
+  }
+  c.resume = p.has("resume");
+  c.fresh = p.has("fresh");
+  if (c.resume && c.fresh) throw UsageError("dircon run: --resume and --fresh exclude each other");
+  if (p.has("workers")) c.workers = parseCount(command, "workers", p.at("workers"), 0, 1024, "0: one per core");
+  if (p.has("progress")) setProgressMode(ProgressMode::kAlways);
+  c.mode = p.has("slurm") ? CampaignMode::kSlurm : CampaignMode::kLocal;
+  for (const char* key : {"partition", "chunk-size", "sbatch-option"})
+    if (p.has(key) && !p.has("slurm")) throw UsageError("dircon run: --" + std::string(key) + " needs --slurm");
+  if (p.has("partition")) {
+    c.slurm.partition = p.at("partition");
+    if (c.slurm.partition.empty() || c.slurm.partition.find_first_of(" \t\n,") != std::string::npos)
+      throw UsageError("dircon run: --partition: expected one partition name, got '" + c.slurm.partition + "'");
+  }
+  if (p.has("chunk-size"))
+    c.slurm.chunk_size = parseCount(command, "chunk-size", p.at("chunk-size"), 1, 1000000,
+                                    "sub-runs per Slurm array task, at least 1");
+  if (p.has("sbatch-option")) c.slurm.sbatch_options = p.options.at("sbatch-option");
+  return c;
+}
+
+int cmdRun(const Parsed& p, const Registry& registry, const std::vector<std::string>& args, std::ostream& out,
+           const std::string& command) {
   RunOptions opt;
   opt.config_path = *p.positional;
   if (p.has("tier")) opt.tier = p.at("tier");
@@ -205,11 +268,20 @@ int cmdRun(const Parsed& p, const Registry& registry, const std::vector<std::str
   if (p.has("seed")) opt.seed = parseSeed(p.at("seed"));
   if (p.has("robots")) opt.robot_dirs = p.options.at("robots");
   opt.replace = p.has("replace");
-  opt.invocation = "dircon run";
+  opt.campaign = campaignOptions(p, command);
+  opt.invocation = "dircon " + command;
   for (const auto& a : args) opt.invocation += " " + a;
   const RunSummary s = runExperiment(opt, registry, out);
   reportModifiedTree(s.results_dir, out);
   return 0;
+}
+
+int cmdSlurmTask(const Parsed& p, const Registry& registry, std::ostream& out) {
+  const int stage = parseCount("slurm-task", "stage", required(p, "slurm-task", "stage"), 0, 1000000, "a sub-run call");
+  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+  if (!id) throw UsageError("dircon slurm-task: SLURM_ARRAY_TASK_ID is not set (this command is run by an array task)");
+  const int task = parseCount("slurm-task", "SLURM_ARRAY_TASK_ID", id, 0, 1000000, "the array task");
+  return runSlurmTask(*p.positional, stage, task, registry, out);
 }
 
 AuditHandler& auditHandler() {
@@ -458,7 +530,8 @@ int runCli(const std::vector<std::string>& args, const Registry& registry, std::
       out << commandHelp(*command);
       return 0;
     }
-    if (name == "run") return cmdRun(p, registry, rest, out);
+    if (name == "run" || name == "merge") return cmdRun(p, registry, rest, out, name);
+    if (name == "slurm-task") return cmdSlurmTask(p, registry, out);
     if (name == "check") return cmdCheck(p, out);
     if (name == "baseline") return cmdBaseline(p, out);
     if (name == "inspect") {

@@ -19,6 +19,8 @@
 #include "multibody/dynamics.h"
 #include "reference/ida_reference.h"
 
+#include <nlohmann/json.hpp>
+
 namespace dircon::experiment {
 namespace {
 
@@ -323,38 +325,78 @@ Setup readSetup(const Config& cfg) {
 /// Every tier of a config, before any runs (validateTiers): the run's own reading.
 void check(const Config& cfg) { readSetup(cfg); }
 
-void run(const Config& cfg, RunContext& ctx) {
-  // Every system is read first, so a bad robot or contact name stops the
-  // run before anything is computed. Each system draws from its own
-  // stream, seeded from the run's seed and its name, so adding or editing
-  // one system does not change the others.
-  Setup setup = readSetup(cfg);
-  const HybridSweep& sweep = setup.sweep;
-  const std::vector<tr::Method>& methods = sweep.methods;
-  const std::vector<int>& Ns = sweep.Ns;
-  const int Nmax = *std::max_element(Ns.begin(), Ns.end());
-  const int out_per_seg = kOutputsPerSegment;
-  for (System& s : setup.systems) {
-    const std::uint64_t sys_seed = systemSeed(ctx.seed(), s.name);
-    std::mt19937_64 rng(sys_seed);
-    ctx.log() << "system seed " << sys_seed << "\n";
-    drawStart(s, sweep.input_segments, rng, ctx.log());
-  }
-  startHybridSystems(setup.hybrid_systems, ctx, sweep);
-  const std::vector<System>& systems = setup.systems;
-  const reference::IdaOptions &ida = sweep.ida, &ida_check = sweep.ida_check;
-  const double floor_factor = sweep.floor_factor;
-  const bool accept_acceptable = sweep.accept_acceptable;
-  tr::ForwardPredictionOptions fpo = sweep.fpo;  // .method per method
-  Table& table = ctx.table("convergence");
+/// One sub-run: a forward prediction of one system by one method at one N,
+/// solved in a worker (RunContext::subRuns) and sent back as JSON.
+struct Prediction {
+  bool accepted = false;
+  std::string status, message;
+  int iterations = 0;
+  double seconds = NAN;
+  tr::ManifoldCheck check;
+  Row row;
+};
+
+/// A double through JSON (which has no NaN: null).
+double number(const nlohmann::json& j, const char* key) {
+  return j.at(key).is_null() ? NAN : j.at(key).get<double>();
+}
+
+std::string toJson(const Prediction& p) {
+  const Row& r = p.row;
+  return nlohmann::json{{"accepted", p.accepted}, {"status", p.status}, {"message", p.message},
+                        {"iterations", p.iterations}, {"seconds", p.seconds},
+                        {"knot_residual", p.check.knot_residual}, {"colloc_residual", p.check.colloc_residual},
+                        {"colloc_bound", p.check.colloc_bound}, {"gamma_velocity_ratio", p.check.gamma_velocity_ratio},
+                        {"checked_between", p.check.checked_between}, {"final_err", r.final_err},
+                        {"max_err", r.max_err}, {"force_err", r.force_err}, {"phi_k", r.phi_k}, {"phi_c", r.phi_c},
+                        {"psi_k", r.psi_k}, {"psi_c", r.psi_c}, {"phi_c_over_h4", r.phi_c_over_h4}}
+      .dump();
+}
+
+Prediction predictionFromJson(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text);
+  Prediction p;
+  p.accepted = j.at("accepted").get<bool>();
+  p.status = j.at("status").get<std::string>();
+  p.message = j.at("message").get<std::string>();
+  p.iterations = j.at("iterations").get<int>();
+  p.seconds = number(j, "seconds");
+  p.check.knot_residual = number(j, "knot_residual");
+  p.check.colloc_residual = number(j, "colloc_residual");
+  p.check.colloc_bound = number(j, "colloc_bound");
+  p.check.gamma_velocity_ratio = number(j, "gamma_velocity_ratio");
+  p.check.checked_between = j.at("checked_between").get<bool>();
+  Row& r = p.row;
+  r.final_err = number(j, "final_err");
+  r.max_err = number(j, "max_err");
+  r.force_err = number(j, "force_err");
+  r.phi_k = number(j, "phi_k");
+  r.phi_c = number(j, "phi_c");
+  r.psi_k = number(j, "psi_k");
+  r.psi_c = number(j, "psi_c");
+  r.phi_c_over_h4 = number(j, "phi_c_over_h4");
+  return p;
+}
+
+/// A system with its IDA reference (tolerance-refined), the sub-runs' input.
+struct Referenced {
+  const System* system;
+  reference::IdaResult ref;
+  double floor = 0.0;  ///< errors below it are not fitted
+};
+
+/// The IDA reference of every system (a failed one is recorded and skipped).
+std::vector<Referenced> computeReferences(const std::vector<System>& systems, const HybridSweep& sweep, int Nmax,
+                                          RunContext& ctx) {
+  std::vector<Referenced> out;
   for (const System& s : systems) {
-    const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(out_per_seg * Nmax + 1, 0.0, s.T);
-    const reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida);
+    const Eigen::VectorXd t_out = Eigen::VectorXd::LinSpaced(kOutputsPerSegment * Nmax + 1, 0.0, s.T);
+    reference::IdaResult ref = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, sweep.ida);
     if (!ref.ok()) {
       ctx.fail(s.name + ".reference", std::string(reference::toString(ref.status)) + ": " + ref.message);
       continue;
     }
-    const reference::IdaResult chk = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, ida_check);
+    const reference::IdaResult chk = reference::integrateIda(s.model, s.set, *s.input, s.x0, t_out, sweep.ida_check);
     if (!chk.ok()) {
       ctx.fail(s.name + ".reference_check", std::string(reference::toString(chk.status)) + ": " + chk.message);
       continue;
@@ -366,90 +408,163 @@ void run(const Config& cfg, RunContext& ctx) {
     // 10/9 of the difference if the error scales with rtol). Errors within
     // error_floor_factor of that bound measure the reference, not the
     // method, and are not fitted.
-    const double sys_floor = floor_factor * ref_acc;
+    const double sys_floor = sweep.floor_factor * ref_acc;
     ctx.metric(s.name + ".reference.error_floor", sys_floor);
-    ctx.log() << s.name << ": IDA " << ref.steps << " steps, |x(rtol " << ida_check.rtol << ") - x(rtol " << ida.rtol
-              << ")| = " << ref_acc << ", drift phi " << ref.max_phi_drift << " psi " << ref.max_Jv_drift << "\n";
-    const bool constrained = mb::constraintRows(s.model, s.set) > 0;
-    for (tr::Method method : methods) {
-      const std::string key = s.name + "." + tr::toString(method);
-      std::vector<double> hs, errs, ferrs, phics;
-      double check_knot = 0.0, check_colloc_ratio = 0.0, check_gamma = 0.0;
-      int solved = 0;
-      double last_phi_c_h4 = NAN;
-      fpo.method = method;
-      for (int N : Ns) {
-        const int stride = out_per_seg * Nmax / N;
-        Eigen::MatrixXd U(s.model.nu(), N + 1);
-        for (int k = 0; k <= N; ++k) U.col(k) = s.input->value(s.T * k / N);
-        const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
-        const double h = s.T / N;
-        if (!acceptedSolve(fp.solve, fpo, accept_acceptable)) {
-          ctx.fail(key + ".N=" + std::to_string(N), tr::toString(fp.solve.status) + ": " + fp.solve.message);
-          table.addRow({s.name, tr::toString(method), N, h, tr::toString(fp.solve.status), NAN, NAN, NAN, NAN, NAN,
-                        NAN, NAN, fp.solve.iterations, fp.solve.seconds_total, tr::toString(fp.solve.status),
-                        fp.check.knot_residual, fp.check.colloc_residual, fp.check.colloc_bound,
-                        fp.check.gamma_velocity_ratio});
-          ctx.log() << key << " N=" << N << ": FAILED " << fp.solve.message << "\n";
-          continue;
-        }
-        ++solved;
-        const Row r = measure(s, fp, ref, stride, method);
-        table.addRow({s.name, tr::toString(method), N, h, "ok", r.final_err, r.max_err,
-                      constrained ? r.force_err : 0.0, r.phi_k, r.phi_c, r.psi_k, r.psi_c, fp.solve.iterations,
-                      fp.solve.seconds_total, tr::toString(fp.solve.status), fp.check.knot_residual,
-                      fp.check.colloc_residual, fp.check.colloc_bound, fp.check.gamma_velocity_ratio});
-        check_knot = std::max(check_knot, fp.check.knot_residual);
-        if (fp.check.checked_between)
-          check_colloc_ratio = std::max(check_colloc_ratio, fp.check.colloc_residual / fp.check.colloc_bound);
-        check_gamma = std::max(check_gamma, fp.check.gamma_velocity_ratio);
-        ctx.log() << key << " N=" << N << ": max state error " << r.max_err << ", phi_c " << r.phi_c << " ("
-                  << fp.solve.iterations << " it, " << fp.solve.seconds_total << " s)\n";
-        hs.push_back(h);
-        errs.push_back(r.max_err);
-        ferrs.push_back(r.force_err);
-        phics.push_back(r.phi_c);
-        last_phi_c_h4 = r.phi_c_over_h4;
-      }
-      ctx.metric(key + ".solved_runs", solved);
-      if (solved == 0) continue;
-      // The post-solve manifold check (transcription/manifold_check.h) over the solved runs.
-      if (constrained) {
-        ctx.metric(key + ".check.knot_residual_max", check_knot);
-        if (method != tr::Method::kBaumgarteHermiteSimpson)
-          ctx.metric(key + ".check.colloc_residual_over_bound_max", check_colloc_ratio);
-        if (method == tr::Method::kDircon) ctx.metric(key + ".check.gamma_velocity_ratio_max", check_gamma);
-      }
-      const PowerFit f = fitPowerLaw(hs, errs, sys_floor);
-      if (f.points >= 2) {
-        ctx.metric(key + ".order", f.order);
-        if (std::isfinite(f.stderr_order)) ctx.metric(key + ".order_stderr", f.stderr_order);
-        ctx.metric(key + ".fit_points", f.points);
-      } else {
-        ctx.fail(key + ".order", "fewer than two errors above the floor " + std::to_string(sys_floor));
-      }
-      ctx.metric(key + ".max_state_error_finest", errs.back());
-      if (constrained) {
-        const PowerFit ff = fitPowerLaw(hs, ferrs, sys_floor);
-        if (ff.points >= 2) ctx.metric(key + ".force_order", ff.order);
-        if (method != tr::Method::kBackwardEuler) {
-          // From the plan alone, not the reference: φ holds at the knots to
-          // constr_viol_tol, so smaller φ(q_c) are not resolved.
-          const PowerFit pf = fitPowerLaw(hs, phics, fpo.ipopt.constr_viol_tol);
-          if (pf.points >= 2) ctx.metric(key + ".phi_colloc_order", pf.order);
-        }
-        if (method == tr::Method::kDircon && std::isfinite(last_phi_c_h4)) {
-          // Eq. (10): φ(q_c) = c h⁴ d⁴φ/dt⁴. Our derivation gives c = 1/384
-          // (the cubic Hermite interpolation error at the midpoint, h⁴/384 ·
-          // q⁽⁴⁾, seen through J); the paper prints c = 233/1142.
-          const double jq4 = maxJq4(s, ref, Nmax, out_per_seg);
-          ctx.metric(key + ".phi_colloc_over_h4", last_phi_c_h4);
-          ctx.metric(key + ".phi_colloc_over_h4_predicted_1_384", jq4 / 384.0);
-          ctx.metric(key + ".phi_colloc_over_h4_predicted_paper", jq4 * 233.0 / 1142.0);
-        }
-      }
-    }
+    ctx.log() << s.name << ": IDA " << ref.steps << " steps, |x(rtol " << sweep.ida_check.rtol << ") - x(rtol "
+              << sweep.ida.rtol << ")| = " << ref_acc << ", drift phi " << ref.max_phi_drift << " psi "
+              << ref.max_Jv_drift << "\n";
+    out.push_back({&s, std::move(ref), sys_floor});
   }
+  return out;
+}
+
+/// One forward prediction (the sub-run's task, in a worker).
+Prediction predict(const Referenced& r, tr::Method method, int N, int Nmax, const HybridSweep& sweep) {
+  const System& s = *r.system;
+  tr::ForwardPredictionOptions fpo = sweep.fpo;
+  fpo.method = method;
+  Eigen::MatrixXd U(s.model.nu(), N + 1);
+  for (int k = 0; k <= N; ++k) U.col(k) = s.input->value(s.T * k / N);
+  const tr::ForwardPrediction fp = tr::forwardPredict(s.model, s.contacts, s.x0, U, s.T, fpo);
+  Prediction p;
+  p.accepted = acceptedSolve(fp.solve, fpo, sweep.accept_acceptable);
+  p.status = tr::toString(fp.solve.status);
+  p.message = fp.solve.message;
+  p.iterations = fp.solve.iterations;
+  p.seconds = fp.solve.seconds_total;
+  p.check = fp.check;
+  if (p.accepted) p.row = measure(s, fp, r.ref, kOutputsPerSegment * Nmax / N, method);
+  return p;
+}
+
+/// The sub-runs of one system and method, in N order, reduced to the fits and metrics.
+void recordMethod(const Referenced& r, tr::Method method, const std::vector<int>& Ns,
+                  const std::vector<const TaskOutcome*>& outcomes, const HybridSweep& sweep, RunContext& ctx,
+                  Table& table) {
+  const System& s = *r.system;
+  const int Nmax = *std::max_element(Ns.begin(), Ns.end());
+  const std::string key = s.name + "." + tr::toString(method);
+  const bool constrained = mb::constraintRows(s.model, s.set) > 0;
+  std::vector<double> hs, errs, ferrs, phics;
+  double check_knot = 0.0, check_colloc_ratio = 0.0, check_gamma = 0.0, last_phi_c_h4 = NAN;
+  int solved = 0;
+  for (size_t n = 0; n < Ns.size(); ++n) {
+    const int N = Ns[n];
+    const double h = s.T / N;
+    const std::string name = key + ".N=" + std::to_string(N);
+    if (!outcomes[n]->ok) {  // the worker died, or the sub-run is missing (campaign.h)
+      ctx.fail(name, "sub-run: " + outcomes[n]->error);
+      table.addRow({s.name, tr::toString(method), N, h, "worker_failed", NAN, NAN, NAN, NAN, NAN, NAN, NAN, 0, NAN,
+                    "worker_failed", NAN, NAN, NAN, NAN});
+      continue;
+    }
+    const Prediction p = predictionFromJson(outcomes[n]->output);
+    const tr::ManifoldCheck& c = p.check;
+    if (!p.accepted) {
+      ctx.fail(name, p.status + ": " + p.message);
+      table.addRow({s.name, tr::toString(method), N, h, p.status, NAN, NAN, NAN, NAN, NAN, NAN, NAN, p.iterations,
+                    p.seconds, p.status, c.knot_residual, c.colloc_residual, c.colloc_bound, c.gamma_velocity_ratio});
+      ctx.log() << key << " N=" << N << ": FAILED " << p.message << "\n";
+      continue;
+    }
+    ++solved;
+    const Row& row = p.row;
+    table.addRow({s.name, tr::toString(method), N, h, "ok", row.final_err, row.max_err,
+                  constrained ? row.force_err : 0.0, row.phi_k, row.phi_c, row.psi_k, row.psi_c, p.iterations,
+                  p.seconds, p.status, c.knot_residual, c.colloc_residual, c.colloc_bound, c.gamma_velocity_ratio});
+    check_knot = std::max(check_knot, c.knot_residual);
+    if (c.checked_between) check_colloc_ratio = std::max(check_colloc_ratio, c.colloc_residual / c.colloc_bound);
+    check_gamma = std::max(check_gamma, c.gamma_velocity_ratio);
+    ctx.log() << key << " N=" << N << ": max state error " << row.max_err << ", phi_c " << row.phi_c << " ("
+              << p.iterations << " it, " << p.seconds << " s)\n";
+    hs.push_back(h);
+    errs.push_back(row.max_err);
+    ferrs.push_back(row.force_err);
+    phics.push_back(row.phi_c);
+    last_phi_c_h4 = row.phi_c_over_h4;
+  }
+  ctx.metric(key + ".solved_runs", solved);
+  if (solved == 0) return;
+  // The post-solve manifold check (transcription/manifold_check.h) over the solved runs.
+  if (constrained) {
+    ctx.metric(key + ".check.knot_residual_max", check_knot);
+    if (method != tr::Method::kBaumgarteHermiteSimpson)
+      ctx.metric(key + ".check.colloc_residual_over_bound_max", check_colloc_ratio);
+    if (method == tr::Method::kDircon) ctx.metric(key + ".check.gamma_velocity_ratio_max", check_gamma);
+  }
+  const PowerFit f = fitPowerLaw(hs, errs, r.floor);
+  if (f.points >= 2) {
+    ctx.metric(key + ".order", f.order);
+    if (std::isfinite(f.stderr_order)) ctx.metric(key + ".order_stderr", f.stderr_order);
+    ctx.metric(key + ".fit_points", f.points);
+  } else {
+    ctx.fail(key + ".order", "fewer than two errors above the floor " + std::to_string(r.floor));
+  }
+  ctx.metric(key + ".max_state_error_finest", errs.back());
+  if (!constrained) return;
+  const PowerFit ff = fitPowerLaw(hs, ferrs, r.floor);
+  if (ff.points >= 2) ctx.metric(key + ".force_order", ff.order);
+  if (method != tr::Method::kBackwardEuler) {
+    // From the plan alone, not the reference: φ holds at the knots to
+    // constr_viol_tol, so smaller φ(q_c) are not resolved.
+    const PowerFit pf = fitPowerLaw(hs, phics, sweep.fpo.ipopt.constr_viol_tol);
+    if (pf.points >= 2) ctx.metric(key + ".phi_colloc_order", pf.order);
+  }
+  if (method == tr::Method::kDircon && std::isfinite(last_phi_c_h4)) {
+    // Eq. (10): φ(q_c) = c h⁴ d⁴φ/dt⁴. Our derivation gives c = 1/384
+    // (the cubic Hermite interpolation error at the midpoint, h⁴/384 ·
+    // q⁽⁴⁾, seen through J); the paper prints c = 233/1142.
+    const double jq4 = maxJq4(s, r.ref, Nmax, kOutputsPerSegment);
+    ctx.metric(key + ".phi_colloc_over_h4", last_phi_c_h4);
+    ctx.metric(key + ".phi_colloc_over_h4_predicted_1_384", jq4 / 384.0);
+    ctx.metric(key + ".phi_colloc_over_h4_predicted_paper", jq4 * 233.0 / 1142.0);
+  }
+}
+
+void run(const Config& cfg, RunContext& ctx) {
+  // Every system is read first, so a bad robot or contact name stops the
+  // run before anything is computed. Each system draws from its own
+  // stream, seeded from the run's seed and its name, so adding or editing
+  // one system does not change the others.
+  Setup setup = readSetup(cfg);
+  const HybridSweep& sweep = setup.sweep;
+  const std::vector<int>& Ns = sweep.Ns;
+  const int Nmax = *std::max_element(Ns.begin(), Ns.end());
+  for (System& s : setup.systems) {
+    const std::uint64_t sys_seed = systemSeed(ctx.seed(), s.name);
+    std::mt19937_64 rng(sys_seed);
+    ctx.log() << "system seed " << sys_seed << "\n";
+    drawStart(s, sweep.input_segments, rng, ctx.log());
+  }
+  startHybridSystems(setup.hybrid_systems, ctx, sweep);
+  const std::vector<Referenced> refs = computeReferences(setup.systems, sweep, Nmax, ctx);
+  // The sub-runs, system x method x N in this order, on the worker pool.
+  struct Spec {
+    size_t system;
+    tr::Method method;
+    int N;
+  };
+  std::vector<Spec> specs;
+  for (size_t i = 0; i < refs.size(); ++i)
+    for (tr::Method method : sweep.methods)
+      for (int N : Ns) specs.push_back({i, method, N});
+  ProgressLine progress(ctx.name() + " forward predictions", static_cast<int>(specs.size()));
+  int failed = 0;
+  const std::vector<TaskOutcome> outcomes = ctx.subRuns(
+      static_cast<int>(specs.size()), 0,
+      [&](int i) { return toJson(predict(refs[specs[i].system], specs[i].method, specs[i].N, Nmax, sweep)); },
+      [&](int, const TaskOutcome& o, int done) {
+        failed += !(o.ok && predictionFromJson(o.output).accepted);
+        progress.update(done, failed);
+      });
+  progress.finish();
+  Table& table = ctx.table("convergence");
+  for (size_t i = 0, next = 0; i < refs.size(); ++i)
+    for (tr::Method method : sweep.methods) {
+      std::vector<const TaskOutcome*> mine;
+      for (size_t n = 0; n < Ns.size(); ++n) mine.push_back(&outcomes[next++]);
+      recordMethod(refs[i], method, Ns, mine, sweep, ctx, table);
+    }
   runHybridSystems(setup.hybrid_systems, ctx, sweep);  // across an impact (convergence_hybrid.h)
 }
 

@@ -242,6 +242,7 @@ nlohmann::json collectProvenance(const RunInfo& run, const std::string& source_d
   p["invocation"] = run.invocation;
   p["wall_time_s"] = run.wall_time_s;
   p["failures"] = run.failures;
+  if (!run.campaign.is_null()) p["campaign"] = run.campaign;
   p["date_utc"] = utcNow();
   p["git"] = gitState(source_dir);
   p["build"] = buildInfo();

@@ -26,6 +26,9 @@ struct RunInfo {
   std::string invocation;   ///< command line, if run from the CLI
   double wall_time_s = 0;
   std::size_t failures = 0;
+  /// How the sub-runs were computed (Campaign::provenance): resumed, merged,
+  /// on Slurm, missing ones; null for none.
+  nlohmann::json campaign;
 };
 
 /// {"commit": 40 hex digits or "unknown", "dirty": bool} of the git

@@ -145,6 +145,13 @@ RunContext::RunContext(std::string name, std::string tier, std::uint64_t seed, s
 
 RunContext::~RunContext() { log_.flush(); }
 
+std::vector<TaskOutcome> RunContext::subRuns(int n, int workers, const std::function<std::string(int)>& task,
+                                             const TaskProgress& progress) {
+  const int call = subrun_calls_++;
+  if (executor_) return executor_->run(call, n, workers, task, progress);
+  return runTasks(n, resolveWorkers(workers), task, progress);
+}
+
 void RunContext::metric(const std::string& name, double value) {
   if (!isValidMetricName(name))
     throw ArgumentError("metric '" + name + "': invalid name (use letters, digits and _ . : = + -)");

@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "experiment/worker_pool.h"
 #include "multibody/terrain.h"
 
 namespace dircon::trajectory {
@@ -95,6 +96,19 @@ struct Failure {
   std::string reason;  ///< why, e.g. "Ipopt: Maximum_Iterations_Exceeded"
 };
 
+/// How a run's sub-runs are computed (RunContext::subRuns): by default on
+/// local worker processes (runTasks); the runner installs a resumable
+/// campaign (campaign.h) that stores each finished sub-run, reads back
+/// those an interrupted run finished, or hands them to Slurm array tasks.
+/// `call` counts the subRuns() calls of the run from 0 (a run is
+/// deterministic, so call and index name a sub-run across processes).
+class SubRunExecutor {
+ public:
+  virtual ~SubRunExecutor() = default;
+  virtual std::vector<TaskOutcome> run(int call, int n, int workers, const std::function<std::string(int)>& task,
+                                       const TaskProgress& progress) = 0;
+};
+
 class RunContext {
  public:
   /// `work_dir` is where extra files (filePath) go; `out` receives the log;
@@ -113,6 +127,18 @@ class RunContext {
   std::mt19937_64& rng() { return rng_; }
   /// Log stream: goes to stdout and to <results>/log.txt.
   std::ostream& log() { return log_; }
+
+  /// The run's independent sub-runs task(0) ... task(n - 1), each returning
+  /// its result as text, on `workers` worker processes (0: one per core;
+  /// `dircon run --workers` overrides it): runTasks (worker_pool.h) through
+  /// the run's executor (resume, Slurm: campaign.h). The outcomes come back
+  /// in index order; a task must depend on its index only (seeded by it),
+  /// never on shared state or on the other tasks, so that the metrics do
+  /// not depend on the worker count, the order or the machine they ran on.
+  std::vector<TaskOutcome> subRuns(int n, int workers, const std::function<std::string(int)>& task,
+                                   const TaskProgress& progress = nullptr);
+  /// Installs the executor of subRuns (nullptr: local workers); not owned.
+  void setSubRunExecutor(SubRunExecutor* executor) { executor_ = executor; }
 
   /// Records a scalar result, e.g. metric("four_bar.dircon.order", 2.97).
   /// ArgumentError for a NaN/inf (record fail() instead), an invalid name
@@ -159,6 +185,8 @@ class RunContext {
   std::vector<TableSpec> declared_;
   std::vector<std::unique_ptr<Table>> tables_;
   std::vector<std::string> trajectories_;
+  SubRunExecutor* executor_ = nullptr;
+  int subrun_calls_ = 0;
 };
 
 /// True if `name` is a valid metric / sub-run name (non-empty; letters,

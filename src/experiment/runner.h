@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "experiment/campaign.h"
 #include "experiment/registry.h"
 
 namespace dircon::experiment {
@@ -52,6 +53,8 @@ struct RunOptions {
   std::vector<std::string> robot_dirs;  ///< --robots DIR..., searched before $DIRCON_ROBOTS and the suite's
   bool replace = false;  ///< --replace: replace unreadable results or another tier's (refuseReplacement)
   std::string invocation;             ///< recorded in provenance.json
+  /// How the sub-runs are computed: local workers, resumed, merged, Slurm (campaign.h).
+  CampaignOptions campaign;
 };
 
 struct RunSummary {
@@ -71,6 +74,16 @@ void refuseReplacement(const std::filesystem::path& destination, const std::stri
 
 /// Loads, validates (every tier: validateTiers), runs and writes. InputError for a bad config; anything the experiment throws is
 /// propagated after the staging directory is removed.
+/// With options.campaign: the sub-runs go through a Campaign in
+/// <out>/.<name>.campaign (resumed, merged or submitted to Slurm; checked
+/// before anything runs), which is deleted once the results are written.
 RunSummary runExperiment(const RunOptions& options, const Registry& registry, std::ostream& out);
+
+/// `dircon slurm-task <campaign-dir> --stage <call>` (what an array task
+/// runs): the run of the campaign's manifest up to subRuns call `call`, whose
+/// chunk of task `task_id` (SLURM_ARRAY_TASK_ID) it computes and stores.
+/// Returns 0 once the chunk is stored.
+int runSlurmTask(const std::filesystem::path& campaign_dir, int call, int task_id, const Registry& registry,
+                 std::ostream& out);
 
 }  // namespace dircon::experiment

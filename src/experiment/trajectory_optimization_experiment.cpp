@@ -255,7 +255,7 @@ void runMethods(const TrajectoryProblem& p, RunContext& ctx, RunTables& tables, 
     ProgressLine progress(ctx.name(), static_cast<int>(specs.size()));
     int failed = 0;
     progress.update(0, 0);
-    const auto outcomes = runTasks(
+    const auto outcomes = ctx.subRuns(
         static_cast<int>(specs.size()), workers,
         [&](int i) {
           if (phase == 1 && !plans[i]) return toJson(unsolved(specs[i], "no plan to seed from")).dump();

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -99,6 +100,7 @@ TaskOutcome reap(Child& c) {
   ::close(c.fd);
   unlistWorker(c.pid);
   TaskOutcome o;
+  o.worker_died = WIFSIGNALED(status) || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || c.data.empty();
   if (WIFSIGNALED(status)) {
     o.error = "worker process " + std::to_string(c.pid) + " killed by signal " + std::to_string(WTERMSIG(status)) +
               " (" + strsignal(WTERMSIG(status)) + ") before its sub-run finished";
@@ -197,22 +199,42 @@ std::vector<TaskOutcome> runTasks(int n, int workers, const std::function<std::s
   return out;
 }
 
+namespace {
+std::atomic<int> g_progress_mode{static_cast<int>(ProgressMode::kAuto)};
+std::atomic<int> g_resumed_tasks{0};
+}  // namespace
+
+void setProgressMode(ProgressMode mode) { g_progress_mode = static_cast<int>(mode); }
+void setResumedTasks(int n) { g_resumed_tasks = n; }
+
 ProgressLine::ProgressLine(std::string label, int total)
-    : label_(std::move(label)), total_(total), tty_(::isatty(STDERR_FILENO) == 1), start_(now()) {}
+    : label_(std::move(label)),
+      total_(total),
+      tty_(::isatty(STDERR_FILENO) == 1),
+      draw_(g_progress_mode == static_cast<int>(ProgressMode::kAlways) ||
+            (g_progress_mode == static_cast<int>(ProgressMode::kAuto) && tty_)),
+      start_(now()) {}
 
 void ProgressLine::update(int done, int failed) {
   done_ = done;
   failed_ = failed;
-  if (!tty_) return;
-  std::fprintf(stderr, "\r%s: %d/%d done, %d failed, %.1f s elapsed   ", label_.c_str(), done, total_, failed,
-               now() - start_);
+  if (!draw_) return;
+  const int resumed = std::min(g_resumed_tasks.load(), done);
+  const double elapsed = now() - start_;
+  char eta[48] = "ETA --";
+  if (done > resumed && done < total_)
+    std::snprintf(eta, sizeof eta, "ETA %.0f s", elapsed / (done - resumed) * (total_ - done));
+  else if (done >= total_)
+    std::snprintf(eta, sizeof eta, "ETA 0 s");
+  std::fprintf(stderr, "%s%s: %d/%d done, %d failed, %d resumed, %.1f s elapsed, %s   %s", tty_ ? "\r" : "",
+               label_.c_str(), done, total_, failed, resumed, elapsed, eta, tty_ ? "" : "\n");
   std::fflush(stderr);
 }
 
 void ProgressLine::finish() {
-  if (!tty_) return;
+  if (!draw_) return;
   update(done_, failed_);
-  std::fprintf(stderr, "\n");
+  if (tty_) std::fprintf(stderr, "\n");
 }
 
 }  // namespace dircon::experiment

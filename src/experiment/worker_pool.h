@@ -27,6 +27,10 @@ struct TaskOutcome {
   bool ok = false;
   std::string output;  ///< what task(i) returned (ok)
   std::string error;   ///< why not (exception text, exit status or signal)
+  /// The worker died (a signal, an exit without a result) instead of the
+  /// task returning or throwing: not the sub-run's own outcome, so a
+  /// resumable campaign (campaign.h) does not store it and computes it again.
+  bool worker_died = false;
 };
 
 /// Called in the parent after each finished task: (index, its outcome,
@@ -44,8 +48,19 @@ int resolveWorkers(int workers);
 std::vector<TaskOutcome> runTasks(int n, int workers, const std::function<std::string(int)>& task,
                                   const TaskProgress& progress = nullptr);
 
-/// "label: done/total, F failed, elapsed s" rewritten in place on stderr when
-/// stderr is a terminal (nothing otherwise), ended by a newline in finish().
+/// When ProgressLine draws: kAuto only if stderr is a terminal (the
+/// default), kAlways also into a file or pipe (`dircon run --progress`: one
+/// line per update), kNever not at all.
+enum class ProgressMode { kAuto, kAlways, kNever };
+void setProgressMode(ProgressMode mode);
+/// Tasks of the batch now running that came from a store instead of being
+/// computed (a resumed campaign, campaign.h): counted as done, left out of
+/// the ETA's rate. Set by the campaign before it reports them.
+void setResumedTasks(int n);
+
+/// "label: done/total, F failed, R resumed, elapsed s, ETA s" on stderr
+/// (ProgressMode), rewritten in place on a terminal, ended by a newline in
+/// finish(). The ETA is (elapsed / computed so far) x remaining.
 class ProgressLine {
  public:
   ProgressLine(std::string label, int total);
@@ -55,7 +70,7 @@ class ProgressLine {
  private:
   std::string label_;
   int total_;
-  bool tty_;
+  bool tty_, draw_;
   double start_;
   int done_ = 0, failed_ = 0;
 };

@@ -1,5 +1,6 @@
 dircon_add_test(test_experiment_framework test_config.cpp test_runner.cpp test_baseline.cpp test_workflow.cpp
-                test_staging.cpp test_workers.cpp test_input_budget.cpp LIBS dircon_experiment)
+                test_staging.cpp test_workers.cpp test_input_budget.cpp
+                test_campaign.cpp LIBS dircon_experiment)
 
 # The convergence figure script on a synthetic table (matplotlib is a
 # declared dependency: a missing one fails this test).
@@ -80,3 +81,19 @@ add_test(NAME dircon_inspect
 # `dircon audit` prints the per-segment accuracy of a stored plan (issue 18).
 add_test(NAME dircon_audit_accuracy
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_audit_accuracy.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR})
+
+# Sub-runs at scale (issue 20): 1 vs 2 workers give the same metrics, a run
+# killed midway by SIGTERM resumes to the same metrics (check_campaign.sh);
+# the same campaign through a single-node Slurm started by the test, a killed
+# array task, a failed submission, a bad partition (check_slurm.sh; skipped,
+# 77, where Slurm cannot start).
+if(TARGET dircon)
+  add_test(NAME campaign_workers_and_resume
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/campaign-check)
+  set_tests_properties(campaign_workers_and_resume PROPERTIES TIMEOUT 600)
+  add_test(NAME slurm_campaign
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_slurm.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/slurm-check)
+  set_tests_properties(slurm_campaign PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
