@@ -67,15 +67,21 @@ Campaign::Campaign(fs::path dir, nlohmann::json manifest, CampaignOptions option
     return;
   }
   const nlohmann::json old = readJsonFile(file, "a campaign manifest");
+  if (!old.is_object())
+    throw InputError(file.string() + ": not a campaign manifest (a JSON object expected); give --fresh to discard " +
+                     dir_.string());
+  const nlohmann::json stored_identity = old.value("identity", nlohmann::json::object());
   if (!reads_store && !opt_.resume)
     throw InputError(dir_.string() + ": holds an interrupted campaign of this experiment (" +
-                     std::to_string(storedCount(dir_)) + " sub-runs stored, started " +
+                     std::to_string(storedCount(dir_)) + " sub-runs stored, tier " +
+                     stored_identity.value("tier", nlohmann::json("?")).dump() + ", seed " +
+                     stored_identity.value("seed", nlohmann::json("?")).dump() + ", started " +
                      old.value("started_utc", std::string("?")) +
                      "); give --resume to continue it, or --fresh to discard it");
   for (const auto& [key, value] : manifest_.at("identity").items())
-    if (!old.contains("identity") || old["identity"].value(key, nlohmann::json()) != value)
+    if (stored_identity.value(key, nlohmann::json()) != value)
       throw InputError(dir_.string() + ": the stored campaign is of another run (" + key + " " +
-                       (old.contains("identity") ? old["identity"].value(key, nlohmann::json()).dump() : "?") +
+                       stored_identity.value(key, nlohmann::json()).dump() +
                        ", this run " + value.dump() + "); give --fresh to discard it, or run it as it was started");
   manifest_["started_utc"] = old.value("started_utc", utcNow());
   created_ = resumed_ = true;
@@ -181,13 +187,7 @@ void Campaign::computeTaskChunk(int call, const std::function<std::string(int)>&
     const int i = indices[t];
     if (load(call, i)) continue;
     injectFault(call, i);
-    TaskOutcome o;
-    try {
-      o.output = task(i);
-      o.ok = true;
-    } catch (const std::exception& e) {
-      o.error = e.what();
-    }
+    const TaskOutcome o = runTasks(1, 1, [&](int) { return task(i); })[0];  // in this process
     save(call, i, o);
     ++computed_;
     log_ << "dircon: slurm task " << opt_.task_id << ": stored sub-run " << subRunName(call, i)
