@@ -27,11 +27,17 @@ PY
 json_field() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$1" "$2"; }
 run() { "$dircon" run "$config" --tier "$tier" "$@"; }
 
-run --out "$scratch/one" --workers 1 > "$scratch/one.log" 2>&1 || { tail -20 "$scratch/one.log"; fail "--workers 1"; }
-run --out "$scratch/two" --workers 2 > "$scratch/two.log" 2>&1 || { tail -20 "$scratch/two.log"; fail "--workers 2"; }
+run --out "$scratch/one" --workers 1 > "$scratch/one.log" 2> "$scratch/one.err" || { tail -20 "$scratch/one.log"; fail "--workers 1"; }
+run --out "$scratch/two" --workers 2 --progress > "$scratch/two.log" 2> "$scratch/two.err" ||
+  { tail -20 "$scratch/two.log"; fail "--workers 2"; }
 same_metrics "$scratch/one/$example" "$scratch/two/$example" || fail "1 and 2 workers give different metrics"
 [ "$(json_field "$scratch/two/$example/provenance.json" 'd["campaign"]["workers"]')" = 2 ] || fail "provenance workers"
 echo "ok: 1 and 2 workers give identical metrics"
+# The progress line: only on a terminal (stderr here is a file) or with --progress.
+progress='[0-9]+/[0-9]+ done, [0-9]+ failed, [0-9]+ resumed, [0-9.]+ s elapsed, ETA'
+grep -qE "$progress" "$scratch/two.err" || fail "--progress drew no progress line: $(tail -3 "$scratch/two.err")"
+grep -qE "$progress" "$scratch/one.err" && fail "a progress line into a file without --progress"
+echo "ok: the progress line ($(grep -E "$progress" "$scratch/two.err" | tail -1 | sed 's/ *$//'))"
 
 store="$scratch/killed/.$example.campaign/subruns"
 "$dircon" run "$config" --tier "$tier" --out "$scratch/killed" --workers 2 > "$scratch/killed.log" 2>&1 &
