@@ -312,43 +312,142 @@ std::vector<int> GoldfarbIdnani::activeInequalities() const {
   return ids;
 }
 
-Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& warm, int max_iterations) {
-  const auto& cons = form_->cons;
-  const double ftol = settings_->feasibility_tol, dtol = settings_->dependency_tol;
+void GoldfarbIdnani::reset(const Eigen::VectorXd& g) {
   J_ = J0_;
   R_.setZero(n_, n_);
   u_.setZero(n_);
   d_.resize(n_);
   x_ = llt_.solve(-g);
   active_.clear();
-  is_active_.assign(cons.size(), 0);
+  is_active_.assign(form_->cons.size(), 0);
   q_ = 0;
   iterations_ = warm_changes_ = refinements_ = 0;
   message_.clear();
+}
 
-  // 1. Equalities, then the warm-start constraints as if they were equalities.
-  auto addAsEquality = [&](int id) -> bool {  // false: dependent
-    const Constraint& c = cons[id];
-    const double d2 = directions(c);
-    if (!(d2 > dtol * d_norm_)) return false;
-    const double t = -(form_->dot(c, x_) - c.rhs) / (d2 * d2);
-    x_ += t * z_;
-    u_.head(q_) -= t * r_;
-    add(id, t);
-    return true;
-  };
+bool GoldfarbIdnani::addAsEquality(int id) {
+  const Constraint& c = form_->cons[id];
+  const double d2 = directions(c);
+  if (!(d2 > settings_->dependency_tol * d_norm_)) return false;
+  const double t = -(form_->dot(c, x_) - c.rhs) / (d2 * d2);
+  x_ += t * z_;
+  u_.head(q_) -= t * r_;
+  add(id, t);
+  return true;
+}
+
+bool GoldfarbIdnani::addEqualities() {
+  const auto& cons = form_->cons;
   for (int id = 0; id < form_->num_equalities; ++id) {
     if (addAsEquality(id)) continue;
     const Constraint& c = cons[id];
     const double residual = form_->dot(c, x_) - c.rhs;
-    if (std::abs(residual) > ftol * (1 + std::abs(c.rhs))) {
+    if (std::abs(residual) > settings_->feasibility_tol * (1 + std::abs(c.rhs))) {
       std::ostringstream os;
       os << "the equalities are inconsistent: " << describe(c)
          << " depends linearly on the previous ones but misses them by " << residual * c.scale;
       message_ = os.str();
-      return Status::kInfeasible;
+      return false;
     }
   }
+  return true;
+}
+
+int GoldfarbIdnani::mostViolated() {
+  const auto& cons = form_->cons;
+  const double ftol = settings_->feasibility_tol;
+  Nr_x_.noalias() = form_->Nr.transpose() * x_;
+  int p = -1;
+  double most_violated = 0.0;
+  for (int id = form_->num_equalities; id < static_cast<int>(cons.size()); ++id) {
+    if (is_active_[id]) continue;
+    const Constraint& c = cons[id];
+    const double nx = c.kind == Constraint::Kind::kRow ? c.sign * Nr_x_(c.index) : c.sign * x_(c.index);
+    const double s = nx - c.rhs;
+    if (s < -ftol * (1 + std::abs(c.rhs)) && s < most_violated) {
+      most_violated = s;
+      p = id;
+    }
+  }
+  return p;
+}
+
+std::optional<Status> GoldfarbIdnani::checkActiveFace(const Eigen::VectorXd& g) {
+  // Every inactive side holds; the active ones must hold too (issue 23).
+  const double ftol = settings_->feasibility_tol;
+  const double residual = activeResidual();
+  if (!(residual > ftol)) return Status::kOptimal;
+  if (refinements_ >= kMaxRefinements) {
+    std::ostringstream os;
+    os << "numerical error: after " << refinements_ << " refinements of the minimiser on the active face the "
+       << "active constraints still have a residual of " << residual
+       << " (normalised rows, relative to 1 + |b|; feasibility_tol " << ftol
+       << "): H is too ill-conditioned for this tolerance";
+    message_ = os.str();
+    return Status::kNumericalError;
+  }
+  refineOnFace(g);
+  iterations_ += releaseNegativeMultipliers(g, settings_->dependency_tol, true);
+  return std::nullopt;
+}
+
+std::optional<Status> GoldfarbIdnani::addViolated(int p, int max_iterations) {
+  const auto& cons = form_->cons;
+  const Constraint& cp = cons[p];
+  double u_p = 0.0;
+  for (;;) {
+    if (iterations_ >= max_iterations) {
+      message_ = "iteration limit " + std::to_string(max_iterations) + " reached";
+      return Status::kMaxIterations;
+    }
+    const double d2 = directions(cp);
+    // Partial (dual) step length: the first active inequality whose multiplier reaches 0.
+    double t1 = kInf;
+    int l = -1;
+    const double r_tol = 1e-14 * std::max(1.0, q_ > 0 ? r_.cwiseAbs().maxCoeff() : 0.0);
+    for (int j = 0; j < q_; ++j) {
+      if (cons[active_[j]].equality || !(r_(j) > r_tol)) continue;
+      const double t = std::max(0.0, u_(j)) / r_(j);  // u_j ≥ 0 up to round-off
+      if (t < t1) {
+        t1 = t;
+        l = j;
+      }
+    }
+    const bool full_step_possible = d2 > settings_->dependency_tol * d_norm_;
+    if (!full_step_possible) {
+      if (l < 0) {
+        std::ostringstream os;
+        os << "infeasible: the " << describe(cp)
+           << " cannot be met together with the active constraints (" << q_ << " active)";
+        message_ = os.str();
+        return Status::kInfeasible;
+      }
+      u_.head(q_) -= t1 * r_;
+      u_p += t1;
+      drop(l);
+      ++iterations_;
+      continue;
+    }
+    const double s = form_->dot(cp, x_) - cp.rhs;
+    const double t2 = -s / (d2 * d2);
+    const double t = std::min(t1, t2);
+    x_ += t * z_;
+    u_.head(q_) -= t * r_;
+    u_p += t;
+    ++iterations_;
+    if (t2 <= t1) {
+      add(p, u_p);
+      return std::nullopt;
+    }
+    drop(l);
+  }
+}
+
+Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& warm, int max_iterations) {
+  const auto& cons = form_->cons;
+  reset(g);
+  // 1. Equalities, then the warm-start constraints as if they were equalities.
+  if (!addEqualities()) return Status::kInfeasible;
   for (int id : warm) {
     if (id < form_->num_equalities || id >= static_cast<int>(cons.size()) || is_active_[id]) continue;
     if (addAsEquality(id)) ++warm_changes_;
@@ -357,88 +456,11 @@ Status GoldfarbIdnani::solve(const Eigen::VectorXd& g, const std::vector<int>& w
   warm_changes_ += releaseNegativeMultipliers(g, 0.0, false);
 
   // 2. Main loop: add the most violated inequality until none is violated.
-  const int m_in = static_cast<int>(form_->Nr.cols());
-  Nr_x_.resize(m_in);
+  Nr_x_.resize(form_->Nr.cols());
   for (;;) {
-    Nr_x_.noalias() = form_->Nr.transpose() * x_;
-    int p = -1;
-    double most_violated = 0.0;
-    for (int id = form_->num_equalities; id < static_cast<int>(cons.size()); ++id) {
-      if (is_active_[id]) continue;
-      const Constraint& c = cons[id];
-      const double nx = c.kind == Constraint::Kind::kRow ? c.sign * Nr_x_(c.index) : c.sign * x_(c.index);
-      const double s = nx - c.rhs;
-      if (s < -ftol * (1 + std::abs(c.rhs)) && s < most_violated) {
-        most_violated = s;
-        p = id;
-      }
-    }
-    if (p < 0) {
-      // Every inactive side holds; the active ones must hold too (issue 23).
-      const double residual = activeResidual();
-      if (!(residual > ftol)) return Status::kOptimal;
-      if (refinements_ >= kMaxRefinements) {
-        std::ostringstream os;
-        os << "numerical error: after " << refinements_ << " refinements of the minimiser on the active face the "
-           << "active constraints still have a residual of " << residual
-           << " (normalised rows, relative to 1 + |b|; feasibility_tol " << ftol
-           << "): H is too ill-conditioned for this tolerance";
-        message_ = os.str();
-        return Status::kNumericalError;
-      }
-      refineOnFace(g);
-      iterations_ += releaseNegativeMultipliers(g, dtol, true);
-      continue;
-    }
-
-    const Constraint& cp = cons[p];
-    double u_p = 0.0;
-    for (;;) {
-      if (iterations_ >= max_iterations) {
-        message_ = "iteration limit " + std::to_string(max_iterations) + " reached";
-        return Status::kMaxIterations;
-      }
-      const double d2 = directions(cp);
-      // Partial (dual) step length: the first active inequality whose multiplier reaches 0.
-      double t1 = kInf;
-      int l = -1;
-      const double r_tol = 1e-14 * std::max(1.0, q_ > 0 ? r_.cwiseAbs().maxCoeff() : 0.0);
-      for (int j = 0; j < q_; ++j) {
-        if (cons[active_[j]].equality || !(r_(j) > r_tol)) continue;
-        const double t = std::max(0.0, u_(j)) / r_(j);  // u_j ≥ 0 up to round-off
-        if (t < t1) {
-          t1 = t;
-          l = j;
-        }
-      }
-      const bool full_step_possible = d2 > dtol * d_norm_;
-      if (!full_step_possible) {
-        if (l < 0) {
-          std::ostringstream os;
-          os << "infeasible: the " << describe(cp)
-             << " cannot be met together with the active constraints (" << q_ << " active)";
-          message_ = os.str();
-          return Status::kInfeasible;
-        }
-        u_.head(q_) -= t1 * r_;
-        u_p += t1;
-        drop(l);
-        ++iterations_;
-        continue;
-      }
-      const double s = form_->dot(cp, x_) - cp.rhs;
-      const double t2 = -s / (d2 * d2);
-      const double t = std::min(t1, t2);
-      x_ += t * z_;
-      u_.head(q_) -= t * r_;
-      u_p += t;
-      ++iterations_;
-      if (t2 <= t1) {
-        add(p, u_p);
-        break;
-      }
-      drop(l);
-    }
+    const int p = mostViolated();
+    const std::optional<Status> stop = p < 0 ? checkActiveFace(g) : addViolated(p, max_iterations);
+    if (stop) return *stop;
   }
 }
 

@@ -3,6 +3,7 @@
 // StandardForm, the problem with every constraint one-sided and every row
 // normalised, and GoldfarbIdnani, the dual active-set iteration for a
 // positive definite Hessian.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,6 +103,15 @@ class GoldfarbIdnani {
   /// Drops the active inequality with the most negative multiplier (below
   /// −tol) and recomputes the face minimiser, until none is left; returns the drops.
   int releaseNegativeMultipliers(const Eigen::VectorXd& g, double tol, bool refined);
+  // The stages of solve():
+  void reset(const Eigen::VectorXd& g);  ///< the unconstrained minimiser, nothing active
+  bool addAsEquality(int id);            ///< false: dependent on the active set
+  bool addEqualities();                  ///< false: inconsistent (message_ says why)
+  int mostViolated();                    ///< the most violated inactive side, or -1
+  /// With no side violated: optimal, refined on the face (nullopt), or a numerical error.
+  std::optional<Status> checkActiveFace(const Eigen::VectorXd& g);
+  /// Steps until side p is active (nullopt), or a failure status.
+  std::optional<Status> addViolated(int p, int max_iterations);
 
   const StandardForm* form_ = nullptr;
   const Settings* settings_ = nullptr;
