@@ -446,6 +446,39 @@ class Builder {
   }
 
   void finish() {
+    setMassProperties();
+    setFrame();
+    setLimits();
+    setActuation();
+    setPassiveElements();
+    setHome();
+    resolveMimics();
+    // Mirror map (periodic gaits): checked to be an involution on the coordinates.
+    if (opt_.mirror) {
+      try {
+        model_.mirror = MirrorMap::fromNames(model_, opt_.mirror->swap, opt_.mirror->flip, "mirror");
+      } catch (const ArgumentError& e) {
+        fail(source_, e.what());
+      }
+    }
+    // Points and loop constraints; their names are unique together.
+    std::set<std::string> names;
+    addContactsAndLoops(names);
+    addMimicLoops(names);
+    for (const auto& r : model_.inertia_repairs) {
+      std::ostringstream os;
+      os << source_ << ": link '" << r.link << "' <inertial>: principal moments " << moments(r.before)
+         << " violate the triangle inequality; inertia_repair: balance changed them by "
+         << moments(r.after - r.before) << " to " << moments(r.after);
+      model_.warnings.push_back(os.str());
+    }
+    model_.inertia_repair =
+        opt_.inertia_repair == ModelOptions::InertiaRepairMode::kBalance ? "balance" : "none";
+    checkMagnitudes();
+  }
+
+  /// Mass, centre of mass and inertia of every body.
+  void setMassProperties() {
     const int n = model_.nq();
     for (int b = 0; b <= n; ++b) {
       if (b > 0 && !body_link_[b].empty()) checkBodyMass(b);
@@ -454,13 +487,22 @@ class Builder {
       body.com_B = props_[b].c;
       body.I_Bcm = props_[b].Ic;
     }
+  }
+
+  /// A model with bodies has degrees of freedom; gravity, the constraint axes (planar or 3D), the floating base.
+  void setFrame() {
+    const int n = model_.nq();
     if (model_.bodies.size() > 1 && n == 0) fail(source_, "model has no degrees of freedom");
     if (opt_.gravity_W) model_.gravity_W = *opt_.gravity_W;
     const bool planar = opt_.planar || opt_.floating_base == FloatingBase::kPlanar;
     model_.constraint_axes = planar ? std::vector<int>{0, 2} : std::vector<int>{0, 1, 2};
     model_.floating_base = opt_.floating_base;
     if (planar) checkPlanarAxes();
+  }
 
+  /// Joint position, velocity and effort limits.
+  void setLimits() {
+    const int n = model_.nq();
     model_.q_lower.resize(n);
     model_.q_upper.resize(n);
     for (int i = 0; i < n; ++i) {
@@ -469,7 +511,11 @@ class Builder {
     }
     model_.velocity_limit = Eigen::Map<const Eigen::VectorXd>(velocities_.data(), n);
     model_.effort_limit = Eigen::Map<const Eigen::VectorXd>(efforts_.data(), n);
-    // Actuation.
+  }
+
+  /// Actuation: B and the torque limits of the actuated joints.
+  void setActuation() {
+    const int n = model_.nq();
     const int nu = static_cast<int>(opt_.actuated.size());
     model_.actuated = opt_.actuated;
     model_.B = Eigen::MatrixXd::Zero(n, nu);
@@ -488,7 +534,11 @@ class Builder {
       if (!(lim > 0.0)) fail(source_, "torque_limits: joint '" + j + "' needs a positive limit");
       model_.torque_limit(it - opt_.actuated.begin()) = lim;
     }
-    // Passive springs and dampers.
+  }
+
+  /// Passive springs and dampers.
+  void setPassiveElements() {
+    const int n = model_.nq();
     model_.stiffness = Eigen::VectorXd::Zero(n);
     model_.damping = Eigen::VectorXd::Zero(n);
     model_.q_rest = Eigen::VectorXd::Zero(n);
@@ -501,7 +551,11 @@ class Builder {
       model_.damping(i) = s.damping;
       model_.q_rest(i) = s.rest;
     }
-    // Home configuration: zeros unless the model file lists a value.
+  }
+
+  /// Home configuration: zeros unless the model file lists a value.
+  void setHome() {
+    const int n = model_.nq();
     model_.q_home = Eigen::VectorXd::Zero(n);
     for (const auto& [j, value] : opt_.home) {
       const int i = jointIndexOrFail(j, "home");
@@ -514,19 +568,12 @@ class Builder {
       }
       model_.q_home(i) = value;
     }
-    resolveMimics();
-    // Mirror map (periodic gaits): checked to be an involution on the coordinates.
-    if (opt_.mirror) {
-      try {
-        model_.mirror = MirrorMap::fromNames(model_, opt_.mirror->swap, opt_.mirror->flip, "mirror");
-      } catch (const ArgumentError& e) {
-        fail(source_, e.what());
-      }
-    }
-    // Points and loop constraints. A point on the world (a link welded to
-    // it) has J = 0: as a contact or as the only moving side of a loop it
-    // would add rows that constrain nothing.
-    std::set<std::string> names;
+  }
+
+  /// Contacts and loop constraints. A point on the world (a link welded to
+  /// it) has J = 0: as a contact or as the only moving side of a loop it
+  /// would add rows that constrain nothing.
+  void addContactsAndLoops(std::set<std::string>& names) {
     for (const auto& c : opt_.contacts) {
       if (c.name.empty()) fail(source_, "contacts: a contact has no name");
       if (!names.insert(c.name).second) fail(source_, "contacts: name '" + c.name + "' is used twice");
@@ -551,6 +598,10 @@ class Builder {
         fail(source_, what + " needs a positive length");
       model_.loops.push_back(lc);
     }
+  }
+
+  /// A joint-coupling loop per URDF <mimic>.
+  void addMimicLoops(std::set<std::string>& names) {
     for (const Mimic& mm : mimics_) {
       if (!names.insert("mimic:" + mm.joint).second)
         fail(source_, "loops: name 'mimic:" + mm.joint + "' is taken by the joint's <mimic>");
@@ -563,16 +614,6 @@ class Builder {
       lc.offset = mm.offset;
       model_.loops.push_back(lc);
     }
-    for (const auto& r : model_.inertia_repairs) {
-      std::ostringstream os;
-      os << source_ << ": link '" << r.link << "' <inertial>: principal moments " << moments(r.before)
-         << " violate the triangle inequality; inertia_repair: balance changed them by "
-         << moments(r.after - r.before) << " to " << moments(r.after);
-      model_.warnings.push_back(os.str());
-    }
-    model_.inertia_repair =
-        opt_.inertia_repair == ModelOptions::InertiaRepairMode::kBalance ? "balance" : "none";
-    checkMagnitudes();
   }
 
   /// A URDF <mimic>: q_coordinate = multiplier * q_leader + offset.
