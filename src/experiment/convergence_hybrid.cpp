@@ -141,111 +141,139 @@ void fitAndRecord(RunContext& ctx, const std::string& key, const std::vector<dou
   ctx.metric(key + "_fit_points", f.points);
 }
 
-void runSystem(const HybridSystem& s, RunContext& ctx, Table& table, const HybridSweep& sw, int Nmax) {
-  const mb::Model& m = s.model;
-  const HybridReference ref = integrateHybrid(s, sw.ida, Nmax);
-  if (!ref.failure.empty()) return ctx.fail(s.name + ".reference", ref.failure);
-  const HybridReference chk = integrateHybrid(s, sw.ida_check, Nmax);
-  if (!chk.failure.empty()) return ctx.fail(s.name + ".reference_check", chk.failure);
-  // Tolerance refinement per phase (check_rtol = rtol / 10 bounds the rtol run's error).
+/// The floors below which a phase's errors measure the reference, not the method.
+struct HybridFloors {
+  double before = 0.0, after = 0.0, impulse = 0.0;
+};
+
+/// Tolerance refinement per phase (check_rtol = rtol / 10 bounds the rtol run's error): metrics, log, floors.
+HybridFloors recordReference(const HybridSystem& s, const HybridReference& ref, const HybridReference& chk,
+                             const HybridSweep& sw, RunContext& ctx) {
   const double acc_before = (ref.flight.x - chk.flight.x).cwiseAbs().maxCoeff();
   const double acc_after = (ref.stance.x - chk.stance.x).cwiseAbs().maxCoeff();
   const double acc_impulse = maxAbs(ref.impulse - chk.impulse);
   ctx.metric(s.name + ".reference.tolerance_refinement_before", acc_before);
   ctx.metric(s.name + ".reference.tolerance_refinement_after", acc_after);
   ctx.metric(s.name + ".reference.impulse_refinement", acc_impulse);
-  const double floor_before = sw.floor_factor * acc_before, floor_after = sw.floor_factor * acc_after,
-               floor_impulse = sw.floor_factor * acc_impulse;
-  ctx.metric(s.name + ".reference.error_floor_before", floor_before);
-  ctx.metric(s.name + ".reference.error_floor_after", floor_after);
+  const HybridFloors floors{sw.floor_factor * acc_before, sw.floor_factor * acc_after,
+                            sw.floor_factor * acc_impulse};
+  ctx.metric(s.name + ".reference.error_floor_before", floors.before);
+  ctx.metric(s.name + ".reference.error_floor_after", floors.after);
   ctx.metric(s.name + ".reference.start_height", s.x0(s.height_index));
   ctx.metric(s.name + ".reference.impulse_norm", maxAbs(ref.impulse));
   ctx.log() << s.name << ": impulse " << ref.impulse.transpose() << ", refinement before " << acc_before << " after "
             << acc_after << " impulse " << acc_impulse << "\n";
+  return floors;
+}
 
-  const Eigen::VectorXd q_impact = ref.flight.x.col(Nmax).head(m.nq());
+/// Flight then stance, N segments each, the stance's rows chosen at the reference's impact pose.
+std::vector<tr::ModeSpec> hybridModes(const HybridSystem& s, int N, const HybridReference& ref, int Nmax) {
+  const mb::Model& m = s.model;
+  tr::ModeSpec flight;
+  flight.name = "flight";
+  flight.num_knots = N + 1;
+  flight.h = s.T0 / N;
+  flight.unilateral = false;
+  flight.q_nominal = s.x0.head(m.nq());
+  tr::ModeSpec stance = flight;
+  stance.name = "stance";
+  stance.contacts = {s.landing};
+  stance.h = s.T1 / N;
+  stance.q_nominal = ref.flight.x.col(Nmax).head(m.nq());
+  stance.surface_height[s.landing] = 0.0;
+  return {flight, stance};
+}
+
+tr::TranscriptionOptions hybridOptions(tr::Method method, const HybridSweep& sw) {
+  tr::TranscriptionOptions topt;
+  topt.method = method;
+  topt.baumgarte_rate = sw.fpo.baumgarte_rate;
+  topt.joint_limits = topt.torque_limits = topt.velocity_limits = false;
+  topt.inactive_contacts_above_terrain = false;  // an integrator: the given contacts only
+  return topt;
+}
+
+/// Inputs fixed at every knot; the reference's states as the initial
+/// guess (the NLP's solution does not depend on it); x0 fixed except its
+/// start height, which the touchdown guard at T0 determines.
+void fixAndGuess(tr::Transcription& T, const HybridSystem& s, const HybridReference& ref, int N, int stride) {
+  for (int k = 0; k <= N; ++k) {
+    T.fixInput(0, k, s.flight_input->value(s.T0 * k / N));
+    T.fixInput(1, k, s.stance_input->value(s.T0 + s.T1 * k / N));
+    T.setStateGuess(0, k, ref.flight.x.col(k * stride));
+    T.setStateGuess(1, k, ref.stance.x.col(k * stride));
+    T.setForceGuess(1, k, ref.stance.lambda.col(k * stride));
+  }
+  T.fixState(0, 0, s.x0);
+  const double inf = std::numeric_limits<double>::infinity();
+  T.problem().setBounds(T.layout(0).x[0] + s.height_index, -inf, inf);
+}
+
+/// One hybrid forward prediction (one method, one N): a table row, and on
+/// success its errors in `se` (DIRCON's coarsest plan also saved).
+void solveAt(const HybridSystem& s, tr::Method method, int N, const HybridReference& ref, const HybridSweep& sw,
+             int Nmax, RunContext& ctx, Table& table, Series& se) {
+  const std::string key = s.name + "." + tr::toString(method);
+  const int stride = Nmax / N;
+  tr::Transcription T(s.model, hybridModes(s, N, ref, Nmax), hybridOptions(method, sw));
+  if (sw.fpo.force_regularization > 0) T.addForceRegularization(sw.fpo.force_regularization);
+  fixAndGuess(T, s, ref, N, stride);
+  tr::IpoptOptions io = sw.fpo.ipopt;
+  io.bound_relax_factor = 0.0;  // x0 and u are fixed exactly: keep them so
+  tr::ManifoldCheck check;
+  const tr::SolveResult sol = tr::solveAndCheck(T, io, sw.fpo.check, &check);
+  const double h0 = s.T0 / N, h1 = s.T1 / N;
+  if (!acceptedSolve(sol, sw.fpo, sw.accept_acceptable)) {
+    ctx.fail(key + ".N=" + std::to_string(N), tr::toString(sol.status) + ": " + sol.message);
+    table.addRow({s.name, tr::toString(method), N, h0, h1, tr::toString(sol.status), NAN, NAN, NAN, NAN, NAN,
+                  sol.iterations, sol.seconds_total, tr::toString(sol.status), check.knot_residual});
+    ctx.log() << key << " N=" << N << ": FAILED " << sol.message << "\n";
+    return;
+  }
+  const tr::ModeTrajectory A = T.extract(0, sol.z), B = T.extract(1, sol.z);
+  double before = 0.0, after = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    before = std::max(before, maxAbs(A.x.col(k) - ref.flight.x.col(k * stride)));
+    after = std::max(after, maxAbs(B.x.col(k) - ref.stance.x.col(k * stride)));
+  }
+  const double final_err = maxAbs(B.x.col(N) - ref.stance.x.col(Nmax));
+  const double impulse_err = maxAbs(T.impulse(0, sol.z) - ref.impulse);
+  const double height_err = std::abs(A.x(s.height_index, 0) - s.x0(s.height_index));
+  table.addRow({s.name, tr::toString(method), N, h0, h1, "ok", before, after, final_err, impulse_err, height_err,
+                sol.iterations, sol.seconds_total, tr::toString(sol.status), check.knot_residual});
+  ctx.log() << key << " N=" << N << ": state error before " << before << ", after " << after << ", impulse "
+            << impulse_err << " (" << sol.iterations << " it)\n";
+  ++se.solved;
+  se.h0.push_back(h0);
+  se.h1.push_back(h1);
+  se.before.push_back(before);
+  se.after.push_back(after);
+  se.impulse.push_back(impulse_err);
+  se.check_knot = std::max(se.check_knot, check.knot_residual);
+  if (method == tr::Method::kDircon && N == sw.Ns.front()) {  // the first (coarsest) N: a small file
+    // The landing contact's surface is z = 0 (stance.surface_height above).
+    const auto path = ctx.saveTrajectory(key + ".N" + std::to_string(N), tr::planTrajectory(T, sol.z), s.model_file,
+                                         multibody::Terrain::flat(0.0));
+    ctx.log() << key << " N=" << N << ": plan written to " << path.filename().string() << "\n";
+  }
+}
+
+void runSystem(const HybridSystem& s, RunContext& ctx, Table& table, const HybridSweep& sw, int Nmax) {
+  const HybridReference ref = integrateHybrid(s, sw.ida, Nmax);
+  if (!ref.failure.empty()) return ctx.fail(s.name + ".reference", ref.failure);
+  const HybridReference chk = integrateHybrid(s, sw.ida_check, Nmax);
+  if (!chk.failure.empty()) return ctx.fail(s.name + ".reference_check", chk.failure);
+  const HybridFloors floors = recordReference(s, ref, chk, sw, ctx);
   for (tr::Method method : sw.methods) {
     const std::string key = s.name + "." + tr::toString(method);
     Series se;
-    for (int N : sw.Ns) {
-      const int stride = Nmax / N;
-      tr::ModeSpec flight;
-      flight.name = "flight";
-      flight.num_knots = N + 1;
-      flight.h = s.T0 / N;
-      flight.unilateral = false;
-      flight.q_nominal = s.x0.head(m.nq());
-      tr::ModeSpec stance = flight;
-      stance.name = "stance";
-      stance.contacts = {s.landing};
-      stance.h = s.T1 / N;
-      stance.q_nominal = q_impact;
-      stance.surface_height[s.landing] = 0.0;
-      tr::TranscriptionOptions topt;
-      topt.method = method;
-      topt.baumgarte_rate = sw.fpo.baumgarte_rate;
-      topt.joint_limits = topt.torque_limits = topt.velocity_limits = false;
-      topt.inactive_contacts_above_terrain = false;  // an integrator: the given contacts only
-      tr::Transcription T(m, {flight, stance}, topt);
-      if (sw.fpo.force_regularization > 0) T.addForceRegularization(sw.fpo.force_regularization);
-      // Inputs fixed at every knot; the reference's states as the initial
-      // guess (the NLP's solution does not depend on it); x0 fixed except its
-      // start height, which the touchdown guard at T0 determines.
-      for (int k = 0; k <= N; ++k) {
-        T.fixInput(0, k, s.flight_input->value(s.T0 * k / N));
-        T.fixInput(1, k, s.stance_input->value(s.T0 + s.T1 * k / N));
-        T.setStateGuess(0, k, ref.flight.x.col(k * stride));
-        T.setStateGuess(1, k, ref.stance.x.col(k * stride));
-        T.setForceGuess(1, k, ref.stance.lambda.col(k * stride));
-      }
-      T.fixState(0, 0, s.x0);
-      const double inf = std::numeric_limits<double>::infinity();
-      T.problem().setBounds(T.layout(0).x[0] + s.height_index, -inf, inf);
-      tr::IpoptOptions io = sw.fpo.ipopt;
-      io.bound_relax_factor = 0.0;  // x0 and u are fixed exactly: keep them so
-      tr::ManifoldCheck check;
-      const tr::SolveResult sol = tr::solveAndCheck(T, io, sw.fpo.check, &check);
-      const double h0 = s.T0 / N, h1 = s.T1 / N;
-      if (!acceptedSolve(sol, sw.fpo, sw.accept_acceptable)) {
-        ctx.fail(key + ".N=" + std::to_string(N), tr::toString(sol.status) + ": " + sol.message);
-        table.addRow({s.name, tr::toString(method), N, h0, h1, tr::toString(sol.status), NAN, NAN, NAN, NAN, NAN,
-                      sol.iterations, sol.seconds_total, tr::toString(sol.status), check.knot_residual});
-        ctx.log() << key << " N=" << N << ": FAILED " << sol.message << "\n";
-        continue;
-      }
-      const tr::ModeTrajectory A = T.extract(0, sol.z), B = T.extract(1, sol.z);
-      double before = 0.0, after = 0.0;
-      for (int k = 0; k <= N; ++k) {
-        before = std::max(before, maxAbs(A.x.col(k) - ref.flight.x.col(k * stride)));
-        after = std::max(after, maxAbs(B.x.col(k) - ref.stance.x.col(k * stride)));
-      }
-      const double final_err = maxAbs(B.x.col(N) - ref.stance.x.col(Nmax));
-      const double impulse_err = maxAbs(T.impulse(0, sol.z) - ref.impulse);
-      const double height_err = std::abs(A.x(s.height_index, 0) - s.x0(s.height_index));
-      table.addRow({s.name, tr::toString(method), N, h0, h1, "ok", before, after, final_err, impulse_err, height_err,
-                    sol.iterations, sol.seconds_total, tr::toString(sol.status), check.knot_residual});
-      ctx.log() << key << " N=" << N << ": state error before " << before << ", after " << after << ", impulse "
-                << impulse_err << " (" << sol.iterations << " it)\n";
-      ++se.solved;
-      se.h0.push_back(h0);
-      se.h1.push_back(h1);
-      se.before.push_back(before);
-      se.after.push_back(after);
-      se.impulse.push_back(impulse_err);
-      se.check_knot = std::max(se.check_knot, check.knot_residual);
-      if (method == tr::Method::kDircon && N == sw.Ns.front()) {  // the first (coarsest) N: a small file
-        // The landing contact's surface is z = 0 (stance.surface_height above).
-        const auto path = ctx.saveTrajectory(key + ".N" + std::to_string(N), tr::planTrajectory(T, sol.z), s.model_file,
-                                             multibody::Terrain::flat(0.0));
-        ctx.log() << key << " N=" << N << ": plan written to " << path.filename().string() << "\n";
-      }
-    }
+    for (int N : sw.Ns) solveAt(s, method, N, ref, sw, Nmax, ctx, table, se);
     ctx.metric(key + ".solved_runs", se.solved);
     if (se.solved == 0) continue;
     ctx.metric(key + ".check.knot_residual_max", se.check_knot);
-    fitAndRecord(ctx, key + ".order_before_impact", se.h0, se.before, floor_before);
-    fitAndRecord(ctx, key + ".order_after_impact", se.h1, se.after, floor_after);
-    fitAndRecord(ctx, key + ".impulse_order", se.h0, se.impulse, floor_impulse);
+    fitAndRecord(ctx, key + ".order_before_impact", se.h0, se.before, floors.before);
+    fitAndRecord(ctx, key + ".order_after_impact", se.h1, se.after, floors.after);
+    fitAndRecord(ctx, key + ".impulse_order", se.h0, se.impulse, floors.impulse);
     ctx.metric(key + ".max_state_error_before_finest", se.before.back());
     ctx.metric(key + ".max_state_error_after_finest", se.after.back());
     ctx.metric(key + ".impulse_error_finest", se.impulse.back());
