@@ -156,31 +156,29 @@ SubRunResult unsolved(const SubRunSpec& spec, const std::string& status) {
   return r;
 }
 
-/// Tables, metrics, the saved best plan and its open-loop check of one
-/// method's sub-runs (`results` in seed order); returns its best plan, if any.
 /// The tables one run (or one speed of a sweep) adds rows to (refinement: with `refinement:` only).
 struct RunTables {
   Table &subruns, &open_loop, &open_loop_segments, &audit;
   Table* refinement;
 };
 
+/// Tables, metrics, the saved best plan and its open-loop check of one
+/// method's sub-runs (`results` in seed order); returns its best plan, if any.
 std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, RunContext& ctx, RunTables& t,
                                                    const std::string& prefix, tr::Method method,
                                                    const std::vector<SubRunResult>& results) {
   const std::string key = prefix + tr::toString(method);
-  Table &table = t.subruns, &open_loop = t.open_loop, &open_loop_segments = t.open_loop_segments, &audit = t.audit;
-  Table* refinement = t.refinement;
   std::vector<SubRunResult> ok;
   for (const SubRunResult& r : results) {
-    if (r.audit) addAuditRows(audit, key, r.spec.index, *r.audit);
-    if (r.refinement && refinement) addRefinementRows(*refinement, key, r.spec.index, *r.refinement);
+    if (r.audit) addAuditRows(t.audit, key, r.spec.index, *r.audit);
+    if (r.refinement && t.refinement) addRefinementRows(*t.refinement, key, r.spec.index, *r.refinement);
     ctx.log() << r.log;
     ctx.log() << r.spec.label() << " seed " << r.spec.seed << ": " << r.status << "\n";
     const bool s = r.success;
     const Cell cot = s && r.cot ? Cell(*r.cot) : Cell("");
-    table.addRow({key, r.spec.index, static_cast<long long>(r.spec.seed), r.status, r.ipopt_status, r.iterations,
-                  r.cpu_seconds, r.wall_seconds, r.max_violation, s ? r.cost : NAN, cot, s ? r.duration : NAN,
-                  s ? r.distance : NAN, s ? r.average_speed : NAN});
+    t.subruns.addRow({key, r.spec.index, static_cast<long long>(r.spec.seed), r.status, r.ipopt_status,
+                      r.iterations, r.cpu_seconds, r.wall_seconds, r.max_violation, s ? r.cost : NAN, cot,
+                      s ? r.duration : NAN, s ? r.distance : NAN, s ? r.average_speed : NAN});
     if (s) ok.push_back(r);
     else ctx.fail(prefix + r.spec.label(), r.status + (r.message.empty() ? "" : ": " + r.message));
   }
@@ -216,12 +214,12 @@ std::optional<trajectory::Trajectory> recordMethod(const TrajectoryProblem& p, R
   std::optional<reference::OpenLoopCheck> check;
   if (const auto ida = openLoopOptions(p)) {
     check = reference::checkOpenLoop(p.model, plan, *ida);
-    recordOpenLoop(ctx, open_loop, key, *check);
+    recordOpenLoop(ctx, t.open_loop, key, *check);
     ctx.log() << segmentErrorText(key + ": open-loop segment replay", plan, check->segmentErrors());
   }
   const trajectory::PlanSegmentErrors estimate = tr::estimateSegmentErrors(p.model, plan);
   ctx.log() << segmentErrorText(key + ": a-posteriori error estimate", plan, estimate);
-  recordSegments(ctx, open_loop_segments, key, plan, check ? &*check : nullptr, estimate);
+  recordSegments(ctx, t.open_loop_segments, key, plan, check ? &*check : nullptr, estimate);
   return plan;
 }
 
