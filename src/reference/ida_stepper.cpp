@@ -475,6 +475,18 @@ struct IdaStepper::Impl {
     return fail(linear_solver ? statusFromIdaLsFlag(flag) : statusFromIdaFlag(flag),
                 std::string(call) + " returned " + flagName(flag, linear_solver), t);
   }
+
+  // The stages of IdaStepper::start (defined after the callbacks).
+  /// Frees the previous run's SUNDIALS objects (its counters are kept) and its messages.
+  void release();
+  /// The rows of `mode` held from q: φ(q) (phi0) and the independent held rows integrated (rows, extra, r).
+  void holdRows(const Eigen::VectorXd& q);
+  /// The SUNDIALS context, vectors, dense matrix, linear solver and IDA memory.
+  IntegratorStatus createObjects(double t0);
+  /// Consistent (y, ẏ) from x (exceptions propagate), the differential components and the tolerances.
+  void setInitialValues(double t0, const Eigen::VectorXd& x);
+  /// IDA's set-up calls in turn; the first failure's status.
+  IntegratorStatus configure(double t0, const std::vector<int>& directions, double initial_step);
 };
 
 // ----------------------------------------------------------- callbacks ----
@@ -554,7 +566,120 @@ void errorHandler(int /*code*/, const char* module, const char* function, char* 
   p->ida_message = std::string(module) + "::" + function + ": " + msg;
 }
 
+/// IdaStepper::start's arguments, checked before anything is released.
+void checkStartArguments(const Model& model, double t0, const Eigen::VectorXd& x, const IdaStepper::Input& input,
+                         int n_roots, const IdaStepper::Roots& roots, const std::vector<int>& directions,
+                         double initial_step) {
+  const char* where = "IdaStepper::start";
+  checkSize(where, "x", x.size(), model.nx());
+  checkFinite(where, "x", x);
+  if (!std::isfinite(t0)) throw ArgumentError(std::string(where) + ": argument 't' is not finite");
+  if (!input) throw ArgumentError(std::string(where) + ": argument 'input' is empty");
+  if (n_roots < 0 || (n_roots > 0 && !roots))
+    throw ArgumentError(std::string(where) + ": argument 'roots' is empty but n_roots > 0");
+  if (!directions.empty() && static_cast<int>(directions.size()) != n_roots)
+    checkSize(where, "directions", static_cast<Eigen::Index>(directions.size()), n_roots);
+  if (!(initial_step >= 0.0) || !std::isfinite(initial_step))
+    throw ArgumentError(std::string(where) + ": argument 'initial_step' must be >= 0 and finite");
+}
+
 }  // namespace
+
+void IdaStepper::Impl::release() {
+  bankCounters();
+  mem.reset();
+  LS.reset();
+  A.reset();
+  yy.reset(), yp.reset(), id.reset(), atol.reset(), yout.reset();
+  ctx.reset();
+  callback_error.clear();
+  ida_message.clear();
+  message.clear();
+}
+
+void IdaStepper::Impl::holdRows(const Eigen::VectorXd& q) {
+  n = model.nq();
+  d = multibody::constraintRows(model, mode.set);
+  layout = heldLayout(model, mode);
+  phi0 = Eigen::VectorXd::Zero(d);
+  rows.clear();
+  extra.clear();
+  r = 0;
+  if (d == 0) return;
+  multibody::forwardKinematics(model, data_d, q);
+  Eigen::MatrixXd J;
+  multibody::constraintKinematics<double>(model, data_d, mode.set, &phi0, &J, nullptr);
+  const HeldRows held = heldRows(model, mode, J);
+  std::vector<int> ind;
+  r = multibody::independentRows(held.G, ind);  // the rows constrainedForwardDynamics uses
+  for (int i : ind) {
+    rows.push_back(held.rows[i]);
+    extra.push_back(layout.extra[i]);
+  }
+}
+
+IntegratorStatus IdaStepper::Impl::createObjects(double t0) {
+  const int N = size();
+  SUNContext raw_ctx = nullptr;
+  if (SUNContext_Create(nullptr, &raw_ctx) != 0 || !raw_ctx)
+    return fail(IntegratorStatus::kOther, "SUNContext_Create failed", t0);
+  ctx.reset(raw_ctx);
+  yy.reset(N_VNew_Serial(N, ctx.get()));
+  yp.reset(N_VNew_Serial(N, ctx.get()));
+  id.reset(N_VNew_Serial(N, ctx.get()));
+  atol.reset(N_VNew_Serial(N, ctx.get()));
+  yout.reset(N_VNew_Serial(N, ctx.get()));
+  if (!yy || !yp || !id || !atol || !yout) return fail(IntegratorStatus::kOther, "N_VNew_Serial failed", t0);
+  A.reset(SUNDenseMatrix(N, N, ctx.get()));
+  if (!A) return fail(IntegratorStatus::kOther, "SUNDenseMatrix failed", t0);
+  LS.reset(SUNLinSol_Dense(yy.get(), A.get(), ctx.get()));
+  if (!LS) return fail(IntegratorStatus::kOther, "SUNLinSol_Dense failed", t0);
+  mem.reset(IDACreate(ctx.get()));
+  if (!mem) return fail(IntegratorStatus::kOther, "IDACreate failed", t0);
+  return IntegratorStatus::kSuccess;
+}
+
+void IdaStepper::Impl::setInitialValues(double t0, const Eigen::VectorXd& x) {
+  auto y = view(yy.get());
+  auto ydot = view(yp.get());
+  y.setZero();
+  y.head(2 * n) = x;
+  makeConsistent(t0, y, ydot);
+  view(id.get()).head(2 * n).setOnes();
+  view(id.get()).tail(2 * r).setZero();
+  view(atol.get()).head(2 * n).setConstant(options.atol > 0.0 ? options.atol : options.rtol);
+  view(atol.get()).tail(2 * r).setConstant(options.algebraic_atol);
+}
+
+IntegratorStatus IdaStepper::Impl::configure(double t0, const std::vector<int>& directions, double initial_step) {
+  void* ida = mem.get();
+  const IdaStepperOptions& o = options;
+  IntegratorStatus s = IntegratorStatus::kSuccess;
+  // Each set-up call in turn; the first failure's status is returned.
+  const auto ok = [&](int flag, const char* call, bool linear_solver = false) {
+    s = check(flag, call, linear_solver);
+    return s == IntegratorStatus::kSuccess;
+  };
+  if (!ok(IDAInit(ida, residualCallback, t0, yy.get(), yp.get()), "IDAInit")) return s;
+  if (!ok(IDASetErrHandlerFn(ida, errorHandler, this), "IDASetErrHandlerFn")) return s;
+  if (!ok(IDASVtolerances(ida, o.rtol, atol.get()), "IDASVtolerances")) return s;
+  if (!ok(IDASetUserData(ida, this), "IDASetUserData")) return s;
+  if (!ok(IDASetLinearSolver(ida, LS.get(), A.get()), "IDASetLinearSolver", true)) return s;
+  if (autodiff() && !ok(IDASetJacFn(ida, jacobianCallback), "IDASetJacFn", true)) return s;
+  if (!ok(IDASetId(ida, id.get()), "IDASetId")) return s;
+  if (!ok(IDASetSuppressAlg(ida, SUNTRUE), "IDASetSuppressAlg")) return s;
+  if (!ok(IDASetMaxNumSteps(ida, o.max_steps), "IDASetMaxNumSteps")) return s;
+  const double h0 = initial_step > 0.0 ? initial_step : o.initial_step;
+  if (h0 > 0.0 && !ok(IDASetInitStep(ida, h0), "IDASetInitStep")) return s;
+  if (o.max_step_size > 0.0 && !ok(IDASetMaxStep(ida, o.max_step_size), "IDASetMaxStep")) return s;
+  if (n_roots > 0) {
+    root_x.resize(2 * n);
+    if (!ok(IDARootInit(ida, n_roots, rootCallback), "IDARootInit")) return s;
+    std::vector<int> dir = directions;
+    if (!dir.empty() && !ok(IDASetRootDirection(ida, dir.data()), "IDASetRootDirection")) return s;
+  }
+  return IntegratorStatus::kSuccess;
+}
 
 // -------------------------------------------------------------- stepper ----
 IdaStepper::IdaStepper(const Model& model, const IdaStepperOptions& options)
@@ -568,114 +693,18 @@ IntegratorStatus IdaStepper::start(double t0, const Eigen::VectorXd& x, const St
                                    int n_roots, Roots roots, const std::vector<int>& directions,
                                    double initial_step) {
   Impl& p = *impl_;
-  const Model& model = p.model;
-  const char* where = "IdaStepper::start";
-  checkSize(where, "x", x.size(), model.nx());
-  checkFinite(where, "x", x);
-  if (!std::isfinite(t0)) throw ArgumentError(std::string(where) + ": argument 't' is not finite");
-  if (!input) throw ArgumentError(std::string(where) + ": argument 'input' is empty");
-  if (n_roots < 0 || (n_roots > 0 && !roots))
-    throw ArgumentError(std::string(where) + ": argument 'roots' is empty but n_roots > 0");
-  if (!directions.empty() && static_cast<int>(directions.size()) != n_roots)
-    checkSize(where, "directions", static_cast<Eigen::Index>(directions.size()), n_roots);
-  if (!(initial_step >= 0.0) || !std::isfinite(initial_step))
-    throw ArgumentError(std::string(where) + ": argument 'initial_step' must be >= 0 and finite");
-
-  // Release the previous run (its counters are kept).
-  p.bankCounters();
-  p.mem.reset();
-  p.LS.reset();
-  p.A.reset();
-  p.yy.reset(), p.yp.reset(), p.id.reset(), p.atol.reset(), p.yout.reset();
-  p.ctx.reset();
-  p.callback_error.clear();
-  p.ida_message.clear();
-  p.message.clear();
+  checkStartArguments(p.model, t0, x, input, n_roots, roots, directions, initial_step);
+  p.release();
   ++p.done.starts;
-
   p.mode = mode;
   p.input = std::move(input);
   p.roots = std::move(roots);
   p.n_roots = n_roots;
   p.t = t0;
-  p.n = model.nq();
-  p.d = multibody::constraintRows(model, mode.set);
-  p.layout = heldLayout(model, mode);
-  p.phi0 = Eigen::VectorXd::Zero(p.d);
-  p.rows.clear();
-  p.extra.clear();
-  p.r = 0;
-  if (p.d > 0) {
-    multibody::forwardKinematics(model, p.data_d, x.head(p.n));
-    Eigen::MatrixXd J;
-    multibody::constraintKinematics<double>(model, p.data_d, mode.set, &p.phi0, &J, nullptr);
-    const HeldRows held = heldRows(model, mode, J);
-    std::vector<int> ind;
-    p.r = multibody::independentRows(held.G, ind);  // the rows constrainedForwardDynamics uses
-    for (int i : ind) {
-      p.rows.push_back(held.rows[i]);
-      p.extra.push_back(p.layout.extra[i]);
-    }
-  }
-  const int n = p.n, N = p.size();
-
-  // --- SUNDIALS objects.
-  SUNContext raw_ctx = nullptr;
-  if (SUNContext_Create(nullptr, &raw_ctx) != 0 || !raw_ctx)
-    return p.fail(IntegratorStatus::kOther, "SUNContext_Create failed", t0);
-  p.ctx.reset(raw_ctx);
-  p.yy.reset(N_VNew_Serial(N, p.ctx.get()));
-  p.yp.reset(N_VNew_Serial(N, p.ctx.get()));
-  p.id.reset(N_VNew_Serial(N, p.ctx.get()));
-  p.atol.reset(N_VNew_Serial(N, p.ctx.get()));
-  p.yout.reset(N_VNew_Serial(N, p.ctx.get()));
-  if (!p.yy || !p.yp || !p.id || !p.atol || !p.yout)
-    return p.fail(IntegratorStatus::kOther, "N_VNew_Serial failed", t0);
-  p.A.reset(SUNDenseMatrix(N, N, p.ctx.get()));
-  if (!p.A) return p.fail(IntegratorStatus::kOther, "SUNDenseMatrix failed", t0);
-  p.LS.reset(SUNLinSol_Dense(p.yy.get(), p.A.get(), p.ctx.get()));
-  if (!p.LS) return p.fail(IntegratorStatus::kOther, "SUNLinSol_Dense failed", t0);
-  p.mem.reset(IDACreate(p.ctx.get()));
-  if (!p.mem) return p.fail(IntegratorStatus::kOther, "IDACreate failed", t0);
-
-  // --- Consistent initial values (exceptions propagate to the caller).
-  auto y = view(p.yy.get());
-  auto ydot = view(p.yp.get());
-  y.setZero();
-  y.head(2 * n) = x;
-  p.makeConsistent(t0, y, ydot);
-  view(p.id.get()).head(2 * n).setOnes();
-  view(p.id.get()).tail(2 * p.r).setZero();
-  const IdaStepperOptions& o = p.options;
-  view(p.atol.get()).head(2 * n).setConstant(o.atol > 0.0 ? o.atol : o.rtol);
-  view(p.atol.get()).tail(2 * p.r).setConstant(o.algebraic_atol);
-
-  void* mem = p.mem.get();
-  IntegratorStatus s = IntegratorStatus::kSuccess;
-  // Each set-up call in turn; the first failure's status is returned.
-  const auto ok = [&](int flag, const char* call, bool linear_solver = false) {
-    s = p.check(flag, call, linear_solver);
-    return s == IntegratorStatus::kSuccess;
-  };
-  if (!ok(IDAInit(mem, residualCallback, t0, p.yy.get(), p.yp.get()), "IDAInit")) return s;
-  if (!ok(IDASetErrHandlerFn(mem, errorHandler, &p), "IDASetErrHandlerFn")) return s;
-  if (!ok(IDASVtolerances(mem, o.rtol, p.atol.get()), "IDASVtolerances")) return s;
-  if (!ok(IDASetUserData(mem, &p), "IDASetUserData")) return s;
-  if (!ok(IDASetLinearSolver(mem, p.LS.get(), p.A.get()), "IDASetLinearSolver", true)) return s;
-  if (p.autodiff() && !ok(IDASetJacFn(mem, jacobianCallback), "IDASetJacFn", true)) return s;
-  if (!ok(IDASetId(mem, p.id.get()), "IDASetId")) return s;
-  if (!ok(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg")) return s;
-  if (!ok(IDASetMaxNumSteps(mem, o.max_steps), "IDASetMaxNumSteps")) return s;
-  const double h0 = initial_step > 0.0 ? initial_step : o.initial_step;
-  if (h0 > 0.0 && !ok(IDASetInitStep(mem, h0), "IDASetInitStep")) return s;
-  if (o.max_step_size > 0.0 && !ok(IDASetMaxStep(mem, o.max_step_size), "IDASetMaxStep")) return s;
-  if (n_roots > 0) {
-    p.root_x.resize(2 * n);
-    if (!ok(IDARootInit(mem, n_roots, rootCallback), "IDARootInit")) return s;
-    std::vector<int> dir = directions;
-    if (!dir.empty() && !ok(IDASetRootDirection(mem, dir.data()), "IDASetRootDirection")) return s;
-  }
-  return IntegratorStatus::kSuccess;
+  p.holdRows(x.head(p.model.nq()));
+  if (const IntegratorStatus s = p.createObjects(t0); s != IntegratorStatus::kSuccess) return s;
+  p.setInitialValues(t0, x);
+  return p.configure(t0, directions, initial_step);
 }
 
 IntegratorStatus IdaStepper::restart() {
