@@ -353,6 +353,22 @@ struct Run {
     return true;
   }
 
+  /// The result: the recorded samples, the steps, and kFailure as the end reason of a failed run.
+  SimResult finish() {
+    const Eigen::Index nt = static_cast<Eigen::Index>(ts.size());
+    res.t.resize(nt);
+    res.x.resize(model.nx(), nt);
+    res.u.resize(model.nu(), nt);
+    for (Eigen::Index k = 0; k < nt; ++k) {
+      res.t(k) = ts[k];
+      res.x.col(k) = xs[k];
+      res.u.col(k) = us[k];
+    }
+    res.steps = stepper.counters().steps;
+    if (!res.ok()) res.end_reason = EndReason::kFailure;
+    return res;
+  }
+
   /// The impulse's generalized force J_COMᵀ p.
   Eigen::VectorXd impulseForce(size_t i) {
     const Impulse& p = opt.impulses[i];
@@ -364,6 +380,41 @@ struct Run {
     return J.transpose() * p.p_W;
   }
 };
+
+/// Simulator::run's x0: loops closed (and their velocity), no contact below the terrain.
+void checkStartState(const Model& model, multibody::Data<double>& data, const SimOptions& options,
+                     const Eigen::VectorXd& x0, const char* where) {
+  const int n = model.nq();
+  multibody::ConstraintSet loops;
+  Eigen::VectorXd phi;
+  Eigen::MatrixXd J;
+  multibody::forwardKinematics(model, data, x0.head(n));
+  multibody::constraintKinematics<double>(model, data, loops, &phi, &J, nullptr);
+  if (phi.size() > 0 && (phi.lpNorm<Eigen::Infinity>() > 1e-9 || (J * x0.tail(n)).lpNorm<Eigen::Infinity>() > 1e-9)) {
+    std::ostringstream os;
+    os << where << ": argument 'x0' does not close the loops of model '" << model.name
+       << "': |phi_loops| = " << phi.lpNorm<Eigen::Infinity>() << ", |J_loops v| = "
+       << (J * x0.tail(n)).lpNorm<Eigen::Infinity>() << " (tolerance 1e-9)";
+    throw ArgumentError(os.str());
+  }
+  const auto ps = pointStates(model, data, options.contact, x0.head(n), x0.tail(n));
+  for (size_t c = 0; c < ps.size(); ++c) {
+    if (ps[c].gap < -options.contact.gap_tolerance) {
+      std::ostringstream os;
+      os << where << ": argument 'x0': contact '" << model.contacts[c].name << "' is " << -ps[c].gap
+         << " m below the terrain (" << options.contact.terrain.describe() << ")";
+      throw ArgumentError(os.str());
+    }
+  }
+}
+
+/// The impulses' indices in time order (stable: equal times keep their order).
+std::vector<size_t> impulseOrder(const std::vector<Impulse>& impulses) {
+  std::vector<size_t> order(impulses.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return impulses[a].t < impulses[b].t; });
+  return order;
+}
 
 }  // namespace
 
@@ -378,60 +429,17 @@ SimResult Simulator::run(const Eigen::VectorXd& x0, double t0, double t_end, con
     throw ArgumentError(os.str());
   }
   if (!controller) throw ArgumentError(std::string(where) + ": argument 'controller' is empty");
-  const int n = model.nq();
   Run R(model, options_, controller, impulse_bodies_);
   R.t = t0;
   R.x = x0;
-  // x0: loops closed (and their velocity), no contact below the terrain.
-  {
-    multibody::ConstraintSet loops;
-    Eigen::VectorXd phi;
-    Eigen::MatrixXd J;
-    multibody::forwardKinematics(model, R.data, x0.head(n));
-    multibody::constraintKinematics<double>(model, R.data, loops, &phi, &J, nullptr);
-    if (phi.size() > 0 && (phi.lpNorm<Eigen::Infinity>() > 1e-9 || (J * x0.tail(n)).lpNorm<Eigen::Infinity>() > 1e-9)) {
-      std::ostringstream os;
-      os << where << ": argument 'x0' does not close the loops of model '" << model.name
-         << "': |phi_loops| = " << phi.lpNorm<Eigen::Infinity>() << ", |J_loops v| = "
-         << (J * x0.tail(n)).lpNorm<Eigen::Infinity>() << " (tolerance 1e-9)";
-      throw ArgumentError(os.str());
-    }
-    const auto ps = pointStates(model, R.data, options_.contact, x0.head(n), x0.tail(n));
-    for (size_t c = 0; c < ps.size(); ++c) {
-      if (ps[c].gap < -options_.contact.gap_tolerance) {
-        std::ostringstream os;
-        os << where << ": argument 'x0': contact '" << model.contacts[c].name << "' is " << -ps[c].gap
-           << " m below the terrain (" << options_.contact.terrain.describe() << ")";
-        throw ArgumentError(os.str());
-      }
-    }
-  }
-  std::vector<size_t> order(options_.impulses.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return options_.impulses[a].t < options_.impulses[b].t; });
+  checkStartState(model, R.data, options_, x0, where);
+  const std::vector<size_t> order = impulseOrder(options_.impulses);
   size_t next_impulse = 0;
   while (next_impulse < order.size() && options_.impulses[order[next_impulse]].t < t0) ++next_impulse;
 
-  auto finish = [&]() {
-    SimResult& res = R.res;
-    const Eigen::Index nt = static_cast<Eigen::Index>(R.ts.size());
-    res.t.resize(nt);
-    res.x.resize(model.nx(), nt);
-    res.u.resize(model.nu(), nt);
-    for (Eigen::Index k = 0; k < nt; ++k) {
-      res.t(k) = R.ts[k];
-      res.x.col(k) = R.xs[k];
-      res.u.col(k) = R.us[k];
-    }
-    res.steps = R.stepper.counters().steps;
-    if (!res.ok()) res.end_reason = EndReason::kFailure;
-    return res;
-  };
-
   // Start: an impact if touching points approach, then the mode.
   R.u_hold = Eigen::VectorXd::Zero(model.nu());
-  if (!R.impact(EventKind::kStart, -1, Eigen::VectorXd::Zero(model.nv()))) return finish();
+  if (!R.impact(EventKind::kStart, -1, Eigen::VectorXd::Zero(model.nv()))) return R.finish();
   const double dt = 1.0 / options_.control_rate;
   std::optional<FallDetector> fall;
   if (options_.fall) fall.emplace(model, *options_.fall);
@@ -439,12 +447,12 @@ SimResult Simulator::run(const Eigen::VectorXd& x0, double t0, double t_end, con
     // Impulses due now.
     while (next_impulse < order.size() && options_.impulses[order[next_impulse]].t <= R.t) {
       const size_t i = order[next_impulse++];
-      if (!R.impact(EventKind::kImpulse, -1, R.impulseForce(i))) return finish();
+      if (!R.impact(EventKind::kImpulse, -1, R.impulseForce(i))) return R.finish();
     }
     const Eigen::VectorXd u_before = R.u_hold;
-    if (!R.sample()) return finish();
+    if (!R.sample()) return R.finish();
     // The new input may change the consistent mode (a contact let go).
-    if (!R.choose(-1, true)) return finish();
+    if (!R.choose(-1, true)) return R.finish();
     R.record();
     if (fall) {
       R.res.fall = fall->check(R.data, options_.contact.terrain, R.x);
@@ -462,18 +470,18 @@ SimResult Simulator::run(const Eigen::VectorXd& x0, double t0, double t_end, con
       if (s != IntegratorStatus::kSuccess) {
         R.res.integrator_status = s;
         R.fail(SimStatus::kIntegratorFailure, R.stepper.message());
-        return finish();
+        return R.finish();
       }
     }
     while (next_impulse < order.size() && options_.impulses[order[next_impulse]].t < t_next) {
       const size_t i = order[next_impulse];
-      if (!R.integrateTo(options_.impulses[i].t)) return finish();
+      if (!R.integrateTo(options_.impulses[i].t)) return R.finish();
       ++next_impulse;
-      if (!R.impact(EventKind::kImpulse, -1, R.impulseForce(i))) return finish();
+      if (!R.impact(EventKind::kImpulse, -1, R.impulseForce(i))) return R.finish();
     }
-    if (!R.integrateTo(t_next)) return finish();
+    if (!R.integrateTo(t_next)) return R.finish();
   }
-  return finish();
+  return R.finish();
 }
 
 }  // namespace dircon::sim
