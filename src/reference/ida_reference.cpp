@@ -74,30 +74,96 @@ void checkOnManifold(const Model& model, const ConstraintSet& set, const Eigen::
   }
 }
 
+/// Records integrateIda's outputs as the stepper passes their times: the
+/// state and its least-norm constraint force, and the drift at every step.
+class OutputRecorder {
+ public:
+  OutputRecorder(const Model& model, const ConstraintSet& set, const FirstOrderHold& input,
+                 const Eigen::VectorXd& times, IdaStepper& stepper, IdaResult& result)
+      : model_(model), set_(set), input_(input), times_(times), stepper_(stepper), result_(result), data_(model) {
+    result_.t = times;
+    result_.x.resize(2 * model.nq(), times.size());
+    result_.lambda.resize(multibody::constraintRows(model, set), times.size());
+  }
+  bool done() const { return next_ >= times_.size(); }
+  /// The first output time not yet recorded (while !done()).
+  double nextTime() const { return times_(next_); }
+  /// The stepper has reached t with state xs: its drift, and every output
+  /// time up to t (at t itself or interpolated).
+  IntegratorStatus reached(double t, const Eigen::VectorXd& xs) {
+    double dphi, dJv;
+    stepper_.drift(xs.head(model_.nq()), xs.tail(model_.nq()), dphi, dJv);
+    result_.max_phi_drift = std::max(result_.max_phi_drift, dphi);
+    result_.max_Jv_drift = std::max(result_.max_Jv_drift, dJv);
+    while (!done() && nextTime() <= t) {
+      if (nextTime() == t) {
+        record(xs);
+        continue;
+      }
+      Eigen::VectorXd xo;
+      if (const IntegratorStatus s = stepper_.interpolate(nextTime(), xo); s != IntegratorStatus::kSuccess) return s;
+      record(xo);
+    }
+    return IntegratorStatus::kSuccess;
+  }
+
+ private:
+  void record(const Eigen::VectorXd& xs) {
+    const int n = model_.nq();
+    result_.x.col(next_) = xs;
+    const auto acc =
+        multibody::constrainedForwardDynamics(model_, data_, set_, xs.head(n), xs.tail(n), input_.value(nextTime()));
+    result_.lambda.col(next_) = acc.lambda;
+    ++next_;
+  }
+
+  const Model& model_;
+  const ConstraintSet& set_;
+  const FirstOrderHold& input_;
+  const Eigen::VectorXd& times_;
+  IdaStepper& stepper_;
+  IdaResult& result_;
+  multibody::Data<double> data_;
+  Eigen::Index next_ = 0;
+};
+
+/// Steps from t to t_stop, stopping exactly there (and, with
+/// stop_at_outputs, at the output times on the way); t follows.
+IntegratorStatus integrateTo(IdaStepper& stepper, OutputRecorder& out, const IdaOptions& options, double& t,
+                             double t_stop) {
+  for (;;) {
+    double t_target = t_stop;
+    if (options.stop_at_outputs && !out.done() && out.nextTime() > t) t_target = std::min(t_target, out.nextTime());
+    const StepOutcome step = stepper.step(t_target);
+    if (!step.ok()) return step.status;
+    t = step.t;
+    if (const IntegratorStatus s = out.reached(t, stepper.state()); s != IntegratorStatus::kSuccess) return s;
+    if (t >= t_stop) return IntegratorStatus::kSuccess;
+  }
+}
+
+/// A failed run: its status, the stepper's message and step count, no samples.
+IdaResult failed(IdaResult& result, IdaStepper& stepper, IntegratorStatus status, std::string message) {
+  result.steps = stepper.counters().steps;
+  result.status = status;
+  result.message = std::move(message);
+  result.t.resize(0);
+  result.x.resize(0, 0);
+  result.lambda.resize(0, 0);
+  return result;
+}
+
 }  // namespace
 
 IdaResult integrateIda(const Model& model, const ConstraintSet& set, const FirstOrderHold& input,
                        const Eigen::VectorXd& x0, const Eigen::VectorXd& output_times, const IdaOptions& options) {
   checkArguments(model, input, x0, output_times, options);
   checkOnManifold(model, set, x0, options.manifold_tolerance);
-  const int n = model.nq();
   const double t0 = input.startTime();
   const double t_end = output_times(output_times.size() - 1);
-  multibody::Data<double> data(model);
 
   IdaResult result;
   IdaStepper stepper(model, options);
-  auto fail = [&](IntegratorStatus status) {
-    const StepperCounters c = stepper.counters();
-    result.steps = c.steps;
-    result.status = status;
-    result.message = stepper.message();
-    result.t.resize(0);
-    result.x.resize(0, 0);
-    result.lambda.resize(0, 0);
-    return result;
-  };
-
   StepperMode mode;
   mode.set = set;
   const IdaStepper::Input u_of_t = [&input](double t) { return input.value(t); };
@@ -109,62 +175,20 @@ IdaResult integrateIda(const Model& model, const ConstraintSet& set, const First
   }
   result.rank = stepper.rank();
   result.independent_rows = stepper.independentRows();
-  if (status != IntegratorStatus::kSuccess) return fail(status);
+  if (status != IntegratorStatus::kSuccess) return failed(result, stepper, status, stepper.message());
 
-  // --- Outputs.
-  const Eigen::Index nt = output_times.size();
-  result.t = output_times;
-  result.x.resize(2 * n, nt);
-  result.lambda.resize(multibody::constraintRows(model, set), nt);
-  Eigen::Index next_out = 0;
-  auto record = [&](const Eigen::VectorXd& xs) {
-    const double to = output_times(next_out);
-    result.x.col(next_out) = xs;
-    const auto acc = multibody::constrainedForwardDynamics(model, data, set, xs.head(n), xs.tail(n), input.value(to));
-    result.lambda.col(next_out) = acc.lambda;
-    ++next_out;
-  };
-  auto track_drift = [&](const Eigen::VectorXd& xs) {
-    double dphi, dJv;
-    stepper.drift(xs.head(n), xs.tail(n), dphi, dJv);
-    result.max_phi_drift = std::max(result.max_phi_drift, dphi);
-    result.max_Jv_drift = std::max(result.max_Jv_drift, dJv);
-  };
-  {
-    const Eigen::VectorXd xs = stepper.state();
-    track_drift(xs);
-    while (next_out < nt && output_times(next_out) <= t0) record(xs);
-  }
-
-  // --- Knot intervals: stop at every knot, restart with fresh history.
+  OutputRecorder out(model, set, input, output_times, stepper, result);
+  if ((status = out.reached(t0, stepper.state())) != IntegratorStatus::kSuccess)
+    return failed(result, stepper, status, stepper.message());
+  // Knot intervals: stop at every knot, restart with fresh history.
   const Eigen::VectorXd& knots = input.times();
   double t = t0;
-  for (Eigen::Index k = 1; k < knots.size() && next_out < nt; ++k) {
+  for (Eigen::Index k = 1; k < knots.size() && !out.done(); ++k) {
     if (knots(k) <= t) continue;
-    const double t_stop = std::min(knots(k), t_end);
-    if (t > t0 && (status = stepper.restart()) != IntegratorStatus::kSuccess) return fail(status);
-    for (;;) {
-      // Stop exactly at the knot, and (without a restart) at output times.
-      double t_target = t_stop;
-      if (options.stop_at_outputs && next_out < nt && output_times(next_out) > t)
-        t_target = std::min(t_target, output_times(next_out));
-      const StepOutcome step = stepper.step(t_target);
-      if (!step.ok()) return fail(step.status);
-      t = step.t;
-      const Eigen::VectorXd xs = stepper.state();
-      track_drift(xs);
-      while (next_out < nt && output_times(next_out) <= t) {
-        if (output_times(next_out) == t) {
-          record(xs);
-        } else {
-          Eigen::VectorXd xo;
-          if ((status = stepper.interpolate(output_times(next_out), xo)) != IntegratorStatus::kSuccess)
-            return fail(status);
-          record(xo);
-        }
-      }
-      if (t >= t_stop) break;
-    }
+    if (t > t0 && (status = stepper.restart()) != IntegratorStatus::kSuccess)
+      return failed(result, stepper, status, stepper.message());
+    if ((status = integrateTo(stepper, out, options, t, std::min(knots(k), t_end))) != IntegratorStatus::kSuccess)
+      return failed(result, stepper, status, stepper.message());
   }
   const StepperCounters c = stepper.counters();
   result.steps = c.steps;
@@ -173,16 +197,11 @@ IdaResult integrateIda(const Model& model, const ConstraintSet& set, const First
   result.error_test_failures = c.error_test_failures;
   result.nonlinear_failures = c.nonlinear_failures;
   result.restarts = c.restarts;
-  if (next_out < nt) {
-    result.status = IntegratorStatus::kOther;
+  if (!out.done()) {
     std::ostringstream os;
     os.precision(17);
     os << "integration ended before the last output time at t = " << t;
-    result.message = os.str();
-    result.t.resize(0);
-    result.x.resize(0, 0);
-    result.lambda.resize(0, 0);
-    return result;
+    return failed(result, stepper, IntegratorStatus::kOther, os.str());
   }
   result.status = IntegratorStatus::kSuccess;
   return result;
