@@ -94,18 +94,13 @@ class MidpointTerrainGap : public MidpointConfigurationRows<MidpointTerrainGap> 
 };
 
 /// v_c,i of the listed coordinates (one row each) [m/s|rad/s].
-class MidpointVelocity : public AutoDiffTerm<MidpointVelocity> {
+class MidpointVelocity : public SegmentKnotTerm<MidpointVelocity> {
  public:
-  /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   MidpointVelocity(const multibody::Model& model, const multibody::ConstraintSet& set, std::vector<int> coordinates,
                    bool free_h, double h, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
-      : model_(model), set_(set), coordinates_(std::move(coordinates)), free_h_(free_h), h_(h), ws_(model),
-        knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()),
-        d_(multibody::constraintRows(model, set)) {}
+      : SegmentKnotTerm(model, set, free_h, h, std::move(knot_cache)), coordinates_(std::move(coordinates)) {}
   std::string name() const override { return "midpoint_velocity"; }
   int rows() const override { return static_cast<int>(coordinates_.size()); }
-  int knotVars() const { return 2 * model_.nq() + model_.nu() + d_; }
-  int vars() const override { return 2 * knotVars() + (free_h_ ? 1 : 0); }
   /// Value and Jacobian from the cached f̄ and ∂f̄ of the two knots;
   /// equal to evaluateAutodiff()'s to rounding.
   void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
@@ -115,22 +110,15 @@ class MidpointVelocity : public AutoDiffTerm<MidpointVelocity> {
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     const int n = model_.nq(), K = knotVars();
-    const auto [a0, a1] = segmentKnotAccelerations(model_, ws_.get<S>(), set_, z, d_);
-    const S h = free_h_ ? z(2 * K) : S(h_);
+    const auto [a0, a1] = knotAccelerations(z);
+    const S h = step(z);
     const multibody::VecX<S> v_c = 0.5 * (z.segment(n, n) + z.segment(K + n, n)) + (h / 8.0) * (a0 - a1);
     out.resize(rows());
     for (int i = 0; i < rows(); ++i) out(i) = v_c(coordinates_[i]);
   }
 
  private:
-  const multibody::Model& model_;
-  multibody::ConstraintSet set_;
   std::vector<int> coordinates_;
-  bool free_h_;
-  double h_;
-  Workspace ws_;
-  std::shared_ptr<KnotDynamicsCache> knots_;
-  int d_;
 };
 
 }  // namespace dircon::transcription

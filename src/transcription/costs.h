@@ -51,18 +51,13 @@ class QuadraticSegmentCost : public Term {
 /// point, the Hermite spline's slope a_c = v̇_s(t_c) = 3/(2h)(v_{k+1} − v_k)
 /// − ¼(a_k + a_{k+1}) (eqs. 6, 8: equal to f̄(x_c, u_c, λ̄_k) on a feasible
 /// point). Local variables: x_k (2n), u_k (m), λ_k (d), x_{k+1}, u_{k+1}, λ_{k+1} [, h].
-class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
+class AccelerationCost : public SegmentKnotTerm<AccelerationCost> {
  public:
-  /// `knot_cache` may be shared by the terms of one mode (fast_jacobians.h).
   AccelerationCost(const multibody::Model& model, const multibody::ConstraintSet& set, double weight, Quadrature rule,
                    bool free_h, double h, std::shared_ptr<KnotDynamicsCache> knot_cache = nullptr)
-      : model_(model), set_(set), w_(weight), rule_(rule), free_h_(free_h), h_(h), ws_(model),
-        knots_(knot_cache ? std::move(knot_cache) : std::make_shared<KnotDynamicsCache>()),
-        d_(multibody::constraintRows(model, set)) {}
+      : SegmentKnotTerm(model, set, free_h, h, std::move(knot_cache)), w_(weight), rule_(rule) {}
   std::string name() const override { return "acceleration"; }
   int rows() const override { return 1; }
-  int knotVars() const { return 2 * model_.nq() + model_.nu() + d_; }
-  int vars() const override { return 2 * knotVars() + (free_h_ ? 1 : 0); }
   /// Value from eval<double>; Jacobian by the chain rule (fast_jacobians.h),
   /// equal to evaluateAutodiff()'s to rounding.
   void evaluate(const Eigen::VectorXd& z_local, Eigen::VectorXd& value, Eigen::MatrixXd* jac) const override;
@@ -72,23 +67,16 @@ class AccelerationCost : public AutoDiffTerm<AccelerationCost> {
   template <class S>
   void eval(const multibody::VecX<S>& z, multibody::VecX<S>& out) const {
     const int n = model_.nq(), K = knotVars();
-    const auto [a0, a1] = segmentKnotAccelerations(model_, ws_.get<S>(), set_, z, d_);
-    const S h = free_h_ ? z(2 * K) : S(h_);
+    const auto [a0, a1] = knotAccelerations(z);
+    const S h = step(z);
     const multibody::VecX<S> ac = (1.5 / h) * (z.segment(K + n, n) - z.segment(n, n)) - 0.25 * (a0 + a1);
     out.resize(1);
     out(0) = w_ * h * (rule_.w0 * a0.squaredNorm() + rule_.wc * ac.squaredNorm() + rule_.w1 * a1.squaredNorm());
   }
 
  private:
-  const multibody::Model& model_;
-  multibody::ConstraintSet set_;
   double w_;
   Quadrature rule_;
-  bool free_h_;
-  double h_;
-  Workspace ws_;
-  std::shared_ptr<KnotDynamicsCache> knots_;
-  int d_;
 };
 
 /// w Σ_i z_i², e.g. the regularisation of an impulse Λ (not integrated in

@@ -141,9 +141,8 @@ void AccelerationCost::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* ja
   // The value is formed from the knots' f̄ of the cache (the same f̄ as
   // eval's forwardDynamics, computed once instead of twice more).
   const int n = model_.nv(), K = knotVars();
-  const KnotDynamics& k0 = knots_->get(model_, ws_.deriv, set_, z.head(K));
-  const KnotDynamics& k1 = knots_->get(model_, ws_.deriv, set_, z.segment(K, K));
-  const double h = free_h_ ? z(2 * K) : h_;
+  const auto [k0, k1] = cachedKnots(z);
+  const double h = step<double>(z);
   const VectorXd dv = z.segment(K + n, n) - z.segment(n, n);
   const VectorXd ac = (1.5 / h) * dv - 0.25 * (k0.vdot + k1.vdot);
   value.resize(1);
@@ -229,9 +228,8 @@ void MidpointVelocity::evaluate(const VectorXd& z, VectorXd& value, MatrixXd* ja
   // v_c = ½(v_k + v_{k+1}) + h/8 (a_k − a_{k+1}):
   //   ∂v_c/∂z_k = ½ E_v + h/8 D_k,  ∂v_c/∂z_{k+1} = ½ E_v − h/8 D_{k+1},  ∂v_c/∂h = (a_k − a_{k+1})/8.
   const int n = model_.nv(), K = knotVars();
-  const KnotDynamics& k0 = knots_->get(model_, ws_.deriv, set_, z.head(K));
-  const KnotDynamics& k1 = knots_->get(model_, ws_.deriv, set_, z.segment(K, K));
-  const double h = free_h_ ? z(2 * K) : h_;
+  const auto [k0, k1] = cachedKnots(z);
+  const double h = step<double>(z);
   const VectorXd da = k0.vdot - k1.vdot;
   const VectorXd v_c = 0.5 * (z.segment(n, n) + z.segment(K + n, n)) + (h / 8.0) * da;
   value.resize(rows());
