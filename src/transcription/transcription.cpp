@@ -455,7 +455,8 @@ void Transcription::addAnchorVariables(int j, ModeLayout& L, const ModeRows& r) 
       // On a step, a contact stays on the side (ground or top) it starts on:
       // its normal target is that side's height.
       const auto& terrain = options_.terrain;
-      if (terrain.kind == multibody::Terrain::Kind::kStep && model_.constraint_axes[std::get<2>(r.anchor_keys[fresh_anchors[i]])] == 0)
+      if (terrain.kind == multibody::Terrain::Kind::kStep &&
+          model_.constraint_axes[std::get<2>(r.anchor_keys[fresh_anchors[i]])] == 0)
         (a0(i) >= terrain.step_x ? a_lo(i) : a_hi(i)) = terrain.step_x;
     }
     const int start = problem_.addVariables(costPrefix(j) + "contact_position", na, a_lo, a_hi, a0).start;
