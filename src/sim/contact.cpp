@@ -7,6 +7,7 @@
 #include "common/check.h"
 #include "common/error.h"
 #include "multibody/dynamics.h"
+#include "multibody/impact_map.h"
 #include "sim/force_distribution.h"
 
 namespace dircon::sim {
@@ -180,15 +181,39 @@ struct ImpactTrial {
   std::vector<Eigen::Vector3d> P;
 };
 
-ImpactTrial solveImpactMode(const Model& model, Data<double>& data, const Eigen::MatrixXd& H, const Eigen::VectorXd& f,
-                            double mu, double tol, const Mode& m) {
-  const reference::StepperMode sm = stepperMode(model, m, mu);
-  Eigen::MatrixXd J;
-  multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
-  const reference::HeldRows held = reference::heldRows(model, sm, J);
-  const reference::HeldSolution sol = reference::solveHeld(H, held, f, Eigen::VectorXd::Zero(held.G.rows()));
-  const Eigen::VectorXd lambda = reference::fullForces(model, sm, held, sol.force);
-  return {sol.x, contactForces(model, m, admissibleForces(model, data, sm, mu, lambda, tol))};
+/// The pre-impact point and what every trial of one impact shares.
+struct ImpactPoint {
+  const Eigen::VectorXd& q;
+  const Eigen::VectorXd& v_minus;
+  const Eigen::VectorXd& tau_ext;
+  const Eigen::MatrixXd& H;  ///< mass matrix at q
+  const Eigen::VectorXd& f;  ///< H v⁻ + τ_ext
+  double mu, tol;            ///< friction coefficient, impulse tolerance
+};
+
+/// A mode without sliding contacts is the plastic impact of its set, the
+/// impact map of eq. (16) (multibody/impact_map.h). A sliding contact holds
+/// only its normal row and pushes along its Coulomb force row (W ≠ G), the
+/// simulator's own law: the held-rows KKT solve of reference::solveHeld.
+ImpactTrial solveImpactMode(const Model& model, Data<double>& data, const ImpactPoint& at, const Mode& m) {
+  const reference::StepperMode sm = stepperMode(model, m, at.mu);
+  ImpactTrial trial;
+  Eigen::VectorXd lambda;
+  if (sm.sliding.empty()) {
+    multibody::ImpactMapResult<double> impact =
+        multibody::impactMap(model, data, sm.set, at.q, at.v_minus, &at.tau_ext);
+    trial.v_plus = std::move(impact.v_plus);
+    lambda = std::move(impact.impulse);
+  } else {
+    Eigen::MatrixXd J;
+    multibody::constraintKinematics<double>(model, data, sm.set, nullptr, &J, nullptr);
+    const reference::HeldRows held = reference::heldRows(model, sm, J);
+    const reference::HeldSolution sol = reference::solveHeld(at.H, held, at.f, Eigen::VectorXd::Zero(held.G.rows()));
+    trial.v_plus = sol.x;
+    lambda = reference::fullForces(model, sm, held, sol.force);
+  }
+  trial.P = contactForces(model, m, admissibleForces(model, data, sm, at.mu, lambda, at.tol));
+  return trial;
 }
 
 /// Spatial sliding impacts: the slip direction e of every sliding candidate
@@ -198,10 +223,10 @@ ImpactTrial solveImpactMode(const Model& model, Data<double>& data, const Eigen:
 /// keeps its direction.
 constexpr int kMaxSlipIterations = 100;
 
-ImpactTrial alignSlipDirections(const Model& model, Data<double>& data, const Eigen::MatrixXd& H,
-                                const Eigen::VectorXd& f, double mu, double tol, const std::vector<int>& cand,
-                                const std::vector<Eigen::Matrix3Xd>& Jc, double vtol, Mode& m) {
-  ImpactTrial trial = solveImpactMode(model, data, H, f, mu, tol, m);
+ImpactTrial alignSlipDirections(const Model& model, Data<double>& data, const ImpactPoint& at,
+                                const std::vector<int>& cand, const std::vector<Eigen::Matrix3Xd>& Jc, double vtol,
+                                Mode& m) {
+  ImpactTrial trial = solveImpactMode(model, data, at, m);
   if (model.planar()) return trial;
   for (int it = 0; it < kMaxSlipIterations; ++it) {
     double moved = 0.0;
@@ -214,7 +239,7 @@ ImpactTrial alignSlipDirections(const Model& model, Data<double>& data, const Ei
       c.slip_W = vt.normalized();
     }
     if (moved <= 1e-12) break;
-    trial = solveImpactMode(model, data, H, f, mu, tol, m);
+    trial = solveImpactMode(model, data, at, m);
   }
   return trial;
 }
@@ -297,12 +322,12 @@ ImpactResult solveImpact(const Model& model, Data<double>& data, const ContactOp
   const double vtol = options.velocity_tolerance;
   const Eigen::VectorXd f = H * v_minus + tau_ext;
   const double tol = options.force_tolerance * std::max(weightScale(model), f.lpNorm<Eigen::Infinity>());
-  const double mu = options.mu;
+  const ImpactPoint at{q, v_minus, tau_ext, H, f, options.mu, tol};
   ImpactResult res;
   res.ok = enumerate(impactOptions(model, ps, cand, vtol), [&](const std::vector<const Option*>& choice) {
     Mode m = modeOf(model.contacts.size(), cand, choice);
-    const ImpactTrial trial = alignSlipDirections(model, data, H, f, mu, tol, cand, Jc, vtol, m);
-    if (!impactConsistent(model, cand, Jc, m, trial, mu, tol, vtol)) return false;
+    const ImpactTrial trial = alignSlipDirections(model, data, at, cand, Jc, vtol, m);
+    if (!impactConsistent(model, cand, Jc, m, trial, at.mu, at.tol, vtol)) return false;
     res.v_plus = trial.v_plus;
     res.impulse_W = trial.P;
     res.mode = m;

@@ -16,9 +16,11 @@
 // Impact (touchdown, or a disturbance impulse p on a body). With v⁻ the
 // velocity before and the candidate contacts those touching the terrain
 // (|g| ≤ gap_tolerance), choose for each candidate stick / slide / off and
-// solve the inelastic impact of the held rows (reference::solveHeld):
+// solve the inelastic impact of the held rows:
 //   H (v⁺ - v⁻) = J_pᵀ p + Wᵀ Λ,   G v⁺ = 0,
-// with G, W the held rows and force rows of the choice (ida_stepper.h). The
+// with G, W the held rows and force rows of the choice (ida_stepper.h): a
+// choice without sliding (G = W = J, plastic) is the impact map of eq. (16),
+// multibody::impactMap; one with sliding contacts reference::solveHeld. The
 // choice is the first (stick before slide before off, contact by contact in
 // the model's order) that satisfies the complementarity conditions:
 //   stick: Λ_n ≥ 0, ‖Λ_t‖ ≤ μ Λ_n;
