@@ -12,7 +12,7 @@
 #include "transcription/plan_trajectory.h"
 #include "experiment/convergence_analysis.h"
 #include "multibody/dynamics.h"
-#include "reference/impact_map.h"
+#include "multibody/impact_map.h"
 
 namespace dircon::experiment {
 namespace {
@@ -44,9 +44,14 @@ HybridReference integrateHybrid(const HybridSystem& s, const reference::IdaOptio
     r.failure = std::string("flight: ") + reference::toString(r.flight.status) + ": " + r.flight.message;
     return r;
   }
-  const reference::ImpactResult impact = reference::impactMap(s.model, s.stance_set, r.flight.x.col(Nmax));
+  const Eigen::VectorXd x_minus = r.flight.x.col(Nmax);
+  mb::Data<double> data(s.model);
+  const mb::ImpactMapResult<double> impact =
+      mb::impactMap(s.model, data, s.stance_set, x_minus.head(s.model.nq()), x_minus.tail(s.model.nv()));
   r.impulse = impact.impulse;
-  r.stance = reference::integrateIda(s.model, s.stance_set, *s.stance_input, impact.x_plus,
+  Eigen::VectorXd x_plus = x_minus;
+  x_plus.tail(s.model.nv()) = impact.v_plus;
+  r.stance = reference::integrateIda(s.model, s.stance_set, *s.stance_input, x_plus,
                                      Eigen::VectorXd::LinSpaced(Nmax + 1, s.T0, s.T0 + s.T1), ida);
   if (!r.stance.ok())
     r.failure = std::string("stance: ") + reference::toString(r.stance.status) + ": " + r.stance.message;

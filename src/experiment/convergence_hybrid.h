@@ -17,7 +17,7 @@
 // from one IDA run (the foot's height at T₀ from q_home, subtracted).
 //
 // Reference: IDA (ida_reference.h) over the flight; the impact map solved at
-// x⁻(T₀) (reference::solveHeld); IDA over the stance from (q⁻, v⁺). Its
+// x⁻(T₀) (multibody::impactMap); IDA over the stance from (q⁻, v⁺). Its
 // error is bounded by tolerance refinement (rtol vs check_rtol) per phase.
 // Each transcription predicts both modes with N segments each (fixed h₀ =
 // T₀/N, h₁ = T₁/N), the inputs fixed at every knot, and its max state error

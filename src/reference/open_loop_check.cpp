@@ -4,7 +4,7 @@
 
 #include "common/error.h"
 #include "multibody/constraints.h"
-#include "reference/impact_map.h"
+#include "multibody/impact_map.h"
 
 namespace dircon::reference {
 
@@ -107,8 +107,13 @@ OpenLoopCheck checkOpenLoop(const multibody::Model& model, const trajectory::Tra
     for (const auto& c : M.contacts)
       jump.impact = jump.impact || std::find(prev.contacts.begin(), prev.contacts.end(), c) == prev.contacts.end();
     const Eigen::VectorXd x_minus = prev.state.value(prev.endTime());
-    const Eigen::VectorXd x_plus =
-        jump.impact ? impactMap(model, multibody::makeConstraintSet(model, M.contacts), x_minus).x_plus : x_minus;
+    Eigen::VectorXd x_plus = x_minus;
+    if (jump.impact) {
+      multibody::Data<double> data(model);
+      x_plus.tail(model.nv()) = multibody::impactMap(model, data, multibody::makeConstraintSet(model, M.contacts),
+                                                     x_minus.head(model.nq()), x_minus.tail(model.nv()))
+                                    .v_plus;
+    }
     jump.deviation = (x_plus - M.state.value(M.startTime())).cwiseAbs().maxCoeff();
     check.max_deviation = std::max(check.max_deviation, jump.deviation);
     check.jumps.push_back(jump);

@@ -8,7 +8,7 @@
 // dynamics give (the plan's forces are not used); deviation at knot k
 //   e_k = max_i |x_ref,i(t_k) − x_plan,i(t_k)|     (mixed units: m|rad, m/s|rad/s)
 // at every knot of the mode, and e at its end (the last knot).
-// Per jump into mode j: the reference's impact map (impact_map.h) applied to
+// Per jump into mode j: the impact map (multibody/impact_map.h) applied to
 // the plan's pre-jump state x⁻ (end of mode j − 1) onto mode j's set if it
 // adds contacts (else v⁺ = v⁻), deviation max_i |x⁺_ref,i − x⁺_plan,i| from
 // the plan's first state of mode j.

@@ -8,7 +8,7 @@
 #include "common/error.h"
 #include "transcription/error_estimate.h"
 #include "multibody/constraints.h"
-#include "reference/impact_map.h"
+#include "multibody/impact_map.h"
 #include "reference/open_loop_check.h"
 
 namespace dircon::reference {
@@ -151,8 +151,10 @@ TEST(OpenLoopCheck, MissingImpactIsTheJumpDeviation) {
   EXPECT_NE(c.modes[1].failure.find("off the constraint manifold"), std::string::npos) << c.modes[1].failure;
   // The impact map itself: Λ_z = M sqrt(2 g drop) with drop = g T0² / 2.
   Eigen::VectorXd x_minus = dropPlan(m, 9.81, 0.0).mode(0).state.value(kT0);
-  const ImpactResult r = impactMap(m, multibody::makeConstraintSet(m, {"foot"}), x_minus);
-  EXPECT_LT(r.x_plus.tail(m.nv()).cwiseAbs().maxCoeff(), 1e-12);
+  multibody::Data<double> data(m);
+  const multibody::ImpactMapResult<double> r = multibody::impactMap(
+      m, data, multibody::makeConstraintSet(m, {"foot"}), x_minus.head(m.nq()), x_minus.tail(m.nv()));
+  EXPECT_LT(r.v_plus.cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_NEAR(r.impulse(1), m.totalMass() * 9.81 * kT0, 1e-9);
 }
 
