@@ -28,6 +28,12 @@ Matrices matricesAt(const Model& model, const ConstraintSet& set, const VectorXd
   return m;
 }
 
+/// A pre-impact velocity off the manifold: the sampled states have J v = 0,
+/// a touchdown has J v⁻ ≠ 0.
+VectorXd approachVelocity(const SampleState& s) {
+  return s.v + VectorXd::LinSpaced(s.v.size(), -1.0, 0.7);
+}
+
 double scaleOf(const VectorXd& a, const VectorXd& b) {
   return std::max({1.0, a.lpNorm<Eigen::Infinity>(), b.lpNorm<Eigen::Infinity>()});
 }
@@ -36,14 +42,15 @@ TEST(ImpactMap, SolvesEq16WithTheLeastNormImpulse) {
   forEveryCase([](const Model& model, const NamedSet& ns, const SampleState& s) {
     Data<double> data(model);
     const VectorXd tau = model.B * s.u * 0.01;  // a push, N s
-    const ImpactMapResult<double> r = impactMap(model, data, ns.set, s.q, s.v, &tau);
+    const VectorXd v_minus = approachVelocity(s);
+    const ImpactMapResult<double> r = impactMap(model, data, ns.set, s.q, v_minus, &tau);
     const Matrices m = matricesAt(model, ns.set, s.q);
     ASSERT_EQ(r.v_plus.size(), model.nv());
     ASSERT_EQ(r.impulse.size(), m.J.rows());
-    const VectorXd momentum = m.H * (r.v_plus - s.v) - tau;
-    const double scale = scaleOf(m.H * s.v, tau);
+    const VectorXd momentum = m.H * (r.v_plus - v_minus) - tau;
+    const double scale = scaleOf(m.H * v_minus, tau);
     if (m.J.rows() > 0) {
-      EXPECT_LT((m.J * r.v_plus).lpNorm<Eigen::Infinity>(), 1e-10 * scaleOf(s.v, r.v_plus));
+      EXPECT_LT((m.J * r.v_plus).lpNorm<Eigen::Infinity>(), 1e-10 * scaleOf(v_minus, r.v_plus));
     }
     EXPECT_LT((momentum - m.J.transpose() * r.impulse).lpNorm<Eigen::Infinity>(), 1e-10 * scale);
     // Least norm: Λ = (Jᵀ)⁺ (H Δv − τ), the one in range(J).
@@ -55,10 +62,11 @@ TEST(ImpactMap, SolvesEq16WithTheLeastNormImpulse) {
 TEST(ImpactMap, WithoutAPushIsAProjection) {
   forEveryCase([](const Model& model, const NamedSet& ns, const SampleState& s) {
     Data<double> data(model);
-    const VectorXd v_plus = impactMap(model, data, ns.set, s.q, s.v).v_plus;
+    const VectorXd v_minus = approachVelocity(s);
+    const VectorXd v_plus = impactMap(model, data, ns.set, s.q, v_minus).v_plus;
     const ImpactMapResult<double> again = impactMap(model, data, ns.set, s.q, v_plus);
     EXPECT_TRUE(matricesAgree("Π Π v vs Π v", again.v_plus, v_plus, 1e-10));
-    EXPECT_LT(again.impulse.lpNorm<Eigen::Infinity>(), 1e-9 * scaleOf(s.v, v_plus));
+    EXPECT_LT(again.impulse.lpNorm<Eigen::Infinity>(), 1e-9 * scaleOf(v_minus, v_plus));
   });
 }
 
@@ -66,12 +74,12 @@ TEST(ImpactMap, JacobianMatchesFiniteDifferences) {
   forEveryCase([](const Model& model, const NamedSet& ns, const SampleState& s) {
     const int nq = model.nq(), nv = model.nv();
     VectorXd x(nq + nv);
-    x << s.q, s.v;
+    x << s.q, approachVelocity(s);
     VectorXd x_plus;
     MatrixXd Pi_x;
     impactMapJacobian(model, ns.set, x, &x_plus, Pi_x);
     Data<double> data(model);
-    const ImpactMapResult<double> ref = impactMap(model, data, ns.set, s.q, s.v);
+    const ImpactMapResult<double> ref = impactMap(model, data, ns.set, s.q, x.tail(nv));
     EXPECT_EQ((x_plus.head(nq) - s.q).norm(), 0.0);
     EXPECT_TRUE(matricesAgree("v_plus value", x_plus.tail(nv), ref.v_plus, 1e-12));
     bool rank_changed = false;

@@ -175,7 +175,8 @@ TEST(ProblemJacobian, ComparisonDetectsAWrongImpactMapDerivative) {
 }
 
 // The NLP's impact rows (ImpactMap: H(q⁻)(v⁺ − v⁻) − J(q⁻)ᵀΛ, eq. 16 as a
-// residual) vanish at the impact map's solution (multibody/impact_map.h),
+// residual) and its post-impact velocity rows (J v⁺) vanish at the impact
+// map's solution (multibody/impact_map.h),
 // also for any other Λ with the same Jᵀ Λ (two box corners: rank 3 of 4
 // rows), and not at a v⁺ off by 1e-3 in one coordinate.
 TEST(ImpactResidual, VanishesAtTheImpactMapsSolution) {
@@ -196,6 +197,13 @@ TEST(ImpactResidual, VanishesAtTheImpactMapsSolution) {
     residual.evaluate(z, value, nullptr);
     const double scale = std::max(1.0, jump.impulse.lpNorm<Eigen::Infinity>());
     EXPECT_LT(value.lpNorm<Eigen::Infinity>(), 1e-12 * scale);
+    // The contacts stick after it: the NLP's post-impact rows ψ = J(q⁺)v⁺ (all d rows).
+    std::vector<int> all_rows(d);
+    for (int i = 0; i < d; ++i) all_rows[i] = i;
+    Eigen::VectorXd x_plus(2 * n), psi;
+    x_plus << q, jump.v_plus;
+    VelocityConstraint(box, set, all_rows).evaluate(x_plus, psi, nullptr);
+    EXPECT_LT(psi.lpNorm<Eigen::Infinity>(), 1e-12 * std::max(1.0, v_minus.lpNorm<Eigen::Infinity>()));
     if (jump.rank < d) {
       Eigen::MatrixXd J;
       mb::forwardKinematics(box, data, q);
