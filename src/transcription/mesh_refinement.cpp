@@ -169,7 +169,11 @@ RefinementResult refineMesh(const RefinementProblem& problem, const RefinementOp
     if (previous) seedFromPlan(*out.transcription, *previous, 0, 0.0, nullptr);
     else problem.seed(*out.transcription);
     RefinementRound r = solveRound(problem, *out.transcription, knots, &out.solve);
-    if (!r.success) {
+    // Continuation: a round solved at its knots but off the manifold between
+    // them is an error of its mesh, which the next round refines from it.
+    const bool continuable = !r.success && round < options.max_rounds &&
+                             out.solve.status == SolverStatus::kOffManifoldBetweenKnots;
+    if (!r.success && !continuable) {
       out.status = RefinementStatus::kSolveFailed;
       out.message = "round " + std::to_string(round) + ": " + r.status;
       out.rounds.push_back(std::move(r));
@@ -187,6 +191,15 @@ RefinementResult refineMesh(const RefinementProblem& problem, const RefinementOp
       return out;
     }
     const std::vector<int> next = nextKnots(r, out.estimate, options);
+    if (continuable && next != knots) {
+      knots = next;
+      continue;
+    }
+    if (!r.success) {  // off the manifold and nothing left to refine
+      out.status = RefinementStatus::kSolveFailed;
+      out.message = "round " + std::to_string(round) + ": " + r.status;
+      return out;
+    }
     if (r.over_tolerance.empty()) out.status = RefinementStatus::kTolerancesMet;
     else if (next == knots) out.status = RefinementStatus::kKnotCap;
     else if (round == options.max_rounds) out.status = RefinementStatus::kMaxRounds;

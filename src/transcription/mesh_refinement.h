@@ -8,8 +8,11 @@
 // more knots (refinedKnots), the new mesh is seeded from the previous plan
 // (seedFromPlan, no input noise) and solved again. It stops when every mode
 // meets the tolerances, after max_rounds refinement rounds, when every mode
-// over tolerance is at max_knots, or at the first failed solve or estimate;
-// a failure is the result's status, and the plan of an earlier round is then
+// over tolerance is at max_knots, or at the first failed solve or estimate
+// (continuation: a round Solved at its knots but off the manifold between
+// them, kOffManifoldBetweenKnots, is refined from like a success, since that
+// error is its mesh's; it fails the result only as the last round or where
+// no mode can be refined); a failure is the result's status, and the plan of an earlier round is then
 // not offered as the result. Design notes and measurements:
 // src/transcription/README.md, "Mesh refinement".
 #include <cmath>

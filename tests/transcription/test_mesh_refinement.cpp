@@ -180,6 +180,37 @@ TEST(MeshRefinement, AFailedRoundIsTheResultsStatusAndNoEarlierPlanIsOffered) {
   EXPECT_EQ(coarse.rounds.size(), 1u);
 }
 
+// Continuation (the climb: its guarded coarse plans are Solved at the knots
+// but off the manifold between them): such a round is refined from, and
+// fails the result only where nothing is left to refine.
+TEST(MeshRefinement, ARoundOffTheManifoldBetweenKnotsIsRefinedFrom) {
+  Fixture f;
+  const auto offManifoldWhenCoarse = [&](const Transcription& tr) {
+    RoundSolve s = solveWith(tr, f.io);
+    if (tr.layout(0).K == 6 && s.success) {
+      s.result.status = SolverStatus::kOffManifoldBetweenKnots;
+      s.success = false;
+      s.status = toString(s.result.status);
+    }
+    return s;
+  };
+  f.problem.solve = offManifoldWhenCoarse;
+  std::ostringstream log;
+  const RefinementResult r = refineMesh(f.problem, f.options, &log);
+  ASSERT_GE(r.rounds.size(), 2u) << log.str();
+  EXPECT_FALSE(r.rounds[0].success);
+  EXPECT_GT(r.rounds[1].knots[0], 6);
+  EXPECT_TRUE(r.success()) << r.message << "\n" << log.str();
+  EXPECT_EQ(r.status, RefinementStatus::kTolerancesMet);
+  // At the knot cap the coarse mesh cannot be refined: the round's failure is the result's.
+  f.options.max_knots = 6;
+  const RefinementResult capped = refineMesh(f.problem, f.options, nullptr);
+  EXPECT_EQ(capped.status, RefinementStatus::kSolveFailed);
+  EXPECT_EQ(capped.rounds.size(), 1u);
+  EXPECT_NE(capped.message.find("round 0: "), std::string::npos) << capped.message;
+  // Any other failed solve still ends the refinement (the test above).
+}
+
 TEST(MeshRefinement, MaxRoundsAndTheKnotCapAreHonoured) {
   Fixture f;
   f.options.position_tol = f.options.velocity_tol = 1e-14;  // out of reach
