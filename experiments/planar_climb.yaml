@@ -123,6 +123,9 @@ params:
   # top (home pose 0.915 m), torso pitch within 0.2 rad.
   final_state: {static: true, q_bounds: {base_z: [1.1, 1.6], base_pitch: [-0.2, 0.2]}}
   initial_guess: {input_amplitude: 1.0}   # §V: nominal poses, white-noise inputs N(0, 1 N m)
+  # (states: keyframes, each mode from its nominal pose to the next's, measured
+  # 2026-12-22: 0 of 2 quick seeds with or without the guards, where this
+  # constant guess solves 2 of 2 without them; results/README.md, "The planar climb")
   seeds: 10
   # tol 1e-6 and bound_relax_factor 0 as for the walks (v = 0 exact at the
   # static knots); forces x1e-3 and torques x1e-2 in Ipopt's iterates
