@@ -34,9 +34,9 @@ Eigen::VectorXd HybridTracker::operator()(double t, const Eigen::VectorXd& x) {
   return std::move(s.u);
 }
 
-TrackingSummary HybridTracker::summary() const {
+TrackingSummary summarize(const std::vector<TrackingRecord>& records) {
   TrackingSummary sum;
-  for (const TrackingRecord& r : records_) {
+  for (const TrackingRecord& r : records) {
     ++sum.steps;
     if (!r.ok()) {
       if (sum.failed++ == 0) sum.first_failure = r.message;
@@ -49,6 +49,8 @@ TrackingSummary HybridTracker::summary() const {
   }
   return sum;
 }
+
+TrackingSummary HybridTracker::summary() const { return summarize(records_); }
 
 void HybridTracker::reset() {
   records_.clear();

@@ -48,6 +48,9 @@ struct TrackingSummary {
   std::string first_failure;  ///< the message of the first failed step; empty if none
 };
 
+/// Counts over `records` (HybridTracker::summary, and callers that keep records of several trackers).
+TrackingSummary summarize(const std::vector<TrackingRecord>& records);
+
 class HybridTracker {
  public:
   /// Throws as QpController's hybrid constructor (a failed TVLQR, a plan of

@@ -23,19 +23,7 @@ ControllerKind controllerKindFromString(const std::string& name, const std::stri
   throw ArgumentError(where + ": unknown controller '" + name + "' (expected qp, tvlqr or open_loop)");
 }
 
-control::TrackingSummary ClosedLoopRun::summary() const {
-  control::TrackingSummary sum;
-  for (const control::TrackingRecord& r : records) {
-    ++sum.steps;
-    if (!r.ok() && sum.failed++ == 0) sum.first_failure = r.message;
-    sum.early += r.timing == control::ImpactTiming::kEarly;
-    sum.late += r.timing == control::ImpactTiming::kLate;
-    sum.unplanned_contact += !r.unplanned_contacts.empty();
-    sum.past_plan_end += r.past_plan_end;
-    sum.max_cost_to_go = std::max(sum.max_cost_to_go, r.cost_to_go);
-  }
-  return sum;
-}
+control::TrackingSummary ClosedLoopRun::summary() const { return control::summarize(records); }
 
 namespace {
 
