@@ -90,3 +90,7 @@ if(TARGET dircon)
   # (src/experiment/README.md, "Closed-loop tracking"). ~18 s wall at load 18.
   dircon_quick_tier_test(planar_biped_track 240 "qp.control.qp_failed<=0" "qp.control.steps>=20")
 endif()
+# The tracking figure (Fig. 5) script on a synthetic executed.csv (matplotlib is a declared dependency).
+add_test(NAME python_plot_tracking
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_tracking.py
+          ${DIRCON_SOURCE_DIR}/paper_figures/plot_tracking.py ${CMAKE_CURRENT_BINARY_DIR}/plot_tracking_test)
