@@ -109,3 +109,7 @@ add_test(NAME slurm_campaign
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_slurm.sh $<TARGET_FILE:dircon> ${DIRCON_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/slurm-check)
 set_tests_properties(slurm_campaign PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The tracking figure (Fig. 5) script on a synthetic executed.csv (matplotlib is a declared dependency).
+add_test(NAME python_plot_tracking
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_tracking.py
+          ${DIRCON_SOURCE_DIR}/paper_figures/plot_tracking.py ${CMAKE_CURRENT_BINARY_DIR}/plot_tracking_test)
