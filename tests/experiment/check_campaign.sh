@@ -13,18 +13,7 @@ dircon="$1"; src="$2"; scratch="$3"; example="${4:-convergence_order}"; tier="${
 config="$src/experiments/$example.yaml"
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$scratch"; mkdir -p "$scratch"
-same_metrics() {
-  /usr/bin/python3 - "$1" "$2" <<'PY'
-import json, re, sys
-timing = re.compile(r"(cpu_seconds|wall_seconds|solve_seconds)")
-a, b = ({k: v for k, v in json.load(open(f + "/metrics.json")).items() if not timing.search(k)} for f in sys.argv[1:3])
-diff = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
-for k in diff[:20]: print(f"  {k}: {a.get(k)} vs {b.get(k)}")
-print(f"{len(a)} metrics compared, {len(diff)} differ")
-sys.exit(1 if diff or not a else 0)
-PY
-}
-json_field() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$1" "$2"; }
+source "$(dirname "$0")/campaign_checks.sh"  # same_metrics, json_field
 run() { "$dircon" run "$config" --tier "$tier" "$@"; }
 
 run --out "$scratch/one" --workers 1 > "$scratch/one.log" 2> "$scratch/one.err" || { tail -20 "$scratch/one.log"; fail "--workers 1"; }

@@ -99,21 +99,7 @@ done
 [ "$state" = "idle" ] || skip "the Slurm node did not become idle in 60 s (state '$state'): $(tail -3 "$T/slurmctld.log" 2>/dev/null)"
 echo "single-node Slurm up on $host (ports $base, $(( base + 1 ))), partition debug"
 
-# Identical metrics, timing metrics aside (CPU and wall times differ by run).
-same_metrics() {
-  /usr/bin/python3 - "$1" "$2" <<'EOF'
-import json, re, sys
-timing = re.compile(r"(cpu_seconds|wall_seconds|solve_seconds)")
-a, b = (json.load(open(f + "/metrics.json")) for f in sys.argv[1:3])
-a = {k: v for k, v in a.items() if not timing.search(k)}
-b = {k: v for k, v in b.items() if not timing.search(k)}
-diff = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
-for k in diff[:20]: print(f"  {k}: {a.get(k)} vs {b.get(k)}")
-print(f"{len(a)} metrics compared, {len(diff)} differ")
-sys.exit(1 if diff or not a else 0)
-EOF
-}
-json_field() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$1" "$2"; }
+source "$(dirname "$0")/campaign_checks.sh"  # same_metrics, json_field
 run() { "$dircon" run "$config" --tier "$tier" "$@"; }
 
 # 1. A partition that does not exist: refused by name, nothing made.
