@@ -1,7 +1,7 @@
 # The oracles, reference implementations to check ours against: Simbody
 # (multibody), the SUNDIALS IDA reference integration and the plan's
-# open-loop replay on it, and the impact map.
-add_library(dircon_reference ida_reference.cpp open_loop_check.cpp impact_map.cpp simbody_model.cpp)
+# open-loop replay on it.
+add_library(dircon_reference ida_reference.cpp open_loop_check.cpp simbody_model.cpp)
 target_include_directories(dircon_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${Simbody_INCLUDE_DIR})
 # SUNDIALS is linked STATICALLY and BEFORE Simbody: libSimTKmath exports its
 # own bundled pre-6.0 copies of the N_V* serial-vector functions (CPodes), and
