@@ -37,6 +37,7 @@ namespace {
 
 namespace mb = dircon::multibody;
 namespace tr = dircon::transcription;
+namespace nlp = dircon::nlp;
 using Eigen::VectorXd;
 
 constexpr int kKnots = 31;

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   }
   namespace mb = dircon::multibody;
   namespace tr = dircon::transcription;
+  namespace nlp = dircon::nlp;
   try {
     const mb::Model model = mb::loadModel(argv[1]);
     tr::ModeSpec mode;
