@@ -43,6 +43,27 @@ void keepWorst(const VectorXd& res, const std::string& where, double& worst, std
   }
 }
 
+/// bound_j = floor + κ c(h_j) median s (manifold_check.h, item 2); the
+/// headline colloc_* fields from the mode closest to (or furthest over) its bound.
+void boundPerMode(const std::vector<double>& mesh_factor, double median_derivative, const ManifoldCheckOptions& o,
+                  ManifoldCheck& c) {
+  double worst_ratio = -1.0;
+  c.colloc_bound = o.colloc_abs_tol;  // no mode with constraints
+  for (size_t j = 0; j < c.between.size(); ++j) {
+    ModeBetweenKnots& m = c.between[j];
+    m.prediction = mesh_factor[j] * median_derivative;
+    m.bound = o.colloc_abs_tol + o.colloc_safety * m.prediction;
+    const double ratio = m.residual / m.bound;
+    if (!(ratio <= worst_ratio)) {  // also takes NaN
+      worst_ratio = ratio;
+      c.colloc_residual = m.residual;
+      c.colloc_worst = m.worst;
+      c.colloc_prediction = m.prediction;
+      c.colloc_bound = m.bound;
+    }
+  }
+}
+
 /// Every row of x_0 − M x_end that addPeriodicity recorded (periodic.h).
 void checkPeriodicity(const Transcription& tr, const VectorXd& z, ManifoldCheck& c) {
   const auto& P = tr.periodicity();
@@ -66,7 +87,7 @@ std::string ManifoldCheck::summary() const {
     << ")";
   if (checked_between)
     s << "; between knots |phi| " << colloc_residual << " (bound " << colloc_bound << " = floor + safety x median "
-      << "prediction of the mode " << colloc_prediction << (colloc_worst.empty() ? "" : ", " + colloc_worst) << ")";
+      << "prediction of the mode (its h, the plan's median derivative) " << colloc_prediction << (colloc_worst.empty() ? "" : ", " + colloc_worst) << ")";
   if (checked_periodic)
     s << "; periodicity |x_0 - M x_end| " << periodic_residual << " (tol " << periodic_tol_used
       << (periodic_worst.empty() ? "" : ", " + periodic_worst) << ")";
@@ -86,7 +107,7 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
   c.gamma_tol_used = o.gamma_tol;
   c.periodic_tol_used = o.periodic_tol;
   c.checked_between = !baumgarte;
-  double worst_ratio = -1.0;  // max over modes of worst |φ| / bound_j
+  std::vector<double> mesh_factor, derivatives;  // c(h_j) per mode in c.between; s_k of every segment
   mb::Data<double> data(model);
   const int n = model.nv();
   for (int j = 0; j < tr.numModes(); ++j) {
@@ -137,22 +158,15 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
       if (hs && L.K >= 3) {
         const int i = std::clamp(k, 1, L.K - 2);  // second difference of the knot accelerations
         const VectorXd q4 = (A.col(i + 1) - 2.0 * A.col(i) + A.col(i - 1)) / (h * h);
-        between.predictions.push_back(std::pow(h, 4) / 384.0 * maxAbs(J * q4));
+        derivatives.push_back(maxAbs(J * q4));
+        between.predictions.push_back(std::pow(h, 4) / 384.0 * derivatives.back());
       } else if (!hs) {
-        between.predictions.push_back(h * h / 8.0 * maxAbs(J * A.col(k + 1)));
+        derivatives.push_back(maxAbs(J * A.col(k + 1)));
+        between.predictions.push_back(h * h / 8.0 * derivatives.back());
       }
     }
     if (!baumgarte) {
-      between.prediction = median(between.predictions);
-      between.bound = o.colloc_abs_tol + o.colloc_safety * between.prediction;
-      const double ratio = between.residual / between.bound;
-      if (!(ratio <= worst_ratio)) {  // also takes NaN
-        worst_ratio = ratio;
-        c.colloc_residual = between.residual;
-        c.colloc_worst = between.worst;
-        c.colloc_prediction = between.prediction;
-        c.colloc_bound = between.bound;
-      }
+      mesh_factor.push_back(hs ? std::pow(h, 4) / 384.0 : h * h / 8.0);
       c.between.push_back(std::move(between));
     }
     // DIRCON's velocity correction.
@@ -187,7 +201,7 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
     mb::constraintKinematics<double>(model, data, L.set, nullptr, &J, nullptr);
     keepWorst(J * x_plus.tail(n), at + "post-impact psi", c.knot_residual, c.knot_worst);
   }
-  if (c.colloc_bound == 0.0) c.colloc_bound = o.colloc_abs_tol;  // no mode with constraints
+  boundPerMode(mesh_factor, median(derivatives), o, c);
   checkPeriodicity(tr, z, c);
   return c;
 }

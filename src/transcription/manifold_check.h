@@ -24,14 +24,16 @@
 //    convergence experiment; the paper prints 233/1142), and the chord
 //    midpoint of a first-order plan is off by ≈ h²/8 · J q̈. Per segment the
 //    prediction p_k uses q⁽⁴⁾ ≈ Δ²a/h² from the knot accelerations
-//    a_k = f̄(x_k, u_k, λ_k) (backward Euler: q̈ ≈ a_{k+1}). A spurious plan
-//    inflates its own local estimate, so each mode's bound uses that mode's
-//    typical (median) prediction, over the segments of mode j:
-//        bound_j = colloc_abs_tol + colloc_safety · median_{k in j} p_k.
-//    Per mode because eq. (10)'s error scales with the mode's own h⁴ and
-//    q⁽⁴⁾ (its contact set's dynamics): a plan-wide median let refining one
-//    mode (smaller h, smaller p_k) tighten the bound of the others, whose
-//    mesh and error did not change (src/transcription/README.md).
+//    a_k = f̄(x_k, u_k, λ_k) (backward Euler: q̈ ≈ a_{k+1}), p_k = c(h) s_k
+//    with c(h) = h⁴/384 (chord: h²/8) and s_k = ‖J q⁽⁴⁾‖∞ (‖J q̈‖∞). A
+//    spurious plan inflates its own local estimate, so the bound uses the
+//    plan's typical (median) s, scaled by each mode's own mesh:
+//        bound_j = colloc_abs_tol + colloc_safety · c(h_j) · median_k s_k.
+//    Per mode because eq. (10)'s factor c(h) is the mesh's and s the motion's:
+//    the former plan-wide median of p_k let refining one mode (smaller h,
+//    most of the segments) tighten the bound of the others, whose mesh did
+//    not change; a median of p_k per mode instead held each mode to a
+//    statistic of its own few segments (src/transcription/README.md).
 //    Worst |φ| of mode j > bound_j  →  SolverStatus::kOffManifoldBetweenKnots.
 //
 // 4. Periodicity (periodic.h): if the transcription has it, every row of
@@ -67,8 +69,8 @@ struct ModeBetweenKnots {
   std::string mode;
   double residual = 0.0;            ///< worst |φ| row at its collocation points (chord midpoints)
   std::string worst;
-  std::vector<double> predictions;  ///< p_k per segment (eq. 10 / chord prediction)
-  double prediction = 0.0;          ///< their median
+  std::vector<double> predictions;  ///< p_k = c(h) s_k per segment (eq. 10 / chord prediction)
+  double prediction = 0.0;          ///< c(h_j) · the plan's median s_k
   double bound = 0.0;               ///< colloc_abs_tol + colloc_safety · prediction
 };
 
@@ -78,7 +80,7 @@ struct ManifoldCheck {
   /// Between the knots, of the mode whose worst |φ| is the largest fraction
   /// of its own bound (all three from that mode):
   double colloc_residual = 0.0;   ///< worst |φ| row between the knots
-  double colloc_prediction = 0.0; ///< median_k p_k over the mode (eq. 10 / chord prediction)
+  double colloc_prediction = 0.0; ///< that mode's prediction (ModeBetweenKnots::prediction)
   double colloc_bound = 0.0;      ///< the bound the residual was held to
   std::string colloc_worst;
   std::vector<ModeBetweenKnots> between;  ///< per mode with constraints (empty for Baumgarte)
