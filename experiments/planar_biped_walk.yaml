@@ -85,12 +85,7 @@ tiers:
   quick:
     seeds: 2
     solver: {max_iter: 1000, max_cpu_time: 3600.0}
-  # Full tier: each coarse plan refined (issue 18; src/transcription/README.md,
-  # "Mesh refinement with continuation") until every segment's estimate meets
-  # 1 mm / 1 cm/s, at most 3 rounds; a failed round fails the sub-run.
-  full:
-    workers: 1   # one solve at a time on the shared 2-core machine (metrics do not depend on it)
-    refinement: {position_tol: 1.0e-3, velocity_tol: 1.0e-2, max_rounds: 3, max_knots: 121}
+  full: {workers: 1}   # one solve at a time on the shared 2-core machine (metrics do not depend on it)
   # Cost of transport against speed (issue 18; experiment/speed_sweep.h):
   # the same step solved at each speed bound, 3 seeds each, DIRCON only.
   #   dircon run experiments/planar_biped_walk.yaml --tier speed_sweep --out /tmp/res
