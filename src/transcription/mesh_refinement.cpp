@@ -172,7 +172,7 @@ RefinementResult refineMesh(const RefinementProblem& problem, const RefinementOp
     // Continuation: a round solved at its knots but off the manifold between
     // them is an error of its mesh, which the next round refines from it.
     const bool continuable = !r.success && round < options.max_rounds &&
-                             out.solve.status == SolverStatus::kOffManifoldBetweenKnots;
+                             out.solve.status == nlp::SolverStatus::kOffManifoldBetweenKnots;
     if (!r.success && !continuable) {
       out.status = RefinementStatus::kSolveFailed;
       out.message = "round " + std::to_string(round) + ": " + r.status;

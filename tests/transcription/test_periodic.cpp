@@ -14,6 +14,7 @@
 #include "hybrid_systems.h"
 
 using namespace dircon::transcription;
+using namespace dircon::nlp;
 namespace mb = dircon::multibody;
 
 namespace {
