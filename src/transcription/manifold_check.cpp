@@ -43,23 +43,21 @@ void keepWorst(const VectorXd& res, const std::string& where, double& worst, std
   }
 }
 
-/// bound_j = floor + κ c(h_j) median s (manifold_check.h, item 2); the
-/// headline colloc_* fields from the mode closest to (or furthest over) its bound.
-void boundPerMode(const std::vector<double>& mesh_factor, double median_derivative, const ManifoldCheckOptions& o,
-                  ManifoldCheck& c) {
+/// One bound for every mode, floor + safety × the plan's median prediction
+/// (manifold_check.h, item 2); each mode's residual against it, and the
+/// headline colloc_* fields from the mode furthest over (or closest to) it.
+void boundPlanWide(double median_prediction, const ManifoldCheckOptions& o, ManifoldCheck& c) {
   double worst_ratio = -1.0;
-  c.colloc_bound = o.colloc_abs_tol;  // no mode with constraints
-  for (size_t j = 0; j < c.between.size(); ++j) {
-    ModeBetweenKnots& m = c.between[j];
-    m.prediction = mesh_factor[j] * median_derivative;
-    m.bound = o.colloc_abs_tol + o.colloc_safety * m.prediction;
+  c.colloc_prediction = median_prediction;
+  c.colloc_bound = o.colloc_abs_tol + o.colloc_safety * median_prediction;
+  for (ModeBetweenKnots& m : c.between) {
+    m.prediction = median_prediction;
+    m.bound = c.colloc_bound;
     const double ratio = m.residual / m.bound;
     if (!(ratio <= worst_ratio)) {  // also takes NaN
       worst_ratio = ratio;
       c.colloc_residual = m.residual;
       c.colloc_worst = m.worst;
-      c.colloc_prediction = m.prediction;
-      c.colloc_bound = m.bound;
     }
   }
 }
@@ -87,7 +85,7 @@ std::string ManifoldCheck::summary() const {
     << ")";
   if (checked_between)
     s << "; between knots |phi| " << colloc_residual << " (bound " << colloc_bound << " = floor + safety x median "
-      << "prediction of the mode (its h, the plan's median derivative) " << colloc_prediction << (colloc_worst.empty() ? "" : ", " + colloc_worst) << ")";
+      << "prediction " << colloc_prediction << (colloc_worst.empty() ? "" : ", " + colloc_worst) << ")";
   if (checked_periodic)
     s << "; periodicity |x_0 - M x_end| " << periodic_residual << " (tol " << periodic_tol_used
       << (periodic_worst.empty() ? "" : ", " + periodic_worst) << ")";
@@ -107,7 +105,7 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
   c.gamma_tol_used = o.gamma_tol;
   c.periodic_tol_used = o.periodic_tol;
   c.checked_between = !baumgarte;
-  std::vector<double> mesh_factor, derivatives;  // c(h_j) per mode in c.between; s_k of every segment
+  std::vector<double> predictions;  // p_k of every segment of the plan
   mb::Data<double> data(model);
   const int n = model.nv();
   for (int j = 0; j < tr.numModes(); ++j) {
@@ -158,17 +156,14 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
       if (hs && L.K >= 3) {
         const int i = std::clamp(k, 1, L.K - 2);  // second difference of the knot accelerations
         const VectorXd q4 = (A.col(i + 1) - 2.0 * A.col(i) + A.col(i - 1)) / (h * h);
-        derivatives.push_back(maxAbs(J * q4));
-        between.predictions.push_back(std::pow(h, 4) / 384.0 * derivatives.back());
+        between.predictions.push_back(std::pow(h, 4) / 384.0 * maxAbs(J * q4));
+        predictions.push_back(between.predictions.back());
       } else if (!hs) {
-        derivatives.push_back(maxAbs(J * A.col(k + 1)));
-        between.predictions.push_back(h * h / 8.0 * derivatives.back());
+        between.predictions.push_back(h * h / 8.0 * maxAbs(J * A.col(k + 1)));
+        predictions.push_back(between.predictions.back());
       }
     }
-    if (!baumgarte) {
-      mesh_factor.push_back(hs ? std::pow(h, 4) / 384.0 : h * h / 8.0);
-      c.between.push_back(std::move(between));
-    }
+    if (!baumgarte) c.between.push_back(std::move(between));
     // DIRCON's velocity correction.
     for (int k = 0; k + 1 < L.K && method == Method::kDircon; ++k) {
       const VectorXd g = T.gamma_c.col(k);
@@ -201,7 +196,7 @@ ManifoldCheck checkManifold(const Transcription& tr, const VectorXd& z, const Ma
     mb::constraintKinematics<double>(model, data, L.set, nullptr, &J, nullptr);
     keepWorst(J * x_plus.tail(n), at + "post-impact psi", c.knot_residual, c.knot_worst);
   }
-  boundPerMode(mesh_factor, median(derivatives), o, c);
+  boundPlanWide(median(predictions), o, c);
   checkPeriodicity(tr, z, c);
   return c;
 }

@@ -27,14 +27,16 @@
 //    a_k = f̄(x_k, u_k, λ_k) (backward Euler: q̈ ≈ a_{k+1}), p_k = c(h) s_k
 //    with c(h) = h⁴/384 (chord: h²/8) and s_k = ‖J q⁽⁴⁾‖∞ (‖J q̈‖∞). A
 //    spurious plan inflates its own local estimate, so the bound uses the
-//    plan's typical (median) s, scaled by each mode's own mesh:
-//        bound_j = colloc_abs_tol + colloc_safety · c(h_j) · median_k s_k.
-//    Per mode because eq. (10)'s factor c(h) is the mesh's and s the motion's:
-//    the former plan-wide median of p_k let refining one mode (smaller h,
-//    most of the segments) tighten the bound of the others, whose mesh did
-//    not change; a median of p_k per mode instead held each mode to a
-//    statistic of its own few segments (src/transcription/README.md).
-//    Worst |φ| of mode j > bound_j  →  nlp::SolverStatus::kOffManifoldBetweenKnots.
+//    plan's typical (median) prediction, one bound for every mode:
+//        bound = colloc_abs_tol + colloc_safety · median_k p_k.
+//    Known limit (issue 18, measured in src/transcription/README.md): refining
+//    one mode lowers the median for every mode, so refined plans are rejected
+//    in their unrefined modes. Two per-mode rules were tried (the mode's own
+//    median p_k; the mode's c(h_j) × the plan's median s_k): the first rejects
+//    all three coarse full-tier walk plans, the second still rejects round 1
+//    of the refined walk and a walk test's coarse plan, so the plan-wide rule
+//    stays until a rule is found that passes both.
+//    Worst |φ| of mode j > bound  →  nlp::SolverStatus::kOffManifoldBetweenKnots.
 //
 // 4. Periodicity (periodic.h): if the transcription has it, every row of
 //    x_0 − M x_end (all but the forward position rows), whether imposed or
